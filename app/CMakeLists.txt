@@ -1,0 +1,24 @@
+# The facecap executable: argument parsing and wiring only.
+add_library(facecap_cli STATIC
+  cli.cpp
+  commands/demo.cpp
+  commands/rig.cpp
+)
+target_link_libraries(facecap_cli PUBLIC
+  facecap::core
+  facecap::devices
+  facecap::calib
+  facecap::blend
+  facecap::fusion
+  facecap::capture
+  facecap::sim
+  CLI11::CLI11
+  nlohmann_json::nlohmann_json
+  opencv_core
+)
+target_compile_definitions(facecap_cli PRIVATE FACECAP_VERSION="${PROJECT_VERSION}")
+target_compile_options(facecap_cli PRIVATE ${FACECAP_WARNINGS})
+
+add_executable(facecap main.cpp)
+target_link_libraries(facecap PRIVATE facecap_cli)
+target_compile_options(facecap PRIVATE ${FACECAP_WARNINGS})

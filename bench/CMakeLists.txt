@@ -1,0 +1,23 @@
+# Benchmarks (Google Benchmark). They are not tests: nothing here asserts a time.
+#   cmake --build build --target bench     builds and runs every benchmark
+set(FACECAP_BENCHMARKS)
+
+function(facecap_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} benchmark::benchmark)
+  target_compile_options(${name} PRIVATE ${FACECAP_WARNINGS})
+  target_compile_definitions(${name} PRIVATE FACECAP_BENCH_SHARED_DATA="${FACECAP_SHARED_DATA}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+  set(FACECAP_BENCHMARKS ${FACECAP_BENCHMARKS} ${name} PARENT_SCOPE)
+endfunction()
+
+facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
+
+set(run_commands)
+foreach(b ${FACECAP_BENCHMARKS})
+  list(APPEND run_commands COMMAND "$<TARGET_FILE:${b}>")
+endforeach()
+add_custom_target(bench ${run_commands} DEPENDS ${FACECAP_BENCHMARKS}
+  WORKING_DIRECTORY "${CMAKE_BINARY_DIR}" USES_TERMINAL
+  COMMENT "Running every benchmark")

@@ -1,0 +1,57 @@
+# Helpers that give every project target the same warnings, sanitizers and layout.
+
+set(FACECAP_WARNINGS -Wall -Wextra -Werror -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+
+if(FACECAP_SANITIZE)
+  set(FACECAP_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+      -fno-omit-frame-pointer)
+  add_compile_options(${FACECAP_SANITIZER_FLAGS})
+  add_link_options(${FACECAP_SANITIZER_FLAGS})
+endif()
+
+# facecap_layer(NAME SOURCES ... DEPENDS ...)
+# A layer library: facecap_NAME with alias facecap::NAME, public headers in NAME/include.
+# DEPENDS lists what it may use: other layers (facecap::core, ...) and outside libraries.
+function(facecap_layer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(facecap_${name} STATIC ${ARG_SOURCES})
+  add_library(facecap::${name} ALIAS facecap_${name})
+  target_include_directories(facecap_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(facecap_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  target_compile_options(facecap_${name} PRIVATE ${FACECAP_WARNINGS})
+  set_target_properties(facecap_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow [hardware] [TIMEOUT s])
+# One GoogleTest executable registered with CTest as one test per test case.
+# A test that needs absent hardware exits 77 (GTEST_SKIP in a fixture does this through
+# tests/support/skip_main.cpp), which CTest reports as skipped.
+function(facecap_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    message(FATAL_ERROR "facecap_test(${name}): give LABELS quick or slow")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} facecap_test_support)
+  target_compile_options(${name} PRIVATE ${FACECAP_WARNINGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# facecap_interface_layer(NAME DEPENDS ...): a layer that has no compiled code yet, so that the
+# layers after it can already name it and the dependency order stays written down in one place.
+function(facecap_interface_layer name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  add_library(facecap_${name} INTERFACE)
+  add_library(facecap::${name} ALIAS facecap_${name})
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/include")
+    target_include_directories(facecap_${name} INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  endif()
+  target_link_libraries(facecap_${name} INTERFACE ${ARG_DEPENDS})
+endfunction()

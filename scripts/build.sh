@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Configures and builds facecap. Usage: scripts/build.sh [--sanitize]
+#   (default)    build/        RelWithDebInfo, the executable at build/facecap
+#   --sanitize   build-asan/   AddressSanitizer + UndefinedBehaviorSanitizer, no benchmarks
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+dir=build
+flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
+if [[ ${1:-} == --sanitize ]]; then
+  dir=build-asan
+  flags=(-DCMAKE_BUILD_TYPE=Debug -DFACECAP_SANITIZE=ON -DFACECAP_BUILD_BENCHMARKS=OFF)
+fi
+bash "$root/scripts/setup.sh"
+cmake -S "$root" -B "$root/$dir" -G Ninja "${flags[@]}" >/dev/null
+cmake --build "$root/$dir" --parallel "$(nproc)"

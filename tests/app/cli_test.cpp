@@ -1,0 +1,112 @@
+// The executable's contract (CONTRACT.md §1): exit codes, one line on stderr, --json on stdout.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "facecap/core/rig.h"
+#include "test_support.h"
+
+namespace facecap {
+namespace {
+
+using test::run_facecap;
+using test::ScratchDir;
+
+TEST(Cli, HelpListsWorkingCommands) {
+  const auto r = run_facecap({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("rig"), std::string::npos);
+  EXPECT_NE(r.out.find("demo"), std::string::npos);
+  const auto sub = run_facecap({"rig", "show", "--help"});
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.out.find("RIG.yaml"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwoWithOneLine) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {}, {"frobnicate"}, {"rig"}, {"rig", "show"}, {"rig", "show", "a.yaml", "--no-such-flag"}}) {
+    const auto r = run_facecap(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+TEST(Cli, RigShowMissingFileExitsThreeNamingIt) {
+  const auto r = run_facecap({"rig", "show", "/nonexistent/where/rig.yaml"});
+  EXPECT_EQ(r.exit_code, 3);
+  ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/where/rig.yaml"), std::string::npos);
+}
+
+TEST(Cli, RigShowVersion99ExitsThree) {
+  ScratchDir dir("cli-v99");
+  test::write_text(dir / "v99.yaml", "%YAML:1.0\n---\nformat: facecap-rig\nversion: 99\ndevices: []\n");
+  const auto r = run_facecap({"rig", "show", (dir / "v99.yaml").string()});
+  EXPECT_EQ(r.exit_code, 3);
+  ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("v99.yaml"), std::string::npos);
+  EXPECT_NE(r.err.find("version 99"), std::string::npos) << r.err;
+}
+
+// A rig written by OpenCV's own cv::FileStorage in the layout of CONTRACT.md §3 is shown right.
+TEST(Cli, RigShowPrintsAnOpenCvWrittenRig) {
+  ScratchDir dir("cli-show");
+  const std::string path = (dir / "rig.yaml").string();
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "format" << "facecap-rig" << "version" << 1 << "devices" << "[";
+    fs << "{" << "name" << "photo" << "kind" << "camera" << "image_width" << 1280 << "image_height" << 1024
+       << "camera_matrix" << cv::Mat(cv::Matx33d(2412.25, 0, 640.5, 0, 2410.75, 512.25, 0, 0, 1))
+       << "distortion_coefficients" << cv::Mat(cv::Matx<double, 1, 5>(-0.05, 0.1, 0, 0, 0))
+       << "rig_from_device" << cv::Mat(cv::Matx44d::eye()) << "}";
+    fs << "{" << "name" << "range_projector" << "kind" << "projector" << "image_width" << 1024 << "image_height" << 768
+       << "camera_matrix" << cv::Mat(cv::Matx33d(1900, 0, 511.5, 0, 1900, 700, 0, 0, 1))
+       << "distortion_coefficients" << cv::Mat(cv::Matx<double, 1, 5>(0, 0, 0, 0, 0))
+       << "rig_from_device" << cv::Mat(cv::Matx44d(1, 0, 0, 0.25, 0, 1, 0, 0, 0, 0, 1, 0.01, 0, 0, 0, 1)) << "}";
+    fs << "]";
+  }
+  const auto human = run_facecap({"rig", "show", path});
+  EXPECT_EQ(human.exit_code, 0) << human.err;
+  EXPECT_NE(human.out.find("photo (camera, 1280x1024 px)"), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find("fx 2412.25"), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find("range_projector (projector, 1024x768 px)"), std::string::npos);
+  EXPECT_NE(human.out.find("250.0, 0.0, 10.0 mm"), std::string::npos) << human.out;
+
+  const auto json = run_facecap({"rig", "show", path, "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);  // exactly one object: parse fails on trailing text
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["ok"], true);
+  ASSERT_EQ(j["devices"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["devices"][0]["fx"].get<double>(), 2412.25);
+  EXPECT_DOUBLE_EQ(j["devices"][1]["rig_from_device"]["translation_m"][0].get<double>(), 0.25);
+  EXPECT_EQ(j["devices"][1]["kind"], "projector");
+}
+
+TEST(Cli, JsonErrorsAreOneObjectOnStdoutAndOneLineOnStderr) {
+  const auto r = run_facecap({"--json", "rig", "show", "/nonexistent.yaml"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.err_lines().size(), 1u);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_EQ(j["error"]["kind"], "file_not_found");
+  EXPECT_EQ(j["error"]["exit_code"], 3);
+}
+
+TEST(Cli, DemoRunsWhatExistsAndSaysWhatDoesNot) {
+  ScratchDir dir("cli-demo");
+  const auto r = run_facecap({"demo", "--out", dir.path().string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  int done = 0;
+  for (const auto& stage : j["stages"]) done += stage["status"] == "done";
+  EXPECT_GE(done, 1);
+  EXPECT_EQ(j["not_available"].get<int>() + done, static_cast<int>(j["stages"].size()));
+  // What the demo wrote is a rig file that reads back with its three devices.
+  EXPECT_EQ(read_rig_file(dir / "rig.yaml").devices.size(), 3u);
+}
+
+}  // namespace
+}  // namespace facecap

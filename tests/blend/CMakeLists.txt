@@ -1,0 +1,4 @@
+facecap_test(blend_test
+  SOURCES expressions_test.cpp
+  DEPENDS facecap::blend
+  LABELS quick)

@@ -1,0 +1,4 @@
+facecap_test(calib_test
+  SOURCES board_file_test.cpp
+  DEPENDS facecap::calib
+  LABELS quick)

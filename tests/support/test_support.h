@@ -1,0 +1,47 @@
+#pragma once
+// Shared helpers for tests: where things are, scratch folders, running the facecap executable.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace facecap::test {
+
+// ../shared/data from the project's root (FACECAP_SHARED_DATA at configure time).
+std::filesystem::path shared_data();
+// The project's fixtures/ folder.
+std::filesystem::path fixtures();
+// build/facecap.
+std::filesystem::path facecap_executable();
+
+// A fresh empty folder under the build tree, removed when the object goes away.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct ProcessResult {
+  int exit_code = -1;  // the exit status, or 128 + signal number if killed by a signal
+  std::string out;     // what it wrote on stdout
+  std::string err;     // what it wrote on stderr
+  std::vector<std::string> err_lines() const;
+};
+
+// Runs a program with arguments (no shell), waits at most `timeout_s`, kills it after that
+// (exit_code is then 128 + SIGKILL).
+ProcessResult run_process(const std::filesystem::path& program, const std::vector<std::string>& args,
+                          double timeout_s = 120);
+// Runs build/facecap.
+ProcessResult run_facecap(const std::vector<std::string>& args, double timeout_s = 120);
+
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace facecap::test
