@@ -45,6 +45,10 @@ add_subdirectory(capture)
 add_subdirectory(sim)
 add_subdirectory(app)
 
+# The dependency direction, checked at configure time: a layer may link only layers listed before it.
+set(FACECAP_LAYER_ORDER core devices calib blend fusion capture sim)
+facecap_check_layer_order(${FACECAP_LAYER_ORDER})
+
 if(FACECAP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
