@@ -8,7 +8,8 @@ dir=build
 flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
 if [[ ${1:-} == --sanitize ]]; then
   dir=build-asan
-  flags=(-DCMAKE_BUILD_TYPE=Debug -DFACECAP_SANITIZE=ON -DFACECAP_BUILD_BENCHMARKS=OFF)
+  # Optimised: the suite renders and solves, and -O0 under ASan would take CI too long.
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFACECAP_SANITIZE=ON -DFACECAP_BUILD_BENCHMARKS=OFF)
 fi
 bash "$root/scripts/setup.sh"
 cmake -S "$root" -B "$root/$dir" -G Ninja "${flags[@]}" >/dev/null
