@@ -2,6 +2,7 @@
 add_library(facecap_cli STATIC
   cli.cpp
   commands/demo.cpp
+  commands/devices.cpp
   commands/rig.cpp
 )
 target_link_libraries(facecap_cli PUBLIC

@@ -9,6 +9,7 @@
 #include "facecap/core/error.h"
 #include "facecap/core/logging.h"
 #include "facecap/core/progress.h"
+#include "facecap/devices/hardware.h"
 
 namespace facecap::app {
 namespace {
@@ -46,6 +47,7 @@ void Context::report(const nlohmann::json& result, const std::function<void(std:
 
 int run(int argc, char** argv) {
   Context ctx;
+  devices::register_hardware_backends();
   // Libraries must not talk on the terminal behind the error policy's back.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
 
@@ -61,6 +63,8 @@ int run(int argc, char** argv) {
 
   add_rig_commands(root, ctx);
   add_demo_command(root, ctx);
+  add_devices_command(root, ctx);
+  add_snap_command(root, ctx);
 
   try {
     root.parse(argc, argv);

@@ -1,10 +1,21 @@
 # devices: the Camera, Projector and range-finder interfaces, device URIs and the backend registry;
-# backends (aravis, v4l2, libcamera, replay) and structured light live in their own folders here.
+# each backend lives in its own folder (aravis/, v4l2/, libcamera/, replay/), pixel conversions
+# shared by the hardware backends in convert/.
 facecap_layer(devices
   SOURCES
     src/backend.cpp
+    src/hardware.cpp
     src/uri.cpp
+    convert/pixel_convert.cpp
+    aravis/aravis_backend.cpp
+    replay/recording_writer.cpp
+    replay/replay_backend.cpp
   DEPENDS
     facecap::core
     opencv_imgproc
+    opencv_imgcodecs
+    nlohmann_json::nlohmann_json
+  PRIVATE_DEPENDS
+    PkgConfig::ARAVIS
+    spdlog::spdlog
 )

@@ -8,6 +8,7 @@
 // incomplete_frame); a damaged frame is never returned as a good one.
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +26,17 @@ struct CameraInfo {
   int sensor_width = 0;
   int sensor_height = 0;
   std::vector<PixelFormat> pixel_formats;
+};
+
+// What a stream has delivered and lost since open. Backends fill what they know; the rest stays 0.
+struct StreamStats {
+  std::uint64_t frames_delivered = 0;   // good frames returned by next_frame()
+  std::uint64_t frames_incomplete = 0;  // frames that arrived damaged and were dropped, never delivered
+  std::uint64_t frames_missing = 0;     // gaps in the device's frame counter between delivered frames
+  std::uint64_t packets_missing = 0;    // transport packets never received (GigE Vision)
+  std::uint64_t packets_resent = 0;     // transport packets recovered by resend requests
+  std::uint64_t resend_requests = 0;
+  std::uint64_t image_copies = 0;       // whole-image copies/conversions made on the host
 };
 
 class Camera {
@@ -48,6 +60,9 @@ class Camera {
 
   // One still: start, (trigger), wait, stop. Backends may do better.
   virtual Frame capture(std::chrono::milliseconds timeout);
+
+  // Counters since the camera was opened (delivered, damaged, lost). Default: nothing known.
+  virtual StreamStats stream_stats() const { return {}; }
 };
 
 }  // namespace facecap::devices
