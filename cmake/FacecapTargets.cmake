@@ -22,12 +22,14 @@ function(facecap_layer name)
   set_target_properties(facecap_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow [hardware] [TIMEOUT s])
+# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow [hardware] [TIMEOUT s] [RESOURCE_LOCK name])
 # One GoogleTest executable registered with CTest as one test per test case.
 # A test that needs absent hardware exits 77 (GTEST_SKIP in a fixture does this through
 # tests/support/skip_main.cpp), which CTest reports as skipped.
+# RESOURCE_LOCK: tests that share something exclusive (the GigE Vision port on loopback:
+# gige_loopback) never run at the same time under ctest -j.
 function(facecap_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;DEPENDS;LABELS" ${ARGN})
   if(NOT ARG_LABELS)
     message(FATAL_ERROR "facecap_test(${name}): give LABELS quick or slow")
   endif()
@@ -38,9 +40,13 @@ function(facecap_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} facecap_test_support)
   target_compile_options(${name} PRIVATE ${FACECAP_WARNINGS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  set(extra_properties)
+  if(ARG_RESOURCE_LOCK)
+    set(extra_properties RESOURCE_LOCK "${ARG_RESOURCE_LOCK}")
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77 ${extra_properties}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -205,6 +205,15 @@ class AravisCamera final : public Camera {
     }
     const guint payload = arv_camera_get_payload(camera_, &error);
     check(error, subject_, "cannot read the payload size");
+    if (ARV_IS_GV_STREAM(stream_)) {
+      // A camera sends a frame's packets in one burst; the kernel's default UDP receive buffer
+      // (about 200 KB) overflows on one 512x512 frame when the receiving thread is not scheduled
+      // at once. Ask for several frames' worth (the kernel caps it at net.core.rmem_max).
+      const auto wanted = socket_buffer_bytes_ > 0 ? socket_buffer_bytes_
+                                                   : std::max<std::int64_t>(4 * std::int64_t{payload}, 1 << 20);
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                   static_cast<gint>(std::min<std::int64_t>(wanted, 1 << 30)), nullptr);
+    }
     // The buffer pool: Aravis fills these in turn; each is pushed back as soon as it is copied.
     for (int i = 0; i < std::max(buffer_count, 2); ++i) arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
     last_frame_id_.reset();
@@ -439,6 +448,7 @@ class AravisCamera final : public Camera {
     resend_ = resend == "on";
     packet_timeout_us_ = parse_int_param(uri_, "packet_timeout_us", 0);
     frame_retention_us_ = parse_int_param(uri_, "frame_retention_us", 0);
+    socket_buffer_bytes_ = parse_int_param(uri_, "socket_buffer", 0);
     trigger_line_ = uri_.param("trigger_line");
     // Aravis's packet-socket receiver (PF_PACKET) is the fast path on a real NIC but sees nothing
     // on loopback, where the fake camera and a local server live: use the plain UDP socket there.
@@ -526,6 +536,7 @@ class AravisCamera final : public Camera {
   bool packet_socket_ = true;
   std::int64_t packet_timeout_us_ = 0;
   std::int64_t frame_retention_us_ = 0;
+  std::int64_t socket_buffer_bytes_ = 0;
   std::string trigger_line_;
   double exposure_us_ = 0;
   double gain_db_ = 0;

@@ -2,3 +2,23 @@ facecap_test(devices_test
   SOURCES uri_registry_test.cpp
   DEPENDS facecap::devices
   LABELS quick)
+
+# Against Aravis's own fake GigE Vision camera on 127.0.0.1 (aravis-tools); they need the GVCP port.
+facecap_test(devices_aravis_gige_test
+  SOURCES aravis_gige_test.cpp
+  DEPENDS facecap::devices nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 120
+  RESOURCE_LOCK gige_loopback)
+target_compile_definitions(devices_aravis_gige_test PRIVATE FACECAP_ARV_FAKE_GV_CAMERA="${ARV_FAKE_GV_CAMERA}")
+add_dependencies(devices_aravis_gige_test facecap)
+
+facecap_test(devices_aravis_fake_test
+  SOURCES aravis_fake_interface_test.cpp
+  DEPENDS facecap::devices
+  LABELS quick)
+
+facecap_test(devices_pixel_convert_test
+  SOURCES pixel_convert_test.cpp
+  DEPENDS facecap::devices opencv_imgcodecs
+  LABELS quick)

@@ -7,6 +7,7 @@
 //   packet_size=N            GVSP packet size in bytes (default: negotiated by Aravis)
 //   packet_timeout_us=N      wait for a missing packet before asking again (Aravis default 20 ms)
 //   frame_retention_us=N     give up on an incomplete frame after this long (Aravis default 100 ms)
+//   socket_buffer=BYTES      UDP receive buffer (default: 4 frames, at least 1 MiB; capped by the kernel)
 //   packet_socket=auto|off   Aravis's PF_PACKET receiver (auto: on, except for a camera on loopback)
 //   width=N&height=N         region of interest from the sensor's top-left corner
 //   trigger=free_run|software|hardware   initial trigger mode (default free_run)
