@@ -22,3 +22,9 @@ facecap_test(devices_pixel_convert_test
   SOURCES pixel_convert_test.cpp
   DEPENDS facecap::devices opencv_imgcodecs
   LABELS quick)
+
+facecap_test(devices_recording_test
+  SOURCES recording_replay_test.cpp
+  DEPENDS facecap::devices nlohmann_json::nlohmann_json
+  LABELS quick)
+add_dependencies(devices_recording_test facecap)
