@@ -8,6 +8,7 @@ facecap_layer(devices
     src/uri.cpp
     convert/pixel_convert.cpp
     aravis/aravis_backend.cpp
+    v4l2/v4l2_backend.cpp
     replay/recording_writer.cpp
     replay/replay_backend.cpp
   DEPENDS
@@ -17,5 +18,6 @@ facecap_layer(devices
     nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS
     PkgConfig::ARAVIS
+    PkgConfig::LIBV4L2
     spdlog::spdlog
 )

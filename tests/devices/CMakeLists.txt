@@ -28,3 +28,8 @@ facecap_test(devices_recording_test
   DEPENDS facecap::devices nlohmann_json::nlohmann_json
   LABELS quick)
 add_dependencies(devices_recording_test facecap)
+
+facecap_test(devices_v4l2_test
+  SOURCES v4l2_test.cpp
+  DEPENDS facecap::devices
+  LABELS quick)
