@@ -9,6 +9,7 @@ facecap_layer(devices
     convert/pixel_convert.cpp
     aravis/aravis_backend.cpp
     v4l2/v4l2_backend.cpp
+    libcamera/libcamera_backend.cpp
     replay/recording_writer.cpp
     replay/replay_backend.cpp
   DEPENDS
@@ -19,5 +20,6 @@ facecap_layer(devices
   PRIVATE_DEPENDS
     PkgConfig::ARAVIS
     PkgConfig::LIBV4L2
+    PkgConfig::LIBCAMERA
     spdlog::spdlog
 )

@@ -33,3 +33,8 @@ facecap_test(devices_v4l2_test
   SOURCES v4l2_test.cpp
   DEPENDS facecap::devices
   LABELS quick)
+
+facecap_test(devices_libcamera_test
+  SOURCES libcamera_test.cpp
+  DEPENDS facecap::devices
+  LABELS quick)
