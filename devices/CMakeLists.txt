@@ -8,6 +8,7 @@ facecap_layer(devices
     src/uri.cpp
     convert/pixel_convert.cpp
     aravis/aravis_backend.cpp
+    aravis/fake_gige_server.cpp
     v4l2/v4l2_backend.cpp
     libcamera/libcamera_backend.cpp
     replay/recording_writer.cpp
@@ -23,3 +24,8 @@ facecap_layer(devices
     PkgConfig::LIBCAMERA
     spdlog::spdlog
 )
+
+# A test server: a folder of PNG frames served as a GigE Vision camera (aravis/tools/).
+add_executable(facecap-fake-gige aravis/tools/fake_gige_main.cpp)
+target_link_libraries(facecap-fake-gige PRIVATE facecap::devices CLI11::CLI11)
+target_compile_options(facecap-fake-gige PRIVATE ${FACECAP_WARNINGS})

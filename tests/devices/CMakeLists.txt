@@ -38,3 +38,12 @@ facecap_test(devices_libcamera_test
   SOURCES libcamera_test.cpp
   DEPENDS facecap::devices
   LABELS quick)
+
+facecap_test(devices_fake_gige_server_test
+  SOURCES fake_gige_server_test.cpp
+  DEPENDS facecap::devices nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 120
+  RESOURCE_LOCK gige_loopback)
+target_compile_definitions(devices_fake_gige_server_test PRIVATE FACECAP_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(devices_fake_gige_server_test facecap facecap-fake-gige)
