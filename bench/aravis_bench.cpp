@@ -1,0 +1,63 @@
+// Frames per second and host copies per frame through aravis:// over real GigE Vision on
+// 127.0.0.1: an in-process FakeGigeServer (ArvGvFakeCamera) sends, the Aravis backend receives.
+// The fake camera paces itself at the requested rate, so fps shows whether the receive path keeps
+// up (fps = rate, no incomplete frames) and copies/frame shows what the backend costs per frame.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "facecap/devices/aravis.h"
+#include "facecap/devices/fake_gige_server.h"
+
+namespace {
+
+using namespace facecap::devices;
+
+void BM_AravisLoopback(benchmark::State& state) {
+  FakeGigeOptions options;
+  options.serial = "FCBENCH";
+  options.width = static_cast<int>(state.range(0));
+  options.height = static_cast<int>(state.range(1));
+  options.frame_rate_hz = static_cast<double>(state.range(2));
+  cv::Mat image(options.height, options.width, CV_8UC1);
+  cv::randu(image, 0, 255);
+  std::unique_ptr<FakeGigeServer> server;
+  try {
+    server = std::make_unique<FakeGigeServer>(options, [&](const FakeGigeRequest&) { return image; });
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  auto backend = make_aravis_backend();
+  std::unique_ptr<Camera> camera;
+  for (int attempt = 0; attempt < 10 && !camera; ++attempt) {
+    for (const auto& d : backend->enumerate())
+      if (d.uri == server->uri()) camera = backend->open_camera(parse_device_uri(d.uri + "?packet_size=8000"));
+  }
+  if (!camera) {
+    state.SkipWithError("the fake camera was never listed");
+    return;
+  }
+  camera->start(8);
+  camera->next_frame(std::chrono::milliseconds(3000));  // the first frame includes stream set-up
+  const StreamStats before = camera->stream_stats();
+  for (auto _ : state) benchmark::DoNotOptimize(camera->next_frame(std::chrono::milliseconds(3000)));
+  const StreamStats after = camera->stream_stats();
+  camera->stop();
+  const double frames = static_cast<double>(after.frames_delivered - before.frames_delivered);
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["copies_per_frame"] = static_cast<double>(after.image_copies - before.image_copies) / frames;
+  state.counters["incomplete"] = static_cast<double>(after.frames_incomplete - before.frames_incomplete);
+  state.counters["MB_per_s"] = benchmark::Counter(frames * options.width * options.height / 1e6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AravisLoopback)
+    ->Args({640, 480, 200})
+    ->Args({640, 480, 1000})
+    ->Args({1280, 1024, 100})
+    ->Iterations(200)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
