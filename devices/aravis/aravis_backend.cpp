@@ -118,6 +118,12 @@ class AravisCamera final : public Camera {
                   "cannot open Aravis device: " + message);
     }
     device_ = arv_camera_get_device(camera_);
+    // Aravis asks for GigE Vision control privilege on open; without it every setting would
+    // fail (or, with some cameras, go unanswered), so say "busy" now.
+    if (ARV_IS_GV_DEVICE(device_) && !arv_gv_device_is_controller(ARV_GV_DEVICE(device_))) {
+      g_clear_object(&camera_);
+      throw Error(ErrorKind::device_busy, subject_, "the camera is controlled by another application");
+    }
     control_lost_handler_ = g_signal_connect(device_, "control-lost", G_CALLBACK(&AravisCamera::on_control_lost), this);
     try {
       configure_from_uri();

@@ -195,6 +195,20 @@ TEST_F(FakeGigE, SnapExitsFourWithDisconnectedWhenTheCameraDiesWhileWaiting) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
+TEST_F(FakeGigE, ACameraHeldByAnotherProcessIsBusy) {
+  start_camera();
+  if (IsSkipped()) return;
+  auto holder = backend_->open_camera(parse_device_uri(uri_));  // takes GigE Vision control
+  holder->start(2);
+  test::ScratchDir dir("snap-busy");
+  const auto r = test::run_facecap(
+      {"snap", "--camera", uri_, "--out", (dir / "x.png").string(), "--timeout-ms", "2000", "--json"}, 30);
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("error").at("kind"), "device_busy") << r.out;
+  holder->next_frame(2000ms);  // the holder is not disturbed
+}
+
 TEST_F(FakeGigE, WrongUriExitsFourWithOneLine) {
   start_camera();
   if (IsSkipped()) return;
