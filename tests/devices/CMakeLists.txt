@@ -47,3 +47,9 @@ facecap_test(devices_fake_gige_server_test
   RESOURCE_LOCK gige_loopback)
 target_compile_definitions(devices_fake_gige_server_test PRIVATE FACECAP_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(devices_fake_gige_server_test facecap facecap-fake-gige)
+
+facecap_test(devices_cli_test
+  SOURCES devices_cli_test.cpp
+  DEPENDS facecap::core nlohmann_json::nlohmann_json
+  LABELS quick)
+add_dependencies(devices_cli_test facecap)
