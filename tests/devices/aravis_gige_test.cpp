@@ -57,7 +57,7 @@ class FakeGigE : public ::testing::Test {
 
 TEST_F(FakeGigE, IsListedWithItsUriByTheCommandToo) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   const auto r = test::run_facecap({"devices", "--json"}, 30);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -68,7 +68,7 @@ TEST_F(FakeGigE, IsListedWithItsUriByTheCommandToo) {
 
 TEST_F(FakeGigE, StreamsFramesOfTheRightSizeWithRisingSequenceAndExactPixels) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   auto camera = backend_->open_camera(parse_device_uri(uri_));
   const CameraInfo info = camera->info();
   EXPECT_EQ(info.vendor, "Aravis");
@@ -99,7 +99,7 @@ TEST_F(FakeGigE, StreamsFramesOfTheRightSizeWithRisingSequenceAndExactPixels) {
 
 TEST_F(FakeGigE, WithFivePercentLostPacketsEveryDeliveredFrameIsCompleteAndLossesAreCounted) {
   start_camera({"-r", "50"});
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   // The fake camera drops 5 % of its GVSP packets and does not answer resend requests, so only
   // frames that happened to lose nothing can complete: 8000-byte packets make a 512x512 frame
   // 33 packets, of which about one frame in six arrives whole.
@@ -119,7 +119,7 @@ TEST_F(FakeGigE, WithFivePercentLostPacketsEveryDeliveredFrameIsCompleteAndLosse
 
 TEST_F(FakeGigE, WithoutResendDamagedFramesAreCountedAndNeverDelivered) {
   start_camera({"-r", "50"});
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   // A 64x32 region is 2 packets: about one frame in ten loses one, so both kinds keep coming.
   auto camera = backend_->open_camera(parse_device_uri(uri_ + "?resend=off&width=64&height=32&frame_rate=100"));
   camera->start(8);
@@ -140,7 +140,7 @@ TEST_F(FakeGigE, WithoutResendDamagedFramesAreCountedAndNeverDelivered) {
 
 TEST_F(FakeGigE, KillingTheCameraMidStreamIsDisconnectedWithinTheTimeout) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   auto camera = backend_->open_camera(parse_device_uri(uri_));
   camera->start(4);
   for (int i = 0; i < 3; ++i) camera->next_frame(2000ms);
@@ -161,7 +161,7 @@ TEST_F(FakeGigE, KillingTheCameraMidStreamIsDisconnectedWithinTheTimeout) {
 
 TEST_F(FakeGigE, SnapWritesTheFrameAndReportsItsMetadata) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   test::ScratchDir dir("snap");
   const auto r = test::run_facecap({"snap", "--camera", uri_, "--out", (dir / "still.png").string(), "--json"}, 30);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -174,7 +174,7 @@ TEST_F(FakeGigE, SnapWritesTheFrameAndReportsItsMetadata) {
 
 TEST_F(FakeGigE, SnapExitsFourWithDisconnectedWhenTheCameraDiesWhileWaiting) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   test::ScratchDir dir("snap-dead");
   // Waiting for a hardware trigger that never comes keeps the stream armed until the kill.
   test::ProcessResult r;
@@ -197,7 +197,7 @@ TEST_F(FakeGigE, SnapExitsFourWithDisconnectedWhenTheCameraDiesWhileWaiting) {
 
 TEST_F(FakeGigE, ACameraHeldByAnotherProcessIsBusy) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   auto holder = backend_->open_camera(parse_device_uri(uri_));  // takes GigE Vision control
   holder->start(2);
   test::ScratchDir dir("snap-busy");
@@ -211,7 +211,7 @@ TEST_F(FakeGigE, ACameraHeldByAnotherProcessIsBusy) {
 
 TEST_F(FakeGigE, WrongUriExitsFourWithOneLine) {
   start_camera();
-  if (IsSkipped()) return;
+  if (IsSkipped() || HasFatalFailure()) return;
   test::ScratchDir dir("snap-wrong");
   const auto r = test::run_facecap({"snap", "--camera", "aravis://Aravis-Fake-NOSUCH", "--out",
                                     (dir / "x.png").string(), "--timeout-ms", "2000"},
