@@ -1,0 +1,53 @@
+#pragma once
+// Preview rendering: a small CPU rasteriser that draws a textured triangle mesh as a camera sees
+// it, self-contained (mesh + texture + camera -> image) so that the simulator can reuse it.
+//
+// Vertices are projected with the full CameraModel (lens distortion included); triangles are then
+// filled in the image with straight edges, a z-buffer, and perspective-correct interpolation
+// (attributes divided by depth, interpolated linearly on screen, divided back). Textures are
+// sampled bilinearly. Shading is optional: ambient plus a headlight at the camera, so that shape
+// shows in a preview. Runs on the calling thread; nothing is shared between calls.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "facecap/blend/mesh.h"
+#include "facecap/core/camera_model.h"
+#include "facecap/core/rigid3.h"
+
+namespace facecap::blend::render {
+
+struct RenderOptions {
+  cv::Scalar background{48, 48, 48};  // BGR
+  bool shading = true;                 // false: the texture's colour unlit (albedo view)
+  float ambient = 0.35f;               // shading: light from everywhere
+  float diffuse = 0.75f;               // shading: headlight, times |cos| of the normal to the view ray
+  int supersample = 2;                 // render k times larger and shrink (anti-aliasing), 1..4
+  bool IsValid(std::string* error) const;
+};
+
+struct RenderSummary {
+  int triangles_drawn = 0;   // triangles with at least one covered pixel
+  long pixels_covered = 0;   // output pixels the mesh covers (at the supersampled size)
+  double seconds = 0;
+  std::string report() const;
+};
+
+// Renders `mesh` (positions and normals in frame m) with `texture` (CV_8UC3, addressed by the
+// mesh's uvs) through `camera` placed at `camera_from_mesh`. Returns a CV_8UC3 image of the
+// camera's size. Throws facecap::Error (usage) for invalid options, (inconsistent) for a mesh
+// that fails Mesh::validate or an empty texture.
+cv::Mat render_mesh(const Mesh& mesh, const cv::Mat& texture, const CameraModel& camera, const Rigid3d& camera_from_mesh,
+                    const RenderOptions& options = {}, RenderSummary* summary = nullptr);
+
+// A distortion-free camera of `width` x `height` looking along +z (the rig frame's forward) at
+// the mesh's centre from far enough to see all of it, filling about 90% of the shorter side.
+// `camera_from_mesh` receives its pose.
+CameraModel framing_camera(const Mesh& mesh, int width, int height, Rigid3d* camera_from_mesh);
+
+// camera_from_mesh turned about the vertical axis (rig y) through the mesh's centre by `yaw_rad`:
+// the pose of one turntable view.
+Rigid3d turntable_pose(const Mesh& mesh, const Rigid3d& camera_from_mesh, double yaw_rad);
+
+}  // namespace facecap::blend::render

@@ -1,0 +1,47 @@
+#pragma once
+// The expression contact sheet: one row per expression (the neutral, each base face at 1.0, a
+// few mixtures), one column per texture method, each cell the blended face rendered by the
+// preview rasteriser, so that the methods can be compared side by side.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "facecap/blend/render/rasterizer.h"
+#include "facecap/blend/texture.h"
+
+namespace facecap::blend {
+
+struct Model;
+
+struct SheetEntry {
+  std::string label;           // "neutral", "brow_raise", "brow_raise 0.5 + eyes_wide 0.5"
+  std::vector<float> weights;  // one per model target
+};
+
+// The neutral, every base face (kind base) at 1.0, then up to four mixtures of base faces the
+// model has (canonical pairs such as brow_raise + eyes_wide when present).
+std::vector<SheetEntry> default_sheet_entries(const Model& model);
+
+struct SheetOptions {
+  int cell_size = 256;                    // pixels, square cells
+  std::vector<TextureMethod> methods{TextureMethod::rgb, TextureMethod::diff, TextureMethod::emphasis, TextureMethod::wrinkle};
+  TextureBlendOptions texture;            // threshold, strip width (method is set per column)
+  render::RenderOptions render;
+  // The viewpoint: the photo camera (intrinsics scaled to the cell) and its pose, or, when empty,
+  // a camera framing the neutral mesh from the front.
+  std::optional<CameraModel> camera;
+  Rigid3d camera_from_model;
+  bool IsValid(std::string* error) const;
+};
+
+// The sheet as one CV_8UC3 image, labelled. Throws facecap::Error (usage) for invalid options or
+// weights.
+cv::Mat make_contact_sheet(const Model& model, const std::vector<SheetEntry>& entries, const SheetOptions& options);
+
+// A camera scaled so that its whole image fits `max_side` pixels on its longer side.
+CameraModel scale_camera(const CameraModel& camera, int max_side);
+
+}  // namespace facecap::blend

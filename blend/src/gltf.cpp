@@ -1,0 +1,263 @@
+#include "facecap/blend/gltf.h"
+
+#include <cstring>
+#include <sstream>
+#include <tiny_gltf.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "facecap/blend/model.h"
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+
+namespace facecap::blend {
+namespace {
+
+// Blending never needs the pictures a glTF file embeds: skip decoding them.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+// Copies accessor `index` into a column-major float matrix with `rows` components per element.
+// Float data and normalised unsigned bytes/shorts (allowed for TEXCOORD) are accepted.
+Eigen::MatrixXf read_accessor(const tinygltf::Model& m, int index, int rows, const std::string& source, const std::string& what) {
+  auto fail = [&](const std::string& why) -> Eigen::MatrixXf { throw Error(ErrorKind::malformed, source, what + ": " + why); };
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) return fail("no such accessor");
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
+  const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+  if (components != rows) return fail("has " + std::to_string(components) + " components, " + std::to_string(rows) + " expected");
+  if (a.sparse.isSparse) return fail("sparse accessors are not supported");
+  if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) return fail("has no buffer view");
+  const tinygltf::BufferView& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) return fail("has no buffer");
+  const auto& data = m.buffers[static_cast<std::size_t>(view.buffer)].data;
+  const int comp_size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+  if (comp_size <= 0) return fail("has an unknown component type");
+  const std::size_t elem = static_cast<std::size_t>(comp_size * components);
+  const std::size_t stride = view.byteStride ? view.byteStride : elem;
+  const std::size_t start = view.byteOffset + a.byteOffset;
+  if (a.count > 0 && (start + stride * (a.count - 1) + elem > data.size() || start + stride * (a.count - 1) + elem > view.byteOffset + view.byteLength)) {
+    return fail("runs past the end of its buffer");
+  }
+  Eigen::MatrixXf out(rows, static_cast<Eigen::Index>(a.count));
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const unsigned char* p = data.data() + start + stride * i;
+    for (int c = 0; c < rows; ++c) {
+      float value = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&value, p + 4 * c, 4); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: value = p[c] / 255.0f; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          std::uint16_t s;
+          std::memcpy(&s, p + 2 * c, 2);
+          value = s / 65535.0f;
+          break;
+        }
+        default: return fail("component type must be float (or normalised unsigned for texture coordinates)");
+      }
+      out(c, static_cast<Eigen::Index>(i)) = value;
+    }
+  }
+  if (!out.allFinite()) return fail("holds non-finite values");
+  return out;
+}
+
+std::vector<int> read_indices(const tinygltf::Model& m, int index, const std::string& source) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw Error(ErrorKind::malformed, source, "indices: no such accessor");
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
+  if (a.type != TINYGLTF_TYPE_SCALAR || a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) {
+    throw Error(ErrorKind::malformed, source, "indices must be a scalar accessor with a buffer view");
+  }
+  const tinygltf::BufferView& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) throw Error(ErrorKind::malformed, source, "indices: no buffer");
+  const auto& data = m.buffers[static_cast<std::size_t>(view.buffer)].data;
+  const int size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+  if (size != 1 && size != 2 && size != 4) throw Error(ErrorKind::malformed, source, "indices have an unknown type");
+  const std::size_t stride = view.byteStride ? view.byteStride : static_cast<std::size_t>(size);
+  const std::size_t start = view.byteOffset + a.byteOffset;
+  if (a.count > 0 && start + stride * (a.count - 1) + static_cast<std::size_t>(size) > data.size()) {
+    throw Error(ErrorKind::malformed, source, "indices run past the end of their buffer");
+  }
+  std::vector<int> out(a.count);
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const unsigned char* p = data.data() + start + stride * i;
+    std::uint32_t v = 0;
+    if (size == 1) v = p[0];
+    else if (size == 2) { std::uint16_t s; std::memcpy(&s, p, 2); v = s; }
+    else std::memcpy(&v, p, 4);
+    if (v > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) throw Error(ErrorKind::malformed, source, "index too large");
+    out[i] = static_cast<int>(v);
+  }
+  return out;
+}
+
+// Appends `bytes` to the buffer at a 4-byte boundary and returns the new buffer view's index.
+int add_view(tinygltf::Model* m, const void* bytes, std::size_t size, int target) {
+  auto& data = m->buffers[0].data;
+  while (data.size() % 4) data.push_back(0);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = size;
+  view.target = target;
+  const auto* p = static_cast<const unsigned char*>(bytes);
+  data.insert(data.end(), p, p + size);
+  m->bufferViews.push_back(view);
+  return static_cast<int>(m->bufferViews.size()) - 1;
+}
+
+int add_vec_accessor(tinygltf::Model* m, const Eigen::MatrixXf& values, bool with_bounds) {
+  const int rows = static_cast<int>(values.rows());
+  tinygltf::Accessor a;
+  a.bufferView = add_view(m, values.data(), sizeof(float) * static_cast<std::size_t>(values.size()), TINYGLTF_TARGET_ARRAY_BUFFER);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.count = static_cast<std::size_t>(values.cols());
+  a.type = rows == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3;
+  if (with_bounds) {  // the glTF spec requires min/max on POSITION accessors, morph targets included
+    for (int r = 0; r < rows; ++r) {
+      a.minValues.push_back(values.cols() ? values.row(r).minCoeff() : 0.0);
+      a.maxValues.push_back(values.cols() ? values.row(r).maxCoeff() : 0.0);
+    }
+  }
+  m->accessors.push_back(a);
+  return static_cast<int>(m->accessors.size()) - 1;
+}
+
+}  // namespace
+
+GltfMesh read_glb_mesh(const std::filesystem::path& path) {
+  const std::string bytes = read_file(path);
+  const std::string source = path.string();
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&skip_image, nullptr);
+  tinygltf::Model m;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                   static_cast<unsigned int>(bytes.size()), path.parent_path().string())) {
+    throw Error(ErrorKind::malformed, source, "not a readable glTF binary: " + (err.empty() ? std::string("unknown error") : err));
+  }
+  if (m.meshes.empty() || m.meshes[0].primitives.empty()) throw Error(ErrorKind::malformed, source, "holds no mesh");
+  const tinygltf::Mesh& mesh = m.meshes[0];
+  const tinygltf::Primitive& prim = mesh.primitives[0];
+  if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) throw Error(ErrorKind::malformed, source, "first primitive is not triangles");
+  auto attr = [&](const char* name) {
+    const auto it = prim.attributes.find(name);
+    return it == prim.attributes.end() ? -1 : it->second;
+  };
+  if (attr("POSITION") < 0 || attr("TEXCOORD_0") < 0) throw Error(ErrorKind::malformed, source, "mesh needs POSITION and TEXCOORD_0");
+  GltfMesh out;
+  out.mesh.positions = read_accessor(m, attr("POSITION"), 3, source, "POSITION");
+  out.mesh.uvs = read_accessor(m, attr("TEXCOORD_0"), 2, source, "TEXCOORD_0");
+  if (attr("NORMAL") >= 0) out.mesh.normals = read_accessor(m, attr("NORMAL"), 3, source, "NORMAL");
+  if (prim.indices < 0) throw Error(ErrorKind::malformed, source, "mesh has no indices");
+  const std::vector<int> idx = read_indices(m, prim.indices, source);
+  if (idx.size() % 3) throw Error(ErrorKind::malformed, source, "index count is not a multiple of three");
+  out.mesh.triangles = Eigen::Map<const Eigen::Matrix3Xi>(idx.data(), 3, static_cast<Eigen::Index>(idx.size() / 3));
+  if (const std::string why = out.mesh.validate(); !why.empty()) throw Error(ErrorKind::malformed, source, "mesh " + why);
+  for (std::size_t t = 0; t < prim.targets.size(); ++t) {
+    const auto it = prim.targets[t].find("POSITION");
+    if (it == prim.targets[t].end()) throw Error(ErrorKind::malformed, source, "morph target " + std::to_string(t) + " has no POSITION");
+    Eigen::Matrix3Xf delta = read_accessor(m, it->second, 3, source, "morph target " + std::to_string(t));
+    if (delta.cols() != out.mesh.positions.cols()) throw Error(ErrorKind::malformed, source, "morph target " + std::to_string(t) + " has the wrong vertex count");
+    out.target_deltas.push_back(std::move(delta));
+  }
+  if (mesh.extras.IsObject() && mesh.extras.Has("targetNames")) {
+    const tinygltf::Value& names = mesh.extras.Get("targetNames");
+    if (names.IsArray()) {
+      for (std::size_t i = 0; i < names.ArrayLen(); ++i) {
+        if (!names.Get(static_cast<int>(i)).IsString()) throw Error(ErrorKind::malformed, source, "targetNames holds a non-string");
+        out.target_names.push_back(names.Get(static_cast<int>(i)).Get<std::string>());
+      }
+    }
+  }
+  for (double w : mesh.weights) out.default_weights.push_back(static_cast<float>(w));
+  return out;
+}
+
+std::string format_basefaces_glb(const Model& model) {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = "facecap";
+  m.buffers.resize(1);
+
+  const Mesh neutral = model.neutral_mesh();
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  {
+    const Eigen::Matrix<std::uint32_t, 3, Eigen::Dynamic> idx = neutral.triangles.cast<std::uint32_t>();
+    tinygltf::Accessor a;
+    a.bufferView = add_view(&m, idx.data(), sizeof(std::uint32_t) * static_cast<std::size_t>(idx.size()), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    a.count = static_cast<std::size_t>(idx.size());
+    a.type = TINYGLTF_TYPE_SCALAR;
+    m.accessors.push_back(a);
+    prim.indices = static_cast<int>(m.accessors.size()) - 1;
+  }
+  prim.attributes["POSITION"] = add_vec_accessor(&m, neutral.positions, true);
+  prim.attributes["NORMAL"] = add_vec_accessor(&m, neutral.normals, false);
+  prim.attributes["TEXCOORD_0"] = add_vec_accessor(&m, neutral.uvs, false);
+
+  tinygltf::Mesh mesh;
+  mesh.name = model.subject.empty() ? "basefaces" : model.subject;
+  tinygltf::Value::Array names;
+  Eigen::Matrix3Xf normals;
+  for (const Face& face : model.targets) {
+    compute_normals(face.positions, neutral.triangles, &normals);
+    std::map<std::string, int> target;
+    target["POSITION"] = add_vec_accessor(&m, face.positions - neutral.positions, true);
+    target["NORMAL"] = add_vec_accessor(&m, normals - neutral.normals, false);
+    prim.targets.push_back(target);
+    names.emplace_back(face.name);
+    mesh.weights.push_back(0.0);
+  }
+  if (!model.neutral.texture.empty()) {
+    std::vector<unsigned char> png;
+    cv::imencode(".png", model.neutral.texture, png);  // OpenCV writes its BGR memory as RGB PNG
+    tinygltf::Image image;
+    image.name = "neutral";
+    image.mimeType = "image/png";
+    image.bufferView = add_view(&m, png.data(), png.size(), 0);
+    m.bufferViews.back().target = 0;
+    m.images.push_back(image);
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    m.samplers.push_back(sampler);
+    tinygltf::Texture texture;
+    texture.source = 0;
+    texture.sampler = 0;
+    m.textures.push_back(texture);
+    tinygltf::Material material;
+    material.name = "skin";
+    material.pbrMetallicRoughness.baseColorTexture.index = 0;
+    material.pbrMetallicRoughness.metallicFactor = 0.0;
+    material.pbrMetallicRoughness.roughnessFactor = 0.8;
+    m.materials.push_back(material);
+    prim.material = 0;
+  }
+  mesh.primitives.push_back(prim);
+  tinygltf::Value::Object extras;
+  extras["targetNames"] = tinygltf::Value(std::move(names));
+  mesh.extras = tinygltf::Value(std::move(extras));
+  m.meshes.push_back(mesh);
+
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = mesh.name;
+  // Vertex data stay in the rig frame (y down, z away from the camera); glTF viewers are y-up
+  // with the viewer on +z, so the node turns the head half a turn about x to stand upright.
+  node.rotation = {1.0, 0.0, 0.0, 0.0};
+  m.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+
+  tinygltf::TinyGLTF writer;
+  std::ostringstream out;
+  if (!writer.WriteGltfSceneToStream(&m, out, false, true)) throw Error(ErrorKind::internal, "basefaces.glb", "tinygltf could not serialise the model");
+  return out.str();
+}
+
+}  // namespace facecap::blend

@@ -1,0 +1,213 @@
+#include "facecap/blend/model.h"
+
+#include <nlohmann/json.hpp>
+
+#include "facecap/blend/gltf.h"
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+#include "facecap/core/image_io.h"
+
+namespace facecap::blend {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string_view kind_name(TargetKind kind) {
+  switch (kind) {
+    case TargetKind::neutral: return "neutral";
+    case TargetKind::base: return "base";
+    case TargetKind::viseme: return "viseme";
+  }
+  return "base";
+}
+
+// Names become file names (meshes/NAME.obj): keep them to letters, digits and underscores so a
+// manifest can never point outside its folder.
+bool valid_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  return true;
+}
+
+std::string size_text(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+
+cv::Mat read_texture(const fs::path& path) {
+  cv::Mat image = read_image(path);
+  if (image.depth() != CV_8U || image.channels() != 3) {
+    throw Error(ErrorKind::malformed, path.string(), "textures must be 8-bit RGB PNG (this one has " +
+                                                         std::to_string(image.channels()) + " channel(s), depth code " +
+                                                         std::to_string(image.depth()) + ")");
+  }
+  return image;
+}
+
+}  // namespace
+
+int Model::find(std::string_view name) const {
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    if (targets[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+Mesh Model::neutral_mesh() const {
+  Mesh mesh = topology;
+  mesh.positions = neutral.positions;
+  compute_normals(mesh.positions, mesh.triangles, &mesh.normals);
+  return mesh;
+}
+
+Face make_face(const std::string& name, Eigen::Matrix3Xf positions, cv::Mat texture) {
+  Face face;
+  face.name = name;
+  face.positions = std::move(positions);
+  face.texture = std::move(texture);
+  if (const auto e = find_expression(name)) {
+    face.kind = e->kind;
+    face.facs = std::string(e->facs);
+    face.arkit = std::string(e->arkit);
+  } else if (name == kNeutral) {
+    face.kind = TargetKind::neutral;
+  } else if (name.rfind("viseme_", 0) == 0) {
+    face.kind = TargetKind::viseme;
+  }
+  return face;
+}
+
+std::string Model::validate() const {
+  Mesh mesh = topology;
+  mesh.positions = neutral.positions;
+  mesh.normals.resize(3, 0);
+  if (const std::string why = mesh.validate(); !why.empty()) return "the neutral mesh " + why;
+  if (neutral.texture.empty()) return "the neutral has no texture";
+  if (neutral.texture.type() != CV_8UC3) return "the neutral's texture is not 8-bit RGB";
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const Face& t = targets[i];
+    if (!valid_name(t.name) || t.name == kNeutral) return "target name '" + t.name + "' is not allowed (letters, digits, '_'; not 'neutral')";
+    for (std::size_t j = 0; j < i; ++j)
+      if (targets[j].name == t.name) return "target '" + t.name + "' appears twice";
+    if (t.kind == TargetKind::neutral) return "target '" + t.name + "' has kind neutral (only the neutral has)";
+    if (t.positions.cols() != neutral.positions.cols()) {
+      return "mesh of '" + t.name + "' has " + std::to_string(t.positions.cols()) + " vertices, the neutral's has " +
+             std::to_string(neutral.positions.cols());
+    }
+    if (!t.positions.allFinite()) return "mesh of '" + t.name + "' has a non-finite position";
+    if (t.texture.empty()) return "target '" + t.name + "' has no texture";
+    if (t.texture.type() != CV_8UC3) return "texture of '" + t.name + "' is not 8-bit RGB";
+    if (t.texture.size() != neutral.texture.size()) {
+      return "texture of '" + t.name + "' is " + size_text(t.texture) + ", the neutral's is " + size_text(neutral.texture);
+    }
+  }
+  if (!wrinkles.regions.empty() &&
+      (wrinkles.texture_width != neutral.texture.cols || wrinkles.texture_height != neutral.texture.rows)) {
+    return "wrinkles refer to a " + std::to_string(wrinkles.texture_width) + "x" + std::to_string(wrinkles.texture_height) +
+           " texture, the model's is " + size_text(neutral.texture);
+  }
+  for (const WrinkleRegion& r : wrinkles.regions)
+    for (const auto& [name, line] : r.targets)
+      if (find(name) < 0) return "wrinkle region '" + r.name + "' has a polyline for '" + name + "', which is not a target of the model";
+  return {};
+}
+
+Model read_model_dir(const fs::path& dir) {
+  const fs::path manifest_path = dir / "model.json";
+  const std::string source = manifest_path.string();
+  if (!fs::is_directory(dir)) throw Error(ErrorKind::file_not_found, dir.string(), "no such model folder");
+  json j;
+  try {
+    j = json::parse(read_file(manifest_path, 16 << 20));
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::malformed, source, std::string("is not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw Error(ErrorKind::malformed, source, "top level must be a JSON object");
+  if (!j.contains("format") || j["format"] != "facecap-model") throw Error(ErrorKind::unsupported_version, source, "format must be 'facecap-model'");
+  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != Model::kVersion) {
+    throw Error(ErrorKind::unsupported_version, source,
+                "version " + (j.contains("version") ? j["version"].dump() : std::string("(missing)")) + " is not one this build reads (1)");
+  }
+  if (!j.contains("targets") || !j["targets"].is_array()) throw Error(ErrorKind::malformed, source, "'targets' must be an array");
+
+  Model model;
+  if (j.contains("subject") && j["subject"].is_string()) model.subject = j["subject"].get<std::string>();
+  const fs::path neutral_obj = dir / "meshes" / "neutral.obj";
+  Mesh neutral_mesh = read_obj(neutral_obj);
+  model.neutral = make_face(std::string(kNeutral), neutral_mesh.positions, read_texture(dir / "textures" / "neutral.png"));
+  model.topology = neutral_mesh;
+
+  for (const json& t : j["targets"]) {
+    if (!t.is_object() || !t.contains("name") || !t["name"].is_string()) throw Error(ErrorKind::malformed, source, "every target needs a string 'name'");
+    const std::string name = t["name"].get<std::string>();
+    if (!valid_name(name) || name == kNeutral) throw Error(ErrorKind::malformed, source, "target name '" + name + "' is not allowed");
+    if (model.find(name) >= 0) throw Error(ErrorKind::inconsistent, source, "target '" + name + "' appears twice");
+    const std::string kind = t.value("kind", std::string());
+    if (kind != "base" && kind != "viseme") throw Error(ErrorKind::malformed, source, "target '" + name + "' has kind '" + kind + "' (base or viseme)");
+    const fs::path obj_path = dir / "meshes" / (name + ".obj");
+    Mesh mesh = read_obj(obj_path);
+    if (mesh.vertex_count() != neutral_mesh.vertex_count()) {
+      throw Error(ErrorKind::inconsistent, obj_path.string(),
+                  "has " + std::to_string(mesh.vertex_count()) + " vertices, the neutral has " + std::to_string(neutral_mesh.vertex_count()));
+    }
+    if (mesh.triangles != neutral_mesh.triangles) throw Error(ErrorKind::inconsistent, obj_path.string(), "its triangles differ from the neutral's (not one topology)");
+    if ((mesh.uvs - neutral_mesh.uvs).cwiseAbs().maxCoeff() > 1e-6f) {
+      throw Error(ErrorKind::inconsistent, obj_path.string(), "its texture coordinates differ from the neutral's (textures must share one layout)");
+    }
+    const fs::path png = dir / "textures" / (name + ".png");
+    Face face = make_face(name, std::move(mesh.positions), read_texture(png));
+    face.kind = kind == "viseme" ? TargetKind::viseme : TargetKind::base;
+    face.facs = t.value("facs", std::string());
+    face.arkit = t.value("arkit", std::string());
+    if (face.texture.size() != model.neutral.texture.size()) {
+      throw Error(ErrorKind::inconsistent, png.string(),
+                  "is " + size_text(face.texture) + ", the neutral's texture is " + size_text(model.neutral.texture) + " (one size needed)");
+    }
+    model.targets.push_back(std::move(face));
+  }
+  model.wrinkles = read_wrinkles(dir / "wrinkles.json");
+
+  const fs::path glb = dir / "basefaces.glb";
+  const GltfMesh gltf = read_glb_mesh(glb);
+  std::vector<std::string> names;
+  for (const Face& f : model.targets) names.push_back(f.name);
+  if (gltf.mesh.vertex_count() != neutral_mesh.vertex_count() || gltf.target_names != names) {
+    throw Error(ErrorKind::inconsistent, glb.string(), "its vertices or morph target names do not match model.json");
+  }
+  if (const std::string why = model.validate(); !why.empty()) throw Error(ErrorKind::inconsistent, dir.string(), why);
+  return model;
+}
+
+void write_model_dir(const Model& model, const fs::path& dir) {
+  if (const std::string why = model.validate(); !why.empty()) throw Error(ErrorKind::inconsistent, dir.string(), "refusing to write: " + why);
+  ensure_directory(dir / "meshes");
+  ensure_directory(dir / "textures");
+  Mesh mesh = model.topology;
+  auto write_face = [&](const Face& face) {
+    mesh.positions = face.positions;
+    compute_normals(mesh.positions, mesh.triangles, &mesh.normals);
+    write_obj(mesh, dir / "meshes" / (face.name + ".obj"));
+    write_image(dir / "textures" / (face.name + ".png"), face.texture);
+  };
+  write_face(model.neutral);
+  json targets = json::array();
+  for (const Face& face : model.targets) {
+    write_face(face);
+    targets.push_back({{"name", face.name}, {"kind", kind_name(face.kind)}, {"facs", face.facs}, {"arkit", face.arkit}});
+  }
+  WrinkleSet wrinkles = model.wrinkles;
+  wrinkles.texture_width = model.neutral.texture.cols;
+  wrinkles.texture_height = model.neutral.texture.rows;
+  write_wrinkles(wrinkles, dir / "wrinkles.json");
+  write_file_atomic(dir / "basefaces.glb", format_basefaces_glb(model));
+  const json manifest = {{"format", "facecap-model"},
+                         {"version", Model::kVersion},
+                         {"subject", model.subject},
+                         {"units", "metres, rig frame (the photo camera's frame)"},
+                         {"vertex_count", model.neutral.positions.cols()},
+                         {"triangle_count", model.topology.triangles.cols()},
+                         {"texture_width", model.neutral.texture.cols},
+                         {"texture_height", model.neutral.texture.rows},
+                         {"targets", targets}};
+  write_file_atomic(dir / "model.json", manifest.dump(1) + "\n");
+}
+
+}  // namespace facecap::blend
