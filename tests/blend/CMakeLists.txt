@@ -1,4 +1,11 @@
+# The head-scan test model (real LeePerrySmith scan + synthetic wrinkles at known places) is
+# shared by the blend tests and the benchmarks.
+add_library(facecap_head_model STATIC head_model.cpp)
+target_include_directories(facecap_head_model PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(facecap_head_model PUBLIC facecap::blend facecap_test_support opencv_imgproc)
+target_compile_options(facecap_head_model PRIVATE ${FACECAP_WARNINGS})
+
 facecap_test(blend_test
-  SOURCES expressions_test.cpp
-  DEPENDS facecap::blend
+  SOURCES expressions_test.cpp geometry_test.cpp model_io_test.cpp texture_rules_test.cpp
+  DEPENDS facecap::blend facecap_head_model nlohmann_json::nlohmann_json
   LABELS quick)

@@ -1,0 +1,151 @@
+// The model directory: what write_model_dir writes, read_model_dir reads back unchanged, and every
+// inconsistency the issue names is refused with the right error kind and the culprit named.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "facecap/blend/gltf.h"
+#include "facecap/blend/model.h"
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+#include "facecap/core/image_io.h"
+#include "head_model.h"
+#include "test_support.h"
+
+namespace facecap::blend {
+namespace {
+namespace fs = std::filesystem;
+
+const Model& small_head() {
+  static const Model model = test::make_head_model({.texture_size = 128, .with_visemes = true});
+  return model;
+}
+
+ErrorKind read_error(const fs::path& dir, std::string* message) {
+  try {
+    read_model_dir(dir);
+  } catch (const Error& e) {
+    *message = e.what();
+    return e.kind();
+  }
+  return ErrorKind::internal;  // not refused: the caller's EXPECT fails
+}
+
+TEST(ModelIo, WriteThenReadGivesTheSameModel) {
+  test::ScratchDir dir("model-roundtrip");
+  const Model& model = small_head();
+  write_model_dir(model, dir.path());
+  const Model back = read_model_dir(dir.path());
+  ASSERT_EQ(back.targets.size(), model.targets.size());
+  EXPECT_EQ(back.topology.triangles, model.topology.triangles);
+  EXPECT_LT((back.topology.uvs - model.topology.uvs).cwiseAbs().maxCoeff(), 1e-6f);
+  EXPECT_EQ((back.neutral.positions - model.neutral.positions).cwiseAbs().maxCoeff(), 0.0f);  // %.9g is exact
+  for (std::size_t i = 0; i < model.targets.size(); ++i) {
+    EXPECT_EQ(back.targets[i].name, model.targets[i].name);
+    EXPECT_EQ(back.targets[i].kind, model.targets[i].kind);
+    EXPECT_EQ(back.targets[i].facs, model.targets[i].facs);
+    EXPECT_EQ((back.targets[i].positions - model.targets[i].positions).cwiseAbs().maxCoeff(), 0.0f);
+    EXPECT_EQ(cv::norm(back.targets[i].texture, model.targets[i].texture, cv::NORM_INF), 0.0);  // PNG is lossless
+  }
+  ASSERT_EQ(back.wrinkles.regions.size(), model.wrinkles.regions.size());
+  EXPECT_EQ(back.wrinkles.regions[0].targets.size(), model.wrinkles.regions[0].targets.size());
+  const auto j = nlohmann::json::parse(read_file(dir / "model.json"));
+  EXPECT_EQ(j["format"], "facecap-model");
+  EXPECT_EQ(j["targets"][0]["facs"], "AU9");
+  EXPECT_EQ(j["targets"][12]["kind"], "viseme");
+}
+
+// basefaces.glb: the neutral plus one morph target per target, named in mesh.extras.targetNames,
+// each morph target exactly the target's displacement.
+TEST(ModelIo, BasefacesGlbHoldsOneMorphTargetPerTarget) {
+  test::ScratchDir dir("model-glb");
+  const Model& model = small_head();
+  write_model_dir(model, dir.path());
+  const GltfMesh g = read_glb_mesh(dir / "basefaces.glb");
+  ASSERT_EQ(g.target_names.size(), model.targets.size());
+  ASSERT_EQ(g.target_deltas.size(), model.targets.size());
+  EXPECT_EQ(g.mesh.vertex_count(), 9279);
+  EXPECT_EQ(g.mesh.triangles, model.topology.triangles);
+  for (std::size_t i = 0; i < model.targets.size(); ++i) {
+    EXPECT_EQ(g.target_names[i], model.targets[i].name);
+    const Eigen::Matrix3Xf delta = model.targets[i].positions - model.neutral.positions;
+    EXPECT_LT((g.target_deltas[i] - delta).cwiseAbs().maxCoeff(), 1e-7f) << model.targets[i].name;
+  }
+  EXPECT_EQ(g.default_weights, std::vector<float>(model.targets.size(), 0.0f));
+}
+
+TEST(ModelIo, TexturesOfTwoSizesAreRefusedNamingTheFile) {
+  test::ScratchDir dir("model-sizes");
+  write_model_dir(small_head(), dir.path());
+  cv::Mat t = read_image(dir / "textures" / "brow_raise.png");
+  cv::resize(t, t, {64, 64});
+  write_image(dir / "textures" / "brow_raise.png", t);
+  std::string message;
+  EXPECT_EQ(read_error(dir.path(), &message), ErrorKind::inconsistent);
+  EXPECT_NE(message.find("brow_raise.png"), std::string::npos) << message;
+  EXPECT_NE(message.find("64x64"), std::string::npos) << message;
+}
+
+TEST(ModelIo, AMeshOfAnotherTopologyIsRefused) {
+  test::ScratchDir dir("model-topology");
+  write_model_dir(small_head(), dir.path());
+  // Drop the last triangle of one target's OBJ.
+  std::string obj = read_file(dir / "meshes" / "eyes_close.obj");
+  obj.erase(obj.rfind("\nf ") + 1);
+  write_file_atomic(dir / "meshes" / "eyes_close.obj", obj);
+  std::string message;
+  EXPECT_EQ(read_error(dir.path(), &message), ErrorKind::inconsistent);
+  EXPECT_NE(message.find("eyes_close.obj"), std::string::npos) << message;
+}
+
+TEST(ModelIo, ManifestProblemsAreRefused) {
+  test::ScratchDir dir("model-manifest");
+  write_model_dir(small_head(), dir.path());
+  const std::string good = read_file(dir / "model.json");
+  auto with = [&](const std::function<void(nlohmann::json&)>& edit) {
+    auto j = nlohmann::json::parse(good);
+    edit(j);
+    write_file_atomic(dir / "model.json", j.dump());
+    std::string message;
+    return std::make_pair(read_error(dir.path(), &message), message);
+  };
+  EXPECT_EQ(with([](auto& j) { j["version"] = 2; }).first, ErrorKind::unsupported_version);
+  EXPECT_EQ(with([](auto& j) { j["format"] = "something-else"; }).first, ErrorKind::unsupported_version);
+  EXPECT_EQ(with([](auto& j) { j["targets"][1]["kind"] = "wobble"; }).first, ErrorKind::malformed);
+  EXPECT_EQ(with([](auto& j) { j["targets"][1]["name"] = "../../etc"; }).first, ErrorKind::malformed);
+  const auto missing = with([](auto& j) { j["targets"].push_back({{"name", "eyes_squint"}, {"kind", "base"}}); });
+  EXPECT_EQ(missing.first, ErrorKind::file_not_found);
+  EXPECT_NE(missing.second.find("eyes_squint.obj"), std::string::npos) << missing.second;
+  write_file_atomic(dir / "model.json", "{ not json");
+  std::string message;
+  EXPECT_EQ(read_error(dir.path(), &message), ErrorKind::malformed);
+  EXPECT_NE(message.find("model.json"), std::string::npos);
+}
+
+TEST(ModelIo, WrinklesNamingAnUnknownTargetAreRefused) {
+  Model model = small_head();
+  model.wrinkles.regions[0].targets["frown_extreme"] = model.wrinkles.regions[0].neutral;
+  EXPECT_NE(model.validate().find("frown_extreme"), std::string::npos);
+  test::ScratchDir dir("model-wrinkles");
+  EXPECT_THROW(write_model_dir(model, dir.path()), Error);  // the writer refuses what the reader would
+  EXPECT_FALSE(fs::exists(dir / "model.json"));
+}
+
+TEST(ModelIo, ObjParserRefusesBrokenFilesWithTheLine) {
+  const std::string good = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n";
+  EXPECT_EQ(parse_obj(good, "ok.obj").vertex_count(), 3);
+  for (const std::string& bad : {std::string("v 0 0\n"), std::string("v 0 0 nan\n"), good + "f 1/1 2/2 4/4\n", good + "f 1/2 2/2 3/3\n",
+                                 good + "f 1/1 2/2 3/3 1/1\n", good + "bogus 1\n", std::string("v 0 0 0\nf 1 1 1\n")}) {
+    try {
+      parse_obj(bad, "bad.obj");
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::malformed);
+      EXPECT_NE(std::string(e.what()).find("bad.obj"), std::string::npos);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace facecap::blend

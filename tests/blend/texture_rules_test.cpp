@@ -1,0 +1,192 @@
+// The texture rules against the formulas, recomputed here independently in double
+// precision pixel by pixel (no shared code with the SIMD kernel), on small hand-made textures and
+// on the head-scan model. Tolerance: 1 level per channel, the rounding of the 8-bit result plus
+// float accumulation (the bound).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "facecap/blend/model.h"
+#include "facecap/blend/texture.h"
+#include "facecap/core/error.h"
+#include "head_model.h"
+
+namespace facecap::blend {
+namespace {
+
+// Textures of an odd width so that the vector loop's scalar tail runs too.
+std::vector<cv::Mat> random_textures(int count, cv::Size size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> level(0, 255);
+  std::vector<cv::Mat> out;
+  for (int k = 0; k < count; ++k) {
+    cv::Mat m(size, CV_8UC3);
+    for (auto it = m.begin<cv::Vec3b>(); it != m.end<cv::Vec3b>(); ++it) (*it) = cv::Vec3b(level(rng), level(rng), level(rng));
+    out.push_back(m);
+  }
+  return out;
+}
+
+double luminance(const cv::Vec3b& bgr) { return std::round(0.299 * bgr[2] + 0.587 * bgr[1] + 0.114 * bgr[0]); }
+
+// The rules, straight from the text.
+cv::Mat reference(TextureMethod method, const cv::Mat& n, const std::vector<cv::Mat>& faces, const std::vector<float>& w, double threshold) {
+  cv::Mat out(n.size(), CV_8UC3);
+  double sum = 0, rmax = 0;
+  for (float r : w) {
+    sum += r;
+    rmax = std::max(rmax, static_cast<double>(r));
+  }
+  for (int y = 0; y < n.rows; ++y) {
+    for (int x = 0; x < n.cols; ++x) {
+      const cv::Vec3b rn = n.at<cv::Vec3b>(y, x);
+      for (int c = 0; c < 3; ++c) {
+        double value = 0;
+        if (method == TextureMethod::diff) {
+          value = rn[c];
+          for (std::size_t i = 0; i < faces.size(); ++i) value += w[i] * (faces[i].at<cv::Vec3b>(y, x)[c] - static_cast<double>(rn[c]));
+          value = std::clamp(value, 0.0, 255.0);
+        } else {
+          double num = (1 - rmax) * rn[c];
+          for (std::size_t i = 0; i < faces.size(); ++i) {
+            const cv::Vec3b ri = faces[i].at<cv::Vec3b>(y, x);
+            const bool wrinkle = std::abs(luminance(ri) - luminance(rn)) > threshold;
+            const double v = method == TextureMethod::rgb || wrinkle ? ri[c] : rn[c];
+            num += w[i] * v;
+          }
+          value = num / (sum + (1 - rmax));
+        }
+        out.at<cv::Vec3b>(y, x)[c] = static_cast<uchar>(std::lround(value));
+      }
+    }
+  }
+  return out;
+}
+
+double max_level_difference(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  double mx = 0;
+  cv::minMaxLoc(d.reshape(1), nullptr, &mx);
+  return mx;
+}
+
+cv::Mat run(TextureMethod method, const cv::Mat& n, const std::vector<cv::Mat>& faces, const std::vector<float>& w, double threshold = 8) {
+  TextureBlendOptions o;
+  o.method = method;
+  o.emphasis_threshold = threshold;
+  cv::Mat out;
+  blend_texture_rule(n, faces, w, o, &out);
+  return out;
+}
+
+TEST(TextureRules, EachRuleMatchesItsFormulaOnHandMadeTextures) {
+  auto tex = random_textures(12, {37, 23}, 7);
+  const cv::Mat n = tex[0];
+  const std::vector<cv::Mat> faces(tex.begin() + 1, tex.end());
+  const std::vector<std::vector<float>> weight_sets = {
+      {0.3f, 0, 0, 0.9f, 0, 0, 0, 0, 0, 0, 0.25f},
+      {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1},  // diff saturates hard here
+      {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f, 1.0f, 0.05f},
+      {0, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0, 0},
+  };
+  for (const auto& w : weight_sets) {
+    for (TextureMethod m : {TextureMethod::rgb, TextureMethod::diff, TextureMethod::emphasis}) {
+      // A high threshold on random textures leaves a mix of wrinkle and plain pixels.
+      const double threshold = m == TextureMethod::emphasis ? 60 : 8;
+      EXPECT_LE(max_level_difference(run(m, n, faces, w, threshold), reference(m, n, faces, w, threshold)), 1.0)
+          << to_string(m) << " weights[0]=" << w[0];
+    }
+  }
+}
+
+TEST(TextureRules, ZeroWeightsGiveTheNeutralExactly) {
+  auto tex = random_textures(4, {33, 17}, 11);
+  const std::vector<cv::Mat> faces(tex.begin() + 1, tex.end());
+  for (TextureMethod m : {TextureMethod::rgb, TextureMethod::diff, TextureMethod::emphasis}) {
+    EXPECT_EQ(max_level_difference(run(m, tex[0], faces, {0, 0, 0}), tex[0]), 0.0) << to_string(m);
+  }
+}
+
+TEST(TextureRules, DiffWithOneWeightOfOneGivesThatFaceExactly) {
+  auto tex = random_textures(6, {41, 19}, 3);
+  const std::vector<cv::Mat> faces(tex.begin() + 1, tex.end());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    std::vector<float> w(faces.size(), 0.0f);
+    w[i] = 1.0f;
+    EXPECT_EQ(max_level_difference(run(TextureMethod::diff, tex[0], faces, w), faces[i]), 0.0) << "face " << i;
+  }
+}
+
+TEST(TextureRules, RgbWithOneWeightIsTheLinearMix) {
+  auto tex = random_textures(3, {29, 13}, 5);
+  const std::vector<cv::Mat> faces(tex.begin() + 1, tex.end());
+  for (float r : {0.0f, 0.2f, 0.5f, 0.77f, 1.0f}) {
+    cv::Mat expected;
+    cv::addWeighted(faces[1], r, tex[0], 1.0 - r, 0.0, expected);  // R r_i + (1 - R) r_n
+    EXPECT_LE(max_level_difference(run(TextureMethod::rgb, tex[0], faces, {0, r}), expected), 1.0) << "R = " << r;
+  }
+}
+
+// Emphasis leaves every pixel the faces do not wrinkle exactly the neutral's, and takes the rgb
+// value where they do.
+TEST(TextureRules, EmphasisChangesOnlyWrinklePixels) {
+  cv::Mat n(20, 40, CV_8UC3, cv::Scalar(120, 130, 140));
+  cv::Mat face = n.clone();
+  face(cv::Rect(5, 5, 10, 3)).setTo(cv::Scalar(60, 60, 60));     // a dark line: luminance drops ~70
+  face(cv::Rect(20, 10, 10, 5)).setTo(cv::Scalar(123, 133, 143)); // +3 levels: below the threshold
+  const cv::Mat out = run(TextureMethod::emphasis, n, {face}, {0.6f}, 8);
+  cv::Mat changed;
+  cv::absdiff(out, n, changed);
+  cv::cvtColor(changed, changed, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::countNonZero(changed), 30);  // exactly the 10x3 line
+  // rgb with one weight 0.6: 0.6 * 60 + 0.4 * 120 = 84.
+  EXPECT_NEAR(out.at<cv::Vec3b>(6, 8)[0], 84, 1);
+}
+
+TEST(TextureRules, RefusesBadWeightsAndMismatchedSizes) {
+  auto tex = random_textures(3, {16, 16}, 1);
+  const std::vector<cv::Mat> faces(tex.begin() + 1, tex.end());
+  cv::Mat out;
+  TextureBlendOptions o;
+  for (float bad : {-0.1f, 1.01f, std::nanf("")}) {
+    try {
+      blend_texture_rule(tex[0], faces, std::vector<float>{0.5f, bad}, o, &out);
+      ADD_FAILURE() << "weight " << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::usage);
+    }
+  }
+  std::vector<cv::Mat> wrong = faces;
+  cv::resize(wrong[1], wrong[1], {8, 8});
+  try {
+    blend_texture_rule(tex[0], wrong, std::vector<float>{0.5f, 0.5f}, o, &out);
+    ADD_FAILURE() << "textures of two sizes were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::inconsistent);
+  }
+  o.emphasis_threshold = -1;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_FALSE(why.empty());
+}
+
+// The same comparison on the head model's 1024x1024 textures with all eleven base faces weighted.
+TEST(TextureRules, EachRuleMatchesItsFormulaOnTheHeadModel) {
+  const Model model = test::make_head_model({.texture_size = 1024, .with_visemes = false});
+  std::vector<float> w(model.targets.size());
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = 0.05f + 0.08f * static_cast<float>(i);
+  std::vector<cv::Mat> faces;
+  for (const Face& f : model.targets) faces.push_back(f.texture);
+  for (TextureMethod m : {TextureMethod::rgb, TextureMethod::diff, TextureMethod::emphasis}) {
+    TextureBlendOptions o;
+    o.method = m;
+    const cv::Mat got = blend_texture(model, w, o);
+    EXPECT_LE(max_level_difference(got, reference(m, model.neutral.texture, faces, w, o.emphasis_threshold)), 1.0) << to_string(m);
+  }
+}
+
+}  // namespace
+}  // namespace facecap::blend
