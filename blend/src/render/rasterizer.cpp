@@ -172,7 +172,13 @@ CameraModel framing_camera(const Mesh& mesh, int width, int height, Rigid3d* cam
   const double distance = 4.0 * radius;
   // The camera sits on the rig's -z side of the centre, looking along +z (as the photo camera does).
   *camera_from_mesh = Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(-c.x(), -c.y(), -c.z() + distance));
-  const double f = 0.45 * std::min(width, height) * (distance - radius) / radius;
+  // The focal length that puts the farthest-out vertex at 45% of the shorter side from the centre.
+  double extent = 1e-9;
+  for (int i = 0; i < mesh.vertex_count(); ++i) {
+    const Eigen::Vector3d p = *camera_from_mesh * mesh.positions.col(i).cast<double>();
+    extent = std::max({extent, std::abs(p.x() / p.z()), std::abs(p.y() / p.z())});
+  }
+  const double f = 0.45 * std::min(width, height) / extent;
   return CameraModel(width, height, {f, f, (width - 1) / 2.0, (height - 1) / 2.0, 0, 0, 0, 0, 0});
 }
 

@@ -1,0 +1,149 @@
+// The preview rasteriser: perspective-correct texturing against the analytic projection of a
+// tilted textured plane, the z-buffer against draw order, and the head scan's silhouette against
+// its projected vertices.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "facecap/blend/render/rasterizer.h"
+#include "head_model.h"
+
+namespace facecap::blend::render {
+namespace {
+
+// A unit-less square of side `size` centred at `centre`, turned by `yaw` about the y axis,
+// uv (0,0) top-left to (1,1) bottom-right.
+Mesh quad(const Eigen::Vector3f& centre, float size, float yaw) {
+  Mesh m;
+  m.positions.resize(3, 4);
+  m.uvs.resize(2, 4);
+  const Eigen::Matrix3f r = Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitY()).toRotationMatrix();
+  const float h = size / 2;
+  const Eigen::Vector3f corners[4] = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+  const Eigen::Vector2f uvs[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (int i = 0; i < 4; ++i) {
+    m.positions.col(i) = centre + r * corners[i];
+    m.uvs.col(i) = uvs[i];
+  }
+  m.triangles.resize(3, 2);
+  m.triangles.col(0) << 0, 1, 2;
+  m.triangles.col(1) << 0, 2, 3;
+  return m;
+}
+
+const CameraModel kCamera(640, 480, {600, 600, 319.5, 239.5, 0, 0, 0, 0, 0});
+
+RenderOptions flat() {
+  RenderOptions o;
+  o.shading = false;
+  o.supersample = 1;
+  o.background = cv::Scalar(0, 0, 0);
+  return o;
+}
+
+TEST(Rasterizer, TexturingIsPerspectiveCorrect) {
+  // Left half of the texture red, right half blue: the boundary is the plane's u = 0.5 line.
+  cv::Mat texture(64, 64, CV_8UC3, cv::Scalar(0, 0, 255));
+  texture(cv::Rect(32, 0, 32, 64)).setTo(cv::Scalar(255, 0, 0));
+  const float yaw = 1.0f;  // 57 degrees: strong foreshortening
+  const Mesh m = quad({0, 0, 1.0f}, 0.6f, yaw);
+  const cv::Mat image = render_mesh(m, texture, kCamera, Rigid3d::identity(), flat());
+  // Along the middle row, the first blue pixel.
+  const int row = 240;
+  int boundary = -1;
+  for (int x = 0; x < image.cols; ++x) {
+    const cv::Vec3b px = image.at<cv::Vec3b>(row, x);
+    if (px[0] > 128 && px[2] < 128) {
+      boundary = x;
+      break;
+    }
+  }
+  ASSERT_GE(boundary, 0);
+  // The u = 0.5 line is the plane's centre line, which projects to the principal point's column;
+  // affine (screen-linear) interpolation would put it at the mid-point of the projected edges.
+  const double expected = 319.5;
+  auto project_x = [&](float x_local) {
+    const Eigen::Vector3f p = Eigen::Vector3f(0, 0, 1.0f) + Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitY()) * Eigen::Vector3f(x_local, 0, 0);
+    return 600.0 * p.x() / p.z() + 319.5;
+  };
+  const double affine = 0.5 * (project_x(-0.3f) + project_x(0.3f));
+  EXPECT_NEAR(boundary, expected, 1.0);
+  ASSERT_GT(std::abs(affine - expected), 10.0);  // so the check tells the two apart
+}
+
+TEST(Rasterizer, NearerSurfaceWinsWhateverTheDrawOrder) {
+  const cv::Mat texture(8, 8, CV_8UC3, cv::Scalar(200, 200, 200));
+  for (bool near_first : {true, false}) {
+    Mesh a = quad({0, 0, 1.0f}, 0.4f, 0), b = quad({0.05f, 0, 1.5f}, 0.8f, 0);
+    // Near quad's texture coordinates at u < 0.5 and the far one's at u > 0.5 of a two-colour texture.
+    cv::Mat two(8, 16, CV_8UC3, cv::Scalar(0, 255, 0));
+    two(cv::Rect(8, 0, 8, 8)).setTo(cv::Scalar(0, 0, 255));
+    a.uvs.row(0) *= 0.4f;
+    b.uvs.row(0) = (b.uvs.row(0).array() * 0.4f + 0.6f).matrix();
+    const Mesh& first = near_first ? a : b;
+    const Mesh& second = near_first ? b : a;
+    Mesh both;
+    both.positions.resize(3, 8);
+    both.positions << first.positions, second.positions;
+    both.uvs.resize(2, 8);
+    both.uvs << first.uvs, second.uvs;
+    both.triangles.resize(3, 4);
+    both.triangles << first.triangles, (second.triangles.array() + 4).matrix();
+    const cv::Mat image = render_mesh(both, two, kCamera, Rigid3d::identity(), flat());
+    const cv::Vec3b centre = image.at<cv::Vec3b>(240, 320);
+    EXPECT_GT(centre[1], 200) << "near quad (green) hidden, near_first=" << near_first;
+    EXPECT_LT(centre[2], 50);
+    // Outside the near quad but inside the far one: red.
+    EXPECT_GT(image.at<cv::Vec3b>(240, 470)[2], 200);
+  }
+}
+
+TEST(Rasterizer, HeadSilhouetteMatchesItsProjectedVertices) {
+  const Mesh head = test::load_head_mesh();
+  const cv::Mat albedo = test::load_head_albedo(256);
+  Rigid3d pose;
+  const CameraModel camera = framing_camera(head, 400, 400, &pose);
+  RenderOptions o = flat();
+  o.background = cv::Scalar(255, 0, 255);
+  RenderSummary summary;
+  const cv::Mat image = render_mesh(head, albedo, camera, pose, o, &summary);
+  cv::Mat covered;
+  cv::inRange(image, cv::Scalar(255, 0, 255), cv::Scalar(255, 0, 255), covered);
+  cv::bitwise_not(covered, covered);
+  const cv::Rect drawn = cv::boundingRect(covered);
+  // Bounding box of the projected vertices.
+  float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
+  for (int v = 0; v < head.vertex_count(); ++v) {
+    const auto px = camera.project(pose * head.positions.col(v).cast<double>());
+    ASSERT_TRUE(px.has_value());
+    x0 = std::min(x0, static_cast<float>(px->x()));
+    x1 = std::max(x1, static_cast<float>(px->x()));
+    y0 = std::min(y0, static_cast<float>(px->y()));
+    y1 = std::max(y1, static_cast<float>(px->y()));
+  }
+  EXPECT_NEAR(drawn.x, x0, 1.5);
+  EXPECT_NEAR(drawn.x + drawn.width - 1, x1, 1.5);
+  EXPECT_NEAR(drawn.y, y0, 1.5);
+  EXPECT_NEAR(drawn.y + drawn.height - 1, y1, 1.5);
+  // The head fills the view as framing_camera promises (about 90% of the side).
+  EXPECT_GT(std::max(drawn.height, drawn.width), 340);
+  EXPECT_GT(summary.triangles_drawn, head.triangle_count() / 3);  // the front half and more
+  // The face's centre is skin from the albedo, not background.
+  const cv::Vec3b centre = image.at<cv::Vec3b>(200, 200);
+  EXPECT_FALSE(centre == cv::Vec3b(255, 0, 255));
+}
+
+TEST(Rasterizer, TurntableTurnsAboutTheVerticalAxis) {
+  const Mesh head = test::load_head_mesh();
+  Rigid3d pose;
+  framing_camera(head, 100, 100, &pose);
+  const Rigid3d turned = turntable_pose(head, pose, M_PI / 2);
+  // A quarter turn maps the mesh centre to itself and x onto -z (rotation about y).
+  const Eigen::Vector3d c = 0.5 * (head.positions.rowwise().minCoeff() + head.positions.rowwise().maxCoeff()).cast<double>();
+  EXPECT_LT(((turned * c) - (pose * c)).norm(), 1e-9);
+  const Eigen::Vector3d dx = turned * (c + Eigen::Vector3d::UnitX()) - turned * c;
+  EXPECT_LT((dx - Eigen::Vector3d(0, 0, -1)).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace facecap::blend::render
