@@ -65,6 +65,9 @@ blend::Mesh load_head_mesh() {
   // camera looking along +z, so turn half a turn about x (facing the camera) and move it out.
   Eigen::Matrix3f flip = Eigen::Vector3f(1, -1, -1).asDiagonal();
   mesh.positions = (0.02f * flip * mesh.positions).colwise() + Eigen::Vector3f(0, 0, 0.6f);
+  // This scan's texture coordinates run v upwards (three.js loads its albedo with flipY), unlike
+  // glTF's v downwards: the nose tip has v = 0.61 and sits at row 0.39 of Map-COL.jpg.
+  mesh.uvs.row(1) = (1.0f - mesh.uvs.row(1).array()).matrix();
   blend::compute_normals(mesh.positions, mesh.triangles, &mesh.normals);
   return mesh;
 }
