@@ -13,6 +13,10 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
+# The blend benchmark builds its geometry model from the head scan with the tests' helper.
+if(TARGET facecap_head_model)
+  facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_head_model)
+endif()
 
 set(run_commands)
 foreach(b ${FACECAP_BENCHMARKS})
