@@ -6,68 +6,18 @@
 #include <sstream>
 #include <vector>
 
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/blend/model.h"
 #include "facecap/blend/weights.h"
 #include "facecap/blend/wrinkle.h"
 #include "facecap/core/error.h"
+#include "texture_kernel.h"
 
 namespace facecap::blend {
 namespace {
 
-// One term of a weighted sum: the row of a face, its coefficient, and (emphasis) the row of its
-// wrinkle mask, 0xFF where the face counts and 0 where the neutral stands in for it.
-struct Term {
-  const uchar* row;
-  float coef;
-  const uchar* mask;
-};
-
-// dst[x] = saturate(round(c0 * base[x] + sum_k coef_k * src_k[x])) over `len` bytes.
-void weighted_sum_row(const uchar* base, float c0, const Term* terms, int count, uchar* dst, int len) {
-  int x = 0;
-#if CV_SIMD
-  const int lanes = cv::v_uint8::nlanes;
-  const cv::v_float32 vc0 = cv::vx_setall_f32(c0);
-  for (; x <= len - lanes; x += lanes) {
-    const cv::v_uint8 b = cv::vx_load(base + x);
-    cv::v_uint16 h0, h1;
-    cv::v_expand(b, h0, h1);
-    cv::v_uint32 q0, q1, q2, q3;
-    cv::v_expand(h0, q0, q1);
-    cv::v_expand(h1, q2, q3);
-    cv::v_float32 f0 = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q0)) * vc0;
-    cv::v_float32 f1 = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q1)) * vc0;
-    cv::v_float32 f2 = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q2)) * vc0;
-    cv::v_float32 f3 = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q3)) * vc0;
-    for (int k = 0; k < count; ++k) {
-      cv::v_uint8 s = cv::vx_load(terms[k].row + x);
-      if (terms[k].mask) s = cv::v_select(cv::vx_load(terms[k].mask + x), s, b);
-      const cv::v_float32 ck = cv::vx_setall_f32(terms[k].coef);
-      cv::v_expand(s, h0, h1);
-      cv::v_expand(h0, q0, q1);
-      cv::v_expand(h1, q2, q3);
-      f0 = cv::v_fma(cv::v_cvt_f32(cv::v_reinterpret_as_s32(q0)), ck, f0);
-      f1 = cv::v_fma(cv::v_cvt_f32(cv::v_reinterpret_as_s32(q1)), ck, f1);
-      f2 = cv::v_fma(cv::v_cvt_f32(cv::v_reinterpret_as_s32(q2)), ck, f2);
-      f3 = cv::v_fma(cv::v_cvt_f32(cv::v_reinterpret_as_s32(q3)), ck, f3);
-    }
-    const cv::v_int16 s0 = cv::v_pack(cv::v_round(f0), cv::v_round(f1));
-    const cv::v_int16 s1 = cv::v_pack(cv::v_round(f2), cv::v_round(f3));
-    cv::v_store(dst + x, cv::v_pack_u(s0, s1));
-  }
-#endif
-  for (; x < len; ++x) {
-    float f = c0 * base[x];
-    for (int k = 0; k < count; ++k) {
-      const uchar s = terms[k].mask && !terms[k].mask[x] ? base[x] : terms[k].row[x];
-      f = std::fma(static_cast<float>(s), terms[k].coef, f);
-    }
-    dst[x] = cv::saturate_cast<uchar>(f);
-  }
-}
+using detail::Term;
 
 void check_textures(const cv::Mat& neutral, std::span<const cv::Mat> faces, std::span<const float> weights) {
   if (neutral.empty() || neutral.depth() != CV_8U) throw Error(ErrorKind::inconsistent, "neutral texture", "must be a non-empty 8-bit image");
@@ -161,6 +111,7 @@ void blend_texture_rule(const cv::Mat& neutral, std::span<const cv::Mat> faces, 
     // Stripes of rows: large enough to amortise the per-stripe set-up, small enough to balance.
     const int rows_per_stripe = 16;
     const int stripes = (neutral.rows + rows_per_stripe - 1) / rows_per_stripe;
+    const detail::WeightedSumRow weighted_sum_row = detail::weighted_sum_row();
     cv::parallel_for_(cv::Range(0, stripes), [&](const cv::Range& range) {
       std::vector<Term> terms(active.size());
       std::vector<cv::Mat> masks(emphasis ? active.size() : 0);

@@ -10,3 +10,6 @@ facecap_test(blend_test
   DEPENDS facecap::blend facecap_head_model nlohmann_json::nlohmann_json
   LABELS quick)
 add_dependencies(blend_test facecap)
+if(FACECAP_AVX2_KERNEL)
+  target_compile_definitions(blend_test PRIVATE FACECAP_HAVE_AVX2_KERNEL)
+endif()

@@ -190,3 +190,34 @@ TEST(TextureRules, EachRuleMatchesItsFormulaOnTheHeadModel) {
 
 }  // namespace
 }  // namespace facecap::blend
+
+// Both builds of the kernel (SSE2 baseline and AVX2, texture_kernel.h) compute the same rows: the
+// rule tests above exercise only the one this CPU picks.
+#include "../../blend/src/texture_kernel.h"
+
+namespace facecap::blend {
+namespace {
+
+TEST(TextureRules, BaselineAndAvx2KernelsAgree) {
+#if !defined(FACECAP_HAVE_AVX2_KERNEL)
+  GTEST_SKIP() << "this build has no AVX2 kernel";
+#else
+  if (!cv::checkHardwareSupport(CV_CPU_AVX2) || !cv::checkHardwareSupport(CV_CPU_FMA3)) GTEST_SKIP() << "no AVX2 on this CPU";
+  auto tex = random_textures(5, {203, 1}, 9);  // one row of 609 bytes: vector body and tail
+  cv::Mat mask(1, 609, CV_8U);
+  for (int x = 0; x < 609; ++x) mask.at<uchar>(0, x) = (x / 3) % 3 ? 0xFF : 0;
+  const std::vector<detail::Term> terms = {{tex[1].ptr<uchar>(), 0.7f, nullptr},
+                                           {tex[2].ptr<uchar>(), 0.45f, mask.ptr<uchar>()},
+                                           {tex[3].ptr<uchar>(), 1.0f, nullptr},
+                                           {tex[4].ptr<uchar>(), 0.05f, nullptr}};
+  cv::Mat a(1, 609, CV_8U), b(1, 609, CV_8U);
+  detail::weighted_sum_row_baseline(tex[0].ptr<uchar>(), -1.2f, terms.data(), 4, a.ptr<uchar>(), 609);
+  detail::weighted_sum_row_avx2(tex[0].ptr<uchar>(), -1.2f, terms.data(), 4, b.ptr<uchar>(), 609);
+  // FMA rounds once where SSE2 multiplies then adds: at most one level apart, and rarely.
+  EXPECT_LE(cv::norm(a, b, cv::NORM_INF), 1.0);
+  EXPECT_LE(cv::countNonZero(a != b), 6);
+#endif
+}
+
+}  // namespace
+}  // namespace facecap::blend
