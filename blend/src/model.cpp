@@ -104,9 +104,24 @@ std::string Model::validate() const {
     return "wrinkles refer to a " + std::to_string(wrinkles.texture_width) + "x" + std::to_string(wrinkles.texture_height) +
            " texture, the model's is " + size_text(neutral.texture);
   }
-  for (const WrinkleRegion& r : wrinkles.regions)
-    for (const auto& [name, line] : r.targets)
+  // Polylines stay on the texture and within a sane length, so a strip's template stays small.
+  const float w = static_cast<float>(neutral.texture.cols), h = static_cast<float>(neutral.texture.rows);
+  auto check_line = [&](const std::string& region, const std::string& name, const Polyline& line) -> std::string {
+    for (const cv::Point2f& p : line) {
+      if (!(p.x >= -0.5f && p.x <= w - 0.5f && p.y >= -0.5f && p.y <= h - 0.5f)) {
+        return "wrinkle region '" + region + "': the polyline of '" + name + "' leaves the texture";
+      }
+    }
+    if (polyline_length(line) > 4.0 * (w + h)) return "wrinkle region '" + region + "': the polyline of '" + name + "' is implausibly long";
+    return {};
+  };
+  for (const WrinkleRegion& r : wrinkles.regions) {
+    if (std::string why = check_line(r.name, "neutral", r.neutral); !why.empty()) return why;
+    for (const auto& [name, line] : r.targets) {
       if (find(name) < 0) return "wrinkle region '" + r.name + "' has a polyline for '" + name + "', which is not a target of the model";
+      if (std::string why = check_line(r.name, name, line); !why.empty()) return why;
+    }
+  }
   return {};
 }
 
@@ -148,7 +163,8 @@ Model read_model_dir(const fs::path& dir) {
       throw Error(ErrorKind::inconsistent, obj_path.string(),
                   "has " + std::to_string(mesh.vertex_count()) + " vertices, the neutral has " + std::to_string(neutral_mesh.vertex_count()));
     }
-    if (mesh.triangles != neutral_mesh.triangles) throw Error(ErrorKind::inconsistent, obj_path.string(), "its triangles differ from the neutral's (not one topology)");
+    // Eigen compares element by element without checking sizes: compare the counts first.
+    if (mesh.triangles.cols() != neutral_mesh.triangles.cols() || mesh.triangles != neutral_mesh.triangles) throw Error(ErrorKind::inconsistent, obj_path.string(), "its triangles differ from the neutral's (not one topology)");
     if ((mesh.uvs - neutral_mesh.uvs).cwiseAbs().maxCoeff() > 1e-6f) {
       throw Error(ErrorKind::inconsistent, obj_path.string(), "its texture coordinates differ from the neutral's (textures must share one layout)");
     }

@@ -102,6 +102,10 @@ void blend_texture_rule(const cv::Mat& neutral, std::span<const cv::Mat> faces, 
     c0 = (1.0f - rmax) / denom;
   }
 
+  // An output that shares pixels with an input would be overwritten while it is read.
+  bool aliased = !out->empty() && out->datastart == neutral.datastart;
+  for (const cv::Mat& f : faces) aliased = aliased || (!out->empty() && out->datastart == f.datastart);
+  if (aliased) out->release();
   out->create(neutral.size(), neutral.type());
   if (active.empty()) {
     neutral.copyTo(*out);

@@ -127,6 +127,9 @@ TEST(ModelIo, WrinklesNamingAnUnknownTargetAreRefused) {
   Model model = small_head();
   model.wrinkles.regions[0].targets["frown_extreme"] = model.wrinkles.regions[0].neutral;
   EXPECT_NE(model.validate().find("frown_extreme"), std::string::npos);
+  Model off = small_head();
+  off.wrinkles.regions[1].neutral[0].x = 1e30f;  // would make a template of absurd size
+  EXPECT_NE(off.validate().find("leaves the texture"), std::string::npos);
   test::ScratchDir dir("model-wrinkles");
   EXPECT_THROW(write_model_dir(model, dir.path()), Error);  // the writer refuses what the reader would
   EXPECT_FALSE(fs::exists(dir / "model.json"));
