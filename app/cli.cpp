@@ -65,6 +65,7 @@ int run(int argc, char** argv) {
   add_demo_command(root, ctx);
   add_devices_command(root, ctx);
   add_snap_command(root, ctx);
+  add_blend_command(root, ctx);
 
   try {
     root.parse(argc, argv);
