@@ -8,3 +8,6 @@ facecap_layer(devices
     facecap::core
     opencv_imgproc
 )
+
+# Structured light (issue 5): patterns, decoding, triangulation, range scans.
+add_subdirectory(structured_light)

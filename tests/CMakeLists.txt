@@ -16,6 +16,7 @@ target_compile_definitions(facecap_test_support PRIVATE
 
 add_subdirectory(core)
 add_subdirectory(devices)
+add_subdirectory(structured_light)
 add_subdirectory(calib)
 add_subdirectory(blend)
 add_subdirectory(app)

@@ -1,0 +1,4 @@
+facecap_test(structured_light_sequence_test
+  SOURCES sequence_test.cpp
+  DEPENDS facecap::structured_light opencv_structured_light opencv_imgcodecs
+  LABELS quick)
