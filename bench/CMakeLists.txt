@@ -13,6 +13,8 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
+facecap_benchmark(bench_structured_light SOURCES structured_light_bench.cpp
+  DEPENDS facecap::structured_light opencv_structured_light)
 
 set(run_commands)
 foreach(b ${FACECAP_BENCHMARKS})

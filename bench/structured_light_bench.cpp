@@ -1,0 +1,114 @@
+// Decoding speed on the real procam-graycode capture_0 (1280x1024 camera, 42 frames, 1024x768
+// projector): facecap's decoder, OpenCV's per-pixel GrayCodePattern::getProjPixel over the same
+// frames, and the floor, merely reading the 42 frames' pixels once. Prints the ratios at the end.
+// One thread throughout (issue 5 asks for the comparison on one core).
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <iostream>
+#include <map>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/structured_light.hpp>
+
+#include "facecap/structured_light/decode.h"
+#include "facecap/structured_light/scan_frames.h"
+
+namespace sl = facecap::structured_light;
+
+namespace {
+
+const sl::ScanFrames& capture() {
+  static const sl::ScanFrames scan = sl::read_scan_frames(
+      std::filesystem::path(FACECAP_BENCH_SHARED_DATA) / "structured_light/procam-graycode/capture_0", cv::Size(1024, 768));
+  return scan;
+}
+
+// Touches every byte of every frame once (a vectorised sum), the least any decoder must do.
+void BM_ReadFramesOnce(benchmark::State& state) {
+  const auto& frames = capture().images;
+  for (auto _ : state) {
+    std::uint64_t total = 0;
+    for (const cv::Mat& f : frames) {
+      for (int y = 0; y < f.rows; ++y) {
+        const std::uint8_t* p = f.ptr<std::uint8_t>(y);
+        std::uint32_t row = 0;
+        for (int x = 0; x < f.cols; ++x) row += p[x];
+        total += row;
+      }
+    }
+    benchmark::DoNotOptimize(total);
+  }
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(frames.size()) * frames[0].total());
+}
+BENCHMARK(BM_ReadFramesOnce)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+void BM_FacecapDecode(benchmark::State& state) {
+  const auto& scan = capture();
+  sl::Decoded d;  // reused, as a scanner decoding scan after scan does (the first call allocates)
+  for (auto _ : state) {
+    sl::decode_into(scan.sequence, scan.images, {}, d);
+    benchmark::DoNotOptimize(d.column.data);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(scan.images[0].total()));
+}
+BENCHMARK(BM_FacecapDecode)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// OpenCV's own per-pixel decoding with the reference thresholds (black 40, white 5), every pixel:
+// its shadow mask from white and black, then getProjPixel where lit.
+void BM_OpenCvGetProjPixel(benchmark::State& state) {
+  const auto& scan = capture();
+  cv::structured_light::GrayCodePattern::Params params;
+  params.width = 1024;
+  params.height = 768;
+  auto graycode = cv::structured_light::GrayCodePattern::create(params);
+  graycode->setBlackThreshold(40);
+  graycode->setWhiteThreshold(5);
+  std::vector<cv::Mat> patterns(scan.images.begin(), scan.images.end() - 2);
+  const cv::Mat& white = scan.images[40];
+  const cv::Mat& black = scan.images[41];
+  for (auto _ : state) {
+    long decoded = 0;
+    for (int y = 0; y < white.rows; ++y)
+      for (int x = 0; x < white.cols; ++x) {
+        if (std::abs(int(white.at<uchar>(y, x)) - int(black.at<uchar>(y, x))) <= 40) continue;
+        cv::Point p;
+        decoded += !graycode->getProjPixel(patterns, x, y, p);
+      }
+    benchmark::DoNotOptimize(decoded);
+  }
+}
+BENCHMARK(BM_OpenCvGetProjPixel)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Keeps each benchmark's CPU time per iteration, for the ratios printed after the table. CPU time,
+// not wall time: the build machine is shared, and a loaded neighbour stretches wall time only.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> seconds;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Iteration && r.iterations > 0)
+        seconds[r.run_name.function_name] = r.GetAdjustedCPUTime() / 1e3;  // reported in ms
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const auto& s = reporter.seconds;
+  const auto ours = s.find("BM_FacecapDecode"), cv = s.find("BM_OpenCvGetProjPixel"),
+             read = s.find("BM_ReadFramesOnce");
+  std::cout.precision(4);
+  if (ours != s.end() && read != s.end())
+    std::cout << "structured-light decode (CPU time, one thread): facecap " << ours->second * 1e3 << " ms, reading the 42 frames once "
+              << read->second * 1e3 << " ms: " << ours->second / read->second << "x the read (goal <= 3x)\n";
+  if (ours != s.end() && cv != s.end())
+    std::cout << "structured-light decode: OpenCV getProjPixel " << cv->second * 1e3 << " ms: facecap is "
+              << cv->second / ours->second << "x faster (goal >= 30x)\n";
+  benchmark::Shutdown();
+  return 0;
+}

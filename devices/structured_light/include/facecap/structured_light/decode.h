@@ -1,0 +1,78 @@
+#pragma once
+// Decoding a structured-light sequence: which projector column and row lit each camera pixel.
+//
+// Bits are classified robustly in the manner of Moreno & Taubin ("Simple, accurate, and robust
+// projector-camera calibration", 3DIMPVT 2012, after Xu & Aliaga and Nayar et al.): per pixel, the
+// direct light Ld and the global (indirect) light Lg are estimated from the highest-frequency Gray
+// planes and their inverses, where a pixel is lit in about half of the frames:
+//   L+ = max, L- = min over those frames;  Ld = (L+ - L-) / (1 - b);  Lg = 2 (L- - b L+) / (1 - b^2)
+// (b: the projector's black level as a fraction of its white). A bit with pattern p and inverse q is
+//   uncertain        when Ld < m (too little direct light: the pixel is not decodable at all),
+//   p > q            when Ld > Lg,
+//   0                when p <= Ld and q >= Lg,   1 when p >= Lg and q <= Ld,   uncertain otherwise.
+// A pixel with any uncertain bit, too little white-black contrast, or a code beyond the projector is
+// not decoded. Gray code goes to binary by prefix xor; where phase frames are present the Gray
+// integer is refined to sub-pixel by the N-step phase and checked against it.
+//
+// Speed: the work runs one camera row at a time over all frames (the rows stay in cache), with flat
+// branch-free loops over pixels that the compiler vectorises, and bit planes packed into one
+// integer code per pixel. Threads: decode() runs on the calling thread only.
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "facecap/structured_light/sequence.h"
+
+namespace facecap::structured_light {
+
+struct DecodeOptions {
+  // Thresholds are in 8-bit grey levels; 16-bit frames scale them by 65535 / 255.
+  double min_white_black = 20;    // white - black below this: shadow, not decoded
+  double min_direct = 5;          // Moreno & Taubin's m: less direct light makes every bit uncertain
+  double projector_black = 0.0;   // Moreno & Taubin's b, in [0, 1): the projector's black level / white
+  int direct_light_planes = 4;    // finest Gray planes per direction used to estimate Ld and Lg
+  double min_phase_modulation = 4;  // phase amplitude below this: keep the pixel out (phase present)
+  double max_phase_gray_gap = 1.0;  // projector px: phase and Gray code disagreeing more is rejected
+
+  bool IsValid(std::string* error) const;
+};
+
+struct DecodeSummary {
+  int camera_width = 0, camera_height = 0;
+  int projector_width = 0, projector_height = 0;
+  long decoded = 0;         // pixels with a column (and a row, when the sequence codes rows)
+  long shadowed = 0;        // too little white-black contrast or direct light
+  long uncertain = 0;       // lit, but some bit could not be classified
+  long out_of_range = 0;    // a code beyond the projector
+  long phase_rejected = 0;  // phase too weak or disagreeing with the Gray code
+  bool phase_columns = false, phase_rows = false;
+  double seconds = 0;
+
+  std::string FullReport() const;
+};
+
+struct Decoded {
+  cv::Mat column;      // CV_32F, projector column of each camera pixel, NaN where not decoded
+  cv::Mat row;         // CV_32F, projector row, NaN where not decoded (all NaN without row code)
+  cv::Mat mask;        // CV_8U, 255 where decoded
+  cv::Mat confidence;  // CV_32F in [0, 1]: the weakest bit's |p - q| over Ld; 0 where not decoded
+  cv::Mat white;       // CV_32F, the white frame in 8-bit grey levels (max of a Gray pair without one)
+  DecodeSummary summary;
+};
+
+// Decodes one sequence. `frames` are the camera frames in sequence order, all CV_8UC1 or all
+// CV_16UC1 and of one size. Throws facecap::Error: usage (options invalid), inconsistent (frame count,
+// sizes or types), malformed (not a single pixel decodes: the frames show no pattern, e.g. all black).
+Decoded decode(const PatternSequence& sequence, const std::vector<cv::Mat>& frames, const DecodeOptions& options = {});
+// The same into `out`, reusing its buffers when they already have the camera's size (a scanner that
+// decodes scan after scan then allocates, and page-faults, nothing). Same throws as decode().
+void decode_into(const PatternSequence& sequence, const std::vector<cv::Mat>& frames, const DecodeOptions& options,
+                 Decoded& out);
+
+// Writes column.tiff, row.tiff (32-bit float, NaN where not decoded) and mask.png into `dir`
+// (CONTRACT.md §3 "Decoded sequence"), each atomically. Throws facecap::Error (io).
+void write_decoded(const Decoded& decoded, const std::filesystem::path& dir);
+
+}  // namespace facecap::structured_light
