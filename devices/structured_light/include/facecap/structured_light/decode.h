@@ -8,7 +8,7 @@
 //   L+ = max, L- = min over those frames;  Ld = (L+ - L-) / (1 - b);  Lg = 2 (L- - b L+) / (1 - b^2)
 // (b: the projector's black level as a fraction of its white). A bit with pattern p and inverse q is
 //   uncertain        when Ld < m (too little direct light: the pixel is not decodable at all),
-//   p > q            when Ld > Lg,
+//   p > q            when Ld > Lg (uncertain when p == q),
 //   0                when p <= Ld and q >= Lg,   1 when p >= Lg and q <= Ld,   uncertain otherwise.
 // A pixel with any uncertain bit, too little white-black contrast, or a code beyond the projector is
 // not decoded. Gray code goes to binary by prefix xor; where phase frames are present the Gray
