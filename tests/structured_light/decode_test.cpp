@@ -16,9 +16,12 @@ namespace sl = facecap::structured_light;
 namespace {
 
 // A camera that sees the projector through a smooth, known warp: camera pixel (u, v) sees projector
-// point (a u + b, c v + d) (pixel centres), rendered by bilinear sampling of the pattern.
+// point (a u + b, c v + d) (pixel centres), rendered by bilinear sampling of the pattern. The offsets
+// keep every sample off the exact midpoint between two projector pixels, where a pattern and its
+// inverse would be equal and the bit a coin toss (the decoder rightly refuses those); remap()
+// interpolates at 1/32 px, so "off" means more than 1/64 px away.
 struct AffineView {
-  double a = 0.8, b = 3.3, c = 0.7, d = 5.6;
+  double a = 0.8, b = 3.27, c = 0.7, d = 5.63;
   cv::Size camera{320, 240};
   cv::Mat see(const cv::Mat& pattern, double gain = 1.0, double ambient = 0.0, int depth = CV_8U) const {
     cv::Mat mapx(camera, CV_32FC1), mapy(camera, CV_32FC1);

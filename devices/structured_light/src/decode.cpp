@@ -91,7 +91,7 @@ void classify_plane(const T* __restrict p, const T* __restrict q, const Acc* __r
     const Acc is1 = (pv >= g[x]) & (qv <= d[x]);
     const Acc bit = static_cast<Acc>((st & above) | ((st ^ 1) & (is0 ^ 1) & is1));
     const Acc differs = pv != qv;  // p == q is a coin toss even where the direct light dominates
-    ok[x] = static_cast<Acc>(ok[x] & ((st & differs) | is0 | is1));
+    ok[x] = static_cast<Acc>(ok[x] & ((st & differs) | ((st ^ 1) & (is0 | is1))));
     code[x] = static_cast<Acc>((code[x] << 1) | bit);
     const Acc diff = static_cast<Acc>(pv > qv ? pv - qv : qv - pv);
     margin[x] = std::min(margin[x], diff);
