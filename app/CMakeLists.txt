@@ -1,12 +1,14 @@
 # The facecap executable: argument parsing and wiring only.
 add_library(facecap_cli STATIC
   cli.cpp
+  commands/decode.cpp
   commands/demo.cpp
   commands/rig.cpp
 )
 target_link_libraries(facecap_cli PUBLIC
   facecap::core
   facecap::devices
+  facecap::structured_light
   facecap::calib
   facecap::blend
   facecap::fusion
