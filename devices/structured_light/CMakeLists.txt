@@ -4,6 +4,7 @@ add_library(facecap_structured_light STATIC
   src/decode.cpp
   src/scan_frames.cpp
   src/sequence.cpp
+  src/triangulate.cpp
 )
 add_library(facecap::structured_light ALIAS facecap_structured_light)
 target_include_directories(facecap_structured_light PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
@@ -15,3 +16,11 @@ set_target_properties(facecap_structured_light PROPERTIES POSITION_INDEPENDENT_C
 # The decoder's pixel loops are written for the auto-vectoriser: -O3 lets it use its full cost model,
 # and -fno-trapping-math lets it turn float selects into vector blends (nothing here reads FP traps).
 set_source_files_properties(src/decode.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-trapping-math")
+
+# The scan as a PCL cloud, apart so that only code that wants PCL pays for its headers.
+add_library(facecap_structured_light_pcl STATIC src/pcl_adapter.cpp)
+add_library(facecap::structured_light_pcl ALIAS facecap_structured_light_pcl)
+target_include_directories(facecap_structured_light_pcl PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_include_directories(facecap_structured_light_pcl SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_link_libraries(facecap_structured_light_pcl PUBLIC facecap::structured_light ${PCL_COMMON_LIBRARIES})
+target_compile_options(facecap_structured_light_pcl PRIVATE ${FACECAP_WARNINGS})

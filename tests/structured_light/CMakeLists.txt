@@ -11,3 +11,7 @@ facecap_test(structured_light_cli_test
   DEPENDS facecap::structured_light opencv_imgproc
   LABELS quick)
 add_dependencies(structured_light_cli_test facecap)
+facecap_test(structured_light_triangulate_test
+  SOURCES triangulate_test.cpp
+  DEPENDS facecap::structured_light facecap::structured_light_pcl ${PCL_IO_LIBRARIES}
+  LABELS quick)

@@ -1,0 +1,283 @@
+// Triangulation (see triangulate.h): per camera pixel, the depth along the viewing ray at which the
+// point reprojects onto the decoded projector column (and row).
+#include "facecap/structured_light/triangulate.h"
+
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <sstream>
+
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+#include "facecap/core/image_io.h"
+
+namespace facecap::structured_light {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+struct Solver {
+  const CameraModel& projector;
+  Eigen::Matrix3d R;  // projector_from_camera
+  Eigen::Vector3d T;
+
+  // Projector pixel of the point at depth t on camera ray d, or nothing behind the projector.
+  std::optional<Eigen::Vector2d> pixel_at(const Eigen::Vector3d& d, double t) const {
+    return projector.project(R * (d * t) + T);
+  }
+
+  // Initial depth: midpoint of the camera ray and the projector ray through (column, row).
+  std::optional<double> initial_depth(const Eigen::Vector3d& d, double column, double row) const {
+    const auto e_p = projector.unproject({column, row});
+    if (!e_p) return std::nullopt;
+    // In the camera frame: camera ray t d, projector ray O + s e.
+    const Eigen::Vector3d O = -(R.transpose() * T);
+    const Eigen::Vector3d e = R.transpose() * *e_p;
+    const double a = d.dot(d), b = d.dot(e), c = e.dot(e);
+    const Eigen::Vector3d w = -O;  // camera origin minus projector origin
+    const double dd = d.dot(w), ee = e.dot(w);
+    const double den = a * c - b * b;
+    if (std::abs(den) < 1e-12) return std::nullopt;
+    const double t = (b * ee - c * dd) / den;
+    const double s = (a * ee - b * dd) / den;
+    const Eigen::Vector3d mid = 0.5 * (d * t + (O + e * s));
+    return mid.z() / d.z();
+  }
+
+  // Gauss-Newton in t on the projector residuals (column only, or column and row).
+  std::optional<double> solve(const Eigen::Vector3d& d, double t, double column, double row, bool use_row) const {
+    for (int it = 0; it < 20; ++it) {
+      const auto p = pixel_at(d, t);
+      const double h = 1e-7 * std::max(t, 1e-3);
+      const auto ph = pixel_at(d, t + h);
+      if (!p || !ph) return std::nullopt;
+      const Eigen::Vector2d J = (*ph - *p) / h;
+      const Eigen::Vector2d r(p->x() - column, use_row ? p->y() - row : 0.0);
+      const double jj = use_row ? J.squaredNorm() : J.x() * J.x();
+      if (!(jj > 0)) return std::nullopt;
+      const double step = -(use_row ? J.dot(r) : J.x() * r.x()) / jj;
+      t += step;
+      if (!(t > 0) || !std::isfinite(t)) return std::nullopt;
+      if (std::abs(step) < 1e-10 * t) return t;
+    }
+    return t;
+  }
+};
+
+}  // namespace
+
+RangeGeometry RangeGeometry::from_rig(const Rig& rig) {
+  const RigDevice& cam = rig.require("range_camera");
+  const RigDevice& proj = rig.require("range_projector");
+  return {cam.model, proj.model, cam.rig_from_device, proj.rig_from_device};
+}
+
+bool TriangulationOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(max_row_disagreement_px > 0)) return fail("max_row_disagreement_px must be positive");
+  if (!(min_depth_m > 0 && max_depth_m > min_depth_m)) return fail("need 0 < min_depth_m < max_depth_m");
+  if (!(max_neighbour_gap > 0)) return fail("max_neighbour_gap must be positive");
+  return true;
+}
+
+std::string TriangulationSummary::FullReport() const {
+  std::ostringstream o;
+  o << "triangulated " << triangulated << " of " << decoded << " decoded pixels ("
+    << (method == TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane") << ")\n"
+    << "  rejected: column/row disagree " << rejected_disagreement << ", depth out of range " << rejected_depth
+    << ", no solution " << no_solution << "\n";
+  o.precision(3);
+  o << std::fixed << "  row disagreement " << rms_row_disagreement_px << " px RMS, " << seconds * 1000 << " ms\n";
+  return o.str();
+}
+
+long RangeScan::point_count() const { return summary.triangulated; }
+
+RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const TriangulationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "triangulation options", why);
+  const cv::Size size = decoded.column.size();
+  if (size.width != g.camera.width() || size.height != g.camera.height())
+    throw Error(ErrorKind::inconsistent, "range_camera",
+                "is " + std::to_string(g.camera.width()) + "x" + std::to_string(g.camera.height()) +
+                    " in the rig but the frames are " + std::to_string(size.width) + "x" + std::to_string(size.height));
+  if (decoded.summary.projector_width != g.projector.width() || decoded.summary.projector_height != g.projector.height())
+    throw Error(ErrorKind::inconsistent, "range_projector",
+                "is " + std::to_string(g.projector.width()) + "x" + std::to_string(g.projector.height()) +
+                    " in the rig but the sequence codes " + std::to_string(decoded.summary.projector_width) + "x" +
+                    std::to_string(decoded.summary.projector_height));
+  const auto start = std::chrono::steady_clock::now();
+  TriangulationMethod method = options.method;
+  bool rows_decoded = false;
+  for (int y = 0; y < size.height && !rows_decoded; ++y)
+    for (int x = 0; x < size.width; ++x)
+      if (!std::isnan(decoded.row.at<float>(y, x))) {
+        rows_decoded = true;
+        break;
+      }
+  if (method == TriangulationMethod::automatic)
+    method = rows_decoded ? TriangulationMethod::ray_ray : TriangulationMethod::ray_plane;
+  if (method == TriangulationMethod::ray_ray && !rows_decoded)
+    throw Error(ErrorKind::inconsistent, "triangulation", "ray-ray needs decoded rows; the sequence has none");
+
+  const Rigid3d projector_from_camera = g.rig_from_projector.inverse() * g.rig_from_camera;
+  const Solver solver{g.projector, projector_from_camera.rotation.toRotationMatrix(), projector_from_camera.translation};
+  const Eigen::Matrix3d rig_R = g.rig_from_camera.rotation.toRotationMatrix();
+  const Eigen::Vector3d rig_t = g.rig_from_camera.translation;
+
+  RangeScan scan;
+  scan.xyz.create(size, CV_32FC3);
+  scan.depth.create(size, CV_32FC1);
+  scan.normal.create(size, CV_32FC3);
+  scan.confidence.create(size, CV_32FC1);
+  decoded.white.copyTo(scan.intensity);
+  std::atomic<long> n_decoded{0}, n_ok{0}, n_disagree{0}, n_depth{0}, n_none{0};
+  std::mutex sum_mutex;
+  double sum_row2 = 0;
+  const bool ray_ray = method == TriangulationMethod::ray_ray;
+
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
+    long l_dec = 0, l_ok = 0, l_dis = 0, l_dep = 0, l_none = 0;
+    double l_row2 = 0;
+    for (int y = range.start; y < range.end; ++y) {
+      const float* col = decoded.column.ptr<float>(y);
+      const float* row = decoded.row.ptr<float>(y);
+      const float* conf = decoded.confidence.ptr<float>(y);
+      cv::Vec3f* xyz = scan.xyz.ptr<cv::Vec3f>(y);
+      float* depth = scan.depth.ptr<float>(y);
+      float* out_conf = scan.confidence.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x) {
+        xyz[x] = cv::Vec3f(kNaN, kNaN, kNaN);
+        depth[x] = kNaN;
+        out_conf[x] = 0;
+        if (std::isnan(col[x])) continue;
+        ++l_dec;
+        const auto ray = g.camera.unproject({double(x), double(y)});
+        if (!ray) {
+          ++l_none;
+          continue;
+        }
+        const bool has_row = !std::isnan(row[x]);
+        // Without a row the initial projector ray goes through the principal row.
+        const double r0 = has_row ? row[x] : g.projector.cy();
+        auto t0 = solver.initial_depth(*ray, col[x], r0);
+        std::optional<double> t;
+        if (t0 && *t0 > 0) t = solver.solve(*ray, *t0, col[x], row[x], ray_ray && has_row);
+        if (!t) {
+          ++l_none;
+          continue;
+        }
+        const Eigen::Vector3d p_cam = *ray * *t;
+        if (p_cam.z() < options.min_depth_m || p_cam.z() > options.max_depth_m) {
+          ++l_dep;
+          continue;
+        }
+        if (has_row) {
+          const auto pix = solver.pixel_at(*ray, *t);
+          const double dr = pix->y() - row[x];
+          const double dc = pix->x() - col[x];
+          if (std::abs(dr) > options.max_row_disagreement_px || std::abs(dc) > options.max_row_disagreement_px) {
+            ++l_dis;
+            continue;
+          }
+          l_row2 += dr * dr;
+        }
+        const Eigen::Vector3d p_rig = rig_R * p_cam + rig_t;
+        xyz[x] = cv::Vec3f(float(p_rig.x()), float(p_rig.y()), float(p_rig.z()));
+        depth[x] = float(p_cam.z());
+        out_conf[x] = conf[x];
+        ++l_ok;
+      }
+    }
+    n_decoded += l_dec;
+    n_ok += l_ok;
+    n_disagree += l_dis;
+    n_depth += l_dep;
+    n_none += l_none;
+    std::lock_guard<std::mutex> lock(sum_mutex);
+    sum_row2 += l_row2;
+  });
+
+  // Normals from the organised neighbours, in the rig frame, facing the camera.
+  const Eigen::Vector3f camera_centre = rig_t.cast<float>();
+  const float gap = static_cast<float>(options.max_neighbour_gap);
+  auto at = [&](int x, int y) -> const cv::Vec3f* {
+    if (x < 0 || y < 0 || x >= size.width || y >= size.height) return nullptr;
+    const cv::Vec3f& p = scan.xyz.at<cv::Vec3f>(y, x);
+    return std::isnan(p[0]) ? nullptr : &p;
+  };
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        cv::Vec3f& n_out = scan.normal.at<cv::Vec3f>(y, x);
+        n_out = cv::Vec3f(kNaN, kNaN, kNaN);
+        const cv::Vec3f* c = at(x, y);
+        if (!c) continue;
+        const float limit = gap * scan.depth.at<float>(y, x);
+        auto near = [&](const cv::Vec3f* p) { return p && cv::norm(*p - *c) < limit * 2; };
+        // Central differences where both neighbours are on the surface, else one-sided.
+        auto diff = [&](const cv::Vec3f* a, const cv::Vec3f* b) -> std::optional<cv::Vec3f> {
+          const bool na = near(a), nb = near(b);
+          if (na && nb) return *b - *a;
+          if (nb) return *b - *c;
+          if (na) return *c - *a;
+          return std::nullopt;
+        };
+        const auto du = diff(at(x - 1, y), at(x + 1, y));
+        const auto dv = diff(at(x, y - 1), at(x, y + 1));
+        if (!du || !dv) continue;
+        Eigen::Vector3f n = Eigen::Vector3f((*du)[0], (*du)[1], (*du)[2]).cross(Eigen::Vector3f((*dv)[0], (*dv)[1], (*dv)[2]));
+        if (!(n.norm() > 0)) continue;
+        n.normalize();
+        const Eigen::Vector3f to_camera = camera_centre - Eigen::Vector3f((*c)[0], (*c)[1], (*c)[2]);
+        if (n.dot(to_camera) < 0) n = -n;
+        n_out = cv::Vec3f(n.x(), n.y(), n.z());
+      }
+  });
+
+  TriangulationSummary& s = scan.summary;
+  s.method = method;
+  s.decoded = n_decoded;
+  s.triangulated = n_ok;
+  s.rejected_disagreement = n_disagree;
+  s.rejected_depth = n_depth;
+  s.no_solution = n_none;
+  s.rms_row_disagreement_px = n_ok > 0 && rows_decoded ? std::sqrt(sum_row2 / double(n_ok)) : 0.0;
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return scan;
+}
+
+long write_ply(const RangeScan& scan, const std::filesystem::path& path) {
+  std::string body;
+  long n = 0;
+  for (int y = 0; y < scan.xyz.rows; ++y)
+    for (int x = 0; x < scan.xyz.cols; ++x) {
+      const cv::Vec3f& p = scan.xyz.at<cv::Vec3f>(y, x);
+      const cv::Vec3f& nn = scan.normal.at<cv::Vec3f>(y, x);
+      if (std::isnan(p[0]) || std::isnan(nn[0])) continue;
+      const float v[10] = {p[0], p[1], p[2], scan.intensity.at<float>(y, x), nn[0], nn[1], nn[2], nn[0], nn[1], nn[2]};
+      body.append(reinterpret_cast<const char*>(v), sizeof v);  // x86/ARM hosts are little-endian
+      ++n;
+    }
+  static_assert(std::endian::native == std::endian::little, "the PLY writer assumes a little-endian host");
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\ncomment facecap range scan, rig frame, metres\n"
+         << "element vertex " << n << "\n"
+         << "property float x\nproperty float y\nproperty float z\nproperty float intensity\n"
+         << "property float nx\nproperty float ny\nproperty float nz\n"
+         << "property float normal_x\nproperty float normal_y\nproperty float normal_z\nend_header\n";
+  write_file_atomic(path, header.str() + body);
+  return n;
+}
+
+void write_depth(const RangeScan& scan, const std::filesystem::path& path) { write_image(path, scan.depth); }
+
+}  // namespace facecap::structured_light
