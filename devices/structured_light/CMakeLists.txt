@@ -1,7 +1,9 @@
 # structured_light: pattern sequences, the raw scan folder, decoding, triangulation and range
 # scans of the projector + camera range finder (issue 5).
 add_library(facecap_structured_light STATIC
+  src/acquire.cpp
   src/decode.cpp
+  src/replay.cpp
   src/scan_frames.cpp
   src/sequence.cpp
   src/triangulate.cpp

@@ -15,3 +15,7 @@ facecap_test(structured_light_triangulate_test
   SOURCES triangulate_test.cpp
   DEPENDS facecap::structured_light facecap::structured_light_pcl ${PCL_IO_LIBRARIES}
   LABELS quick)
+facecap_test(structured_light_acquire_test
+  SOURCES acquire_test.cpp
+  DEPENDS facecap::structured_light opencv_imgproc
+  LABELS quick)
