@@ -19,3 +19,9 @@ facecap_test(structured_light_acquire_test
   SOURCES acquire_test.cpp
   DEPENDS facecap::structured_light opencv_imgproc
   LABELS quick)
+facecap_test(structured_light_scan_cli_test
+  SOURCES scan_cli_test.cpp
+  DEPENDS facecap::structured_light opencv_imgproc ${PCL_IO_LIBRARIES}
+  LABELS quick)
+target_include_directories(structured_light_scan_cli_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+add_dependencies(structured_light_scan_cli_test facecap)

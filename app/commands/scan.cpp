@@ -1,0 +1,128 @@
+// facecap scan --rangefinder URI --rig RIG.yaml --out DIR: one range scan. DIR receives the raw
+// frames as a raw scan folder (sequence.json + frames/, so replay://DIR scans it again), then
+// depth.tiff and points.ply.
+#include <memory>
+
+#include "../cli.h"
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+#include "facecap/core/rig.h"
+#include "facecap/structured_light/acquire.h"
+#include "facecap/structured_light/decode.h"
+#include "facecap/structured_light/replay.h"
+#include "facecap/structured_light/triangulate.h"
+
+namespace facecap::app {
+namespace {
+
+struct ScanArgs {
+  std::string rangefinder, rig, out, method = "auto";
+  int phase_steps = 8, phase_period = 16;
+  int timeout_ms = 3000, settle_ms = 0;
+  structured_light::DecodeOptions decode;
+  structured_light::TriangulationOptions triangulation;
+};
+
+}  // namespace
+
+void add_scan_command(CLI::App& root, Context& ctx) {
+  auto a = std::make_shared<ScanArgs>();
+  CLI::App* cmd = root.add_subcommand("scan", "one range scan: depth.tiff, points.ply and the raw frames");
+  cmd->footer(
+      "Writes DIR/sequence.json and DIR/frames/NNN.png (the raw scan folder: replay://DIR scans it again),\n"
+      "DIR/depth.tiff (z in the range camera's frame, metres, 32-bit float, NaN where none) and\n"
+      "DIR/points.ply (rig frame, binary PLY: x y z intensity nx ny nz normal_x normal_y normal_z).\n"
+      "The rig file must hold range_camera and range_projector. A replay uses its recorded sequence;\n"
+      "a live range finder gets Gray code for columns and rows, white, black and --phase-steps steps.");
+  cmd->add_option("--rangefinder", a->rangefinder, "range finder URI, e.g. replay://DIR or sim://rig")->required();
+  cmd->add_option("--rig", a->rig, "rig file with range_camera and range_projector")->required();
+  cmd->add_option("--out", a->out, "folder for the scan")->required();
+  cmd->add_option("--phase-steps", a->phase_steps, "phase-shift steps (0 for Gray code only; live devices)")
+      ->capture_default_str();
+  cmd->add_option("--phase-period", a->phase_period, "phase period in projector pixels (divides the width)")
+      ->capture_default_str();
+  cmd->add_option("--settle-ms", a->settle_ms, "extra wait after each pattern, on top of the projector's own")
+      ->capture_default_str();
+  cmd->add_option("--timeout-ms", a->timeout_ms, "longest wait for one frame")->capture_default_str();
+  cmd->add_option("--method", a->method, "triangulation: auto, ray-plane (columns) or ray-ray (columns and rows)")
+      ->check(CLI::IsMember({"auto", "ray-plane", "ray-ray"}))
+      ->capture_default_str();
+  cmd->add_option("--max-row-disagreement", a->triangulation.max_row_disagreement_px,
+                  "projector px by which the decoded row may miss the column's reprojection")
+      ->capture_default_str();
+  cmd->add_option("--min-white-black", a->decode.min_white_black, "decoding: white minus black below this is shadow")
+      ->capture_default_str();
+  cmd->add_option("--min-direct", a->decode.min_direct, "decoding: Moreno-Taubin minimum direct light")
+      ->capture_default_str();
+  cmd->callback([&ctx, a] {
+    ctx.action = [&ctx, a] {
+      namespace sl = structured_light;
+      std::string why;
+      if (!a->decode.IsValid(&why)) throw Error(ErrorKind::usage, "decoding thresholds", why);
+      a->triangulation.method = a->method == "ray-plane" ? sl::TriangulationMethod::ray_plane
+                                : a->method == "ray-ray" ? sl::TriangulationMethod::ray_ray
+                                                         : sl::TriangulationMethod::automatic;
+      if (!a->triangulation.IsValid(&why)) throw Error(ErrorKind::usage, "--max-row-disagreement", why);
+      sl::AcquisitionOptions acq;
+      acq.frame_timeout = std::chrono::milliseconds(a->timeout_ms);
+      acq.extra_settle = std::chrono::milliseconds(a->settle_ms);
+      if (!acq.IsValid(&why)) throw Error(ErrorKind::usage, "--timeout-ms / --settle-ms", why);
+
+      const Rig rig = read_rig_file(a->rig);
+      const sl::RangeGeometry geometry = sl::RangeGeometry::from_rig(rig);
+      auto devices = sl::open_scan_range_finder(a->rangefinder);
+      if (!devices.camera || !devices.projector)
+        throw Error(ErrorKind::device_not_found, a->rangefinder, "is not a camera + projector range finder");
+      const devices::DeviceUri uri = devices::parse_device_uri(a->rangefinder);
+      sl::PatternSequence sequence;
+      if (uri.backend == "replay" && sl::is_scan_folder(uri.id)) {
+        sequence = sl::read_sequence(std::filesystem::path(uri.id) / "sequence.json");
+      } else {
+        sl::SequenceOptions so;
+        so.width = devices.projector->info().width;
+        so.height = devices.projector->info().height;
+        so.phase_steps = a->phase_steps;
+        so.phase_period = a->phase_period;
+        if (!so.IsValid(&why)) throw Error(ErrorKind::usage, "--phase-steps / --phase-period", why);
+        sequence = sl::make_sequence(so);
+      }
+      const sl::ScanFrames frames = sl::acquire_sequence(*devices.camera, *devices.projector, sequence, acq);
+      const std::filesystem::path out(a->out);
+      ensure_directory(out);
+      std::error_code ec;
+      const bool rescanning_in_place = uri.backend == "replay" && std::filesystem::equivalent(out, uri.id, ec);
+      if (!rescanning_in_place)
+        sl::write_scan_frames(out, frames.sequence, frames.images);  // first: kept even if decoding fails
+      sl::Decoded decoded;
+      try {
+        decoded = sl::decode(frames.sequence, frames.images, a->decode);
+      } catch (const Error& e) {
+        throw Error(e.kind(), a->rangefinder, e.problem());
+      }
+      const sl::RangeScan scan = sl::triangulate(decoded, geometry, a->triangulation);
+      sl::write_depth(scan, out / "depth.tiff");
+      const long points = sl::write_ply(scan, out / "points.ply");
+      const auto& ds = decoded.summary;
+      const auto& ts = scan.summary;
+      ctx.report({{"rangefinder", a->rangefinder},
+                  {"out", a->out},
+                  {"frames", frames.sequence.size()},
+                  {"decoded_pixels", ds.decoded},
+                  {"shadowed_pixels", ds.shadowed},
+                  {"uncertain_pixels", ds.uncertain},
+                  {"phase_rejected_pixels", ds.phase_rejected},
+                  {"triangulated_points", ts.triangulated},
+                  {"ply_points", points},
+                  {"rejected_disagreement", ts.rejected_disagreement},
+                  {"rms_row_disagreement_px", ts.rms_row_disagreement_px},
+                  {"method", ts.method == sl::TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane"}},
+                 [&](std::ostream& o) {
+                   o << a->rangefinder << ": " << ds.FullReport() << ts.FullReport() << "wrote " << a->out
+                     << " (depth.tiff, points.ply with " << points << " points, raw frames)\n";
+                 });
+      return 0;
+    };
+  });
+}
+
+}  // namespace facecap::app
