@@ -9,6 +9,7 @@
 #include "facecap/core/error.h"
 #include "facecap/core/logging.h"
 #include "facecap/core/progress.h"
+#include "facecap/structured_light/projector_backends.h"
 
 namespace facecap::app {
 namespace {
@@ -48,6 +49,7 @@ int run(int argc, char** argv) {
   Context ctx;
   // Libraries must not talk on the terminal behind the error policy's back.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  structured_light::register_projector_backends();  // x11://, dlpc350://
 
   CLI::App root{"facecap: calibrate a face-capture rig, capture sessions, build and blend base-face models", "facecap"};
   root.require_subcommand(1);

@@ -3,16 +3,19 @@
 add_library(facecap_structured_light STATIC
   src/acquire.cpp
   src/decode.cpp
+  src/dlpc350.cpp
+  src/projector_backends.cpp
   src/replay.cpp
   src/scan_frames.cpp
   src/sequence.cpp
   src/triangulate.cpp
+  src/x11_projector.cpp
 )
 add_library(facecap::structured_light ALIAS facecap_structured_light)
 target_include_directories(facecap_structured_light PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(facecap_structured_light
   PUBLIC facecap::devices facecap::core opencv_core
-  PRIVATE opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE opencv_imgproc nlohmann_json::nlohmann_json PkgConfig::X11 PkgConfig::LIBUSB)
 target_compile_options(facecap_structured_light PRIVATE ${FACECAP_WARNINGS})
 set_target_properties(facecap_structured_light PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The decoder's pixel loops are written for the auto-vectoriser: -O3 lets it use its full cost model,
