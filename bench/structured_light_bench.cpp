@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <opencv2/core/utility.hpp>
@@ -23,18 +24,23 @@ const sl::ScanFrames& capture() {
   return scan;
 }
 
-// Touches every byte of every frame once (a vectorised sum), the least any decoder must do.
+// Touches every byte of every frame once, as fast as it can (8 bytes a load, OpenCV frames are
+// continuous): the least any decoder must do.
 void BM_ReadFramesOnce(benchmark::State& state) {
   const auto& frames = capture().images;
   for (auto _ : state) {
     std::uint64_t total = 0;
     for (const cv::Mat& f : frames) {
-      for (int y = 0; y < f.rows; ++y) {
-        const std::uint8_t* p = f.ptr<std::uint8_t>(y);
-        std::uint32_t row = 0;
-        for (int x = 0; x < f.cols; ++x) row += p[x];
-        total += row;
-      }
+      const std::size_t words = f.total() / 8;
+      const std::uint8_t* p = f.data;
+      std::uint64_t acc[4] = {0, 0, 0, 0};
+      for (std::size_t i = 0; i + 4 <= words; i += 4)
+        for (int k = 0; k < 4; ++k) {
+          std::uint64_t v;
+          std::memcpy(&v, p + (i + static_cast<std::size_t>(k)) * 8, 8);
+          acc[k] += v;
+        }
+      total += acc[0] ^ acc[1] ^ acc[2] ^ acc[3];
     }
     benchmark::DoNotOptimize(total);
   }

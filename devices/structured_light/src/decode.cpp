@@ -46,7 +46,7 @@ Direction direction_of(const PatternSequence& s, bool columns) {
 // GCC vectorises each loop.
 
 template <typename T, typename Acc>
-void max_min(const T* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int w) {
+[[gnu::always_inline]] inline void max_min(const T* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int w) {
   for (int x = 0; x < w; ++x) {
     const Acc v = p[x];
     hi[x] = std::max(hi[x], v);
@@ -58,7 +58,7 @@ void max_min(const T* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int 
 // rule. Light that is there in the black frame too (ambient) is neither direct nor global: it is
 // taken off before the separation and the thresholds sit on top of it.
 template <typename Acc>
-void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict wh, const Acc* __restrict amb,
+[[gnu::always_inline]] inline void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict wh, const Acc* __restrict amb,
               float b, Acc min_direct, Acc min_white_black, Acc* __restrict d, Acc* __restrict g,
               Acc* __restrict strong, Acc* __restrict lit, int w) {
   const float fd = 1.0f / (1.0f - b);
@@ -80,7 +80,7 @@ void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __r
 
 // One bit plane (pattern p, inverse q) by the rule of decode.h, shifted into `code`.
 template <typename T, typename Acc>
-void classify_plane(const T* __restrict p, const T* __restrict q, const Acc* __restrict d, const Acc* __restrict g,
+[[gnu::always_inline]] inline void classify_plane(const T* __restrict p, const T* __restrict q, const Acc* __restrict d, const Acc* __restrict g,
                     const Acc* __restrict strong, Acc* __restrict code, Acc* __restrict ok, Acc* __restrict margin,
                     int w) {
   for (int x = 0; x < w; ++x) {
@@ -101,7 +101,7 @@ void classify_plane(const T* __restrict p, const T* __restrict q, const Acc* __r
 // Gray to binary by prefix xor, range check, and the float map (NaN where not decoded).
 // `hi` holds the more significant planes, `lo` the last `lo_bits` ones.
 template <typename Acc>
-void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits, Acc* __restrict ok,
+[[gnu::always_inline]] inline void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits, Acc* __restrict ok,
                       Acc* __restrict beyond, int extent, float* __restrict dst, int w) {
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {
@@ -120,7 +120,7 @@ void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo
 // The row's outputs: mask, confidence (weakest bit over the direct light), white in 8-bit levels,
 // and NaN in both maps where either direction failed.
 template <typename Acc>
-void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d, const Acc* __restrict amb,
+[[gnu::always_inline]] inline void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d, const Acc* __restrict amb,
                 const Acc* __restrict wh, float to8, std::uint8_t* __restrict mask, float* __restrict conf,
                 float* __restrict white, float* __restrict col, float* __restrict row, int w) {
   const float nan = kNaN;
@@ -136,6 +136,86 @@ void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Ac
     col[x] = good ? col[x] : nan;
     row[x] = good ? row[x] : nan;
   }
+}
+
+// 8-bit frames are the common case: their kernels are compiled twice, for AVX2 (32 lanes) and the
+// SSE2 baseline, and the loader picks one for the CPU at hand (GCC target_clones, glibc ifunc).
+#define FACECAP_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+using u8 = std::uint8_t;
+FACECAP_SIMD_CLONES void k_max_min(const u8* __restrict p, u8* __restrict hi, u8* __restrict lo, int w) {
+  max_min<u8, u8>(p, hi, lo, w);
+}
+FACECAP_SIMD_CLONES void k_separate(const u8* __restrict hi, const u8* __restrict lo, const u8* __restrict wh,
+                                    const u8* __restrict amb, float b, u8 min_direct, u8 min_white_black,
+                                    u8* __restrict d, u8* __restrict g, u8* __restrict strong, u8* __restrict lit,
+                                    int w) {
+  separate<u8>(hi, lo, wh, amb, b, min_direct, min_white_black, d, g, strong, lit, w);
+}
+FACECAP_SIMD_CLONES void k_classify_plane(const u8* __restrict p, const u8* __restrict q, const u8* __restrict d,
+                                          const u8* __restrict g, const u8* __restrict strong, u8* __restrict code,
+                                          u8* __restrict ok, u8* __restrict margin, int w) {
+  classify_plane<u8, u8>(p, q, d, g, strong, code, ok, margin, w);
+}
+FACECAP_SIMD_CLONES void k_gray_to_position(const u8* __restrict hi, const u8* __restrict lo, int lo_bits,
+                                            u8* __restrict ok, u8* __restrict beyond, int extent,
+                                            float* __restrict dst, int w) {
+  gray_to_position<u8>(hi, lo, lo_bits, ok, beyond, extent, dst, w);
+}
+FACECAP_SIMD_CLONES void k_finish_row(const u8* __restrict ok, const u8* __restrict margin, const u8* __restrict d,
+                                      const u8* __restrict amb, const u8* __restrict wh, float to8,
+                                      std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
+                                      float* __restrict col, float* __restrict row, int w) {
+  finish_row<u8>(ok, margin, d, amb, wh, to8, mask, conf, white, col, row, w);
+}
+FACECAP_SIMD_CLONES void k_and(u8* __restrict a, const u8* __restrict b, int w) {
+  for (int x = 0; x < w; ++x) a[x] = static_cast<u8>(a[x] & b[x]);
+}
+FACECAP_SIMD_CLONES void k_count(const u8* __restrict a, const u8* __restrict b, const u8* __restrict c, int w,
+                                 int* na, int* nb, int* nc) {
+  int sa = 0, sb = 0, sc = 0;
+  for (int x = 0; x < w; ++x) {
+    sa += a[x];
+    sb += b[x];
+    sc += c[x];
+  }
+  *na = sa;
+  *nb = sb;
+  *nc = sc;
+}
+template <typename Acc>
+void k_and(Acc* a, const Acc* b, int w) {
+  for (int x = 0; x < w; ++x) a[x] = static_cast<Acc>(a[x] & b[x]);
+}
+template <typename Acc>
+void k_count(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc) {
+  *na = *nb = *nc = 0;
+  for (int x = 0; x < w; ++x) {
+    *na += a[x];
+    *nb += b[x];
+    *nc += c[x];
+  }
+}
+// Other depths: the templates as they are.
+template <typename T, typename Acc>
+void k_max_min(const T* p, Acc* hi, Acc* lo, int w) { max_min<T, Acc>(p, hi, lo, w); }
+template <typename Acc>
+void k_separate(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b, Acc md, Acc mwb, Acc* d, Acc* g,
+                Acc* strong, Acc* lit, int w) {
+  separate<Acc>(hi, lo, wh, amb, b, md, mwb, d, g, strong, lit, w);
+}
+template <typename T, typename Acc>
+void k_classify_plane(const T* p, const T* q, const Acc* d, const Acc* g, const Acc* strong, Acc* code, Acc* ok,
+                      Acc* margin, int w) {
+  classify_plane<T, Acc>(p, q, d, g, strong, code, ok, margin, w);
+}
+template <typename Acc>
+void k_gray_to_position(const Acc* hi, const Acc* lo, int lo_bits, Acc* ok, Acc* beyond, int extent, float* dst, int w) {
+  gray_to_position<Acc>(hi, lo, lo_bits, ok, beyond, extent, dst, w);
+}
+template <typename Acc>
+void k_finish_row(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
+                  std::uint8_t* mask, float* conf, float* white, float* col, float* row, int w) {
+  finish_row<Acc>(ok, margin, d, amb, wh, to8, mask, conf, white, col, row, w);
 }
 
 template <typename T, typename Acc>
@@ -170,13 +250,12 @@ class RowDecoder {
     const int w = w_;
     auto row_of = [&](int index) { return frames_[static_cast<std::size_t>(index)].template ptr<T>(y); };
     const Direction& first = cols_.present() ? cols_ : rows_;
+    // White and black straight from their frames (Acc is the frames' type), else built.
+    const Acc* wh = wh_.data();
+    const Acc* amb = amb_.data();
     if (white_index_ >= 0 && black_index_ >= 0) {
-      const T* wp = row_of(white_index_);
-      const T* bp = row_of(black_index_);
-      for (int x = 0; x < w; ++x) {
-        wh_[static_cast<std::size_t>(x)] = wp[x];
-        amb_[static_cast<std::size_t>(x)] = bp[x];
-      }
+      wh = row_of(white_index_);
+      amb = row_of(black_index_);
     } else {
       // No white and black frames: the brighter of the coarsest pair is white, and nothing is known
       // of the ambient light.
@@ -189,8 +268,8 @@ class RowDecoder {
     }
     std::fill(hi_.begin(), hi_.end(), Acc(0));
     std::fill(lo_.begin(), lo_.end(), std::numeric_limits<Acc>::max());
-    for (int index : hf_) max_min<T, Acc>(row_of(index), hi_.data(), lo_.data(), w);
-    separate<Acc>(hi_.data(), lo_.data(), wh_.data(), amb_.data(), b_, min_direct_, min_white_black_, d_.data(),
+    for (int index : hf_) k_max_min(row_of(index), hi_.data(), lo_.data(), w);
+    k_separate(hi_.data(), lo_.data(), wh, amb, b_, min_direct_, min_white_black_, d_.data(),
                   g_.data(), strong_.data(), lit_.data(), w);
 
     std::fill(margin_.begin(), margin_.end(), std::numeric_limits<Acc>::max());
@@ -211,23 +290,19 @@ class RowDecoder {
       constexpr int kLaneBits = 8 * sizeof(Acc);
       const int lo_bits = std::min(D.bits, kLaneBits);
       for (int k = 0; k < D.bits; ++k)
-        classify_plane<T, Acc>(row_of(D.pattern[static_cast<std::size_t>(k)]),
+        k_classify_plane(row_of(D.pattern[static_cast<std::size_t>(k)]),
                                row_of(D.inverse[static_cast<std::size_t>(k)]), d_.data(), g_.data(), strong_.data(),
                                (k < D.bits - lo_bits ? code_hi_ : code_lo_).data(), ok_.data(), margin_.data(), w);
-      gray_to_position<Acc>(code_hi_.data(), code_lo_.data(), lo_bits, ok_.data(), beyond_.data(), D.extent, dst, w);
+      k_gray_to_position(code_hi_.data(), code_lo_.data(), lo_bits, ok_.data(), beyond_.data(), D.extent, dst, w);
       if (!D.phase.empty()) refine_phase(D, row_of, dst);
-      for (int x = 0; x < w; ++x) ok_all_[static_cast<std::size_t>(x)] &= ok_[static_cast<std::size_t>(x)];
+      k_and(ok_all_.data(), ok_.data(), w);
     }
-    finish_row(ok_all_.data(), margin_.data(), d_.data(), amb_.data(), wh_.data(),
+    k_finish_row(ok_all_.data(), margin_.data(), d_.data(), amb, wh,
                static_cast<float>(1.0 / scale_), out_.mask.template ptr<std::uint8_t>(y),
                out_.confidence.template ptr<float>(y), out_.white.template ptr<float>(y), col_out, row_out, w);
-    long decoded = 0, shadowed = 0, beyond = 0;
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(x);
-      decoded += ok_all_[i];
-      shadowed += lit_[i] ^ 1;
-      beyond += beyond_[i];
-    }
+    int decoded = 0, lit = 0, beyond = 0;
+    k_count(ok_all_.data(), lit_.data(), beyond_.data(), w, &decoded, &lit, &beyond);
+    const int shadowed = w - lit;
     out_.summary.decoded += decoded;
     out_.summary.shadowed += shadowed;
     out_.summary.out_of_range += beyond;
