@@ -1,0 +1,94 @@
+#pragma once
+// What the virtual cameras look at, and how they render it.
+//
+// A Surface is one textured mesh placed in the rig frame (the subject's face at one instant, or a
+// calibration board). render_photo() is the still camera under the studio lights;
+// ProjectedScan is the range finder: its camera watching the projector's patterns on the
+// surface. Both run on OpenCV's thread pool and are pure functions of their inputs and seed.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "facecap/core/camera_model.h"
+#include "facecap/core/rigid3.h"
+#include "facecap/sim/lens.h"
+#include "facecap/sim/sensor.h"
+
+namespace facecap::sim {
+
+struct Surface {
+  std::vector<Eigen::Vector3f> positions;  // rig frame, metres
+  std::vector<Eigen::Vector3f> normals;    // rig frame, unit
+  std::vector<Eigen::Vector2f> uvs;
+  std::vector<Eigen::Vector3i> triangles;
+  cv::Mat albedo;  // CV_32FC3 linear BGR reflectance in [0, 1], addressed by uvs
+  bool skin = false;  // light scatters under the surface (subsurface_mm of ScanOptions)
+};
+
+struct OpticsOptions {
+  int supersample = 2;          // sub-pixels per pixel along each axis
+  double focus_distance_m = 0.7;
+  double aperture_m = 0.0015;   // entrance pupil diameter (f/8 at 12 mm)
+  double lens_blur_px = 0.35;   // the lens's own blur at best focus (Gaussian sigma, sensor px)
+  double background = 0.03;     // reflectance of the dark backdrop behind the subject
+  double backdrop_m = 1.6;      // its distance
+};
+
+struct PhotoOptions {
+  OpticsOptions optics;
+  SensorOptions sensor{10000, 3.0, 2.2, 8, true};
+  double exposure = 0.9;   // linear signal of a white Lambertian patch facing the key light
+  double ambient = 0.15;   // share of the light that comes from everywhere (room, bounce)
+  bool colour = true;      // BGR (photo) or grey
+};
+
+struct ScanOptions {
+  OpticsOptions optics;
+  SensorOptions sensor{8000, 4.0, 1.0, 8, true};
+  double projector_gamma = 2.2;    // pattern value -> light: (v / 255)^gamma
+  double projector_blur_px = 0.8;  // projector optics, sigma in projector pixels
+  double projector_gain = 0.85;    // linear signal of white light on a white patch at the focus distance
+  double ambient = 0.04;           // room light, as a share of white
+  double subsurface_mm = 1.0;      // sigma of the light's spread under skin
+};
+
+// The still camera's frame of `surface`. Returns CV_8UC3/CV_16UC3 (or C1 when !colour).
+cv::Mat render_photo(const LensView& camera, const Rigid3d& rig_from_camera, const Surface& surface,
+                     const PhotoOptions& options, std::uint64_t seed);
+
+// The linear irradiance image in pinhole space (before lens and sensor), with the surface's albedo
+// and the studio lights: what render_photo() sends through the lens. For tests and previews.
+cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_camera, const Surface& surface,
+                            const PhotoOptions& options, cv::Mat* depth_out);
+
+// The range camera watching patterns on a surface that holds still for the whole sequence. The
+// constructor does the geometry once (visibility, projector pixel and shadow of every camera
+// sub-pixel); frame() then costs a few passes over the pixels per pattern.
+class ProjectedScan {
+ public:
+  // Keeps no reference to its arguments.
+  ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
+                const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options);
+  // The camera frame while the projector shows `pattern` (CV_8UC1, projector size).
+  cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed) const;
+  // The true z-depth of every sensor pixel (CV_32F, metres, NaN where no surface): the depth.tiff
+  // a perfect scanner would give, sampled at pixel centres through the real lens.
+  const cv::Mat& true_depth() const { return true_depth_; }
+
+ private:
+  LensView camera_;  // shares the maps with the caller's view (cv::Mat reference counting)
+  ScanOptions options_;
+  int projector_width_ = 0, projector_height_ = 0;
+  cv::Mat albedo_;     // CV_32F grey reflectance (background included)
+  cv::Mat proj_x_, proj_y_;  // CV_32F projector pixel lighting each sub-pixel, -1000 when unlit
+  cv::Mat gain_;       // CV_32F cosine and distance falloff of the projector's light
+  cv::Mat skin_;       // CV_32F 1 on skin, 0 elsewhere
+  cv::Mat blur_weight_;  // CV_32F 0..1: how far from focus (mixes two blurred images)
+  double sigma_near_ = 0, sigma_far_ = 0;  // pinhole px
+  double subsurface_px_ = 0;
+  cv::Mat true_depth_;
+};
+
+}  // namespace facecap::sim

@@ -1,0 +1,283 @@
+#include "facecap/sim/scene.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "facecap/core/error.h"
+#include "facecap/sim/raster.h"
+
+namespace facecap::sim {
+namespace {
+
+constexpr float kNoPixel = -1000.f;
+
+std::vector<Eigen::Vector3f> to_frame(const Rigid3d& frame_from_rig, const std::vector<Eigen::Vector3f>& pts) {
+  const Eigen::Matrix3f r = frame_from_rig.rotation.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = frame_from_rig.translation.cast<float>();
+  std::vector<Eigen::Vector3f> out(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = r * pts[i] + t;
+  return out;
+}
+
+void check_surface(const Surface& s) {
+  if (s.positions.size() != s.normals.size() || s.positions.size() != s.uvs.size() || s.albedo.type() != CV_32FC3 ||
+      s.albedo.empty())
+    throw Error(ErrorKind::internal, "sim surface", "positions, normals, uvs and albedo disagree");
+}
+
+// Albedo (CV_32FC3) at every seen pinhole pixel, bilinear in the texture; `background` elsewhere.
+cv::Mat sample_albedo(const GBuffer& g, const Surface& s, double background) {
+  cv::Mat uv = interpolate(g, s.triangles, s.uvs);
+  cv::Mat map(uv.size(), CV_32FC2);
+  const float w = static_cast<float>(s.albedo.cols), h = static_cast<float>(s.albedo.rows);
+  for (int y = 0; y < uv.rows; ++y) {
+    const cv::Vec2f* in = uv.ptr<cv::Vec2f>(y);
+    cv::Vec2f* out = map.ptr<cv::Vec2f>(y);
+    const int* tri = g.triangle.ptr<int>(y);
+    for (int x = 0; x < uv.cols; ++x)
+      out[x] = tri[x] < 0 ? cv::Vec2f(kNoPixel, kNoPixel) : cv::Vec2f(in[x][0] * w - 0.5f, in[x][1] * h - 0.5f);
+  }
+  cv::Mat albedo;
+  cv::remap(s.albedo, albedo, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar::all(background));
+  return albedo;
+}
+
+// Depth-dependent defocus: the thin-lens blur circle at each pixel's depth, approximated by mixing
+// the image blurred at the nearest and the farthest blur of the frame.
+cv::Mat defocus(const cv::Mat& image, const cv::Mat& weight, double sigma_a, double sigma_b) {
+  cv::Mat a, b;
+  cv::GaussianBlur(image, a, cv::Size(), sigma_a, sigma_a, cv::BORDER_REPLICATE);
+  if (sigma_b - sigma_a < 0.05) return a;
+  cv::GaussianBlur(image, b, cv::Size(), sigma_b, sigma_b, cv::BORDER_REPLICATE);
+  cv::Mat out(image.size(), image.type());
+  const int ch = image.channels();
+  cv::parallel_for_(cv::Range(0, image.rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      const float* pa = a.ptr<float>(y);
+      const float* pb = b.ptr<float>(y);
+      const float* w = weight.ptr<float>(y);
+      float* o = out.ptr<float>(y);
+      for (int x = 0; x < image.cols; ++x)
+        for (int c = 0; c < ch; ++c) o[x * ch + c] = pa[x * ch + c] + w[x] * (pb[x * ch + c] - pa[x * ch + c]);
+    }
+  });
+  return out;
+}
+
+struct Blur {
+  cv::Mat weight;
+  double sigma_a = 0, sigma_b = 0;  // pinhole pixels
+};
+
+Blur blur_from_depth(const cv::Mat& depth, const LensView& view, const OpticsOptions& o) {
+  const double f = view.model.fx();
+  auto sigma = [&](double z) {
+    const double coc = o.aperture_m * f * std::abs(z - o.focus_distance_m) / (z * o.focus_distance_m);
+    return std::sqrt(o.lens_blur_px * o.lens_blur_px + (coc / 2.4) * (coc / 2.4)) * view.supersample;
+  };
+  Blur b;
+  b.weight.create(depth.size(), CV_32F);
+  double lo = 1e9, hi = 0;
+  cv::Mat s(depth.size(), CV_32F);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float z = depth.at<float>(y, x);
+      const double v = sigma(std::isfinite(z) ? z : o.backdrop_m);
+      s.at<float>(y, x) = static_cast<float>(v);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  b.sigma_a = lo, b.sigma_b = hi;
+  const double span = hi - lo > 1e-9 ? hi - lo : 1.0;
+  s.convertTo(b.weight, CV_32F, 1.0 / span, -lo / span);
+  return b;
+}
+
+bool check_options(const OpticsOptions& o, std::string* why) {
+  if (o.supersample < 1 || o.supersample > 8) *why = "supersample must be 1..8";
+  else if (!(o.focus_distance_m > 0.1) || !(o.aperture_m >= 0) || !(o.lens_blur_px >= 0)) *why = "bad optics";
+  else return true;
+  return false;
+}
+
+}  // namespace
+
+cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_camera, const Surface& surface,
+                            const PhotoOptions& o, cv::Mat* depth_out) {
+  check_surface(surface);
+  const Rigid3d camera_from_rig = rig_from_camera.inverse();
+  const GBuffer g = rasterize(to_frame(camera_from_rig, surface.positions), surface.triangles, camera.pinhole);
+  cv::Mat albedo = sample_albedo(g, surface, o.optics.background);
+  const cv::Mat normal = interpolate(g, surface.triangles, surface.normals);
+  const cv::Mat position = interpolate(g, surface.triangles, surface.positions);
+  // Studio lights in the rig frame: a key light above-left of the camera and a weaker fill to the
+  // right, both broad (no hard shadows), plus ambient.
+  const Eigen::Vector3f camera_centre = rig_from_camera.translation.cast<float>();
+  const Eigen::Vector3f key = Eigen::Vector3f(-0.45f, -0.55f, -1.0f).normalized();
+  const Eigen::Vector3f fill = Eigen::Vector3f(0.6f, -0.1f, -1.0f).normalized();
+  const float ambient = static_cast<float>(o.ambient), direct = 1.0f - ambient;
+  cv::Mat out(albedo.size(), CV_32FC3);
+  const float exposure = static_cast<float>(o.exposure);
+  cv::parallel_for_(cv::Range(0, albedo.rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      const int* tri = g.triangle.ptr<int>(y);
+      const cv::Vec3f* a = albedo.ptr<cv::Vec3f>(y);
+      const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
+      const cv::Vec3f* p = position.ptr<cv::Vec3f>(y);
+      cv::Vec3f* dst = out.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < albedo.cols; ++x) {
+        if (tri[x] < 0) {
+          dst[x] = a[x] * (exposure * ambient);
+          continue;
+        }
+        Eigen::Vector3f nn(n[x][0], n[x][1], n[x][2]);
+        nn.normalize();
+        const Eigen::Vector3f to_camera = camera_centre - Eigen::Vector3f(p[x][0], p[x][1], p[x][2]);
+        if (nn.dot(to_camera) < 0) nn = -nn;  // we see the side that faces us
+        const float e = ambient + direct * (0.7f * std::max(0.f, nn.dot(key)) + 0.45f * std::max(0.f, nn.dot(fill)));
+        dst[x] = a[x] * (exposure * e);
+      }
+    }
+  });
+  if (depth_out) *depth_out = g.depth;
+  return out;
+}
+
+cv::Mat render_photo(const LensView& camera, const Rigid3d& rig_from_camera, const Surface& surface,
+                     const PhotoOptions& o, std::uint64_t seed) {
+  std::string why;
+  if (!check_options(o.optics, &why) || !o.sensor.IsValid(&why)) throw Error(ErrorKind::usage, "sim photo", why);
+  cv::Mat depth;
+  cv::Mat radiance = shade_photo_pinhole(camera, rig_from_camera, surface, o, &depth);
+  const Blur blur = blur_from_depth(depth, camera, o.optics);
+  radiance = defocus(radiance, blur.weight, blur.sigma_a, blur.sigma_b);
+  cv::Mat sensor = through_lens(camera, radiance);
+  if (!o.colour) cv::cvtColor(sensor, sensor, cv::COLOR_BGR2GRAY);
+  return expose(sensor, o.sensor, seed);
+}
+
+ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
+                             const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options)
+    : camera_(camera), options_(options), projector_width_(projector.width()), projector_height_(projector.height()) {
+  std::string why;
+  if (!check_options(options.optics, &why) || !options.sensor.IsValid(&why))
+    throw Error(ErrorKind::usage, "sim scan", why);
+  check_surface(surface);
+  const Rigid3d camera_from_rig = rig_from_camera.inverse();
+  const Rigid3d projector_from_rig = rig_from_projector.inverse();
+  const GBuffer g = rasterize(to_frame(camera_from_rig, surface.positions), surface.triangles, camera.pinhole);
+  // The projector's shadow map: what it lights first along each of its rays, drawn through its
+  // ideal pinhole with a margin for the distortion.
+  Pinhole pp;
+  const int margin_x = projector.width() / 8, margin_y = projector.height() / 8;
+  pp.fx = projector.fx(), pp.fy = projector.fy();
+  pp.cx = projector.cx() + margin_x, pp.cy = projector.cy() + margin_y;
+  pp.width = projector.width() + 2 * margin_x, pp.height = projector.height() + 2 * margin_y;
+  const std::vector<Eigen::Vector3f> in_projector = to_frame(projector_from_rig, surface.positions);
+  const GBuffer shadow = rasterize(in_projector, surface.triangles, pp);
+
+  cv::Mat albedo3 = sample_albedo(g, surface, options.optics.background);
+  cv::Mat grey;
+  cv::cvtColor(albedo3, albedo_, cv::COLOR_BGR2GRAY);
+  const cv::Mat position = interpolate(g, surface.triangles, surface.positions);
+  const cv::Mat normal = interpolate(g, surface.triangles, surface.normals);
+  proj_x_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel));
+  proj_y_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel));
+  gain_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0));
+  skin_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0));
+  const Eigen::Matrix3d r = projector_from_rig.rotation.toRotationMatrix();
+  const Eigen::Vector3d t = projector_from_rig.translation;
+  const Eigen::Vector3d projector_centre = rig_from_projector.translation;
+  const Eigen::Vector3d camera_centre = rig_from_camera.translation;
+  const double focus = options.optics.focus_distance_m;
+  const bool skin = surface.skin;
+  cv::parallel_for_(cv::Range(0, g.depth.rows), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      const int* tri = g.triangle.ptr<int>(y);
+      const cv::Vec3f* p = position.ptr<cv::Vec3f>(y);
+      const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < g.depth.cols; ++x) {
+        if (tri[x] < 0) continue;
+        if (skin) skin_.at<float>(y, x) = 1.f;
+        const Eigen::Vector3d pr(p[x][0], p[x][1], p[x][2]);
+        const Eigen::Vector3d pj = r * pr + t;
+        Eigen::Vector2d pix;
+        if (!CameraModel::project(projector.params().data(), pj.data(), pix.data())) continue;
+        if (!projector.in_image(pix)) continue;
+        // Shadow test: the projector must see this point first along its ray.
+        const int sx = static_cast<int>(std::lround(pp.fx * pj.x() / pj.z() + pp.cx));
+        const int sy = static_cast<int>(std::lround(pp.fy * pj.y() / pj.z() + pp.cy));
+        if (sx < 0 || sy < 0 || sx >= pp.width || sy >= pp.height) continue;
+        const float first = shadow.depth.at<float>(sy, sx);
+        if (pj.z() > first + 0.0015 + 0.004 * first) continue;  // tolerance for the map's sampling
+        Eigen::Vector3d nn = Eigen::Vector3d(n[x][0], n[x][1], n[x][2]).normalized();
+        if (nn.dot(camera_centre - pr) < 0) nn = -nn;
+        const Eigen::Vector3d to_projector = projector_centre - pr;
+        const double dist = to_projector.norm();
+        const double cosine = nn.dot(to_projector) / dist;
+        if (cosine <= 0) continue;
+        proj_x_.at<float>(y, x) = static_cast<float>(pix.x());
+        proj_y_.at<float>(y, x) = static_cast<float>(pix.y());
+        gain_.at<float>(y, x) = static_cast<float>(cosine * (focus * focus) / (dist * dist));
+      }
+    }
+  });
+  const Blur blur = blur_from_depth(g.depth, camera, options.optics);
+  blur_weight_ = blur.weight;
+  sigma_near_ = blur.sigma_a, sigma_far_ = blur.sigma_b;
+  subsurface_px_ = options.subsurface_mm * 1e-3 * camera.pinhole.fx / focus;
+
+  // True depth at each sensor pixel centre, through the lens; NaN where the four pinhole pixels
+  // around it do not all see the surface (silhouette edges have no single depth).
+  const CameraModel& m = camera.model;
+  true_depth_ = cv::Mat(m.height(), m.width(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  cv::parallel_for_(cv::Range(0, m.height()), [&](const cv::Range& range) {
+    for (int v = range.start; v < range.end; ++v)
+      for (int u = 0; u < m.width(); ++u) {
+        const auto nrm = m.undistort({double(u), double(v)}, 1e-7);
+        if (!nrm) continue;
+        const cv::Point2d q = camera.pinhole_pixel(nrm->x(), nrm->y());
+        const int x0 = static_cast<int>(std::floor(q.x)), y0 = static_cast<int>(std::floor(q.y));
+        if (x0 < 0 || y0 < 0 || x0 + 1 >= g.depth.cols || y0 + 1 >= g.depth.rows) continue;
+        const float a = g.depth.at<float>(y0, x0), b = g.depth.at<float>(y0, x0 + 1);
+        const float c = g.depth.at<float>(y0 + 1, x0), d = g.depth.at<float>(y0 + 1, x0 + 1);
+        if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d)) continue;
+        const float fx = static_cast<float>(q.x - x0), fy = static_cast<float>(q.y - y0);
+        true_depth_.at<float>(v, u) = (a * (1 - fx) + b * fx) * (1 - fy) + (c * (1 - fx) + d * fx) * fy;
+      }
+  });
+}
+
+cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
+  if (pattern.type() != CV_8UC1 || pattern.cols != projector_width_ || pattern.rows != projector_height_)
+    throw Error(ErrorKind::usage, "sim projector",
+                "pattern must be 8-bit grey " + std::to_string(projector_width_) + "x" + std::to_string(projector_height_));
+  // Projector response and optics: the DMD's value -> light curve, then its lens blur.
+  cv::Mat lut(1, 256, CV_32F);
+  for (int i = 0; i < 256; ++i) lut.at<float>(i) = static_cast<float>(std::pow(i / 255.0, options_.projector_gamma));
+  cv::Mat light;
+  cv::Mat pattern_f;
+  pattern.convertTo(pattern_f, CV_32F);
+  light.create(pattern.size(), CV_32F);
+  for (int y = 0; y < pattern.rows; ++y)
+    for (int x = 0; x < pattern.cols; ++x) light.at<float>(y, x) = lut.at<float>(pattern.at<std::uint8_t>(y, x));
+  if (options_.projector_blur_px > 0)
+    cv::GaussianBlur(light, light, cv::Size(), options_.projector_blur_px, options_.projector_blur_px, cv::BORDER_CONSTANT);
+  cv::Mat lit;
+  cv::remap(light, lit, proj_x_, proj_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::Mat incident = options_.ambient + options_.projector_gain * gain_.mul(lit);
+  if (subsurface_px_ > 0.3) {
+    // Light entering skin leaves it a little way off: fine stripes lose contrast on a face.
+    cv::Mat spread;
+    cv::GaussianBlur(incident, spread, cv::Size(), subsurface_px_, subsurface_px_, cv::BORDER_REPLICATE);
+    incident = incident + skin_.mul(spread - incident);
+  }
+  cv::Mat radiance = albedo_.mul(incident);
+  radiance = defocus(radiance, blur_weight_, sigma_near_, sigma_far_);
+  return expose(through_lens(camera_, radiance), options_.sensor, seed);
+}
+
+}  // namespace facecap::sim

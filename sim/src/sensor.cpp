@@ -1,0 +1,57 @@
+#include "facecap/sim/sensor.h"
+
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+
+#include "facecap/core/error.h"
+
+namespace facecap::sim {
+
+bool SensorOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!(full_well_e >= 10 && full_well_e <= 1e7)) why = "full well must be 10..1e7 electrons";
+  else if (!(read_noise_e >= 0 && read_noise_e < full_well_e)) why = "read noise must be 0..full well";
+  else if (!(response_gamma >= 0.2 && response_gamma <= 5)) why = "response gamma must be 0.2..5";
+  else if (bit_depth != 8 && bit_depth != 16) why = "bit depth must be 8 or 16";
+  if (error) *error = why;
+  return why.empty();
+}
+
+std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+cv::Mat expose(const cv::Mat& linear, const SensorOptions& o, std::uint64_t seed) {
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "sensor options", why);
+  CV_Assert(linear.depth() == CV_32F);
+  const int channels = linear.channels();
+  cv::Mat normal(linear.size(), linear.type());
+  if (o.noise) {
+    cv::RNG rng(seed ? seed : 1);
+    rng.fill(normal, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(1));
+  }
+  const double max_value = o.bit_depth == 8 ? 255.0 : 65535.0;
+  cv::Mat out(linear.size(), CV_MAKETYPE(o.bit_depth == 8 ? CV_8U : CV_16U, channels));
+  const double inv_gamma = 1.0 / o.response_gamma;
+  cv::parallel_for_(cv::Range(0, linear.rows), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      const float* in = linear.ptr<float>(y);
+      const float* nz = normal.ptr<float>(y);
+      for (int i = 0; i < linear.cols * channels; ++i) {
+        double e = std::max(0.0, static_cast<double>(in[i])) * o.full_well_e;
+        if (o.noise) e += nz[i] * std::sqrt(e + o.read_noise_e * o.read_noise_e);
+        const double signal = std::clamp(e / o.full_well_e, 0.0, 1.0);
+        const double v = std::round(std::pow(signal, inv_gamma) * max_value);
+        if (o.bit_depth == 8) out.ptr<std::uint8_t>(y)[i] = static_cast<std::uint8_t>(v);
+        else out.ptr<std::uint16_t>(y)[i] = static_cast<std::uint16_t>(v);
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace facecap::sim

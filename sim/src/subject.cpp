@@ -1,0 +1,551 @@
+#include "facecap/sim/subject.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "facecap/blend/expressions.h"
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+#include "facecap/core/image_io.h"
+#include "facecap/sim/raster.h"
+
+namespace facecap::sim {
+namespace {
+
+// The reference view the landmarks and wrinkles were placed in: an ideal 1280x1024 camera with
+// f = 2400 px, the nose tip 0.75 m in front of it on its axis.
+constexpr double kRefFocal = 2400, kRefCx = 639.5, kRefCy = 511.5, kRefDistance = 0.75;
+constexpr double kMmPx = kRefFocal / (kRefDistance * 1000);  // pixels per millimetre at the face
+// Scan units to metres, and the tilt that turns the bust's upward gaze towards the camera (read
+// off renders: the scan's eye-corner distance becomes ~9.3 cm, a typical adult's).
+constexpr float kScanScale = 0.052f;
+constexpr float kTiltDeg = 12.f;
+
+// Anchors read off a frontal render in the reference view (iBUG index, pixel).
+struct Anchor {
+  int index;
+  double u, v;
+};
+constexpr Anchor kAnchors[] = {{36, 499, 397}, {39, 596, 397}, {42, 695, 397}, {45, 789, 397},
+                               {30, 643, 517}, {48, 573, 617}, {54, 726, 617}, {8, 648, 731}};
+
+std::vector<cv::Point2d> read_pts(const std::filesystem::path& path) {
+  std::istringstream in(read_file(path, 1 << 20));
+  std::string line;
+  std::vector<cv::Point2d> pts;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.find('{') != std::string::npos) { inside = true; continue; }
+    if (line.find('}') != std::string::npos) break;
+    if (!inside) continue;
+    std::istringstream ls(line);
+    double x, y;
+    if (ls >> x >> y) pts.emplace_back(x, y);
+  }
+  if (pts.size() != 68) throw Error(ErrorKind::malformed, path.string(), "expected 68 iBUG points");
+  return pts;
+}
+
+float smoothstep(float x) {
+  x = std::clamp(x, 0.f, 1.f);
+  return x * x * (3 - 2 * x);
+}
+
+Pinhole reference_pinhole() { return {kRefFocal, kRefFocal, kRefCx, kRefCy, 1280, 1024}; }
+
+}  // namespace
+
+struct Subject::Move {
+  std::vector<int> landmarks;  // centre: their mean rest position (+ offset)
+  Eigen::Vector3f offset_mm = Eigen::Vector3f::Zero();
+  float radius_mm = 10;
+  Eigen::Vector3f d_mm = Eigen::Vector3f::Zero();
+};
+
+namespace {
+
+using V3 = Eigen::Vector3f;
+
+struct WrinkleGroup {
+  std::string name;
+  float depth;  // 0..1
+};
+
+struct ExpressionDef {
+  std::vector<Subject::Move> moves;
+  double jaw_deg = 0;
+  double eye_openness = 1.0;
+  std::vector<WrinkleGroup> wrinkles;
+};
+
+// Mirror helper: the same move on both sides (x of the displacement and offset flipped).
+void both(std::vector<Subject::Move>& out, int right, int left, V3 d_mm, float r, V3 offset = V3::Zero()) {
+  out.push_back({{right}, offset, r, d_mm});
+  out.push_back({{left}, V3(-offset.x(), offset.y(), offset.z()), r, V3(-d_mm.x(), d_mm.y(), d_mm.z())});
+}
+
+// The expressions: displacements (mm, head frame: x right, y down, z into the head) centred on
+// landmarks, a jaw rotation, eye openness and the wrinkles each one shows. The magnitudes follow
+// what FACS describes for each action unit on an adult face.
+ExpressionDef definition(const std::string& name) {
+  ExpressionDef e;
+  auto& m = e.moves;
+  if (name == "neutral" || name == "viseme_sil") return e;
+  if (name == "nose_wrinkle") {  // AU9: nose sides and upper lip pulled up, brows down a little
+    both(m, 31, 35, V3(0, -2.5f, -0.8f), 9);
+    m.push_back({{27, 28}, V3::Zero(), 8, V3(0, 1.0f, 0.5f)});
+    m.push_back({{51}, V3::Zero(), 9, V3(0, -1.2f, 0)});
+    both(m, 21, 22, V3(0.5f, 1.5f, 0), 10);
+    e.eye_openness = 0.75;
+    e.wrinkles = {{"nose_bridge", 1.0f}, {"nasolabial", 0.5f}};
+  } else if (name == "brow_knit") {  // AU4: inner brows together and down
+    both(m, 21, 22, V3(2.5f, 2.0f, 0), 12);
+    both(m, 19, 24, V3(1.2f, 1.2f, 0), 12);
+    e.eye_openness = 0.85;
+    e.wrinkles = {{"glabella", 1.0f}};
+  } else if (name == "eyes_wide") {  // AU5: upper lids up
+    both(m, 37, 44, V3(0, -1.5f, -0.3f), 6);
+    both(m, 38, 43, V3(0, -1.5f, -0.3f), 6);
+    both(m, 19, 24, V3(0, -1.0f, 0), 14);
+    e.eye_openness = 1.35;
+    e.wrinkles = {{"forehead", 0.3f}};
+  } else if (name == "brow_raise") {  // AU1+2: whole brows up, forehead skin bunches
+    both(m, 18, 25, V3(0, -4.5f, 0), 14);
+    both(m, 20, 23, V3(0, -5.0f, 0), 14);
+    m.push_back({{21, 22}, V3(0, -20, 0), 25, V3(0, -2.0f, 0)});
+    e.eye_openness = 1.15;
+    e.wrinkles = {{"forehead", 1.0f}};
+  } else if (name == "mouth_open_wide") {  // AU27
+    e.jaw_deg = 17;
+    both(m, 48, 54, V3(0.8f, 0, 0), 8);
+    e.wrinkles = {{"nasolabial", 0.4f}};
+  } else if (name == "eyes_close") {  // AU43
+    e.eye_openness = 0;
+    e.wrinkles = {{"crows_feet", 0.7f}};
+  } else if (name == "cheek_raise") {  // AU6: cheeks up and out, lower lids up, eyes narrow
+    both(m, 2, 14, V3(0, -3.0f, -1.5f), 16, V3(8, -6, 0));
+    both(m, 40, 47, V3(0, -1.0f, 0), 6);
+    both(m, 41, 46, V3(0, -1.0f, 0), 6);
+    e.eye_openness = 0.55;
+    e.wrinkles = {{"crows_feet", 1.0f}, {"lower_lid", 0.6f}, {"nasolabial", 0.8f}};
+  } else if (name == "upper_lip_raise") {  // AU10
+    m.push_back({{50, 51, 52}, V3::Zero(), 9, V3(0, -3.0f, -0.5f)});
+    both(m, 31, 35, V3(0, -1.0f, 0), 8);
+    e.wrinkles = {{"nasolabial", 1.0f}};
+  } else if (name == "lower_lip_depress") {  // AU16
+    m.push_back({{56, 57, 58}, V3::Zero(), 9, V3(0, 3.0f, -1.0f)});
+    e.jaw_deg = 3;
+    e.wrinkles = {{"chin_dimple", 0.4f}};
+  } else if (name == "mouth_corner_depress") {  // AU15
+    both(m, 48, 54, V3(0, 3.5f, 0), 9);
+    m.push_back({{57}, V3(0, 8, 0), 10, V3(0, -1.0f, -0.8f)});
+    e.wrinkles = {{"chin_dimple", 1.0f}};
+  } else if (name == "mouth_stretch") {  // AU20
+    both(m, 48, 54, V3(-5.0f, 1.0f, 0.5f), 11);
+    e.wrinkles = {{"nasolabial", 0.5f}};
+  } else if (name.rfind("viseme_", 0) == 0) {
+    // Visemes: jaw opening, lip rounding (corners in, lips forward) and spreading (corners out).
+    struct Shape { double jaw, spread, protrude, lower_lip_up; };
+    static const std::map<std::string, Shape> shapes = {
+        {"viseme_PP", {0, 0, 1.0, 1.0}}, {"viseme_FF", {2, 0, 0, 2.5}},  {"viseme_TH", {4, 0.5, 0, 0}},
+        {"viseme_DD", {5, 1.0, 0, 0}},   {"viseme_kk", {6, 1.5, 0, 0}},  {"viseme_CH", {4, -3, 3, 0}},
+        {"viseme_SS", {2, 3, 0, 0}},     {"viseme_nn", {4, 0.5, 0, 0}},  {"viseme_RR", {5, -2, 2, 0}},
+        {"viseme_aa", {14, 1, 0, 0}},    {"viseme_E", {8, 4, 0, 0}},     {"viseme_ih", {6, 2.5, 0, 0}},
+        {"viseme_oh", {11, -5, 3, 0}},   {"viseme_ou", {6, -7, 5, 0}},   {"viseme_a", {13, 1, 0, 0}},
+        {"viseme_i", {5, 3.5, 0, 0}},    {"viseme_u", {5, -5, 3.5, 0}},  {"viseme_e", {8, 3, 0, 0}},
+        {"viseme_o", {10, -4.5, 3, 0}},  {"viseme_N", {1, 0, 0, 0.5}}};
+    const auto it = shapes.find(name);
+    if (it == shapes.end()) throw Error(ErrorKind::usage, name, "the virtual subject has no such viseme");
+    const Shape& s = it->second;
+    e.jaw_deg = s.jaw;
+    both(m, 48, 54, V3(static_cast<float>(-s.spread), 0, static_cast<float>(-0.4 * s.protrude)), 10);
+    m.push_back({{51, 57}, V3::Zero(), 11, V3(0, 0, static_cast<float>(-s.protrude))});
+    if (s.lower_lip_up > 0)
+      m.push_back({{57}, V3::Zero(), 8, V3(0, static_cast<float>(-s.lower_lip_up), static_cast<float>(0.5 * s.lower_lip_up))});
+  } else {
+    throw Error(ErrorKind::usage, name, "the virtual subject has no such expression");
+  }
+  return e;
+}
+
+}  // namespace
+
+Subject::Subject(const SubjectOptions& options) {
+  TriMesh scan = load_glb_mesh(options.scan_dir / "LeePerrySmith.glb");
+  // Scan frame (y up, face towards +z) to the head frame (y down, z into the head), metres,
+  // tilted so the face looks at the camera, origin at the nose tip (the most forward vertex).
+  const Eigen::Matrix3f tilt = Eigen::AngleAxisf(kTiltDeg * float(M_PI) / 180.f, V3::UnitX()).toRotationMatrix();
+  for (auto& p : scan.positions) p = tilt * V3(p.x(), -p.y(), -p.z()) * kScanScale;
+  int tip = 0;
+  for (std::size_t i = 0; i < scan.positions.size(); ++i)
+    if (scan.positions[i].z() < scan.positions[tip].z() && std::abs(scan.positions[i].x()) < 0.02f) tip = int(i);
+  const V3 origin = scan.positions[tip];
+  for (auto& p : scan.positions) p -= origin;
+  for (int i = 0; i < options.subdivisions; ++i) scan = scan.subdivided();
+  scan.compute_normals();
+  rest_ = scan;
+
+  // Landmarks: the annotation of a real face, fitted to the anchors, cast onto the mesh.
+  std::vector<Eigen::Vector3f> cam(rest_.positions.size());
+  for (std::size_t i = 0; i < cam.size(); ++i) cam[i] = rest_.positions[i] + V3(0, 0, float(kRefDistance));
+  const GBuffer g = rasterize(cam, rest_.triangles, reference_pinhole());
+  reference_triangle_ = g.triangle;
+  reference_bary_ = g.bary;
+  const auto pts = read_pts(options.landmark_template);
+  // Least-squares similarity (rotation, scale, shift) as complex numbers: dst = a * src + b.
+  std::complex<double> ms, md;
+  for (const Anchor& a : kAnchors) ms += std::complex<double>(pts[a.index].x, pts[a.index].y), md += std::complex<double>(a.u, a.v);
+  ms /= double(std::size(kAnchors)), md /= double(std::size(kAnchors));
+  std::complex<double> num;
+  double den = 0;
+  for (const Anchor& a : kAnchors) {
+    const std::complex<double> sc = std::complex<double>(pts[a.index].x, pts[a.index].y) - ms;
+    num += (std::complex<double>(a.u, a.v) - md) * std::conj(sc);
+    den += std::norm(sc);
+  }
+  const std::complex<double> scale_rot = num / den, shift = md - scale_rot * ms;
+  for (const auto& p : pts) {
+    const std::complex<double> q = scale_rot * std::complex<double>(p.x, p.y) + shift;
+    landmark_pixels_.emplace_back(q.real(), q.imag());
+    SurfacePoint hit = cast(landmark_pixels_.back());
+    // Contour points of a template face may fall off this head's silhouette: walk towards the
+    // nose tip until the ray meets the head.
+    const cv::Point2d towards = cv::Point2d(kAnchors[4].u, kAnchors[4].v) - landmark_pixels_.back();
+    for (int step = 1; hit.triangle < 0 && step < 200; ++step) {
+      const cv::Point2d near = landmark_pixels_.back() + towards * (step / cv::norm(towards));
+      hit = cast(near);
+      if (hit.triangle >= 0) landmark_pixels_.back() = near;
+    }
+    landmarks_.push_back(hit);
+    if (landmarks_.back().triangle < 0)
+      throw Error(ErrorKind::internal, "sim subject", "a landmark does not land on the head scan");
+  }
+
+  // Identity: this person has a wider, shorter face, a longer nose, a stronger chin and fuller
+  // cheeks than the scanned one, and a different complexion.
+  std::vector<Move> identity;
+  identity.push_back({{30}, V3::Zero(), 14, V3(0, 1.0f, -3.0f)});
+  identity.push_back({{8}, V3::Zero(), 22, V3(0, -2.5f, -3.5f)});
+  both(identity, 2, 14, V3(-4.0f, 0, -1.0f), 24);
+  both(identity, 40, 47, V3(0, 0, -1.5f), 18, V3(0, 12, 0));
+  identity.push_back({{19, 24}, V3(0, -25, 0), 35, V3(0, 2.0f, -1.0f)});
+  std::vector<V3> morphed = displaced(identity, 0, 1.0);
+  for (auto& p : morphed) p = V3(p.x() * 1.04f, p.y() * 0.97f, p.z());
+  rest_.positions = morphed;
+  rest_.compute_normals();
+
+  cv::Mat tex = read_image(options.scan_dir / "Map-COL.jpg");
+  if (tex.channels() != 3) throw Error(ErrorKind::malformed, (options.scan_dir / "Map-COL.jpg").string(), "not colour");
+  cv::resize(tex, tex, cv::Size(options.texture_size, options.texture_size), 0, 0, cv::INTER_AREA);
+  tex.convertTo(albedo_, CV_32FC3, 1.0 / 255);
+  cv::pow(albedo_, 2.2, albedo_);  // sRGB-encoded photograph to linear reflectance
+  cv::multiply(albedo_, cv::Scalar(0.88, 0.95, 1.06), albedo_);  // warmer, olive complexion
+}
+
+SurfacePoint Subject::cast(const cv::Point2d& px) const {
+  const int x = static_cast<int>(std::lround(px.x)), y = static_cast<int>(std::lround(px.y));
+  SurfacePoint s;
+  if (x < 0 || y < 0 || x >= reference_triangle_.cols || y >= reference_triangle_.rows) return s;
+  s.triangle = reference_triangle_.at<int>(y, x);
+  const cv::Vec3f b = reference_bary_.at<cv::Vec3f>(y, x);
+  s.bary = V3(b[0], b[1], b[2]);
+  return s;
+}
+
+Eigen::Vector3f Subject::rest_landmark(int i) const {
+  const SurfacePoint& s = landmarks_[i];
+  const auto& t = rest_.triangles[s.triangle];
+  return s.bary[0] * rest_.positions[t[0]] + s.bary[1] * rest_.positions[t[1]] + s.bary[2] * rest_.positions[t[2]];
+}
+
+Eigen::Vector3d Subject::point(const FaceState& f, const SurfacePoint& s) const {
+  const auto& t = rest_.triangles[s.triangle];
+  return (s.bary[0] * f.positions[t[0]] + s.bary[1] * f.positions[t[1]] + s.bary[2] * f.positions[t[2]]).cast<double>();
+}
+
+Eigen::Vector2f Subject::uv(const SurfacePoint& s) const {
+  const auto& t = rest_.triangles[s.triangle];
+  return s.bary[0] * rest_.uvs[t[0]] + s.bary[1] * rest_.uvs[t[1]] + s.bary[2] * rest_.uvs[t[2]];
+}
+
+std::vector<Eigen::Vector3f> Subject::displaced(const std::vector<Move>& moves, double jaw_deg, double strength) const {
+  std::vector<V3> out = rest_.positions;
+  for (const Move& mv : moves) {
+    V3 c = V3::Zero();
+    for (int i : mv.landmarks) c += rest_landmark(i);
+    c = c / float(mv.landmarks.size()) + mv.offset_mm * 1e-3f;
+    const float r = mv.radius_mm * 1e-3f;
+    const V3 d = mv.d_mm * 1e-3f * float(strength);
+    const float inv = 1.f / (2 * r * r);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const float q = (rest_.positions[i] - c).squaredNorm() * inv;
+      if (q < 9.f) out[i] += d * std::exp(-q);
+    }
+  }
+  if (jaw_deg != 0) {
+    // The jaw turns about the jaw joints (a line across the head ~8.5 cm behind the nose tip at
+    // its height); everything below the lip line moves with it, the neck under the chin partly.
+    const V3 upper = rest_landmark(62), lower = rest_landmark(66), chin = rest_landmark(8);
+    const float mouth_y = 0.5f * (upper.y() + lower.y());
+    const V3 pivot(0, 0, 0.085f);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const V3& p = rest_.positions[i];
+      const float line = mouth_y + 0.35f * std::abs(p.x());  // the lip line bends down to the cheeks
+      float w = smoothstep((p.y() - line) / 0.0015f + 0.5f);
+      w *= smoothstep((0.095f - p.z()) / 0.02f);
+      w *= 1.f - 0.7f * smoothstep((p.y() - chin.y()) / 0.02f);
+      w *= smoothstep((0.075f - std::abs(p.x())) / 0.02f);
+      if (w <= 0) continue;
+      const float a = static_cast<float>(jaw_deg * strength * M_PI / 180.0) * w;
+      const Eigen::Matrix3f r = Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix();
+      out[i] = pivot + r * (out[i] - pivot);
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> Subject::expressions() {
+  std::vector<std::string> out;
+  for (const auto& e : blend::base_faces()) out.emplace_back(e.name);
+  for (const auto& e : blend::visemes()) out.emplace_back(e.name);
+  return out;
+}
+
+namespace {
+
+// Polylines of a wrinkle group in reference-view pixels, from the landmarks' pixels.
+std::vector<std::pair<std::string, std::vector<cv::Point2d>>> wrinkle_lines(const std::string& group,
+                                                                            const std::vector<cv::Point2d>& L) {
+  std::vector<std::pair<std::string, std::vector<cv::Point2d>>> out;
+  const double mm = kMmPx;
+  auto arc = [&](cv::Point2d a, cv::Point2d b, double bulge_mm, int n = 24) {
+    std::vector<cv::Point2d> p;
+    const cv::Point2d d = b - a;
+    const cv::Point2d nrm(-d.y / cv::norm(d), d.x / cv::norm(d));
+    for (int i = 0; i <= n; ++i) {
+      const double t = double(i) / n;
+      p.push_back(a + d * t + nrm * (bulge_mm * mm * 4 * t * (1 - t)));
+    }
+    return p;
+  };
+  const double cx = 0.5 * (L[21].x + L[22].x);
+  if (group == "forehead") {
+    const double brow_y = 0.5 * (L[19].y + L[24].y);
+    for (double up : {11.0, 17.0, 23.0, 29.0})
+      out.push_back({"forehead", arc({L[18].x - 2 * mm, brow_y - up * mm + 3 * mm}, {L[25].x + 2 * mm, brow_y - up * mm + 3 * mm},
+                                     3.0, 40)});
+  } else if (group == "glabella") {
+    for (double side : {-1.0, 1.0})
+      out.push_back({side < 0 ? "glabella_right" : "glabella_left",
+                     arc({cx + side * 3.0 * mm, L[21].y - 1 * mm}, {cx + side * 4.5 * mm, L[21].y - 13 * mm}, 0.5 * side)});
+  } else if (group == "crows_feet") {
+    for (double side : {-1.0, 1.0}) {
+      const cv::Point2d corner = side < 0 ? L[36] : L[45];
+      for (double deg : {-28.0, 0.0, 26.0}) {
+        const double a = deg * M_PI / 180;
+        const cv::Point2d dir(side * std::cos(a), std::sin(a));
+        out.push_back({side < 0 ? "crows_feet_right" : "crows_feet_left",
+                       arc(corner + dir * (4 * mm), corner + dir * (12 * mm), 0.6)});
+      }
+    }
+  } else if (group == "lower_lid") {
+    out.push_back({"lower_lid_right", arc(L[41] + cv::Point2d(-2 * mm, 3.5 * mm), L[40] + cv::Point2d(2 * mm, 3.5 * mm), 1.0)});
+    out.push_back({"lower_lid_left", arc(L[47] + cv::Point2d(-2 * mm, 3.5 * mm), L[46] + cv::Point2d(2 * mm, 3.5 * mm), 1.0)});
+  } else if (group == "nasolabial") {
+    out.push_back({"nasolabial_right", arc(L[31] + cv::Point2d(-5 * mm, -2 * mm), L[48] + cv::Point2d(-4 * mm, 7 * mm), 2.5)});
+    out.push_back({"nasolabial_left", arc(L[35] + cv::Point2d(5 * mm, -2 * mm), L[54] + cv::Point2d(4 * mm, 7 * mm), -2.5)});
+  } else if (group == "nose_bridge") {
+    for (double down : {1.0, 3.5, 6.0})
+      out.push_back({"nose_bridge", arc({cx - 5.5 * mm, L[27].y + down * mm}, {cx + 5.5 * mm, L[27].y + down * mm}, 0.8)});
+    out.push_back({"nose_side_right", arc(L[28] + cv::Point2d(-3 * mm, 0), L[29] + cv::Point2d(-7 * mm, 2 * mm), 0.8)});
+    out.push_back({"nose_side_left", arc(L[28] + cv::Point2d(3 * mm, 0), L[29] + cv::Point2d(7 * mm, 2 * mm), -0.8)});
+  } else if (group == "chin_dimple") {
+    // The dimpled chin of AU15/AU17: small pits over the chin boss, as short closed loops.
+    const cv::Point2d centre = 0.45 * L[57] + 0.55 * L[8];
+    cv::RNG rng(17);
+    for (int j = -2; j <= 2; ++j)
+      for (int i = -3; i <= 3; ++i) {
+        if (std::abs(i) + std::abs(j) > 4) continue;
+        const cv::Point2d c = centre + cv::Point2d((i * 2.6 + rng.uniform(-0.6, 0.6)) * mm, (j * 2.4 + rng.uniform(-0.6, 0.6)) * mm);
+        std::vector<cv::Point2d> loop;
+        for (int k = 0; k <= 8; ++k)
+          loop.push_back(c + cv::Point2d(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4)) * (0.7 * mm));
+        out.push_back({"chin", loop});
+      }
+  }
+  return out;
+}
+
+}  // namespace
+
+FaceState Subject::face(const std::string& expression, double strength) const {
+  if (!blend::find_expression(expression) && expression.rfind("viseme_", 0) != 0)
+    throw Error(ErrorKind::usage, expression, "not a canonical expression name");
+  const ExpressionDef def = definition(expression);
+  FaceState f;
+  f.expression = expression;
+  f.eye_openness = 1.0 + (def.eye_openness - 1.0) * strength;
+  f.positions = displaced(def.moves, def.jaw_deg, strength);
+  f.albedo = albedo_.clone();
+  const int tw = albedo_.cols, th = albedo_.rows;
+  auto to_texel = [&](const SurfacePoint& s) {
+    const Eigen::Vector2f t = uv(s);
+    return cv::Point2f(t.x() * tw - 0.5f, t.y() * th - 0.5f);
+  };
+  // Densely sampled, cast polyline in texels (points that miss the head are dropped).
+  auto cast_line = [&](const std::vector<cv::Point2d>& px, std::vector<SurfacePoint>* anchors) {
+    std::vector<cv::Point> texels;
+    for (std::size_t i = 0; i + 1 < px.size(); ++i) {
+      const int n = std::max(1, int(cv::norm(px[i + 1] - px[i])));
+      for (int k = 0; k < n || (i + 2 == px.size() && k == n); ++k) {
+        const SurfacePoint s = cast(px[i] + (px[i + 1] - px[i]) * (double(k) / n));
+        if (s.triangle < 0) continue;
+        if (anchors && k == 0) anchors->push_back(s);
+        const cv::Point2f t = to_texel(s);
+        texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::polylines
+      }
+    }
+    return texels;
+  };
+
+  // Wrinkles: grooves drawn in texture space, darkening the albedo and pressing the skin in.
+  cv::Mat groove(th, tw, CV_32F, cv::Scalar(0));
+  for (const WrinkleGroup& group : def.wrinkles) {
+    const float depth = group.depth * static_cast<float>(strength);
+    for (const auto& [region, px] : wrinkle_lines(group.name, landmark_pixels_)) {
+      WrinklePolyline line{region, {}};
+      const auto texels = cast_line(px, &line.points);
+      if (texels.size() < 2) continue;
+      cv::Mat one(th, tw, CV_8U, cv::Scalar(0));
+      cv::polylines(one, std::vector<std::vector<cv::Point>>{texels}, false, cv::Scalar(255), 1, cv::LINE_AA, 4);
+      cv::Mat f1;
+      one.convertTo(f1, CV_32F, depth / 255.0);
+      groove = cv::max(groove, f1);
+      f.wrinkles.push_back(std::move(line));
+    }
+  }
+  if (!f.wrinkles.empty()) {
+    const double sigma = 1.1;  // texels: a groove ~1 mm wide on the face
+    cv::GaussianBlur(groove, groove, cv::Size(), sigma);
+    groove *= std::sqrt(2 * M_PI) * sigma;  // a blurred one-texel line peaks at the depth again
+    for (int y = 0; y < th; ++y)
+      for (int x = 0; x < tw; ++x) {
+        const float g = std::min(1.f, groove.at<float>(y, x));
+        if (g > 0) f.albedo.at<cv::Vec3f>(y, x) *= 1.f - 0.5f * g;
+      }
+    // Geometry: 0.45 mm deep at full depth, into the skin along the rest normal.
+    for (std::size_t i = 0; i < f.positions.size(); ++i) {
+      const Eigen::Vector2f t = rest_.uvs[i];
+      const float gx = t.x() * tw - 0.5f, gy = t.y() * th - 0.5f;
+      const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
+      if (x0 < 0 || y0 < 0 || x0 + 1 >= tw || y0 + 1 >= th) continue;
+      const float ax = gx - x0, ay = gy - y0;
+      const float g = (groove.at<float>(y0, x0) * (1 - ax) + groove.at<float>(y0, x0 + 1) * ax) * (1 - ay) +
+                      (groove.at<float>(y0 + 1, x0) * (1 - ax) + groove.at<float>(y0 + 1, x0 + 1) * ax) * ay;
+      if (g > 0) f.positions[i] -= rest_.normals[i] * (0.00045f * std::min(1.f, g));
+    }
+  }
+
+  // Mouth interior: the lip seam stretches when the jaw opens; dark where it opens.
+  if (def.jaw_deg * strength > 1.0) {
+    std::vector<cv::Point2d> seam = {landmark_pixels_[60], landmark_pixels_[61], landmark_pixels_[62],
+                                     landmark_pixels_[63], landmark_pixels_[64]};
+    const auto texels = cast_line(seam, nullptr);
+    cv::Mat dark(th, tw, CV_8U, cv::Scalar(0));
+    const int width = std::clamp(int(def.jaw_deg * strength / 3), 1, 6);
+    cv::polylines(dark, std::vector<std::vector<cv::Point>>{texels}, false, cv::Scalar(255), width, cv::LINE_AA, 4);
+    cv::GaussianBlur(dark, dark, cv::Size(), 1.0);
+    for (int y = 0; y < th; ++y)
+      for (int x = 0; x < tw; ++x) {
+        const float a = dark.at<std::uint8_t>(y, x) / 255.f;
+        if (a > 0) f.albedo.at<cv::Vec3f>(y, x) = f.albedo.at<cv::Vec3f>(y, x) * (1 - a) + cv::Vec3f(0.01f, 0.01f, 0.04f) * a;
+      }
+  }
+
+  // Eyes: the scan's eyes are closed; an open eye shows sclera, iris and pupil between the lids,
+  // the aperture scaled by openness about the line joining the corners.
+  if (f.eye_openness > 0.05) {
+    for (int side = 0; side < 2; ++side) {
+      const int o = side == 0 ? 36 : 42;  // corners o and o+3, upper o+1,o+2, lower o+4,o+5
+      const cv::Point2d a = landmark_pixels_[o], b = landmark_pixels_[o + 3];
+      const double k = std::min(f.eye_openness, 1.4) * 0.8;
+      auto squeeze = [&](const cv::Point2d& p) {
+        const cv::Point2d d = b - a;
+        const double t = ((p - a).dot(d)) / d.dot(d);
+        const cv::Point2d on = a + d * t;
+        return on + (p - on) * k;
+      };
+      std::vector<cv::Point2d> outline = {a, squeeze(landmark_pixels_[o + 1]), squeeze(landmark_pixels_[o + 2]), b,
+                                          squeeze(landmark_pixels_[o + 4]), squeeze(landmark_pixels_[o + 5]), a};
+      // Smooth the almond with a few points per side.
+      std::vector<cv::Point2d> dense;
+      for (std::size_t i = 0; i + 1 < outline.size(); ++i)
+        for (int s = 0; s < 6; ++s) dense.push_back(outline[i] + (outline[i + 1] - outline[i]) * (s / 6.0));
+      std::vector<cv::Point> texels;
+      for (const auto& p : dense) {
+        const SurfacePoint sp = cast(p);
+        if (sp.triangle < 0) continue;
+        const cv::Point2f t = to_texel(sp);
+        texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
+      }
+      if (texels.size() < 3) continue;
+      cv::Mat eye(th, tw, CV_8U, cv::Scalar(0)), iris(th, tw, CV_8U, cv::Scalar(0)), pupil(th, tw, CV_8U, cv::Scalar(0));
+      cv::fillPoly(eye, std::vector<std::vector<cv::Point>>{texels}, cv::Scalar(255), cv::LINE_AA, 4);
+      const cv::Point2d centre = 0.5 * (a + b) + cv::Point2d(0, 0.3 * kMmPx);
+      for (auto [mask, radius] : {std::pair{&iris, 5.8 * kMmPx}, std::pair{&pupil, 2.0 * kMmPx}}) {
+        std::vector<cv::Point> circle;
+        for (int s = 0; s < 32; ++s) {
+          const SurfacePoint sp = cast(centre + cv::Point2d(std::cos(s * M_PI / 16), std::sin(s * M_PI / 16)) * radius);
+          if (sp.triangle < 0) continue;
+          const cv::Point2f t = to_texel(sp);
+          circle.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
+        }
+        if (circle.size() > 3) cv::fillPoly(*mask, std::vector<std::vector<cv::Point>>{circle}, cv::Scalar(255), cv::LINE_AA, 4);
+      }
+      for (int y = 0; y < th; ++y)
+        for (int x = 0; x < tw; ++x) {
+          const float e = eye.at<std::uint8_t>(y, x) / 255.f;
+          if (e <= 0) continue;
+          const float ir = iris.at<std::uint8_t>(y, x) / 255.f, pu = pupil.at<std::uint8_t>(y, x) / 255.f;
+          cv::Vec3f c = cv::Vec3f(0.50f, 0.55f, 0.60f);                 // sclera
+          c = c * (1 - ir) + cv::Vec3f(0.035f, 0.07f, 0.09f) * ir;      // hazel iris
+          c = c * (1 - pu) + cv::Vec3f(0.005f, 0.005f, 0.005f) * pu;    // pupil
+          cv::Vec3f& dst = f.albedo.at<cv::Vec3f>(y, x);
+          dst = dst * (1 - e) + c * e;
+        }
+    }
+  }
+
+  TriMesh tmp;
+  tmp.positions = f.positions;
+  tmp.triangles = rest_.triangles;
+  tmp.compute_normals();
+  f.normals = std::move(tmp.normals);
+  return f;
+}
+
+Surface Subject::surface(const FaceState& f, const Rigid3d& rig_from_head) const {
+  Surface s;
+  const Eigen::Matrix3f r = rig_from_head.rotation.toRotationMatrix().cast<float>();
+  const V3 t = rig_from_head.translation.cast<float>();
+  s.positions.resize(f.positions.size());
+  s.normals.resize(f.normals.size());
+  for (std::size_t i = 0; i < f.positions.size(); ++i) {
+    s.positions[i] = r * f.positions[i] + t;
+    s.normals[i] = r * f.normals[i];
+  }
+  s.uvs = rest_.uvs;
+  s.triangles = rest_.triangles;
+  s.albedo = f.albedo;
+  s.skin = true;
+  return s;
+}
+
+Rigid3d default_head_pose(double distance_m) { return Rigid3d(Eigen::Quaterniond::Identity(), {0, 0, distance_m}); }
+
+}  // namespace facecap::sim
