@@ -1,6 +1,7 @@
 # The facecap executable: argument parsing and wiring only.
 add_library(facecap_cli STATIC
   cli.cpp
+  commands/board.cpp
   commands/demo.cpp
   commands/rig.cpp
 )

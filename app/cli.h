@@ -23,6 +23,7 @@ struct Context {
 // Each file under app/commands/ adds one subcommand (or a group) to the root.
 void add_rig_commands(CLI::App& root, Context& ctx);
 void add_demo_command(CLI::App& root, Context& ctx);
+void add_board_commands(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);

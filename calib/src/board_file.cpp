@@ -1,3 +1,4 @@
+#include <iterator>
 #include <opencv2/core.hpp>
 #include <sstream>
 
@@ -5,24 +6,53 @@
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/yaml_file.h"
+#include "internal/aruco_dictionary.h"
 
 namespace facecap::calib {
 namespace {
 
 constexpr std::uintmax_t kMaxBoardFileBytes = 1u << 20;
 
-bool is_aruco_dictionary(const std::string& name) {
-  static const char* kNames[] = {"DICT_4X4_50",   "DICT_4X4_100",  "DICT_4X4_250",  "DICT_4X4_1000", "DICT_5X5_50",
+const char* const kArucoNames[] = {"DICT_4X4_50",   "DICT_4X4_100",  "DICT_4X4_250",  "DICT_4X4_1000", "DICT_5X5_50",
                                  "DICT_5X5_100",  "DICT_5X5_250",  "DICT_5X5_1000", "DICT_6X6_50",   "DICT_6X6_100",
                                  "DICT_6X6_250",  "DICT_6X6_1000", "DICT_7X7_50",   "DICT_7X7_100",  "DICT_7X7_250",
                                  "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5", "DICT_APRILTAG_25h9",
                                  "DICT_APRILTAG_36h10", "DICT_APRILTAG_36h11"};
-  for (const char* n : kNames)
-    if (name == n) return true;
-  return false;
+// Codes per dictionary, in the order above (OpenCV's PREDEFINED_DICTIONARY_NAME order).
+const int kArucoSizes[] = {50, 100, 250, 1000, 50, 100, 250, 1000, 50, 100, 250, 1000,
+                           50, 100, 250, 1000, 1024, 30, 35, 2320, 587};
+
+int aruco_index(const std::string& name) {
+  for (int i = 0; i < static_cast<int>(std::size(kArucoNames)); ++i)
+    if (name == kArucoNames[i]) return i;
+  return -1;
+}
+
+bool is_aruco_dictionary(const std::string& name) { return aruco_index(name) >= 0; }
+
+int markers_on(const BoardSpec& spec) {
+  if (spec.type == BoardType::aprilgrid) return spec.tag_cols * spec.tag_rows;
+  if (spec.type == BoardType::chessboard) return 0;
+  return spec.squares_x * spec.squares_y / 2;  // white squares: (i + j) odd
 }
 
 }  // namespace
+
+namespace detail {
+
+cv::Ptr<cv::aruco::Dictionary> aruco_dictionary(const std::string& name) {
+  const int index = aruco_index(name);
+  if (index < 0) throw Error(ErrorKind::malformed, "dictionary", "'" + name + "' is not an OpenCV aruco dictionary");
+  return cv::aruco::getPredefinedDictionary(index);
+}
+
+int dictionary_size(const std::string& name) {
+  if (name == "tag36h11") return 587;
+  const int index = aruco_index(name);
+  return index < 0 ? 0 : kArucoSizes[index];
+}
+
+}  // namespace detail
 
 std::string_view to_string(BoardType type) noexcept {
   switch (type) {
@@ -41,6 +71,8 @@ std::string BoardSpec::validate() const {
     else if (!(tag_size > 0)) why << "tag_size must be positive (metres)";
     else if (!(tag_spacing > 0) || tag_spacing > 2) why << "tag_spacing (gap / tag_size) must be in (0, 2]";
     else if (dictionary != "tag36h11") why << "aprilgrid uses dictionary tag36h11";
+    else if (markers_on(*this) > detail::dictionary_size(dictionary))
+      why << "aprilgrid needs " << markers_on(*this) << " tags but tag36h11 has only 587";
     return why.str();
   }
   if (squares_x < 3 || squares_y < 3) {
@@ -54,6 +86,9 @@ std::string BoardSpec::validate() const {
       why << "charuco_apriltag uses dictionary tag36h11 (got '" << dictionary << "')";
     } else if (type == BoardType::charuco && !is_aruco_dictionary(dictionary)) {
       why << "dictionary '" << dictionary << "' is not an OpenCV aruco dictionary such as DICT_6X6_250";
+    } else if (markers_on(*this) > detail::dictionary_size(dictionary)) {
+      why << "the board needs " << markers_on(*this) << " markers but dictionary " << dictionary << " has only "
+          << detail::dictionary_size(dictionary);
     }
   }
   return why.str();

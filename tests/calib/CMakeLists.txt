@@ -1,4 +1,4 @@
 facecap_test(calib_test
-  SOURCES board_file_test.cpp
+  SOURCES board_file_test.cpp board_geometry_test.cpp
   DEPENDS facecap::calib
   LABELS quick)
