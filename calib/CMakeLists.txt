@@ -5,12 +5,16 @@ facecap_layer(calib
     src/board_geometry.cpp
     src/board_render.cpp
     src/tag_detector.cpp
+    src/board_detector.cpp
+    src/camera_calibration.cpp
   DEPENDS
     facecap::core
     facecap::devices
     opencv_core
     opencv_imgproc
     opencv_aruco
+    opencv_calib3d
+    Ceres::ceres
     PkgConfig::APRILTAG
   PRIVATE_DEPENDS
     PkgConfig::CAIRO

@@ -2,3 +2,7 @@ facecap_test(calib_test
   SOURCES board_file_test.cpp board_geometry_test.cpp
   DEPENDS facecap::calib
   LABELS quick)
+facecap_test(calib_real_data_test
+  SOURCES real_data_test.cpp
+  DEPENDS facecap::calib opencv_imgcodecs
+  LABELS quick)

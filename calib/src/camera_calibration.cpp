@@ -1,0 +1,360 @@
+#include "facecap/calib/camera_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <opencv2/calib3d.hpp>
+#include <sstream>
+
+#include "facecap/core/error.h"
+#include "internal/reprojection.h"
+
+namespace facecap::calib {
+namespace {
+
+using detail::PoseParams;
+
+// One corner in the solver: which view, where on the board, where in the image.
+struct Corner {
+  int view = 0;
+  int id = 0;
+  Eigen::Vector3d board;
+  Eigen::Vector2d pixel;
+};
+
+struct Solution {
+  CameraModel::Params intrinsics{};
+  std::vector<PoseParams> poses;  // camera_from_board per view
+  bool converged = false;
+  int iterations = 0;
+  double cost = 0;
+};
+
+// Solves intrinsics and poses over `corners` of the views marked in `use`, starting from `start`.
+Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use, const Solution& start,
+               const CameraCalibrationOptions& options, bool robust, CameraModel::Params* stddev) {
+  Solution s = start;
+  ceres::Problem problem;
+  problem.AddParameterBlock(s.intrinsics.data(), CameraModel::kNumParams);
+  detail::hold_fixed(&problem, s.intrinsics.data(), options.fixed);
+  int used = 0;
+  for (const Corner& c : corners) {
+    if (!use[static_cast<size_t>(c.view)]) continue;
+    problem.AddResidualBlock(detail::BoardPointReprojection::Create(c.board, c.pixel),
+                             robust ? new ceres::HuberLoss(options.huber_px) : nullptr, s.intrinsics.data(),
+                             s.poses[static_cast<size_t>(c.view)].data());
+    ++used;
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_SCHUR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-14;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  s.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
+  s.iterations = static_cast<int>(summary.iterations.size());
+  s.cost = summary.final_cost;
+  if (stddev) {
+    stddev->fill(0);
+    int free_params = 0;
+    for (int i = 0; i < CameraModel::kNumParams; ++i) free_params += options.fixed[static_cast<size_t>(i)] ? 0 : 1;
+    int views = 0;
+    for (bool u : use) views += u ? 1 : 0;
+    const int dof = 2 * used - free_params - 6 * views;
+    ceres::Covariance* cov = nullptr;
+    if (dof > 0 && !std::all_of(options.fixed.begin(), options.fixed.end(), [](bool f) { return f; }) &&
+        detail::covariance_blocks(&problem, {{s.intrinsics.data(), s.intrinsics.data()}}, &cov)) {
+      std::unique_ptr<ceres::Covariance> owner(cov);
+      // Ceres gives (J^T J)^-1; scale by the residual variance the fit itself shows.
+      const double sigma2 = 2 * summary.final_cost / dof;
+      std::array<double, CameraModel::kNumParams * CameraModel::kNumParams> c{};
+      cov->GetCovarianceBlock(s.intrinsics.data(), s.intrinsics.data(), c.data());
+      for (int i = 0; i < CameraModel::kNumParams; ++i)
+        (*stddev)[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * CameraModel::kNumParams + i)] * sigma2));
+    }
+  }
+  return s;
+}
+
+Eigen::Vector2d residual_of(const Corner& c, const Solution& s) {
+  detail::BoardPointReprojection f(c.board, c.pixel);
+  double r[2] = {1e9, 1e9};
+  f(s.intrinsics.data(), s.poses[static_cast<size_t>(c.view)].data(), r);
+  return Eigen::Vector2d(r[0], r[1]);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// OpenCV's closed-form start (Zhang), with the higher distortion terms held at zero so that a
+// few views cannot throw it far; Ceres then frees what the options leave free.
+bool initial_guess(const std::vector<Corner>& corners, int views, int width, int height,
+                   const CameraCalibrationOptions& options, Solution* out) {
+  std::vector<std::vector<cv::Point3f>> object(static_cast<size_t>(views));
+  std::vector<std::vector<cv::Point2f>> image(static_cast<size_t>(views));
+  for (const Corner& c : corners) {
+    object[static_cast<size_t>(c.view)].emplace_back(static_cast<float>(c.board.x()), static_cast<float>(c.board.y()),
+                                                     static_cast<float>(c.board.z()));
+    image[static_cast<size_t>(c.view)].emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
+  }
+  cv::Mat k, dist;
+  std::vector<cv::Mat> rvecs, tvecs;
+  int flags = cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K2;
+  if (options.fixed[CameraModel::kK1]) flags |= cv::CALIB_FIX_K1;
+  try {
+    cv::calibrateCamera(object, image, cv::Size(width, height), k, dist, rvecs, tvecs, flags);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  out->intrinsics = {k.at<double>(0, 0), k.at<double>(1, 1), k.at<double>(0, 2), k.at<double>(1, 2), 0, 0, 0, 0, 0};
+  out->intrinsics[CameraModel::kK1] = dist.at<double>(0);
+  out->poses.resize(static_cast<size_t>(views));
+  for (int v = 0; v < views; ++v) {
+    const cv::Mat& r = rvecs[static_cast<size_t>(v)];
+    const cv::Mat& t = tvecs[static_cast<size_t>(v)];
+    out->poses[static_cast<size_t>(v)] = {r.at<double>(0), r.at<double>(1), r.at<double>(2),
+                                          t.at<double>(0), t.at<double>(1), t.at<double>(2)};
+  }
+  return true;
+}
+
+// Projection difference of two models over a grid covering the image: the pixel where model b
+// puts the ray that model a sees at each grid pixel.
+void projection_difference(const CameraModel& a, const CameraModel& b, double* rms, double* max) {
+  double sum = 0;
+  int n = 0;
+  *max = 0;
+  for (int gy = 0; gy <= 12; ++gy) {
+    for (int gx = 0; gx <= 16; ++gx) {
+      const Eigen::Vector2d p((a.width() - 1) * gx / 16.0, (a.height() - 1) * gy / 12.0);
+      const auto ray = a.unproject(p);
+      if (!ray) continue;
+      const auto q = b.project(*ray);
+      if (!q) continue;
+      const double d = (*q - p).norm();
+      sum += d * d;
+      *max = std::max(*max, d);
+      ++n;
+    }
+  }
+  *rms = n ? std::sqrt(sum / n) : 0;
+}
+
+std::string fmt(double v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool CameraCalibrationOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!(huber_px > 0)) why = "huber_px must be positive";
+  else if (!(outlier_sigmas >= 2)) why = "outlier_sigmas must be at least 2";
+  else if (!(min_outlier_px > 0)) why = "min_outlier_px must be positive";
+  else if (min_corners_per_view < 4) why = "min_corners_per_view must be at least 4 (a homography)";
+  else if (min_views < 1) why = "min_views must be at least 1";
+  else if (max_iterations < 1) why = "max_iterations must be at least 1";
+  else if (fixed[CameraModel::kFx] != fixed[CameraModel::kFy]) why = "fix fx and fy together";
+  if (error) *error = why;
+  return why.empty();
+}
+
+CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vector<CalibrationView>& views, int width,
+                                          int height, const CameraCalibrationOptions& options) {
+  CameraCalibrationSummary out;
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "camera calibration options", why);
+  std::map<int, Eigen::Vector3d> board_points;
+  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+
+  // Views with enough corners, in input order.
+  std::vector<int> used_views;  // index into `views`
+  std::vector<Corner> corners;
+  for (size_t v = 0; v < views.size(); ++v) {
+    const BoardObservation& obs = views[v].observation;
+    if (obs.image_width != width || obs.image_height != height)
+      throw Error(ErrorKind::inconsistent, views[v].name,
+                  "image is " + std::to_string(obs.image_width) + "x" + std::to_string(obs.image_height) +
+                      " but the others are " + std::to_string(width) + "x" + std::to_string(height));
+    if (static_cast<int>(obs.size()) < options.min_corners_per_view) {
+      out.views_left_out.push_back(views[v].name);
+      continue;
+    }
+    const int index = static_cast<int>(used_views.size());
+    used_views.push_back(static_cast<int>(v));
+    for (size_t i = 0; i < obs.size(); ++i) {
+      const auto it = board_points.find(obs.ids[i]);
+      if (it == board_points.end()) continue;
+      corners.push_back({index, obs.ids[i], it->second, obs.pixels[i]});
+    }
+  }
+  const int nviews = static_cast<int>(used_views.size());
+  if (nviews < options.min_views) {
+    out.message = "the board was found in " + std::to_string(nviews) + " view(s); at least " +
+                  std::to_string(options.min_views) + " are needed";
+    return out;
+  }
+  Solution start;
+  if (!initial_guess(corners, nviews, width, height, options, &start)) {
+    out.message = "OpenCV's initial calibration failed (views too few or degenerate)";
+    return out;
+  }
+  const std::vector<bool> all(static_cast<size_t>(nviews), true);
+
+  // Stage 1: robust. Then reject outliers against the robust spread of the residuals.
+  Solution robust = solve(corners, all, start, options, true, nullptr);
+  std::vector<double> norms;
+  for (const Corner& c : corners) norms.push_back(residual_of(c, robust).norm());
+  // For 2-D Gaussian residuals the median of |r| is 1.1774 sigma (Rayleigh distribution).
+  const double sigma = median(norms) / 1.1774;
+  const double threshold = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
+  std::vector<Corner> inliers;
+  std::vector<int> view_outliers(static_cast<size_t>(nviews), 0);
+  for (size_t i = 0; i < corners.size(); ++i) {
+    if (norms[i] > threshold) {
+      out.outliers.push_back({views[static_cast<size_t>(used_views[static_cast<size_t>(corners[i].view)])].name,
+                              corners[i].id, norms[i]});
+      ++view_outliers[static_cast<size_t>(corners[i].view)];
+    } else {
+      inliers.push_back(corners[i]);
+    }
+  }
+
+  // Stage 2: plain least squares on the inliers, with the covariance.
+  CameraModel::Params stddev{};
+  Solution final_solution = solve(inliers, all, robust, options, false, &stddev);
+  out.model = CameraModel(width, height, final_solution.intrinsics);
+  out.stddev = stddev;
+  out.iterations = robust.iterations + final_solution.iterations;
+  out.corners = static_cast<int>(inliers.size());
+  out.usable = final_solution.converged && out.model.validate().empty();
+  if (!out.usable) out.message = final_solution.converged ? out.model.validate() : "the solver did not converge";
+
+  std::vector<double> sum2(static_cast<size_t>(nviews), 0);
+  std::vector<int> count(static_cast<size_t>(nviews), 0);
+  double total = 0;
+  for (const Corner& c : inliers) {
+    const Eigen::Vector2d r = residual_of(c, final_solution);
+    sum2[static_cast<size_t>(c.view)] += r.squaredNorm();
+    ++count[static_cast<size_t>(c.view)];
+    total += r.squaredNorm();
+    out.residuals.push_back({used_views[static_cast<size_t>(c.view)], c.pixel, -r});
+  }
+  out.rms_px = inliers.empty() ? 0 : std::sqrt(total / static_cast<double>(inliers.size()));
+  for (int v = 0; v < nviews; ++v) {
+    ViewReport r;
+    r.name = views[static_cast<size_t>(used_views[static_cast<size_t>(v)])].name;
+    r.corners = count[static_cast<size_t>(v)];
+    r.outliers = view_outliers[static_cast<size_t>(v)];
+    r.rms_px = r.corners ? std::sqrt(sum2[static_cast<size_t>(v)] / r.corners) : 0;
+    r.camera_from_board = detail::from_params(final_solution.poses[static_cast<size_t>(v)]);
+    out.views.push_back(r);
+  }
+
+  // Cross-validation on halves (even and odd views), each solved from the full solution.
+  if (options.cross_validate && nviews >= 2 * options.min_views) {
+    std::vector<bool> even(static_cast<size_t>(nviews)), odd(static_cast<size_t>(nviews));
+    for (int v = 0; v < nviews; ++v) (v % 2 == 0 ? even : odd)[static_cast<size_t>(v)] = true;
+    const Solution a = solve(inliers, even, final_solution, options, false, nullptr);
+    const Solution b = solve(inliers, odd, final_solution, options, false, nullptr);
+    const CameraModel ma(width, height, a.intrinsics), mb(width, height, b.intrinsics);
+    if (a.converged && b.converged && ma.validate().empty() && mb.validate().empty()) {
+      out.cross_validation.done = true;
+      out.cross_validation.half_a = a.intrinsics;
+      out.cross_validation.half_b = b.intrinsics;
+      projection_difference(ma, mb, &out.cross_validation.rms_difference_px, &out.cross_validation.max_difference_px);
+    }
+  }
+
+  // Leave-one-out: a view hurts when its residuals stand out or leaving it out moves the focal
+  // length by more than 3 sigma; it adds nothing when leaving it out barely loosens the intrinsics.
+  if (options.judge_views && out.usable && nviews > options.min_views && nviews <= options.max_views_to_judge) {
+    std::vector<double> rms;
+    for (const ViewReport& r : out.views) rms.push_back(r.rms_px);
+    const double median_rms = median(rms);
+    for (int v = 0; v < nviews; ++v) {
+      ViewReport& report = out.views[static_cast<size_t>(v)];
+      if (report.rms_px > 3 * median_rms && report.rms_px > 0.3) {
+        report.verdict = "hurts: residual RMS " + fmt(report.rms_px, 2) + " px is " +
+                         fmt(report.rms_px / median_rms, 1) + "x the median view's";
+        continue;
+      }
+      if (report.outliers * 5 > report.corners + report.outliers) {
+        report.verdict = "hurts: " + std::to_string(report.outliers) + " of its corners are outliers";
+        continue;
+      }
+      std::vector<bool> without = all;
+      without[static_cast<size_t>(v)] = false;
+      CameraModel::Params loo_std{};
+      const Solution loo = solve(inliers, without, final_solution, options, false, &loo_std);
+      if (!loo.converged) continue;
+      const double shift = std::abs(loo.intrinsics[CameraModel::kFx] - final_solution.intrinsics[CameraModel::kFx]);
+      if (loo_std[CameraModel::kFx] > 0 && shift > 3 * loo_std[CameraModel::kFx]) {
+        report.verdict = "hurts: without it fx moves " + fmt(shift, 2) + " px, " +
+                         fmt(shift / loo_std[CameraModel::kFx], 1) + " sigma";
+        continue;
+      }
+      bool adds = false;
+      for (int p : {CameraModel::kFx, CameraModel::kCx, CameraModel::kCy, CameraModel::kK1}) {
+        if (options.fixed[static_cast<size_t>(p)] || stddev[static_cast<size_t>(p)] <= 0) continue;
+        if (loo_std[static_cast<size_t>(p)] > 1.005 * stddev[static_cast<size_t>(p)]) adds = true;
+      }
+      if (!adds) report.verdict = "adds nothing: leaving it out loosens fx, cx, cy and k1 by under 0.5 %";
+    }
+  }
+  return out;
+}
+
+std::string CameraCalibrationSummary::BriefReport() const {
+  std::ostringstream s;
+  if (!usable) return "calibration failed: " + message;
+  s << "fx " << fmt(model.fx(), 2) << " +- " << fmt(stddev[0], 2) << ", fy " << fmt(model.fy(), 2) << " +- "
+    << fmt(stddev[1], 2) << ", cx " << fmt(model.cx(), 2) << " +- " << fmt(stddev[2], 2) << ", cy " << fmt(model.cy(), 2)
+    << " +- " << fmt(stddev[3], 2) << " px; RMS " << fmt(rms_px, 3) << " px over " << corners << " corners in "
+    << views.size() << " views";
+  return s.str();
+}
+
+std::string CameraCalibrationSummary::FullReport() const {
+  std::ostringstream s;
+  s << "Camera calibration: " << BriefReport() << "\n";
+  if (!usable) return s.str();
+  static const char* kNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+  s << "  image " << model.width() << "x" << model.height() << ", " << iterations << " solver iterations\n";
+  for (int i = 0; i < CameraModel::kNumParams; ++i)
+    s << "  " << std::setw(3) << kNames[i] << " " << std::setw(14) << fmt(model.params()[static_cast<size_t>(i)], 6)
+      << "  sigma " << fmt(stddev[static_cast<size_t>(i)], 6) << (stddev[static_cast<size_t>(i)] == 0 ? " (fixed)" : "")
+      << "\n";
+  s << "  views:\n";
+  for (const ViewReport& v : views)
+    s << "    " << v.name << ": " << v.corners << " corners, RMS " << fmt(v.rms_px, 3) << " px"
+      << (v.outliers ? ", " + std::to_string(v.outliers) + " outliers" : std::string())
+      << (v.verdict.empty() ? std::string() : " -- " + v.verdict) << "\n";
+  for (const std::string& name : views_left_out) s << "    " << name << ": left out (too few corners)\n";
+  if (!outliers.empty()) {
+    s << "  outlier corners rejected: " << outliers.size() << "\n";
+    for (size_t i = 0; i < std::min<size_t>(outliers.size(), 20); ++i)
+      s << "    " << outliers[i].view << " corner " << outliers[i].corner_id << ": " << fmt(outliers[i].residual_px, 2)
+        << " px\n";
+  }
+  if (cross_validation.done)
+    s << "  cross-validation (even vs odd views): projection differs by " << fmt(cross_validation.rms_difference_px, 3)
+      << " px RMS, " << fmt(cross_validation.max_difference_px, 3) << " px max over the image; fx "
+      << fmt(cross_validation.half_a[0], 2) << " vs " << fmt(cross_validation.half_b[0], 2) << "\n";
+  else
+    s << "  cross-validation: not done (needs two halves of enough views)\n";
+  return s.str();
+}
+
+}  // namespace facecap::calib

@@ -1,0 +1,121 @@
+#pragma once
+// Ceres pieces shared by the camera, projector and rig solvers (private to calib/).
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "facecap/core/camera_model.h"
+#include "facecap/core/rigid3.h"
+
+namespace facecap::calib::detail {
+
+// A pose as Ceres parameters: angle-axis rotation (3) then translation (3), device_from_board.
+using PoseParams = std::array<double, 6>;
+
+inline PoseParams to_params(const Rigid3d& t) {
+  const Eigen::AngleAxisd aa(t.rotation);
+  const Eigen::Vector3d r = aa.axis() * aa.angle();
+  return {r.x(), r.y(), r.z(), t.translation.x(), t.translation.y(), t.translation.z()};
+}
+
+inline Rigid3d from_params(const PoseParams& p) {
+  const Eigen::Vector3d r(p[0], p[1], p[2]);
+  const double angle = r.norm();
+  const Eigen::Quaterniond q =
+      angle < 1e-15 ? Eigen::Quaterniond::Identity() : Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
+  return Rigid3d(q, Eigen::Vector3d(p[3], p[4], p[5]));
+}
+
+// Pixel residual of one board point seen by a device at pose device_from_board.
+struct BoardPointReprojection {
+  BoardPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed)
+      : point(board_point), pixel(observed) {}
+
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* pose, T* residual) const {
+    const T p[3] = {T(point.x()), T(point.y()), T(point.z())};
+    T q[3];
+    ceres::AngleAxisRotatePoint(pose, p, q);
+    q[0] += pose[3];
+    q[1] += pose[4];
+    q[2] += pose[5];
+    T projected[2];
+    if (!CameraModel::project(intrinsics, q, projected)) return false;
+    residual[0] = projected[0] - T(pixel.x());
+    residual[1] = projected[1] - T(pixel.y());
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed) {
+    return new ceres::AutoDiffCostFunction<BoardPointReprojection, 2, CameraModel::kNumParams, 6>(
+        new BoardPointReprojection(board_point, observed));
+  }
+
+  Eigen::Vector3d point;
+  Eigen::Vector2d pixel;
+};
+
+// Same, for a device that sits at rig_from_device on a rig posed at rig_from_board (the joint
+// rig problem): device_from_board = inverse(rig_from_device) * rig_from_board.
+struct RigPointReprojection {
+  RigPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed)
+      : point(board_point), pixel(observed) {}
+
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* device_from_rig, const T* rig_from_board, T* residual) const {
+    const T p[3] = {T(point.x()), T(point.y()), T(point.z())};
+    T in_rig[3], in_device[3];
+    ceres::AngleAxisRotatePoint(rig_from_board, p, in_rig);
+    for (int i = 0; i < 3; ++i) in_rig[i] += rig_from_board[3 + i];
+    ceres::AngleAxisRotatePoint(device_from_rig, in_rig, in_device);
+    for (int i = 0; i < 3; ++i) in_device[i] += device_from_rig[3 + i];
+    T projected[2];
+    if (!CameraModel::project(intrinsics, in_device, projected)) return false;
+    residual[0] = projected[0] - T(pixel.x());
+    residual[1] = projected[1] - T(pixel.y());
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed) {
+    return new ceres::AutoDiffCostFunction<RigPointReprojection, 2, CameraModel::kNumParams, 6, 6>(
+        new RigPointReprojection(board_point, observed));
+  }
+
+  Eigen::Vector3d point;
+  Eigen::Vector2d pixel;
+};
+
+// Holds the parameters of `fixed` constant (SubsetManifold), or the whole block when all are.
+inline void hold_fixed(ceres::Problem* problem, double* intrinsics, const std::array<bool, CameraModel::kNumParams>& fixed) {
+  std::vector<int> constant;
+  for (int i = 0; i < CameraModel::kNumParams; ++i)
+    if (fixed[static_cast<size_t>(i)]) constant.push_back(i);
+  if (constant.size() == static_cast<size_t>(CameraModel::kNumParams)) problem->SetParameterBlockConstant(intrinsics);
+  else if (!constant.empty())
+    problem->SetManifold(intrinsics, new ceres::SubsetManifold(CameraModel::kNumParams, constant));
+}
+
+// Covariance blocks of a solved problem, or false when the Jacobian is rank deficient. Tries the
+// sparse QR first (fast) and the dense SVD second (handles near-deficiency).
+inline bool covariance_blocks(ceres::Problem* problem, const std::vector<std::pair<const double*, const double*>>& blocks,
+                              ceres::Covariance** out) {
+  for (auto algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
+    ceres::Covariance::Options options;
+    options.algorithm_type = algorithm;
+    options.null_space_rank = algorithm == ceres::DENSE_SVD ? -1 : 0;
+    options.min_reciprocal_condition_number = 1e-14;
+    auto* cov = new ceres::Covariance(options);
+    if (cov->Compute(blocks, problem)) {
+      *out = cov;
+      return true;
+    }
+    delete cov;
+  }
+  return false;
+}
+
+}  // namespace facecap::calib::detail
