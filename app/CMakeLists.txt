@@ -4,6 +4,7 @@ add_library(facecap_cli STATIC
   commands/board.cpp
   commands/demo.cpp
   commands/rig.cpp
+  commands/sim.cpp
 )
 target_link_libraries(facecap_cli PUBLIC
   facecap::core

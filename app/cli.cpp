@@ -9,6 +9,7 @@
 #include "facecap/core/error.h"
 #include "facecap/core/logging.h"
 #include "facecap/core/progress.h"
+#include "facecap/sim/backend.h"
 
 namespace facecap::app {
 namespace {
@@ -62,6 +63,10 @@ int run(int argc, char** argv) {
   add_rig_commands(root, ctx);
   add_demo_command(root, ctx);
   add_board_commands(root, ctx);
+  add_sim_commands(root, ctx);
+
+  // Backends are registered explicitly (devices/backend.h); sim://rig is always there.
+  sim::register_sim_backend();
 
   try {
     root.parse(argc, argv);

@@ -1,9 +1,14 @@
 # capture: capture plans, sessions on disk, takes, QA, the operator's flow.
-facecap_interface_layer(capture
+facecap_layer(capture
+  SOURCES
+    src/session.cpp
   DEPENDS
     facecap::core
     facecap::devices
     facecap::calib
     facecap::blend
     facecap::fusion
+  PRIVATE_DEPENDS
+    nlohmann_json::nlohmann_json
+    OpenSSL::Crypto
 )

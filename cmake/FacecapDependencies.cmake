@@ -38,3 +38,6 @@ endif()
 
 find_program(ARV_FAKE_GV_CAMERA arv-fake-gv-camera-0.8)
 find_program(XVFB_RUN xvfb-run)
+
+# capture/: SHA-256 checksums of session files (libssl-dev).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)

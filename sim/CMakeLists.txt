@@ -3,6 +3,7 @@
 # and no production code path links it; only the executable and the tests do.
 facecap_layer(sim
   SOURCES
+    src/backend.cpp
     src/lens.cpp
     src/mesh.cpp
     src/raster.cpp
@@ -10,6 +11,7 @@ facecap_layer(sim
     src/scene.cpp
     src/sensor.cpp
     src/subject.cpp
+    src/virtual_rig.cpp
   DEPENDS
     facecap::core
     facecap::devices
@@ -17,7 +19,11 @@ facecap_layer(sim
     facecap::blend
     facecap::fusion
     facecap::capture
+    facecap::structured_light
     opencv_imgproc
   PRIVATE_DEPENDS
     TinyGLTF::TinyGLTF
+    nlohmann_json::nlohmann_json
 )
+# Where the virtual subject's head scan and landmark template are read from by default.
+target_compile_definitions(facecap_sim PRIVATE FACECAP_SIM_SHARED_DATA="${FACECAP_SHARED_DATA}")

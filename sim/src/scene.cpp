@@ -46,14 +46,28 @@ cv::Mat sample_albedo(const GBuffer& g, const Surface& s, double background) {
   return albedo;
 }
 
+// Bilinear texture lookup at glTF uv (clamped at the border).
+inline cv::Vec3f texel(const cv::Mat& tex, float u, float v) {
+  const float x = std::clamp(u * tex.cols - 0.5f, 0.f, tex.cols - 1.001f);
+  const float y = std::clamp(v * tex.rows - 0.5f, 0.f, tex.rows - 1.001f);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float ax = x - x0, ay = y - y0;
+  const cv::Vec3f* r0 = tex.ptr<cv::Vec3f>(y0) + x0;
+  const cv::Vec3f* r1 = tex.ptr<cv::Vec3f>(y0 + 1) + x0;
+  return (r0[0] * (1 - ax) + r0[1] * ax) * (1 - ay) + (r1[0] * (1 - ax) + r1[1] * ax) * ay;
+}
+
 // Depth-dependent defocus: the thin-lens blur circle at each pixel's depth, approximated by mixing
 // the image blurred at the nearest and the farthest blur of the frame.
-cv::Mat defocus(const cv::Mat& image, const cv::Mat& weight, double sigma_a, double sigma_b) {
-  cv::Mat a, b;
+void defocus_into(const cv::Mat& image, const cv::Mat& weight, double sigma_a, double sigma_b, cv::Mat& a, cv::Mat& b,
+                  cv::Mat& out) {
   cv::GaussianBlur(image, a, cv::Size(), sigma_a, sigma_a, cv::BORDER_REPLICATE);
-  if (sigma_b - sigma_a < 0.05) return a;
+  if (sigma_b - sigma_a < 0.05) {
+    a.copyTo(out);
+    return;
+  }
   cv::GaussianBlur(image, b, cv::Size(), sigma_b, sigma_b, cv::BORDER_REPLICATE);
-  cv::Mat out(image.size(), image.type());
+  out.create(image.size(), image.type());
   const int ch = image.channels();
   cv::parallel_for_(cv::Range(0, image.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
@@ -65,6 +79,11 @@ cv::Mat defocus(const cv::Mat& image, const cv::Mat& weight, double sigma_a, dou
         for (int c = 0; c < ch; ++c) o[x * ch + c] = pa[x * ch + c] + w[x] * (pb[x * ch + c] - pa[x * ch + c]);
     }
   });
+}
+
+cv::Mat defocus(const cv::Mat& image, const cv::Mat& weight, double sigma_a, double sigma_b) {
+  cv::Mat a, b, out;
+  defocus_into(image, weight, sigma_a, sigma_b, a, b, out);
   return out;
 }
 
@@ -110,35 +129,34 @@ cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_came
   check_surface(surface);
   const Rigid3d camera_from_rig = rig_from_camera.inverse();
   const GBuffer g = rasterize(to_frame(camera_from_rig, surface.positions), surface.triangles, camera.pinhole);
-  cv::Mat albedo = sample_albedo(g, surface, o.optics.background);
-  const cv::Mat normal = interpolate(g, surface.triangles, surface.normals);
-  const cv::Mat position = interpolate(g, surface.triangles, surface.positions);
   // Studio lights in the rig frame: a key light above-left of the camera and a weaker fill to the
   // right, both broad (no hard shadows), plus ambient.
   const Eigen::Vector3f camera_centre = rig_from_camera.translation.cast<float>();
   const Eigen::Vector3f key = Eigen::Vector3f(-0.45f, -0.55f, -1.0f).normalized();
   const Eigen::Vector3f fill = Eigen::Vector3f(0.6f, -0.1f, -1.0f).normalized();
   const float ambient = static_cast<float>(o.ambient), direct = 1.0f - ambient;
-  cv::Mat out(albedo.size(), CV_32FC3);
+  cv::Mat out(g.depth.size(), CV_32FC3);
   const float exposure = static_cast<float>(o.exposure);
-  cv::parallel_for_(cv::Range(0, albedo.rows), [&](const cv::Range& r) {
+  const cv::Vec3f background = cv::Vec3f::all(static_cast<float>(o.optics.background * o.exposure * o.ambient));
+  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const int* tri = g.triangle.ptr<int>(y);
-      const cv::Vec3f* a = albedo.ptr<cv::Vec3f>(y);
-      const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
-      const cv::Vec3f* p = position.ptr<cv::Vec3f>(y);
+      const cv::Vec3f* bary = g.bary.ptr<cv::Vec3f>(y);
       cv::Vec3f* dst = out.ptr<cv::Vec3f>(y);
-      for (int x = 0; x < albedo.cols; ++x) {
+      for (int x = 0; x < out.cols; ++x) {
         if (tri[x] < 0) {
-          dst[x] = a[x] * (exposure * ambient);
+          dst[x] = background;
           continue;
         }
-        Eigen::Vector3f nn(n[x][0], n[x][1], n[x][2]);
+        const Eigen::Vector3i& t = surface.triangles[tri[x]];
+        const float b0 = bary[x][0], b1 = bary[x][1], b2 = bary[x][2];
+        const Eigen::Vector2f uv = b0 * surface.uvs[t[0]] + b1 * surface.uvs[t[1]] + b2 * surface.uvs[t[2]];
+        Eigen::Vector3f nn = b0 * surface.normals[t[0]] + b1 * surface.normals[t[1]] + b2 * surface.normals[t[2]];
+        const Eigen::Vector3f p = b0 * surface.positions[t[0]] + b1 * surface.positions[t[1]] + b2 * surface.positions[t[2]];
         nn.normalize();
-        const Eigen::Vector3f to_camera = camera_centre - Eigen::Vector3f(p[x][0], p[x][1], p[x][2]);
-        if (nn.dot(to_camera) < 0) nn = -nn;  // we see the side that faces us
+        if (nn.dot(camera_centre - p) < 0) nn = -nn;  // we see the side that faces us
         const float e = ambient + direct * (0.7f * std::max(0.f, nn.dot(key)) + 0.45f * std::max(0.f, nn.dot(fill)));
-        dst[x] = a[x] * (exposure * e);
+        dst[x] = texel(surface.albedo, uv.x(), uv.y()) * (exposure * e);
       }
     }
   });
@@ -266,18 +284,42 @@ cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
     for (int x = 0; x < pattern.cols; ++x) light.at<float>(y, x) = lut.at<float>(pattern.at<std::uint8_t>(y, x));
   if (options_.projector_blur_px > 0)
     cv::GaussianBlur(light, light, cv::Size(), options_.projector_blur_px, options_.projector_blur_px, cv::BORDER_CONSTANT);
-  cv::Mat lit;
-  cv::remap(light, lit, proj_x_, proj_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::Mat incident = options_.ambient + options_.projector_gain * gain_.mul(lit);
-  if (subsurface_px_ > 0.3) {
+  // Scratch images are kept between frames: the frames of a scan are all the same size, and
+  // reusing the memory keeps the per-frame cost in the pixel passes rather than in page faults.
+  Scratch& s = scratch_;
+  cv::remap(light, s.lit, proj_x_, proj_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const float ambient = static_cast<float>(options_.ambient), gain = static_cast<float>(options_.projector_gain);
+  cv::parallel_for_(cv::Range(0, s.lit.rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      float* l = s.lit.ptr<float>(y);
+      const float* g = gain_.ptr<float>(y);
+      for (int x = 0; x < s.lit.cols; ++x) l[x] = ambient + gain * g[x] * l[x];
+    }
+  });
+  const bool spread = subsurface_px_ > 0.3;
+  if (spread) {
     // Light entering skin leaves it a little way off: fine stripes lose contrast on a face.
-    cv::Mat spread;
-    cv::GaussianBlur(incident, spread, cv::Size(), subsurface_px_, subsurface_px_, cv::BORDER_REPLICATE);
-    incident = incident + skin_.mul(spread - incident);
+    cv::GaussianBlur(s.lit, s.spread, cv::Size(), subsurface_px_, subsurface_px_, cv::BORDER_REPLICATE);
   }
-  cv::Mat radiance = albedo_.mul(incident);
-  radiance = defocus(radiance, blur_weight_, sigma_near_, sigma_far_);
-  return expose(through_lens(camera_, radiance), options_.sensor, seed);
+  cv::parallel_for_(cv::Range(0, s.lit.rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      float* l = s.lit.ptr<float>(y);
+      const float* sp = spread ? s.spread.ptr<float>(y) : nullptr;
+      const float* k = skin_.ptr<float>(y);
+      const float* a = albedo_.ptr<float>(y);
+      for (int x = 0; x < s.lit.cols; ++x) {
+        const float e = sp ? l[x] + k[x] * (sp[x] - l[x]) : l[x];
+        l[x] = a[x] * e;
+      }
+    }
+  });
+  defocus_into(s.lit, blur_weight_, sigma_near_, sigma_far_, s.a, s.b, s.radiance);
+  cv::remap(s.radiance, s.fine, camera_.map_x, camera_.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  if (camera_.supersample > 1)
+    cv::resize(s.fine, s.sensor, cv::Size(camera_.model.width(), camera_.model.height()), 0, 0, cv::INTER_AREA);
+  else
+    s.fine.copyTo(s.sensor);
+  return expose(s.sensor, options_.sensor, seed);
 }
 
 }  // namespace facecap::sim

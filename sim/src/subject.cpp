@@ -186,7 +186,11 @@ Subject::Subject(const SubjectOptions& options) {
     if (scan.positions[i].z() < scan.positions[tip].z() && std::abs(scan.positions[i].x()) < 0.02f) tip = int(i);
   const V3 origin = scan.positions[tip];
   for (auto& p : scan.positions) p -= origin;
-  for (int i = 0; i < options.subdivisions; ++i) scan = scan.subdivided();
+  for (int i = 0; i < options.subdivisions; ++i) {
+    coarse_triangles_ = scan.triangles;
+    scan = scan.subdivided();
+  }
+  if (options.subdivisions == 0) coarse_triangles_ = scan.triangles;
   scan.compute_normals();
   rest_ = scan;
 
@@ -417,17 +421,20 @@ FaceState Subject::face(const std::string& expression, double strength) const {
   cv::Mat groove(th, tw, CV_32F, cv::Scalar(0));
   for (const WrinkleGroup& group : def.wrinkles) {
     const float depth = group.depth * static_cast<float>(strength);
+    std::vector<std::vector<cv::Point>> lines;
     for (const auto& [region, px] : wrinkle_lines(group.name, landmark_pixels_)) {
       WrinklePolyline line{region, {}};
-      const auto texels = cast_line(px, &line.points);
+      auto texels = cast_line(px, &line.points);
       if (texels.size() < 2) continue;
-      cv::Mat one(th, tw, CV_8U, cv::Scalar(0));
-      cv::polylines(one, std::vector<std::vector<cv::Point>>{texels}, false, cv::Scalar(255), 1, cv::LINE_AA, 4);
-      cv::Mat f1;
-      one.convertTo(f1, CV_32F, depth / 255.0);
-      groove = cv::max(groove, f1);
+      lines.push_back(std::move(texels));
       f.wrinkles.push_back(std::move(line));
     }
+    if (lines.empty()) continue;
+    cv::Mat one(th, tw, CV_8U, cv::Scalar(0));
+    cv::polylines(one, lines, false, cv::Scalar(255), 1, cv::LINE_AA, 4);
+    cv::Mat f1;
+    one.convertTo(f1, CV_32F, depth / 255.0);
+    groove = cv::max(groove, f1);
   }
   if (!f.wrinkles.empty()) {
     const double sigma = 1.1;  // texels: a groove ~1 mm wide on the face
@@ -507,8 +514,11 @@ FaceState Subject::face(const std::string& expression, double strength) const {
         }
         if (circle.size() > 3) cv::fillPoly(*mask, std::vector<std::vector<cv::Point>>{circle}, cv::Scalar(255), cv::LINE_AA, 4);
       }
-      for (int y = 0; y < th; ++y)
-        for (int x = 0; x < tw; ++x) {
+      const cv::Rect box = cv::boundingRect(texels);
+      const cv::Rect area = cv::Rect(box.x / 16 - 2, box.y / 16 - 2, box.width / 16 + 5, box.height / 16 + 5) &
+                            cv::Rect(0, 0, tw, th);
+      for (int y = area.y; y < area.y + area.height; ++y)
+        for (int x = area.x; x < area.x + area.width; ++x) {
           const float e = eye.at<std::uint8_t>(y, x) / 255.f;
           if (e <= 0) continue;
           const float ir = iris.at<std::uint8_t>(y, x) / 255.f, pu = pupil.at<std::uint8_t>(y, x) / 255.f;

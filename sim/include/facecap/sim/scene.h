@@ -49,7 +49,7 @@ struct ScanOptions {
   SensorOptions sensor{8000, 4.0, 1.0, 8, true};
   double projector_gamma = 2.2;    // pattern value -> light: (v / 255)^gamma
   double projector_blur_px = 0.8;  // projector optics, sigma in projector pixels
-  double projector_gain = 0.85;    // linear signal of white light on a white patch at the focus distance
+  double projector_gain = 1.8;     // linear signal of white light on a white patch at the focus distance (skin ~0.45)
   double ambient = 0.04;           // room light, as a share of white
   double subsurface_mm = 1.0;      // sigma of the light's spread under skin
 };
@@ -71,7 +71,8 @@ class ProjectedScan {
   // Keeps no reference to its arguments.
   ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
                 const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options);
-  // The camera frame while the projector shows `pattern` (CV_8UC1, projector size).
+  // The camera frame while the projector shows `pattern` (CV_8UC1, projector size). Not
+  // thread-safe: frames of one scan are rendered one after another (each frame is threaded).
   cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed) const;
   // The true z-depth of every sensor pixel (CV_32F, metres, NaN where no surface): the depth.tiff
   // a perfect scanner would give, sampled at pixel centres through the real lens.
@@ -89,6 +90,10 @@ class ProjectedScan {
   double sigma_near_ = 0, sigma_far_ = 0;  // pinhole px
   double subsurface_px_ = 0;
   cv::Mat true_depth_;
+  struct Scratch {
+    cv::Mat lit, spread, a, b, radiance, fine, sensor;
+  };
+  mutable Scratch scratch_;
 };
 
 }  // namespace facecap::sim

@@ -74,6 +74,10 @@ class Subject {
   Eigen::Vector2f uv(const SurfacePoint& p) const;
   const std::vector<SurfacePoint>& landmarks() const { return landmarks_; }
   const TriMesh& rest_mesh() const { return rest_; }
+  // The triangles one subdivision level up: their vertices are the first vertices of the fine
+  // mesh (subdivision appends midpoints), so a face's positions index them directly. Ground-truth
+  // surfaces are written at this level (~1.5 mm edges), a quarter of the fine mesh's size.
+  const std::vector<Eigen::Vector3i>& coarse_triangles() const { return coarse_triangles_; }
 
   // A smooth displacement centred on landmarks (defined in subject.cpp).
   struct Move;
@@ -84,6 +88,7 @@ class Subject {
   Eigen::Vector3f rest_landmark(int i) const;
 
   TriMesh rest_;         // identity-morphed, subdivided, head frame
+  std::vector<Eigen::Vector3i> coarse_triangles_;
   cv::Mat albedo_;       // CV_32FC3 linear, identity tint applied
   std::vector<SurfacePoint> landmarks_;
   std::vector<cv::Point2d> landmark_pixels_;  // in the reference view

@@ -1,0 +1,114 @@
+// facecap sim calib|scan|session: recordings of the virtual rig, with DIR/ground_truth/ beside them.
+#include <cstdio>
+
+#include "../cli.h"
+#include "facecap/core/error.h"
+#include "facecap/sim/virtual_rig.h"
+
+namespace facecap::app {
+namespace {
+
+struct SimFlags {
+  std::string out;
+  std::uint64_t seed = 1;
+  std::string size;
+  bool no_noise = false;
+  double read_noise_e = -1;
+  double full_well_e = -1;
+  int supersample = 2;
+  int bit_depth = 8;
+  std::string target = "face";
+  int poses = 12;
+  double head_motion = 1.0;
+  std::string data;
+};
+
+void add_common(CLI::App* cmd, SimFlags& f) {
+  cmd->add_option("--out", f.out, "folder to write (created; files in it are replaced)")->required();
+  cmd->add_option("--seed", f.seed, "random seed: the same seed gives byte-identical recordings (default 1)");
+  cmd->add_option("--size", f.size, "both cameras' size WxH (default 1280x1024; focal lengths scale with the width)");
+  cmd->add_flag("--no-noise", f.no_noise, "no shot or read noise (quantisation only)");
+  cmd->add_option("--read-noise", f.read_noise_e, "sensor read noise, electrons RMS (default 3 photo, 4 range)");
+  cmd->add_option("--full-well", f.full_well_e, "electrons at full scale: sets the shot noise (default 10000 photo, 8000 range)");
+  cmd->add_option("--supersample", f.supersample, "sub-pixels per pixel along each axis, 1..8 (default 2)");
+  cmd->add_option("--bit-depth", f.bit_depth, "8 or 16 bits per sample in the written PNGs (default 8)");
+  cmd->add_option("--data", f.data, "the shared data folder holding face/leeperrysmith-head (default: as configured)");
+}
+
+sim::SimOptions options_from(const SimFlags& f) {
+  sim::SimOptions o;
+  o.seed = f.seed;
+  if (!f.size.empty()) {
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(f.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
+      throw Error(ErrorKind::usage, "--size", "must be WxH with 16..8192 pixels each, got '" + f.size + "'");
+    o.rig.set_camera_size(w, h);
+  }
+  o.set_noise(!f.no_noise);
+  if (f.read_noise_e >= 0) o.photo.sensor.read_noise_e = o.scan.sensor.read_noise_e = f.read_noise_e;
+  if (f.full_well_e >= 0) o.photo.sensor.full_well_e = o.scan.sensor.full_well_e = f.full_well_e;
+  if (f.supersample < 1 || f.supersample > 8) throw Error(ErrorKind::usage, "--supersample", "must be 1..8");
+  o.photo.optics.supersample = o.scan.optics.supersample = f.supersample;
+  if (f.bit_depth != 8 && f.bit_depth != 16) throw Error(ErrorKind::usage, "--bit-depth", "must be 8 or 16");
+  o.photo.sensor.bit_depth = o.scan.sensor.bit_depth = f.bit_depth;
+  if (f.poses < 1 || f.poses > 200) throw Error(ErrorKind::usage, "--poses", "must be 1..200");
+  o.calibration_poses = f.poses;
+  if (!(f.head_motion >= 0 && f.head_motion <= 10)) throw Error(ErrorKind::usage, "--head-motion", "must be 0..10");
+  o.head_motion = f.head_motion;
+  if (!f.data.empty()) o.shared_data = f.data;
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "facecap sim", why);
+  return o;
+}
+
+int report(const Context& ctx, const std::string& out, const sim::RecordingSummary& s) {
+  const nlohmann::json result = {{"kind", s.kind},   {"out", out},           {"takes", s.takes},
+                                 {"photos", s.photos}, {"scan_frames", s.scan_frames}, {"seconds", s.seconds}};
+  ctx.report(result, [&](std::ostream& o) { o << s.to_string() << " -> " << out << "\n"; });
+  return 0;
+}
+
+}  // namespace
+
+void add_sim_commands(CLI::App& root, Context& ctx) {
+  CLI::App* group = root.add_subcommand("sim", "recordings of the virtual rig (sim://rig), with the ground truth beside them");
+  group->require_subcommand(1);
+  auto flags = std::make_shared<SimFlags>();
+
+  CLI::App* calib = group->add_subcommand(
+      "calib", "calibration captures: a board at poses covering both views, the pattern sequence projected on it");
+  add_common(calib, *flags);
+  calib->add_option("--poses", flags->poses, "board poses (default 12)");
+  calib->callback([&ctx, flags] {
+    ctx.action = [&ctx, flags] {
+      sim::VirtualRig rig(options_from(*flags));
+      return report(ctx, flags->out, rig.record_calibration(flags->out));
+    };
+  });
+
+  CLI::App* scan = group->add_subcommand("scan", "one raw structured-light scan of a plane or the face");
+  add_common(scan, *flags);
+  scan->add_option("--target", flags->target, "plane or face (default face)")->check(CLI::IsMember({"plane", "face"}));
+  scan->callback([&ctx, flags] {
+    ctx.action = [&ctx, flags] {
+      sim::VirtualRig rig(options_from(*flags));
+      const auto target = flags->target == "plane" ? sim::ScanTarget::plane : sim::ScanTarget::face;
+      return report(ctx, flags->out, rig.record_scan(flags->out, target));
+    };
+  });
+
+  CLI::App* session = group->add_subcommand(
+      "session", "a whole capture session: neutral, base faces and visemes (photo + scan each) and calibration captures");
+  add_common(session, *flags);
+  session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
+  session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
+  session->callback([&ctx, flags] {
+    ctx.action = [&ctx, flags] {
+      sim::VirtualRig rig(options_from(*flags));
+      return report(ctx, flags->out, rig.record_session(flags->out));
+    };
+  });
+}
+
+}  // namespace facecap::app

@@ -1,0 +1,19 @@
+#pragma once
+// The `sim` backend: sim://rig through the same device interfaces hardware backends implement.
+//
+//   sim://rig as a camera        the still camera (bgr8 or mono8)
+//   sim://rig as a range finder  the range camera (mono8 or mono16) and the projector, sharing one
+//                                scene: every frame shows the pattern the projector is lit with
+//   sim://rig as a projector     the projector alone
+//
+// Query options: seed=N, size=WxH (both cameras), target=face|plane|board, expression=NAME
+// (a canonical name, default neutral), noise=0|1. Frames render on demand in next_frame(), on the
+// caller's thread (the rendering itself uses OpenCV's pool). Clock domain "sim": frame n is
+// stamped n / 30 s.
+
+namespace facecap::sim {
+
+// Adds the sim backend to the device registry (devices/backend.h).
+void register_sim_backend();
+
+}  // namespace facecap::sim

@@ -1,0 +1,107 @@
+#pragma once
+// The virtual rig as a whole: the true rig, its lenses, the projector's pattern sequence, the
+// subject and the boards, and the recordings it writes (docs/formats.md): raw scans, calibration
+// captures and capture sessions, each with DIR/ground_truth/ beside what a real rig would write.
+//
+// Everything is a pure function of SimOptions (seed included): the same options give
+// byte-identical files. Threads: one VirtualRig is used from one thread; rendering inside it runs
+// on OpenCV's thread pool.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "facecap/calib/board.h"
+#include "facecap/core/rig.h"
+#include "facecap/sim/rig_model.h"
+#include "facecap/sim/scene.h"
+#include "facecap/sim/subject.h"
+#include "facecap/structured_light/sequence.h"
+
+namespace facecap::sim {
+
+struct SimOptions {
+  std::uint64_t seed = 1;
+  SimRigOptions rig;
+  PhotoOptions photo;
+  ScanOptions scan;
+  std::filesystem::path shared_data;  // ../shared/data (head scan and landmark template)
+  double head_motion = 1.0;           // scale of the subject's sway between and within takes
+  int calibration_poses = 12;
+  calib::BoardSpec board;             // defaults to a 9x7 charuco_apriltag, 30 mm squares
+
+  SimOptions();
+  bool IsValid(std::string* error) const;
+  // Sensor noise on or off for both cameras.
+  void set_noise(bool on);
+};
+
+// The path FACECAP_SHARED_DATA was configured with, or $FACECAP_SHARED_DATA when set.
+std::filesystem::path default_shared_data();
+
+struct RecordingSummary {
+  std::string kind;  // "scan", "calibration", "session"
+  int photos = 0;
+  int scan_frames = 0;
+  int takes = 0;
+  double seconds = 0;
+  std::string to_string() const;
+};
+
+enum class ScanTarget { plane, face };
+
+class VirtualRig {
+ public:
+  explicit VirtualRig(const SimOptions& options);
+  ~VirtualRig();
+  const Rig& rig() const { return rig_; }
+  const SimOptions& options() const { return options_; }
+  const structured_light::PatternSequence& sequence() const { return sequence_; }
+  // Loaded on first use (about a second).
+  const Subject& subject();
+
+  // The still camera's photo of a surface.
+  cv::Mat photo(const Surface& surface, std::uint64_t seed);
+  // The range camera's frames of the whole pattern sequence on a surface holding still, and the
+  // true depth map.
+  std::vector<cv::Mat> scan(const Surface& surface, std::uint64_t seed, cv::Mat* true_depth);
+
+  // The range finder's view of a surface, for rendering single frames on demand (the backend).
+  ProjectedScan projected_scan(const Surface& surface) const;
+  const LensView& photo_view() const { return photo_view_; }
+
+  // A matte grey card, 0.5 x 0.4 m, facing the rig at the subject distance (slightly turned).
+  Surface plane_surface() const;
+  // The board printed at true scale on a plane (`flex_m`: bow at its centre), at rig_from_board.
+  Surface board_surface(const Rigid3d& rig_from_board, double flex_m) const;
+  // The poses a careful operator would hold the board in: covering both views, tilted up to ~30
+  // degrees, near and far.
+  std::vector<Rigid3d> board_poses() const;
+  // The subject's head pose for take `index` (photo instant) and the small sway by the scan.
+  Rigid3d head_pose(int take_index, bool at_scan) const;
+
+  // Recordings (docs/formats.md). Each writes into `dir` (created) and DIR/ground_truth/.
+  RecordingSummary record_scan(const std::filesystem::path& dir, ScanTarget target);
+  RecordingSummary record_calibration(const std::filesystem::path& dir);
+  RecordingSummary record_session(const std::filesystem::path& dir);
+
+ private:
+  SimOptions options_;
+  Rig rig_;
+  LensView photo_view_, range_view_;
+  structured_light::PatternSequence sequence_;
+  std::vector<cv::Mat> patterns_;
+  std::unique_ptr<Subject> subject_;
+  mutable cv::Mat board_texture_;  // rendered on first use
+  double board_ppm_ = 0;
+  int board_margin_px_ = 0;
+};
+
+// Ground-truth files shared by the recordings and tests.
+void write_surface_ply(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& rig_positions,
+                       const std::vector<Eigen::Vector3i>& triangles);
+
+}  // namespace facecap::sim
