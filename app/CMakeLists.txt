@@ -1,10 +1,12 @@
 # The facecap executable: argument parsing and wiring only.
 add_library(facecap_cli STATIC
   cli.cpp
+  commands/board.cpp
   commands/decode.cpp
   commands/demo.cpp
   commands/rig.cpp
   commands/scan.cpp
+  commands/sim.cpp
 )
 target_link_libraries(facecap_cli PUBLIC
   facecap::core

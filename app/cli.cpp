@@ -10,6 +10,7 @@
 #include "facecap/core/logging.h"
 #include "facecap/core/progress.h"
 #include "facecap/structured_light/projector_backends.h"
+#include "facecap/sim/backend.h"
 
 namespace facecap::app {
 namespace {
@@ -65,6 +66,11 @@ int run(int argc, char** argv) {
   add_demo_command(root, ctx);
   add_decode_command(root, ctx);
   add_scan_command(root, ctx);
+  add_board_commands(root, ctx);
+  add_sim_commands(root, ctx);
+
+  // Backends are registered explicitly (devices/backend.h); sim://rig is always there.
+  sim::register_sim_backend();
 
   try {
     root.parse(argc, argv);
