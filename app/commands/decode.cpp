@@ -49,6 +49,9 @@ void add_decode_command(CLI::App& root, Context& ctx) {
       ->capture_default_str();
   cmd->add_option("--min-direct", o.min_direct, "direct light below this makes every bit uncertain (Moreno-Taubin m)")
       ->capture_default_str();
+  cmd->add_option("--min-bit-contrast", o.min_bit_contrast,
+                  "pattern minus inverse below this leaves a bit uncertain even under strong direct light")
+      ->capture_default_str();
   cmd->add_option("--projector-black", o.projector_black,
                   "projector black level as a fraction of its white, [0, 1) (Moreno-Taubin b)")
       ->capture_default_str();

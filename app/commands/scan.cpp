@@ -54,6 +54,12 @@ void add_scan_command(CLI::App& root, Context& ctx) {
       ->capture_default_str();
   cmd->add_option("--min-direct", a->decode.min_direct, "decoding: Moreno-Taubin minimum direct light")
       ->capture_default_str();
+  cmd->add_option("--min-bit-contrast", a->decode.min_bit_contrast,
+                  "decoding: pattern minus inverse below this leaves a bit uncertain")
+      ->capture_default_str();
+  cmd->add_option("--direct-planes", a->decode.direct_light_planes,
+                  "decoding: finest Gray planes per direction that estimate direct and global light")
+      ->capture_default_str();
   cmd->callback([&ctx, a] {
     ctx.action = [&ctx, a] {
       namespace sl = structured_light;

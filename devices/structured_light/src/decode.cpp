@@ -81,8 +81,8 @@ template <typename Acc>
 // One bit plane (pattern p, inverse q) by the rule of decode.h, shifted into `code`.
 template <typename T, typename Acc>
 [[gnu::always_inline]] inline void classify_plane(const T* __restrict p, const T* __restrict q, const Acc* __restrict d, const Acc* __restrict g,
-                    const Acc* __restrict strong, Acc* __restrict code, Acc* __restrict ok, Acc* __restrict margin,
-                    int w) {
+                    const Acc* __restrict strong, Acc min_contrast, Acc* __restrict code, Acc* __restrict ok,
+                    Acc* __restrict weak, Acc* __restrict margin, int w) {
   for (int x = 0; x < w; ++x) {
     const Acc pv = p[x], qv = q[x];
     const Acc st = strong[x];
@@ -90,10 +90,16 @@ template <typename T, typename Acc>
     const Acc is0 = (pv <= d[x]) & (qv >= g[x]);
     const Acc is1 = (pv >= g[x]) & (qv <= d[x]);
     const Acc bit = static_cast<Acc>((st & above) | ((st ^ 1) & (is0 ^ 1) & is1));
-    const Acc differs = pv != qv;  // p == q is a coin toss even where the direct light dominates
+    const Acc diff = static_cast<Acc>(pv > qv ? pv - qv : qv - pv);
+    // Where the direct light dominates, p vs q decides. A pixel on a stripe edge has p ~ q in one
+    // plane, and either answer there is a neighbouring column (Gray code: neighbours differ in one
+    // bit); p ~ q in a second plane means the optics wash the pattern out and noise would decide:
+    // `weak` counts those bits, and more than one makes the pixel uncertain (gray_to_position).
+    const Acc faint = static_cast<Acc>(st & (diff < min_contrast));
+    weak[x] = static_cast<Acc>(weak[x] + faint);
+    const Acc differs = pv != qv;
     ok[x] = static_cast<Acc>(ok[x] & ((st & differs) | ((st ^ 1) & (is0 | is1))));
     code[x] = static_cast<Acc>((code[x] << 1) | bit);
-    const Acc diff = static_cast<Acc>(pv > qv ? pv - qv : qv - pv);
     margin[x] = std::min(margin[x], diff);
   }
 }
@@ -101,10 +107,12 @@ template <typename T, typename Acc>
 // Gray to binary by prefix xor, range check, and the float map (NaN where not decoded).
 // `hi` holds the more significant planes, `lo` the last `lo_bits` ones.
 template <typename Acc>
-[[gnu::always_inline]] inline void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits, Acc* __restrict ok,
-                      Acc* __restrict beyond, int extent, float* __restrict dst, int w) {
+[[gnu::always_inline]] inline void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits,
+                                                   const Acc* __restrict weak, Acc* __restrict ok,
+                                                   Acc* __restrict beyond, int extent, float* __restrict dst, int w) {
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {
+    ok[x] = static_cast<Acc>(ok[x] & (weak[x] <= 1));
     std::int32_t v = (static_cast<std::int32_t>(hi[x]) << lo_bits) | static_cast<std::int32_t>(lo[x]);
     v ^= v >> 1;
     v ^= v >> 2;
@@ -152,14 +160,15 @@ FACECAP_SIMD_CLONES void k_separate(const u8* __restrict hi, const u8* __restric
   separate<u8>(hi, lo, wh, amb, b, min_direct, min_white_black, d, g, strong, lit, w);
 }
 FACECAP_SIMD_CLONES void k_classify_plane(const u8* __restrict p, const u8* __restrict q, const u8* __restrict d,
-                                          const u8* __restrict g, const u8* __restrict strong, u8* __restrict code,
-                                          u8* __restrict ok, u8* __restrict margin, int w) {
-  classify_plane<u8, u8>(p, q, d, g, strong, code, ok, margin, w);
+                                          const u8* __restrict g, const u8* __restrict strong, u8 min_contrast,
+                                          u8* __restrict code, u8* __restrict ok, u8* __restrict weak,
+                                          u8* __restrict margin, int w) {
+  classify_plane<u8, u8>(p, q, d, g, strong, min_contrast, code, ok, weak, margin, w);
 }
 FACECAP_SIMD_CLONES void k_gray_to_position(const u8* __restrict hi, const u8* __restrict lo, int lo_bits,
-                                            u8* __restrict ok, u8* __restrict beyond, int extent,
-                                            float* __restrict dst, int w) {
-  gray_to_position<u8>(hi, lo, lo_bits, ok, beyond, extent, dst, w);
+                                            const u8* __restrict weak, u8* __restrict ok, u8* __restrict beyond,
+                                            int extent, float* __restrict dst, int w) {
+  gray_to_position<u8>(hi, lo, lo_bits, weak, ok, beyond, extent, dst, w);
 }
 FACECAP_SIMD_CLONES void k_finish_row(const u8* __restrict ok, const u8* __restrict margin, const u8* __restrict d,
                                       const u8* __restrict amb, const u8* __restrict wh, float to8,
@@ -204,13 +213,14 @@ void k_separate(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, flo
   separate<Acc>(hi, lo, wh, amb, b, md, mwb, d, g, strong, lit, w);
 }
 template <typename T, typename Acc>
-void k_classify_plane(const T* p, const T* q, const Acc* d, const Acc* g, const Acc* strong, Acc* code, Acc* ok,
-                      Acc* margin, int w) {
-  classify_plane<T, Acc>(p, q, d, g, strong, code, ok, margin, w);
+void k_classify_plane(const T* p, const T* q, const Acc* d, const Acc* g, const Acc* strong, Acc min_contrast,
+                      Acc* code, Acc* ok, Acc* weak, Acc* margin, int w) {
+  classify_plane<T, Acc>(p, q, d, g, strong, min_contrast, code, ok, weak, margin, w);
 }
 template <typename Acc>
-void k_gray_to_position(const Acc* hi, const Acc* lo, int lo_bits, Acc* ok, Acc* beyond, int extent, float* dst, int w) {
-  gray_to_position<Acc>(hi, lo, lo_bits, ok, beyond, extent, dst, w);
+void k_gray_to_position(const Acc* hi, const Acc* lo, int lo_bits, const Acc* weak, Acc* ok, Acc* beyond, int extent,
+                        float* dst, int w) {
+  gray_to_position<Acc>(hi, lo, lo_bits, weak, ok, beyond, extent, dst, w);
 }
 template <typename Acc>
 void k_finish_row(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
@@ -223,12 +233,13 @@ class RowDecoder {
  public:
   RowDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
       : frames_(frames), out_(out), w_(frames.front().cols) {
-    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &code_hi_, &code_lo_, &ok_, &ok_all_, &margin_,
+    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &code_hi_, &code_lo_, &weak_, &ok_, &ok_all_, &margin_,
                     &beyond_})
       v->assign(static_cast<std::size_t>(w_), Acc(0));
     scale_ = sizeof(T) == 1 ? 1.0 : 65535.0 / 255.0;
     min_white_black_ = static_cast<Acc>(std::ceil(o.min_white_black * scale_));
     min_direct_ = static_cast<Acc>(std::ceil(o.min_direct * scale_));
+    min_contrast_ = static_cast<Acc>(std::max(1.0, std::ceil(o.min_bit_contrast * scale_)));
     b_ = static_cast<float>(o.projector_black);
     min_modulation_ = o.min_phase_modulation * scale_;
     max_gap_ = o.max_phase_gray_gap;
@@ -286,14 +297,16 @@ class RowDecoder {
       }
       std::fill(code_hi_.begin(), code_hi_.end(), Acc(0));
       std::fill(code_lo_.begin(), code_lo_.end(), Acc(0));
+      std::fill(weak_.begin(), weak_.end(), Acc(0));
       ok_ = lit_;
       constexpr int kLaneBits = 8 * sizeof(Acc);
       const int lo_bits = std::min(D.bits, kLaneBits);
       for (int k = 0; k < D.bits; ++k)
         k_classify_plane(row_of(D.pattern[static_cast<std::size_t>(k)]),
-                               row_of(D.inverse[static_cast<std::size_t>(k)]), d_.data(), g_.data(), strong_.data(),
-                               (k < D.bits - lo_bits ? code_hi_ : code_lo_).data(), ok_.data(), margin_.data(), w);
-      k_gray_to_position(code_hi_.data(), code_lo_.data(), lo_bits, ok_.data(), beyond_.data(), D.extent, dst, w);
+                               row_of(D.inverse[static_cast<std::size_t>(k)]), d_.data(), g_.data(), strong_.data(), min_contrast_,
+                               (k < D.bits - lo_bits ? code_hi_ : code_lo_).data(), ok_.data(), weak_.data(),
+                         margin_.data(), w);
+      k_gray_to_position(code_hi_.data(), code_lo_.data(), lo_bits, weak_.data(), ok_.data(), beyond_.data(), D.extent, dst, w);
       if (!D.phase.empty()) refine_phase(D, row_of, dst);
       k_and(ok_all_.data(), ok_.data(), w);
     }
@@ -358,13 +371,13 @@ class RowDecoder {
   const std::vector<cv::Mat>& frames_;
   Decoded& out_;
   int w_;
-  std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, code_hi_, code_lo_, ok_, ok_all_, margin_, beyond_;
+  std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, code_hi_, code_lo_, weak_, ok_, ok_all_, margin_, beyond_;
   Direction cols_, rows_;
   std::vector<int> hf_;
   int white_index_ = -1, black_index_ = -1;
   double scale_ = 1, min_modulation_ = 0, max_gap_ = 1;
   float b_ = 0;
-  Acc min_white_black_ = 0, min_direct_ = 0;
+  Acc min_white_black_ = 0, min_direct_ = 0, min_contrast_ = 1;
 };
 
 template <typename T, typename Acc>
@@ -382,6 +395,7 @@ bool DecodeOptions::IsValid(std::string* error) const {
   };
   if (!(min_white_black >= 0 && min_white_black <= 255)) return fail("min_white_black must be in 0 .. 255");
   if (!(min_direct >= 0 && min_direct <= 255)) return fail("min_direct must be in 0 .. 255");
+  if (!(min_bit_contrast >= 0 && min_bit_contrast <= 255)) return fail("min_bit_contrast must be in 0 .. 255");
   if (!(projector_black >= 0 && projector_black < 1)) return fail("projector_black must be in [0, 1)");
   if (direct_light_planes < 1 || direct_light_planes > 16) return fail("direct_light_planes must be in 1 .. 16");
   if (!(min_phase_modulation >= 0 && min_phase_modulation <= 255)) return fail("min_phase_modulation must be in 0 .. 255");

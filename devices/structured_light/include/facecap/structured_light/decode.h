@@ -8,7 +8,7 @@
 //   L+ = max, L- = min over those frames;  Ld = (L+ - L-) / (1 - b);  Lg = 2 (L- - b L+) / (1 - b^2)
 // (b: the projector's black level as a fraction of its white). A bit with pattern p and inverse q is
 //   uncertain        when Ld < m (too little direct light: the pixel is not decodable at all),
-//   p > q            when Ld > Lg (uncertain when p == q),
+//   p > q            when Ld > Lg (faint when |p - q| < min_bit_contrast; two faint bits: uncertain),
 //   0                when p <= Ld and q >= Lg,   1 when p >= Lg and q <= Ld,   uncertain otherwise.
 // A pixel with any uncertain bit, too little white-black contrast, or a code beyond the projector is
 // not decoded. Gray code goes to binary by prefix xor; where phase frames are present the Gray
@@ -31,6 +31,9 @@ struct DecodeOptions {
   // Thresholds are in 8-bit grey levels; 16-bit frames scale them by 65535 / 255.
   double min_white_black = 20;    // white - black below this: shadow, not decoded
   double min_direct = 5;          // Moreno & Taubin's m: less direct light makes every bit uncertain
+  // |p - q| below this is a faint bit even where direct light dominates: one faint bit per direction
+  // is a stripe edge (either value is a neighbouring column), two mean the pattern is washed out.
+  double min_bit_contrast = 3;
   double projector_black = 0.0;   // Moreno & Taubin's b, in [0, 1): the projector's black level / white
   int direct_light_planes = 4;    // finest Gray planes per direction used to estimate Ld and Lg
   double min_phase_modulation = 4;  // phase amplitude below this: keep the pixel out (phase present)

@@ -1,0 +1,105 @@
+// Accuracy of the whole range-finder pipeline on the virtual rig: `facecap sim scan` records a raw
+// scan (noise on, 1280x1024) with the true depth beside it in ground_truth/, and `facecap scan`
+// replays it through acquisition, decoding and triangulation with the true rig file. The simulator
+// writes Gray code and white/black only (OpenCV's layout), so these are the Gray-code-alone figures.
+// The face check of issue 5 (0.3 mm, 97 %) is not here: on the simulated face the two finest Gray
+// planes are washed out (pattern ~ inverse), which only phase frames could make up for, and the
+// simulator does not render them yet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "facecap/core/image_io.h"
+#include "facecap/core/rig.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+using facecap::test::run_facecap;
+
+namespace {
+
+// Which camera pixels of the true depth map the projector lights: projected into the projector
+// (true rig), inside its image, and not behind a nearer point of the surface there (a z-buffer at
+// projector resolution, 3x3 splats, 3 mm tolerance). The ground truth covers every surface pixel the
+// camera sees; only these can be decoded.
+cv::Mat projector_sees(const cv::Mat& truth, const facecap::Rig& rig) {
+  const auto& cam = rig.require("range_camera");
+  const auto& proj = rig.require("range_projector");
+  const facecap::Rigid3d projector_from_camera = proj.rig_from_device.inverse() * cam.rig_from_device;
+  cv::Mat zbuf(proj.model.height(), proj.model.width(), CV_32FC1, cv::Scalar(1e9));
+  cv::Mat pix(truth.size(), CV_32FC3, cv::Scalar(-1, -1, 0));
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float z = truth.at<float>(y, x);
+      if (std::isnan(z)) continue;
+      const auto ray = cam.model.unproject({double(x), double(y)});
+      if (!ray) continue;
+      const Eigen::Vector3d p = projector_from_camera * (*ray * (z / ray->z()));
+      const auto q = proj.model.project(p);
+      if (!q || !proj.model.in_image(*q)) continue;
+      pix.at<cv::Vec3f>(y, x) = cv::Vec3f(float(q->x()), float(q->y()), float(p.z()));
+      const int u = int(std::lround(q->x())), v = int(std::lround(q->y()));
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= zbuf.cols || vv >= zbuf.rows) continue;
+          float& zb = zbuf.at<float>(vv, uu);
+          zb = std::min(zb, float(p.z()));
+        }
+    }
+  cv::Mat seen(truth.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const cv::Vec3f q = pix.at<cv::Vec3f>(y, x);
+      if (q[0] < 0) continue;
+      const int u = int(std::lround(q[0])), v = int(std::lround(q[1]));
+      seen.at<uchar>(y, x) = q[2] <= zbuf.at<float>(v, u) + 0.003f ? 255 : 0;
+    }
+  return seen;
+}
+
+struct Accuracy {
+  double rms_m = 0;
+  long truth = 0, both = 0;
+};
+
+Accuracy scan_and_compare(const std::string& target, const facecap::test::ScratchDir& dir) {
+  const fs::path rec = dir / ("sim_" + target), out = dir / ("scan_" + target);
+  auto r = run_facecap({"sim", "scan", "--target", target, "--out", rec.string()}, 400);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_facecap({"scan", "--rangefinder", "replay://" + rec.string(), "--rig", (rec / "ground_truth" / "rig.yaml").string(),
+                   "--out", out.string()},
+                  200);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  Accuracy a;
+  if (r.exit_code != 0) return a;
+  const cv::Mat truth = facecap::read_image(rec / "ground_truth" / "depth.tiff");
+  const cv::Mat depth = facecap::read_image(out / "depth.tiff");
+  EXPECT_EQ(truth.size(), depth.size());
+  const cv::Mat seen = projector_sees(truth, facecap::read_rig_file(rec / "ground_truth" / "rig.yaml"));
+  double sum2 = 0;
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float t = truth.at<float>(y, x), d = depth.at<float>(y, x);
+      if (std::isnan(t) || !seen.at<uchar>(y, x)) continue;
+      ++a.truth;
+      if (std::isnan(d)) continue;
+      ++a.both;
+      sum2 += double(d - t) * double(d - t);
+    }
+  a.rms_m = std::sqrt(sum2 / std::max(1L, a.both));
+  std::cout << target << ": depth RMS " << a.rms_m * 1e3 << " mm on " << a.both << " of " << a.truth
+            << " ground-truth pixels the projector lights (" << 100.0 * a.both / std::max(1L, a.truth) << " %)\n";
+  return a;
+}
+
+}  // namespace
+
+// Plane at 0.7 m, Gray code alone: issue 5 asks for at most 0.5 mm depth RMS.
+TEST(SimAccuracy, PlaneGrayCodeAlone) {
+  facecap::test::ScratchDir dir("sl_sim_plane");
+  const Accuracy a = scan_and_compare("plane", dir);
+  EXPECT_GT(a.truth, 100000);
+  EXPECT_LT(a.rms_m, 0.5e-3);
+  EXPECT_GT(a.both, 0.97 * a.truth);
+}
