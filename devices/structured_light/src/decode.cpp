@@ -146,9 +146,10 @@ template <typename Acc>
   }
 }
 
-// 8-bit frames are the common case: their kernels are compiled twice, for AVX2 (32 lanes) and the
-// SSE2 baseline, and the loader picks one for the CPU at hand (GCC target_clones, glibc ifunc).
-#define FACECAP_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+// 8-bit frames are the common case: their kernels are compiled three times, for AVX-512 (x86-64-v4,
+// 64 lanes), AVX2 (32 lanes) and the SSE2 baseline, and the loader picks one for the CPU at hand
+// (GCC target_clones, glibc ifunc).
+#define FACECAP_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 using u8 = std::uint8_t;
 FACECAP_SIMD_CLONES void k_max_min(const u8* __restrict p, u8* __restrict hi, u8* __restrict lo, int w) {
   max_min<u8, u8>(p, hi, lo, w);
