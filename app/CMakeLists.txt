@@ -2,13 +2,18 @@
 add_library(facecap_cli STATIC
   cli.cpp
   commands/blend.cpp
+  commands/board.cpp
+  commands/decode.cpp
   commands/demo.cpp
   commands/devices.cpp
   commands/rig.cpp
+  commands/scan.cpp
+  commands/sim.cpp
 )
 target_link_libraries(facecap_cli PUBLIC
   facecap::core
   facecap::devices
+  facecap::structured_light
   facecap::calib
   facecap::blend
   facecap::fusion

@@ -10,6 +10,8 @@
 #include "facecap/core/logging.h"
 #include "facecap/core/progress.h"
 #include "facecap/devices/hardware.h"
+#include "facecap/structured_light/projector_backends.h"
+#include "facecap/sim/backend.h"
 
 namespace facecap::app {
 namespace {
@@ -47,9 +49,13 @@ void Context::report(const nlohmann::json& result, const std::function<void(std:
 
 int run(int argc, char** argv) {
   Context ctx;
-  devices::register_hardware_backends();
   // Libraries must not talk on the terminal behind the error policy's back.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+
+  // Backends are registered explicitly (devices/backend.h), once, before any command runs.
+  devices::register_hardware_backends();             // aravis://, v4l2://, libcamera://, replay://
+  structured_light::register_projector_backends();  // x11://, dlpc350://
+  sim::register_sim_backend();                       // sim://rig
 
   CLI::App root{"facecap: calibrate a face-capture rig, capture sessions, build and blend base-face models", "facecap"};
   root.require_subcommand(1);
@@ -66,6 +72,10 @@ int run(int argc, char** argv) {
   add_devices_command(root, ctx);
   add_snap_command(root, ctx);
   add_blend_command(root, ctx);
+  add_decode_command(root, ctx);
+  add_scan_command(root, ctx);
+  add_board_commands(root, ctx);
+  add_sim_commands(root, ctx);
 
   try {
     root.parse(argc, argv);

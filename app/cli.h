@@ -26,6 +26,10 @@ void add_demo_command(CLI::App& root, Context& ctx);
 void add_devices_command(CLI::App& root, Context& ctx);
 void add_snap_command(CLI::App& root, Context& ctx);
 void add_blend_command(CLI::App& root, Context& ctx);
+void add_decode_command(CLI::App& root, Context& ctx);
+void add_scan_command(CLI::App& root, Context& ctx);
+void add_board_commands(CLI::App& root, Context& ctx);
+void add_sim_commands(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);

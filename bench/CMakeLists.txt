@@ -18,6 +18,8 @@ facecap_benchmark(bench_aravis SOURCES aravis_bench.cpp DEPENDS facecap::devices
 if(TARGET facecap_head_model)
   facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_head_model)
 endif()
+facecap_benchmark(bench_structured_light SOURCES structured_light_bench.cpp
+  DEPENDS facecap::structured_light opencv_structured_light)
 
 set(run_commands)
 foreach(b ${FACECAP_BENCHMARKS})

@@ -1,0 +1,38 @@
+facecap_test(structured_light_sequence_test
+  SOURCES sequence_test.cpp
+  DEPENDS facecap::structured_light opencv_structured_light opencv_imgcodecs
+  LABELS quick)
+facecap_test(structured_light_decode_test
+  SOURCES decode_test.cpp
+  DEPENDS facecap::structured_light opencv_structured_light opencv_imgproc
+  LABELS quick)
+facecap_test(structured_light_cli_test
+  SOURCES decode_cli_test.cpp
+  DEPENDS facecap::structured_light opencv_imgproc
+  LABELS quick)
+add_dependencies(structured_light_cli_test facecap)
+facecap_test(structured_light_triangulate_test
+  SOURCES triangulate_test.cpp
+  DEPENDS facecap::structured_light facecap::structured_light_pcl ${PCL_IO_LIBRARIES}
+  LABELS quick)
+facecap_test(structured_light_acquire_test
+  SOURCES acquire_test.cpp
+  DEPENDS facecap::structured_light opencv_imgproc
+  LABELS quick)
+facecap_test(structured_light_scan_cli_test
+  SOURCES scan_cli_test.cpp
+  DEPENDS facecap::structured_light opencv_imgproc ${PCL_IO_LIBRARIES}
+  LABELS quick)
+target_include_directories(structured_light_scan_cli_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+add_dependencies(structured_light_scan_cli_test facecap)
+facecap_test(structured_light_projector_test
+  SOURCES projector_test.cpp
+  DEPENDS facecap::structured_light PkgConfig::X11
+  LABELS quick)
+# Accuracy on the virtual rig (issue 5): needs `facecap sim scan` (sim/); slow.
+facecap_test(structured_light_sim_accuracy_test
+  SOURCES sim_accuracy_test.cpp
+  DEPENDS facecap::core
+  LABELS slow
+  TIMEOUT 600)
+add_dependencies(structured_light_sim_accuracy_test facecap)
