@@ -2,6 +2,7 @@
 add_library(facecap_cli STATIC
   cli.cpp
   commands/board.cpp
+  commands/calib.cpp
   commands/demo.cpp
   commands/rig.cpp
 )

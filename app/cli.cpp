@@ -62,6 +62,7 @@ int run(int argc, char** argv) {
   add_rig_commands(root, ctx);
   add_demo_command(root, ctx);
   add_board_commands(root, ctx);
+  add_calib_commands(root, ctx);
 
   try {
     root.parse(argc, argv);

@@ -24,6 +24,7 @@ struct Context {
 void add_rig_commands(CLI::App& root, Context& ctx);
 void add_demo_command(CLI::App& root, Context& ctx);
 void add_board_commands(CLI::App& root, Context& ctx);
+void add_calib_commands(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);

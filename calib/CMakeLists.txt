@@ -7,6 +7,8 @@ facecap_layer(calib
     src/tag_detector.cpp
     src/board_detector.cpp
     src/camera_calibration.cpp
+    src/views.cpp
+    src/projector_calibration.cpp
   DEPENDS
     facecap::core
     facecap::devices
@@ -14,6 +16,7 @@ facecap_layer(calib
     opencv_imgproc
     opencv_aruco
     opencv_calib3d
+    opencv_structured_light
     Ceres::ceres
     PkgConfig::APRILTAG
   PRIVATE_DEPENDS

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -39,11 +40,13 @@ Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use,
   Solution s = start;
   ceres::Problem problem;
   problem.AddParameterBlock(s.intrinsics.data(), CameraModel::kNumParams);
-  detail::hold_fixed(&problem, s.intrinsics.data(), options.fixed);
+  std::array<bool, CameraModel::kNumParams> fixed = options.fixed;
+  if (options.same_focal) fixed[CameraModel::kFy] = true;  // unused: the residual reads fx for it
+  detail::hold_fixed(&problem, s.intrinsics.data(), fixed);
   int used = 0;
   for (const Corner& c : corners) {
     if (!use[static_cast<size_t>(c.view)]) continue;
-    problem.AddResidualBlock(detail::BoardPointReprojection::Create(c.board, c.pixel),
+    problem.AddResidualBlock(detail::BoardPointReprojection::Create(c.board, c.pixel, options.same_focal),
                              robust ? new ceres::HuberLoss(options.huber_px) : nullptr, s.intrinsics.data(),
                              s.poses[static_cast<size_t>(c.view)].data());
     ++used;
@@ -63,13 +66,18 @@ Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use,
   if (stddev) {
     stddev->fill(0);
     int free_params = 0;
-    for (int i = 0; i < CameraModel::kNumParams; ++i) free_params += options.fixed[static_cast<size_t>(i)] ? 0 : 1;
+    for (int i = 0; i < CameraModel::kNumParams; ++i) free_params += fixed[static_cast<size_t>(i)] ? 0 : 1;
     int views = 0;
     for (bool u : use) views += u ? 1 : 0;
     const int dof = 2 * used - free_params - 6 * views;
     ceres::Covariance* cov = nullptr;
-    if (dof > 0 && !std::all_of(options.fixed.begin(), options.fixed.end(), [](bool f) { return f; }) &&
-        detail::covariance_blocks(&problem, {{s.intrinsics.data(), s.intrinsics.data()}}, &cov)) {
+    const bool any_free = !std::all_of(fixed.begin(), fixed.end(), [](bool f) { return f; });
+    if (dof > 0 && any_free && !detail::covariance_blocks(&problem, {{s.intrinsics.data(), s.intrinsics.data()}}, &cov)) {
+      // Not determined by these views: say so with an infinite sigma rather than a made-up one.
+      for (int i = 0; i < CameraModel::kNumParams; ++i)
+        if (!fixed[static_cast<size_t>(i)] || (options.same_focal && i == CameraModel::kFy))
+          (*stddev)[static_cast<size_t>(i)] = std::numeric_limits<double>::infinity();
+    } else if (cov) {
       std::unique_ptr<ceres::Covariance> owner(cov);
       // Ceres gives (J^T J)^-1; scale by the residual variance the fit itself shows.
       const double sigma2 = 2 * summary.final_cost / dof;
@@ -77,13 +85,15 @@ Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use,
       cov->GetCovarianceBlock(s.intrinsics.data(), s.intrinsics.data(), c.data());
       for (int i = 0; i < CameraModel::kNumParams; ++i)
         (*stddev)[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * CameraModel::kNumParams + i)] * sigma2));
+      if (options.same_focal) (*stddev)[CameraModel::kFy] = (*stddev)[CameraModel::kFx];
     }
   }
+  if (options.same_focal) s.intrinsics[CameraModel::kFy] = s.intrinsics[CameraModel::kFx];
   return s;
 }
 
 Eigen::Vector2d residual_of(const Corner& c, const Solution& s) {
-  detail::BoardPointReprojection f(c.board, c.pixel);
+  detail::BoardPointReprojection f(c.board, c.pixel, false);  // s.intrinsics already has fy = fx when tied
   double r[2] = {1e9, 1e9};
   f(s.intrinsics.data(), s.poses[static_cast<size_t>(c.view)].data(), r);
   return Eigen::Vector2d(r[0], r[1]);
@@ -106,10 +116,12 @@ bool initial_guess(const std::vector<Corner>& corners, int views, int width, int
                                                      static_cast<float>(c.board.z()));
     image[static_cast<size_t>(c.view)].emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
   }
-  cv::Mat k, dist;
+  cv::Mat k = cv::Mat::eye(3, 3, CV_64F), dist;
   std::vector<cv::Mat> rvecs, tvecs;
   int flags = cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K2;
   if (options.fixed[CameraModel::kK1]) flags |= cv::CALIB_FIX_K1;
+  if (options.same_focal) flags |= cv::CALIB_FIX_ASPECT_RATIO;  // ratio of the identity: 1
+  if (options.fixed[CameraModel::kCx] && options.fixed[CameraModel::kCy]) flags |= cv::CALIB_FIX_PRINCIPAL_POINT;
   try {
     cv::calibrateCamera(object, image, cv::Size(width, height), k, dist, rvecs, tvecs, flags);
   } catch (const cv::Exception&) {
@@ -165,7 +177,7 @@ bool CameraCalibrationOptions::IsValid(std::string* error) const {
   else if (min_corners_per_view < 4) why = "min_corners_per_view must be at least 4 (a homography)";
   else if (min_views < 1) why = "min_views must be at least 1";
   else if (max_iterations < 1) why = "max_iterations must be at least 1";
-  else if (fixed[CameraModel::kFx] != fixed[CameraModel::kFy]) why = "fix fx and fy together";
+  else if (!same_focal && fixed[CameraModel::kFx] != fixed[CameraModel::kFy]) why = "fix fx and fy together";
   if (error) *error = why;
   return why.empty();
 }

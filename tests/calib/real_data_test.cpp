@@ -7,6 +7,7 @@
 
 #include "facecap/calib/board_detector.h"
 #include "facecap/calib/camera_calibration.h"
+#include "facecap/calib/projector_calibration.h"
 #include "facecap/calib/tag_detector.h"
 #include "facecap/core/image_io.h"
 #include "test_support.h"
@@ -131,6 +132,56 @@ TEST(RealData, ProcamWhiteFramesGiveTheCameraFocalLength) {
   ASSERT_TRUE(s.usable) << s.message;
   std::cerr << s.FullReport();
   EXPECT_NEAR(s.model.fx(), 3452.4, 0.015 * 3452.4);
+}
+
+}  // namespace
+}  // namespace facecap::calib
+
+namespace facecap::calib {
+namespace {
+
+// The projector of kamino410's sample, from the one pose with a full Gray-code sequence
+// (capture_0): decoded with OpenCV's GrayCodePattern (thresholds 40 / 5 as for the reference),
+// corners by local homographies, then solved as an inverse camera.
+// One planar pose gives a homography: 8 numbers, 6 of them spent on the pose, so only two
+// intrinsics can be found. We solve one focal length (square pixels) with the principal point
+// held at the centre and distortion at zero. The reference (five poses) has fx 3953.7, fy 3893.3
+// and a principal point at (737, 1358): a projector with strong lens shift, ~1000 px from where a
+// single view must assume it. That error goes straight into the focal length, so the honest
+// tolerance is wide: within 15 % of the reference. What one pose does pin down is the fit itself:
+// the projector corners must sit on the board's homography within a fraction of a pixel, and
+// freeing the principal point must be reported as undetermined (infinite or huge sigma).
+TEST(RealData, ProjectorFromProcamCapture0) {
+  const auto dir = data() / "structured_light/procam-graycode/capture_0";
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 42; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "graycode_%02d.png", i);
+    frames.push_back(read_image(dir / name));
+  }
+  const DecodedMap decoded = decode_opencv_graycode(frames, 1024, 768, 40, 5);
+  const BoardSpec spec = parse_board("type: chessboard\nsquares_x: 10\nsquares_y: 8\nsquare_size: 0.075\n", "chess.yaml");
+  const BoardObservation cam = BoardDetector(spec).detect(frames[40]);
+  ASSERT_EQ(cam.size(), 63u);
+  const BoardObservation proj = projector_corners(cam, decoded, 1024, 768);
+  EXPECT_EQ(proj.size(), 63u);  // the board is fully lit in capture_0
+
+  CameraCalibrationOptions options;
+  options.min_views = 1;
+  options.same_focal = true;
+  for (int p : {CameraModel::kK1, CameraModel::kK2, CameraModel::kK3, CameraModel::kP1, CameraModel::kP2})
+    options.fixed[static_cast<size_t>(p)] = true;
+  options.fixed[CameraModel::kCx] = options.fixed[CameraModel::kCy] = true;
+  const auto s = calibrate_camera(spec, {{"capture_0", proj}}, 1024, 768, options);
+  ASSERT_TRUE(s.usable) << s.message;
+  std::cerr << s.FullReport();
+  EXPECT_NEAR(s.model.fx(), 3953.7, 0.15 * 3953.7);
+  EXPECT_LT(s.rms_px, 0.5);  // integer Gray codes through a 47 x 47 homography: ~0.2 px
+
+  // Free the principal point: one pose cannot determine it, and the summary must say so.
+  options.fixed[CameraModel::kCx] = options.fixed[CameraModel::kCy] = false;
+  const auto loose = calibrate_camera(spec, {{"capture_0", proj}}, 1024, 768, options);
+  EXPECT_GT(loose.stddev[CameraModel::kCy], 100.0);
 }
 
 }  // namespace

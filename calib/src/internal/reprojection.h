@@ -31,12 +31,20 @@ inline Rigid3d from_params(const PoseParams& p) {
 }
 
 // Pixel residual of one board point seen by a device at pose device_from_board.
+// With `same_focal`, fy is taken equal to fx (square pixels) and the fy parameter is unused.
 struct BoardPointReprojection {
-  BoardPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed)
-      : point(board_point), pixel(observed) {}
+  BoardPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed, bool same_focal)
+      : point(board_point), pixel(observed), tie(same_focal) {}
 
   template <typename T>
-  bool operator()(const T* intrinsics, const T* pose, T* residual) const {
+  bool operator()(const T* given_intrinsics, const T* pose, T* residual) const {
+    T tied[CameraModel::kNumParams];
+    const T* intrinsics = given_intrinsics;
+    if (tie) {
+      for (int i = 0; i < CameraModel::kNumParams; ++i) tied[i] = given_intrinsics[i];
+      tied[CameraModel::kFy] = given_intrinsics[CameraModel::kFx];
+      intrinsics = tied;
+    }
     const T p[3] = {T(point.x()), T(point.y()), T(point.z())};
     T q[3];
     ceres::AngleAxisRotatePoint(pose, p, q);
@@ -50,13 +58,15 @@ struct BoardPointReprojection {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed) {
+  static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed,
+                                     bool same_focal) {
     return new ceres::AutoDiffCostFunction<BoardPointReprojection, 2, CameraModel::kNumParams, 6>(
-        new BoardPointReprojection(board_point, observed));
+        new BoardPointReprojection(board_point, observed, same_focal));
   }
 
   Eigen::Vector3d point;
   Eigen::Vector2d pixel;
+  bool tie = false;
 };
 
 // Same, for a device that sits at rig_from_device on a rig posed at rig_from_board (the joint
@@ -99,14 +109,15 @@ inline void hold_fixed(ceres::Problem* problem, double* intrinsics, const std::a
     problem->SetManifold(intrinsics, new ceres::SubsetManifold(CameraModel::kNumParams, constant));
 }
 
-// Covariance blocks of a solved problem, or false when the Jacobian is rank deficient. Tries the
-// sparse QR first (fast) and the dense SVD second (handles near-deficiency).
+// Covariance blocks of a solved problem, or false when the Jacobian is rank deficient (some
+// direction of the parameters is not determined by the data: a pseudo-inverse would then report
+// a small, dishonest sigma). Tries the sparse QR first (fast), then the dense SVD.
 inline bool covariance_blocks(ceres::Problem* problem, const std::vector<std::pair<const double*, const double*>>& blocks,
                               ceres::Covariance** out) {
   for (auto algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
     ceres::Covariance::Options options;
     options.algorithm_type = algorithm;
-    options.null_space_rank = algorithm == ceres::DENSE_SVD ? -1 : 0;
+    options.null_space_rank = 0;
     options.min_reciprocal_condition_number = 1e-14;
     auto* cov = new ceres::Covariance(options);
     if (cov->Compute(blocks, problem)) {

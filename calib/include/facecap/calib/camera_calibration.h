@@ -24,6 +24,8 @@ struct CameraCalibrationOptions {
   // Parameters held at their initial value (0 for distortion, OpenCV's guess for the rest), in
   // CameraModel's order fx fy cx cy k1 k2 p1 p2 k3.
   std::array<bool, CameraModel::kNumParams> fixed{};
+  // Square pixels: fy is solved equal to fx (its `fixed` flag is then ignored).
+  bool same_focal = false;
   double huber_px = 1.0;             // robust loss scale of the first pass
   double outlier_sigmas = 5.0;       // reject residuals beyond this many robust sigmas...
   double min_outlier_px = 1.0;       // ...but never below this many pixels
