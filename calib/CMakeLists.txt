@@ -9,6 +9,7 @@ facecap_layer(calib
     src/camera_calibration.cpp
     src/views.cpp
     src/projector_calibration.cpp
+    src/rig_calibration.cpp
   DEPENDS
     facecap::core
     facecap::devices

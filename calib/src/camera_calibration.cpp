@@ -108,7 +108,7 @@ double median(std::vector<double> v) {
 // OpenCV's closed-form start (Zhang), with the higher distortion terms held at zero so that a
 // few views cannot throw it far; Ceres then frees what the options leave free.
 bool initial_guess(const std::vector<Corner>& corners, int views, int width, int height,
-                   const CameraCalibrationOptions& options, Solution* out) {
+                   const CameraCalibrationOptions& options, Solution* out, std::string* why) {
   std::vector<std::vector<cv::Point3f>> object(static_cast<size_t>(views));
   std::vector<std::vector<cv::Point2f>> image(static_cast<size_t>(views));
   for (const Corner& c : corners) {
@@ -116,47 +116,106 @@ bool initial_guess(const std::vector<Corner>& corners, int views, int width, int
                                                      static_cast<float>(c.board.z()));
     image[static_cast<size_t>(c.view)].emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
   }
-  cv::Mat k = cv::Mat::eye(3, 3, CV_64F), dist;
-  std::vector<cv::Mat> rvecs, tvecs;
   int flags = cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K2;
   if (options.fixed[CameraModel::kK1]) flags |= cv::CALIB_FIX_K1;
   if (options.same_focal) flags |= cv::CALIB_FIX_ASPECT_RATIO;  // ratio of the identity: 1
   if (options.fixed[CameraModel::kCx] && options.fixed[CameraModel::kCy]) flags |= cv::CALIB_FIX_PRINCIPAL_POINT;
-  try {
-    cv::calibrateCamera(object, image, cv::Size(width, height), k, dist, rvecs, tvecs, flags);
-  } catch (const cv::Exception&) {
-    return false;
+  // Intrinsics from all views; if OpenCV's closed form trips over a near-degenerate view (few
+  // corners in a strip), from the views holding at least half the largest view's corners.
+  size_t most = 0;
+  for (const auto& v : image) most = std::max(most, v.size());
+  cv::Mat k, dist;
+  for (size_t min_corners : {size_t{0}, most / 2}) {
+    std::vector<std::vector<cv::Point3f>> obj_subset;
+    std::vector<std::vector<cv::Point2f>> img_subset;
+    for (size_t v = 0; v < image.size(); ++v)
+      if (image[v].size() >= std::max<size_t>(min_corners, 4)) {
+        obj_subset.push_back(object[v]);
+        img_subset.push_back(image[v]);
+      }
+    k = cv::Mat::eye(3, 3, CV_64F);
+    dist = cv::Mat::zeros(1, 5, CV_64F);
+    std::vector<cv::Mat> rvecs, tvecs;
+    try {
+      cv::calibrateCamera(obj_subset, img_subset, cv::Size(width, height), k, dist, rvecs, tvecs, flags);
+      why->clear();
+      break;
+    } catch (const cv::Exception& e) {
+      *why = e.err;
+    }
   }
+  if (!why->empty()) return false;
   out->intrinsics = {k.at<double>(0, 0), k.at<double>(1, 1), k.at<double>(0, 2), k.at<double>(1, 2), 0, 0, 0, 0, 0};
   out->intrinsics[CameraModel::kK1] = dist.at<double>(0);
   out->poses.resize(static_cast<size_t>(views));
   for (int v = 0; v < views; ++v) {
-    const cv::Mat& r = rvecs[static_cast<size_t>(v)];
-    const cv::Mat& t = tvecs[static_cast<size_t>(v)];
+    cv::Mat r, t;
+    try {
+      if (!cv::solvePnP(object[static_cast<size_t>(v)], image[static_cast<size_t>(v)], k, dist, r, t)) return false;
+    } catch (const cv::Exception& e) {
+      *why = e.err;
+      return false;
+    }
     out->poses[static_cast<size_t>(v)] = {r.at<double>(0), r.at<double>(1), r.at<double>(2),
                                           t.at<double>(0), t.at<double>(1), t.at<double>(2)};
   }
   return true;
 }
 
-// Projection difference of two models over a grid covering the image: the pixel where model b
-// puts the ray that model a sees at each grid pixel.
+// A ray of model a, turned by a small rotation, projected by model b.
+struct RotatedRayProjection {
+  RotatedRayProjection(const Eigen::Vector3d& r, const Eigen::Vector2d& p, const CameraModel::Params& b)
+      : ray(r), pixel(p), params(b) {}
+  template <typename T>
+  bool operator()(const T* rotation, T* residual) const {
+    const T in[3] = {T(ray.x()), T(ray.y()), T(ray.z())};
+    T turned[3];
+    ceres::AngleAxisRotatePoint(rotation, in, turned);
+    T p[CameraModel::kNumParams];
+    for (int i = 0; i < CameraModel::kNumParams; ++i) p[i] = T(params[static_cast<size_t>(i)]);
+    T projected[2];
+    if (!CameraModel::project(p, turned, projected)) return false;
+    residual[0] = projected[0] - T(pixel.x());
+    residual[1] = projected[1] - T(pixel.y());
+    return true;
+  }
+  Eigen::Vector3d ray;
+  Eigen::Vector2d pixel;
+  CameraModel::Params params;
+};
+
+// Projection difference of two models over a grid covering the image: where model b puts the
+// ray that model a sees at each grid pixel. As mrcal does, a rotation between the two camera
+// frames is fitted first: two solves may place the camera's frame differently (a shift of the
+// principal point traded for a tilt of every pose) without disagreeing about the lens.
 void projection_difference(const CameraModel& a, const CameraModel& b, double* rms, double* max) {
-  double sum = 0;
-  int n = 0;
-  *max = 0;
-  for (int gy = 0; gy <= 12; ++gy) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>> samples;
+  for (int gy = 0; gy <= 12; ++gy)
     for (int gx = 0; gx <= 16; ++gx) {
       const Eigen::Vector2d p((a.width() - 1) * gx / 16.0, (a.height() - 1) * gy / 12.0);
-      const auto ray = a.unproject(p);
-      if (!ray) continue;
-      const auto q = b.project(*ray);
-      if (!q) continue;
-      const double d = (*q - p).norm();
-      sum += d * d;
-      *max = std::max(*max, d);
-      ++n;
+      if (const auto ray = a.unproject(p)) samples.emplace_back(*ray, p);
     }
+  double rotation[3] = {0, 0, 0};
+  ceres::Problem problem;
+  for (const auto& [ray, p] : samples)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RotatedRayProjection, 2, 3>(
+                                 new RotatedRayProjection(ray, p, b.params())),
+                             nullptr, rotation);
+  ceres::Solver::Options options;
+  options.max_num_iterations = 50;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  double sum = 0;
+  *max = 0;
+  int n = 0;
+  for (const auto& [ray, p] : samples) {
+    RotatedRayProjection f(ray, p, b.params());
+    double r[2];
+    if (!f(rotation, r)) continue;
+    const double d = std::hypot(r[0], r[1]);
+    sum += d * d;
+    *max = std::max(*max, d);
+    ++n;
   }
   *rms = n ? std::sqrt(sum / n) : 0;
 }
@@ -218,8 +277,8 @@ CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vec
     return out;
   }
   Solution start;
-  if (!initial_guess(corners, nviews, width, height, options, &start)) {
-    out.message = "OpenCV's initial calibration failed (views too few or degenerate)";
+  if (!initial_guess(corners, nviews, width, height, options, &start, &why)) {
+    out.message = "OpenCV's initial calibration failed (views too few or degenerate): " + why;
     return out;
   }
   const std::vector<bool> all(static_cast<size_t>(nviews), true);

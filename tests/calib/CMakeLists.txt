@@ -6,3 +6,7 @@ facecap_test(calib_real_data_test
   SOURCES real_data_test.cpp
   DEPENDS facecap::calib opencv_imgcodecs
   LABELS quick)
+facecap_test(calib_synthetic_test
+  SOURCES synthetic_rig_test.cpp
+  DEPENDS facecap::calib
+  LABELS slow)

@@ -69,20 +69,23 @@ struct BoardPointReprojection {
   bool tie = false;
 };
 
-// Same, for a device that sits at rig_from_device on a rig posed at rig_from_board (the joint
-// rig problem): device_from_board = inverse(rig_from_device) * rig_from_board.
+// Same, for a device at rig_from_device on a rig posed at rig_from_board (the joint rig
+// problem): the point goes board -> rig -> device, p_device = R_d^T (p_rig - t_d).
 struct RigPointReprojection {
-  RigPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed)
-      : point(board_point), pixel(observed) {}
+  RigPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed, bool same_focal)
+      : point(board_point), pixel(observed), tie(same_focal) {}
 
   template <typename T>
-  bool operator()(const T* intrinsics, const T* device_from_rig, const T* rig_from_board, T* residual) const {
+  bool operator()(const T* given_intrinsics, const T* rig_from_device, const T* rig_from_board, T* residual) const {
+    T intrinsics[CameraModel::kNumParams];
+    for (int i = 0; i < CameraModel::kNumParams; ++i) intrinsics[i] = given_intrinsics[i];
+    if (tie) intrinsics[CameraModel::kFy] = given_intrinsics[CameraModel::kFx];
     const T p[3] = {T(point.x()), T(point.y()), T(point.z())};
     T in_rig[3], in_device[3];
     ceres::AngleAxisRotatePoint(rig_from_board, p, in_rig);
-    for (int i = 0; i < 3; ++i) in_rig[i] += rig_from_board[3 + i];
-    ceres::AngleAxisRotatePoint(device_from_rig, in_rig, in_device);
-    for (int i = 0; i < 3; ++i) in_device[i] += device_from_rig[3 + i];
+    for (int i = 0; i < 3; ++i) in_rig[i] += rig_from_board[3 + i] - rig_from_device[3 + i];
+    const T inverse_rotation[3] = {-rig_from_device[0], -rig_from_device[1], -rig_from_device[2]};
+    ceres::AngleAxisRotatePoint(inverse_rotation, in_rig, in_device);
     T projected[2];
     if (!CameraModel::project(intrinsics, in_device, projected)) return false;
     residual[0] = projected[0] - T(pixel.x());
@@ -90,13 +93,15 @@ struct RigPointReprojection {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed) {
+  static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed,
+                                     bool same_focal) {
     return new ceres::AutoDiffCostFunction<RigPointReprojection, 2, CameraModel::kNumParams, 6, 6>(
-        new RigPointReprojection(board_point, observed));
+        new RigPointReprojection(board_point, observed, same_focal));
   }
 
   Eigen::Vector3d point;
   Eigen::Vector2d pixel;
+  bool tie = false;
 };
 
 // Holds the parameters of `fixed` constant (SubsetManifold), or the whole block when all are.

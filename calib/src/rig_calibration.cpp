@@ -1,0 +1,334 @@
+#include "facecap/calib/rig_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "facecap/core/error.h"
+#include "internal/reprojection.h"
+
+namespace facecap::calib {
+namespace {
+
+using detail::PoseParams;
+
+struct RigCorner {
+  int device = 0;
+  int pose = 0;
+  int id = 0;
+  Eigen::Vector3d board;
+  Eigen::Vector2d pixel;
+};
+
+struct RigState {
+  std::vector<CameraModel::Params> intrinsics;
+  std::vector<PoseParams> rig_from_device;
+  std::vector<PoseParams> rig_from_board;
+};
+
+Eigen::Vector2d residual_of(const RigCorner& c, const RigState& s, bool tie) {
+  detail::RigPointReprojection f(c.board, c.pixel, tie);
+  double r[2] = {1e9, 1e9};
+  f(s.intrinsics[static_cast<size_t>(c.device)].data(), s.rig_from_device[static_cast<size_t>(c.device)].data(),
+    s.rig_from_board[static_cast<size_t>(c.pose)].data(), r);
+  return Eigen::Vector2d(r[0], r[1]);
+}
+
+// The mean of rigid transforms (quaternions sign-aligned and normalised; translations averaged):
+// a seed only, refined by the joint solve.
+Rigid3d mean_transform(const std::vector<Rigid3d>& ts) {
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const Rigid3d& x : ts) {
+    Eigen::Vector4d c = x.rotation.coeffs();
+    if (c.dot(ts.front().rotation.coeffs()) < 0) c = -c;
+    q += c;
+    t += x.translation;
+  }
+  Eigen::Quaterniond mean;
+  mean.coeffs() = q.normalized();
+  return Rigid3d(mean, t / static_cast<double>(ts.size()));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+std::string fmt(double v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool RigCalibrationOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!(huber_px > 0)) why = "huber_px must be positive";
+  else if (!(outlier_sigmas >= 2)) why = "outlier_sigmas must be at least 2";
+  else if (!(min_outlier_px > 0)) why = "min_outlier_px must be positive";
+  else if (max_iterations < 1) why = "max_iterations must be at least 1";
+  else if (min_poses < 1) why = "min_poses must be at least 1";
+  if (error) *error = why;
+  return why.empty();
+}
+
+RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
+                                    const RigCalibrationOptions& options) {
+  RigCalibrationSummary out;
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "rig calibration options", why);
+  if (devices.empty()) throw Error(ErrorKind::usage, "rig calibration", "no devices");
+  const size_t npose = devices.front().poses.size();
+  for (const RigDeviceInput& d : devices) {
+    if (d.poses.size() != npose)
+      throw Error(ErrorKind::inconsistent, d.name, "has " + std::to_string(d.poses.size()) + " poses, " +
+                                                       devices.front().name + " has " + std::to_string(npose));
+    for (size_t p = 0; p < npose; ++p)
+      if (d.poses[p].size() > 0 && (d.poses[p].image_width != d.width || d.poses[p].image_height != d.height))
+        throw Error(ErrorKind::inconsistent, d.name + " pose " + std::to_string(p),
+                    "observation is " + std::to_string(d.poses[p].image_width) + "x" +
+                        std::to_string(d.poses[p].image_height) + ", the device " + std::to_string(d.width) + "x" +
+                        std::to_string(d.height));
+  }
+  std::map<int, Eigen::Vector3d> board_points;
+  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+
+  // Seeds: each device alone, then its pose relative to the reference device.
+  const size_t ndev = devices.size();
+  RigState state;
+  state.intrinsics.resize(ndev);
+  state.rig_from_device.resize(ndev, detail::to_params(Rigid3d()));
+  state.rig_from_board.resize(npose, detail::to_params(Rigid3d()));
+  out.pose_used.assign(npose, false);
+  std::vector<std::map<int, Rigid3d>> device_from_board(ndev);
+  for (size_t d = 0; d < ndev; ++d) {
+    std::vector<CalibrationView> views;
+    for (size_t p = 0; p < npose; ++p)
+      if (devices[d].poses[p].size() > 0) views.push_back({std::to_string(p), devices[d].poses[p]});
+    CameraCalibrationOptions seed_options = devices[d].intrinsics;
+    seed_options.cross_validate = false;
+    seed_options.judge_views = false;
+    RigDeviceReport report;
+    report.seed = calibrate_camera(board, views, devices[d].width, devices[d].height, seed_options);
+    if (!report.seed.usable) {
+      out.message = devices[d].name + ": " + report.seed.message;
+      return out;
+    }
+    state.intrinsics[d] = report.seed.model.params();
+    for (const ViewReport& v : report.seed.views) device_from_board[d][std::stoi(v.name)] = v.camera_from_board;
+    out.devices.push_back(std::move(report));
+  }
+  for (const auto& [p, t] : device_from_board[0]) {
+    state.rig_from_board[static_cast<size_t>(p)] = detail::to_params(t);
+    out.pose_used[static_cast<size_t>(p)] = true;
+  }
+  const int poses_used = static_cast<int>(device_from_board[0].size());
+  if (poses_used < options.min_poses) {
+    out.message = devices[0].name + " saw the board in " + std::to_string(poses_used) + " pose(s); " +
+                  std::to_string(options.min_poses) + " needed";
+    return out;
+  }
+  for (size_t d = 1; d < ndev; ++d) {
+    std::vector<Rigid3d> estimates;
+    for (const auto& [p, t] : device_from_board[d])
+      if (out.pose_used[static_cast<size_t>(p)])
+        estimates.push_back(detail::from_params(state.rig_from_board[static_cast<size_t>(p)]) * t.inverse());
+    if (estimates.empty()) {
+      out.message = devices[d].name + " never saw the board in a pose " + devices[0].name + " saw";
+      return out;
+    }
+    state.rig_from_device[d] = detail::to_params(mean_transform(estimates));
+  }
+
+  std::vector<RigCorner> corners;
+  for (size_t d = 0; d < ndev; ++d)
+    for (size_t p = 0; p < npose; ++p) {
+      if (!out.pose_used[p]) continue;
+      const BoardObservation& obs = devices[d].poses[p];
+      for (size_t i = 0; i < obs.size(); ++i) {
+        const auto it = board_points.find(obs.ids[i]);
+        if (it != board_points.end())
+          corners.push_back({static_cast<int>(d), static_cast<int>(p), obs.ids[i], it->second, obs.pixels[i]});
+      }
+    }
+
+  // (ScaledLoss scales the cost, so the Huber scale stays in pixels.)
+  // Each device's residuals are weighted by 1 / its own noise level (from its seed), so that one
+  // joint least-squares cost is whitened and its covariance means what it says for every device.
+  std::vector<double> weight(ndev);
+  for (size_t d = 0; d < ndev; ++d) {
+    const double per_axis = std::max(out.devices[d].seed.rms_px / std::sqrt(2.0), 1e-3);
+    weight[d] = 1.0 / per_axis;
+  }
+  auto solve = [&](const std::vector<RigCorner>& use, bool robust, ceres::Problem* problem, ceres::Solver::Summary* summary) {
+    for (size_t d = 0; d < ndev; ++d) {
+      problem->AddParameterBlock(state.intrinsics[d].data(), CameraModel::kNumParams);
+      std::array<bool, CameraModel::kNumParams> fixed = devices[d].intrinsics.fixed;
+      if (devices[d].intrinsics.same_focal) fixed[CameraModel::kFy] = true;
+      detail::hold_fixed(problem, state.intrinsics[d].data(), fixed);
+      problem->AddParameterBlock(state.rig_from_device[d].data(), 6);
+    }
+    problem->SetParameterBlockConstant(state.rig_from_device[0].data());  // the rig frame
+    for (const RigCorner& c : use) {
+      const size_t d = static_cast<size_t>(c.device);
+      ceres::LossFunction* loss =
+          robust ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(options.huber_px)) : nullptr;
+      problem->AddResidualBlock(
+          detail::RigPointReprojection::Create(c.board, c.pixel, devices[d].intrinsics.same_focal),
+          new ceres::ScaledLoss(loss, weight[d] * weight[d], ceres::TAKE_OWNERSHIP), state.intrinsics[d].data(),
+          state.rig_from_device[d].data(), state.rig_from_board[static_cast<size_t>(c.pose)].data());
+    }
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::SPARSE_SCHUR;
+    solver.max_num_iterations = options.max_iterations;
+    solver.function_tolerance = 1e-12;
+    solver.parameter_tolerance = 1e-12;
+    solver.gradient_tolerance = 1e-14;
+    ceres::Solve(solver, problem, summary);
+    for (size_t d = 0; d < ndev; ++d)
+      if (devices[d].intrinsics.same_focal) state.intrinsics[d][CameraModel::kFy] = state.intrinsics[d][CameraModel::kFx];
+  };
+
+  {
+    ceres::Problem robust_problem;
+    ceres::Solver::Summary summary;
+    solve(corners, true, &robust_problem, &summary);
+    out.iterations += static_cast<int>(summary.iterations.size());
+  }
+  // Outliers against each device's robust spread.
+  std::vector<std::vector<double>> norms(ndev);
+  std::vector<double> norm_of(corners.size());
+  for (size_t i = 0; i < corners.size(); ++i) {
+    norm_of[i] = residual_of(corners[i], state, devices[static_cast<size_t>(corners[i].device)].intrinsics.same_focal).norm();
+    norms[static_cast<size_t>(corners[i].device)].push_back(norm_of[i]);
+  }
+  std::vector<double> threshold(ndev);
+  for (size_t d = 0; d < ndev; ++d)
+    threshold[d] = std::max(options.min_outlier_px, options.outlier_sigmas * median(norms[d]) / 1.1774);
+  std::vector<RigCorner> inliers;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const size_t d = static_cast<size_t>(corners[i].device);
+    if (norm_of[i] > threshold[d]) ++out.devices[d].outliers;
+    else inliers.push_back(corners[i]);
+  }
+
+  ceres::Problem problem;
+  ceres::Solver::Summary summary;
+  solve(inliers, false, &problem, &summary);
+  out.iterations += static_cast<int>(summary.iterations.size());
+  if (!summary.IsSolutionUsable() || summary.termination_type != ceres::CONVERGENCE) {
+    out.message = "the joint solve did not converge: " + summary.message;
+    return out;
+  }
+
+  // Covariance of every device's intrinsics and pose, scaled by the whitened residual variance.
+  int free_params = 6 * poses_used;
+  for (size_t d = 0; d < ndev; ++d) {
+    for (int i = 0; i < CameraModel::kNumParams; ++i)
+      free_params += devices[d].intrinsics.fixed[static_cast<size_t>(i)] ||
+                             (devices[d].intrinsics.same_focal && i == CameraModel::kFy)
+                         ? 0
+                         : 1;
+    if (d > 0) free_params += 6;
+  }
+  const int dof = 2 * static_cast<int>(inliers.size()) - free_params;
+  const double sigma2 = dof > 0 ? 2 * summary.final_cost / dof : std::numeric_limits<double>::infinity();
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (size_t d = 0; d < ndev; ++d) {
+    blocks.emplace_back(state.intrinsics[d].data(), state.intrinsics[d].data());
+    if (d > 0) blocks.emplace_back(state.rig_from_device[d].data(), state.rig_from_device[d].data());
+  }
+  ceres::Covariance* cov_raw = nullptr;
+  const bool have_cov = dof > 0 && detail::covariance_blocks(&problem, blocks, &cov_raw);
+  std::unique_ptr<ceres::Covariance> cov(cov_raw);
+  const double inf = std::numeric_limits<double>::infinity();
+
+  double total2 = 0;
+  for (size_t d = 0; d < ndev; ++d) {
+    RigDeviceReport& r = out.devices[d];
+    r.device.name = devices[d].name;
+    r.device.kind = devices[d].kind;
+    r.device.model = CameraModel(devices[d].width, devices[d].height, state.intrinsics[d]);
+    r.device.rig_from_device = detail::from_params(state.rig_from_device[d]);
+    CameraModel::Params ps{};
+    std::array<double, 6> pose_sd{};
+    if (have_cov) {
+      std::array<double, 81> c{};
+      cov->GetCovarianceBlock(state.intrinsics[d].data(), state.intrinsics[d].data(), c.data());
+      for (int i = 0; i < 9; ++i) ps[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * 10)] * sigma2));
+      if (devices[d].intrinsics.same_focal) ps[CameraModel::kFy] = ps[CameraModel::kFx];
+      if (d > 0) {
+        std::array<double, 36> cp{};
+        cov->GetCovarianceBlock(state.rig_from_device[d].data(), state.rig_from_device[d].data(), cp.data());
+        for (int i = 0; i < 6; ++i) pose_sd[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, cp[static_cast<size_t>(i * 7)] * sigma2));
+      }
+    } else {
+      ps.fill(inf);
+      if (d > 0) pose_sd.fill(inf);
+    }
+    r.device.params_stddev = ps;
+    r.device.pose_stddev = pose_sd;
+    r.pose_rms_px.assign(npose, std::numeric_limits<double>::quiet_NaN());
+    std::vector<double> sum(npose, 0);
+    std::vector<int> count(npose, 0);
+    double dev2 = 0;
+    for (const RigCorner& c : inliers) {
+      if (c.device != static_cast<int>(d)) continue;
+      const double e2 = residual_of(c, state, devices[d].intrinsics.same_focal).squaredNorm();
+      sum[static_cast<size_t>(c.pose)] += e2;
+      ++count[static_cast<size_t>(c.pose)];
+      dev2 += e2;
+      ++r.corners;
+    }
+    for (size_t p = 0; p < npose; ++p)
+      if (count[p]) r.pose_rms_px[p] = std::sqrt(sum[p] / count[p]);
+    r.device.rms_reprojection_px = r.corners ? std::sqrt(dev2 / r.corners) : 0.0;
+    total2 += dev2;
+  }
+  out.rms_px = inliers.empty() ? 0 : std::sqrt(total2 / static_cast<double>(inliers.size()));
+  for (size_t p = 0; p < npose; ++p) out.rig_from_board.push_back(detail::from_params(state.rig_from_board[p]));
+  out.usable = true;
+  if (!have_cov) out.message = "the covariance is rank deficient: some parameters are not determined by these poses";
+  return out;
+}
+
+Rig RigCalibrationSummary::rig() const {
+  Rig rig;
+  for (const RigDeviceReport& d : devices) rig.devices.push_back(d.device);
+  return rig;
+}
+
+std::string RigCalibrationSummary::FullReport() const {
+  std::ostringstream s;
+  if (!usable) return "rig calibration failed: " + message + "\n";
+  int poses = 0;
+  for (bool u : pose_used) poses += u ? 1 : 0;
+  s << "Rig calibration: " << devices.size() << " devices, " << poses << " poses, RMS " << fmt(rms_px, 3) << " px, "
+    << iterations << " solver iterations\n";
+  if (!message.empty()) s << "  note: " << message << "\n";
+  for (const RigDeviceReport& d : devices) {
+    const auto& p = d.device.model.params();
+    const auto& sd = *d.device.params_stddev;
+    const Eigen::AngleAxisd aa(d.device.rig_from_device.rotation);
+    const Eigen::Vector3d t = d.device.rig_from_device.translation * 1000;
+    s << "  " << d.device.name << " (" << to_string(d.device.kind) << ", " << d.device.model.width() << "x"
+      << d.device.model.height() << "): fx " << fmt(p[0], 2) << " +- " << fmt(sd[0], 2) << ", fy " << fmt(p[1], 2)
+      << " +- " << fmt(sd[1], 2) << ", cx " << fmt(p[2], 2) << " +- " << fmt(sd[2], 2) << ", cy " << fmt(p[3], 2) << " +- "
+      << fmt(sd[3], 2) << " px; RMS " << fmt(*d.device.rms_reprojection_px, 3) << " px over " << d.corners
+      << " corners, " << d.outliers << " outliers\n";
+    s << "      rig_from_device: t = (" << fmt(t.x(), 2) << ", " << fmt(t.y(), 2) << ", " << fmt(t.z(), 2)
+      << ") mm +- (" << fmt((*d.device.pose_stddev)[3] * 1000, 3) << ", " << fmt((*d.device.pose_stddev)[4] * 1000, 3)
+      << ", " << fmt((*d.device.pose_stddev)[5] * 1000, 3) << "), rotation " << fmt(aa.angle() * 180 / M_PI, 3)
+      << " deg; seed fx " << fmt(d.seed.model.fx(), 2) << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace facecap::calib
