@@ -10,6 +10,9 @@ facecap_layer(calib
     src/views.cpp
     src/projector_calibration.cpp
     src/rig_calibration.cpp
+    src/captures.cpp
+    src/rig_check.cpp
+    src/report.cpp
   DEPENDS
     facecap::core
     facecap::devices
@@ -20,6 +23,7 @@ facecap_layer(calib
     opencv_structured_light
     Ceres::ceres
     PkgConfig::APRILTAG
+    nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS
     PkgConfig::CAIRO
 )

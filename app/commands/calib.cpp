@@ -1,5 +1,7 @@
 // facecap calib camera|rig|check: calibration commands (wiring only; the work is in calib/).
 #include <chrono>
+#include <Eigen/Geometry>
+#include <cmath>
 #include <ctime>
 #include <iostream>
 #include <sstream>
@@ -8,8 +10,13 @@
 #include "../cli.h"
 #include "facecap/calib/board.h"
 #include "facecap/calib/camera_calibration.h"
+#include "facecap/calib/captures.h"
+#include "facecap/calib/report.h"
+#include "facecap/calib/rig_calibration.h"
+#include "facecap/calib/rig_check.h"
 #include "facecap/calib/views.h"
 #include "facecap/core/error.h"
+#include "facecap/core/progress.h"
 #include "facecap/core/rig.h"
 
 namespace facecap::app {
@@ -144,12 +151,171 @@ void add_camera_command(CLI::App& group, Context& ctx) {
   });
 }
 
+// Parses WxH.
+std::pair<int, int> parse_size(const std::string& text, const std::string& flag) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2 || w > 100000 || h > 100000)
+    throw Error(ErrorKind::usage, flag, "'" + text + "' is not a size WxH such as 1024x768");
+  return {w, h};
+}
+
+// Every pose's observations, with progress; a pose whose scan is incomplete fails naming it.
+std::vector<calib::PoseObservations> observe_all(const calib::BoardSpec& spec, const calib::Captures& captures,
+                                                 std::pair<int, int> projector) {
+  std::vector<calib::PoseObservations> out;
+  for (const auto& pose : captures.poses) calib::check_scan(pose.range_dir, projector.first, projector.second);
+  Progress progress("detecting and decoding poses", captures.poses.size());
+  for (const auto& pose : captures.poses) {
+    out.push_back(calib::observe_pose(spec, pose, projector.first, projector.second));
+    progress.step();
+  }
+  progress.done();
+  return out;
+}
+
+void add_rig_command(CLI::App& group, Context& ctx) {
+  CLI::App* cmd = group.add_subcommand(
+      "rig",
+      "the whole rig from calibration captures: photo camera, range camera and projector intrinsics and their "
+      "rig_from_device extrinsics (photo = rig frame) in one joint Ceres problem over all poses, seeded from "
+      "per-device solutions. Writes RIG.yaml with standard deviations and residual statistics");
+  struct Args {
+    std::string board, captures, out, report, projector = "1024x768";
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--board", args->board, "the board file (BOARD.yaml)")->required();
+  cmd->add_option("--captures", args->captures, "calibration captures folder (manifest.json, poses/NNN/...)")->required();
+  cmd->add_option("--out", args->out, "the rig file to write")->required();
+  cmd->add_option("--projector", args->projector,
+                  "projector size WxH for scans without sequence.json (default 1024x768)");
+  cmd->add_option("--report", args->report, "write DIR/report.html: residual vectors, histogram, per-pose RMS, "
+                                            "coverage, projection-uncertainty map");
+  cmd->callback([&ctx, args] {
+    ctx.action = [&ctx, args] {
+      const calib::BoardSpec spec = calib::read_board_file(args->board);
+      const auto projector = parse_size(args->projector, "--projector");
+      const calib::Captures captures = calib::read_captures(args->captures);
+      const auto observed = observe_all(spec, captures, projector);
+      std::vector<calib::RigDeviceInput> devices(3);
+      devices[0].name = "photo";
+      devices[1].name = "range_camera";
+      devices[2].name = "range_projector";
+      devices[2].kind = DeviceKind::projector;
+      for (auto& d : devices) d.intrinsics.fix_k3();  // k3 needs wide-angle views to be determined
+      for (size_t p = 0; p < observed.size(); ++p) {
+        const auto& o = observed[p];
+        const calib::BoardObservation* obs[3] = {&o.photo, &o.range_camera, &o.range_projector};
+        for (int d = 0; d < 3; ++d) {
+          auto& dev = devices[static_cast<size_t>(d)];
+          if (p == 0) {
+            dev.width = d == 2 ? o.projector_width : obs[d]->image_width;
+            dev.height = d == 2 ? o.projector_height : obs[d]->image_height;
+          } else if ((d == 2 ? o.projector_width : obs[d]->image_width) != dev.width ||
+                     (d == 2 ? o.projector_height : obs[d]->image_height) != dev.height) {
+            throw Error(ErrorKind::inconsistent, captures.poses[p].name,
+                        dev.name + " size differs from pose " + captures.poses[0].name + "'s");
+          }
+          dev.poses.push_back(*obs[d]);
+        }
+      }
+      const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices);
+      if (!s.usable) throw Error(ErrorKind::malformed, args->captures, "rig calibration failed: " + s.message);
+      Rig rig = s.rig();
+      rig.provenance["solved_at"] = utc_now();
+      rig.provenance["solved_by"] = "facecap calib rig (" + std::to_string(captures.poses.size()) + " poses of " +
+                                    args->captures + ")";
+      write_rig_file(rig, args->out);
+      if (!args->report.empty()) {
+        std::vector<calib::ReportDevice> report;
+        for (const auto& d : s.devices) report.push_back(calib::report_device(d));
+        calib::write_report(args->report, "facecap calib rig: " + args->captures, s.FullReport(), report);
+      }
+      nlohmann::json result = {{"out", args->out}, {"rms_px", s.rms_px}, {"devices", nlohmann::json::array()}};
+      for (const auto& d : s.devices) {
+        const auto& t = d.device.rig_from_device.translation;
+        const Eigen::AngleAxisd aa(d.device.rig_from_device.rotation);
+        result["devices"].push_back({{"name", d.device.name},
+                                     {"intrinsics", params_json(d.device.model.params())},
+                                     {"stddev", params_json(*d.device.params_stddev)},
+                                     {"rig_from_device_translation_m", {t.x(), t.y(), t.z()}},
+                                     {"rig_from_device_rotation_deg", aa.angle() * 180 / M_PI},
+                                     {"rig_from_device_stddev", *d.device.pose_stddev},
+                                     {"rms_px", *d.device.rms_reprojection_px},
+                                     {"corners", d.corners},
+                                     {"outliers", d.outliers}});
+      }
+      ctx.report(result, [&](std::ostream& out) { out << s.FullReport() << "wrote " << args->out << "\n"; });
+      return 0;
+    };
+  });
+}
+
+void add_check_command(CLI::App& group, Context& ctx) {
+  CLI::App* cmd = group.add_subcommand(
+      "check",
+      "how well a rig file explains captures it was not solved from: reprojection of every device's board corners "
+      "(board posed from the photo) and range-finder-vs-photo agreement of the corners (mm). Exit 1 over tolerance");
+  struct Args {
+    std::string rig, captures, board, report, projector = "1024x768";
+    double max_px = 1.0, max_mm = 1.0;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--rig", args->rig, "the rig file (RIG.yaml)")->required();
+  cmd->add_option("--captures", args->captures, "calibration captures folder")->required();
+  cmd->add_option("--board", args->board, "board file (default: the captures' own board.yaml)");
+  cmd->add_option("--projector", args->projector, "projector size WxH for scans without sequence.json");
+  cmd->add_option("--max-reprojection-px", args->max_px, "tolerance on each device's reprojection RMS (default 1.0)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-range-mm", args->max_mm, "tolerance on the range-vs-photo RMS in mm (default 1.0)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--report", args->report, "write DIR/report.html with the residual pictures");
+  cmd->callback([&ctx, args] {
+    ctx.action = [&ctx, args] {
+      const Rig rig = read_rig_file(args->rig);
+      const calib::Captures captures = calib::read_captures(args->captures);
+      const calib::BoardSpec spec =
+          calib::read_board_file(args->board.empty() ? captures.board_file : std::filesystem::path(args->board));
+      const auto observed = observe_all(spec, captures, parse_size(args->projector, "--projector"));
+      std::vector<std::string> names;
+      for (const auto& p : captures.poses) names.push_back(p.name);
+      calib::RigCheckOptions options;
+      options.max_reprojection_px = args->max_px;
+      options.max_range_mm = args->max_mm;
+      const calib::RigCheckSummary s = calib::check_rig(spec, rig, names, observed, options);
+      if (!args->report.empty()) {
+        std::vector<calib::ReportDevice> report;
+        for (const auto& d : s.devices) report.push_back(calib::report_device(d, rig.require(d.name)));
+        calib::write_report(args->report, "facecap calib check: " + args->rig + " on " + args->captures,
+                            s.FullReport(), report);
+      }
+      nlohmann::json result = {{"passed", s.passed},
+                               {"failure", s.failure},
+                               {"range_rms_mm", s.range_rms_mm},
+                               {"range_max_mm", s.range_max_mm},
+                               {"range_corners", s.range_errors_mm.size()},
+                               {"devices", nlohmann::json::array()}};
+      for (const auto& d : s.devices)
+        result["devices"].push_back({{"name", d.name}, {"rms_px", d.rms_px}, {"corners", d.residuals.size()}});
+      ctx.report(result, [&](std::ostream& out) { out << s.FullReport(); });
+      if (!s.passed) {
+        std::cerr << "facecap: check failed: " << args->rig << ": " << s.failure << std::endl;
+        return 1;
+      }
+      return 0;
+    };
+  });
+}
+
 }  // namespace
 
 void add_calib_commands(CLI::App& root, Context& ctx) {
   CLI::App* group = root.add_subcommand("calib", "calibrate cameras, the projector and the whole rig");
   group->require_subcommand(1);
   add_camera_command(*group, ctx);
+  add_rig_command(*group, ctx);
+  add_check_command(*group, ctx);
 }
 
 }  // namespace facecap::app

@@ -263,6 +263,7 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
       std::array<double, 81> c{};
       cov->GetCovarianceBlock(state.intrinsics[d].data(), state.intrinsics[d].data(), c.data());
       for (int i = 0; i < 9; ++i) ps[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * 10)] * sigma2));
+      for (size_t i = 0; i < 81; ++i) r.covariance[i] = c[i] * sigma2;
       if (devices[d].intrinsics.same_focal) ps[CameraModel::kFy] = ps[CameraModel::kFx];
       if (d > 0) {
         std::array<double, 36> cp{};
@@ -271,6 +272,7 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
       }
     } else {
       ps.fill(inf);
+      for (int i = 0; i < 9; ++i) r.covariance[static_cast<size_t>(i * 10)] = inf;
       if (d > 0) pose_sd.fill(inf);
     }
     r.device.params_stddev = ps;
@@ -281,7 +283,9 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     double dev2 = 0;
     for (const RigCorner& c : inliers) {
       if (c.device != static_cast<int>(d)) continue;
-      const double e2 = residual_of(c, state, devices[d].intrinsics.same_focal).squaredNorm();
+      const Eigen::Vector2d res = residual_of(c, state, devices[d].intrinsics.same_focal);
+      const double e2 = res.squaredNorm();
+      r.residuals.push_back({c.pose, c.pixel, -res});  // observed - predicted
       sum[static_cast<size_t>(c.pose)] += e2;
       ++count[static_cast<size_t>(c.pose)];
       dev2 += e2;

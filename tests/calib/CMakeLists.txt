@@ -10,3 +10,7 @@ facecap_test(calib_synthetic_test
   SOURCES synthetic_rig_test.cpp
   DEPENDS facecap::calib
   LABELS slow)
+facecap_test(calib_cli_test
+  SOURCES calib_cli_test.cpp
+  DEPENDS facecap::core nlohmann_json::nlohmann_json
+  LABELS quick)

@@ -10,6 +10,7 @@
 #include "facecap/calib/board.h"
 #include "facecap/calib/board_detector.h"
 #include "facecap/calib/camera_calibration.h"
+#include "facecap/calib/rig_check.h"
 #include "facecap/core/rig.h"
 
 namespace facecap::calib {
@@ -39,6 +40,8 @@ struct RigDeviceReport {
   int corners = 0;
   int outliers = 0;
   std::vector<double> pose_rms_px;  // per pose (NaN where the device saw nothing)
+  std::vector<CornerResidual> residuals;  // every inlier corner: pose, observed pixel, residual
+  std::array<double, 81> covariance{};    // intrinsics, row-major (infinite diagonal if unknown)
   CameraCalibrationSummary seed;    // its own calibration, the joint solve's starting point
 };
 

@@ -1,0 +1,39 @@
+#pragma once
+// The calibration report: one self-contained HTML page (inline SVG, no external files) with, per
+// device, the residual vector of every corner over the image, the residual histogram, per-pose
+// RMS, the coverage of the image by corners, and the projection-uncertainty map.
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "facecap/calib/rig_calibration.h"
+#include "facecap/calib/rig_check.h"
+
+namespace facecap::calib {
+
+struct ReportDevice {
+  std::string name;
+  int width = 0, height = 0;
+  std::vector<CornerResidual> residuals;
+  std::vector<double> pose_rms_px;
+  // For the uncertainty map: the model and its 9x9 intrinsics covariance (row-major), if known.
+  std::optional<CameraModel> model;
+  std::optional<std::array<double, 81>> covariance;
+};
+
+ReportDevice report_device(const RigDeviceReport& solved);
+ReportDevice report_device(const DeviceCheck& checked, const RigDevice& device);
+
+// 1-sigma projection uncertainty (px, RMS of the two axes) at a pixel from the intrinsics'
+// covariance alone (the board poses' uncertainty is not included).
+double projection_sigma_px(const CameraModel& model, const std::array<double, 81>& covariance,
+                           const Eigen::Vector2d& pixel);
+
+// Writes DIR/report.html atomically. Throws facecap::Error (io).
+void write_report(const std::filesystem::path& dir, const std::string& title, const std::string& summary_text,
+                  const std::vector<ReportDevice>& devices);
+
+}  // namespace facecap::calib

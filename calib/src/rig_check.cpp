@@ -1,0 +1,170 @@
+#include "facecap/calib/rig_check.h"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <opencv2/calib3d.hpp>
+#include <sstream>
+
+#include "facecap/core/error.h"
+
+namespace facecap::calib {
+namespace {
+
+cv::Mat camera_matrix(const CameraModel& m) {
+  return (cv::Mat_<double>(3, 3) << m.fx(), 0, m.cx(), 0, m.fy(), m.cy(), 0, 0, 1);
+}
+
+cv::Mat distortion(const CameraModel& m) {
+  const auto& p = m.params();
+  return (cv::Mat_<double>(1, 5) << p[4], p[5], p[6], p[7], p[8]);
+}
+
+std::string fmt(double v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool RigCheckOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!(max_reprojection_px > 0)) why = "max_reprojection_px must be positive";
+  else if (!(max_range_mm > 0)) why = "max_range_mm must be positive";
+  if (error) *error = why;
+  return why.empty();
+}
+
+RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vector<std::string>& pose_names,
+                          const std::vector<PoseObservations>& poses, const RigCheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "rig check options", why);
+  const RigDevice* devices[3] = {&rig.require("photo"), &rig.require("range_camera"), &rig.require("range_projector")};
+  std::map<int, Eigen::Vector3d> board_points;
+  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+
+  RigCheckSummary out;
+  out.pose_names = pose_names;
+  for (const RigDevice* d : devices)
+    out.devices.push_back({d->name, d->model.width(), d->model.height(), {}, {}, 0});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t p = 0; p < poses.size(); ++p) {
+    const BoardObservation* obs[3] = {&poses[p].photo, &poses[p].range_camera, &poses[p].range_projector};
+    for (int d = 0; d < 3; ++d) {
+      if (obs[d]->size() > 0 && (obs[d]->image_width != devices[d]->model.width() ||
+                                 obs[d]->image_height != devices[d]->model.height()))
+        throw Error(ErrorKind::inconsistent, pose_names[p] + " " + devices[d]->name,
+                    "image is " + std::to_string(obs[d]->image_width) + "x" + std::to_string(obs[d]->image_height) +
+                        " but the rig's " + devices[d]->name + " is " + std::to_string(devices[d]->model.width()) +
+                        "x" + std::to_string(devices[d]->model.height()));
+    }
+    // The board's pose from the photo alone.
+    std::vector<cv::Point3f> object;
+    std::vector<cv::Point2f> image;
+    for (size_t i = 0; i < obs[0]->size(); ++i) {
+      const auto it = board_points.find(obs[0]->ids[i]);
+      if (it == board_points.end()) continue;
+      object.emplace_back(static_cast<float>(it->second.x()), static_cast<float>(it->second.y()), 0.f);
+      image.emplace_back(static_cast<float>(obs[0]->pixels[i].x()), static_cast<float>(obs[0]->pixels[i].y()));
+    }
+    cv::Mat rvec, tvec;
+    const bool posed = object.size() >= 6 && cv::solvePnP(object, image, camera_matrix(devices[0]->model),
+                                                          distortion(devices[0]->model), rvec, tvec);
+    out.pose_checked.push_back(posed);
+    if (!posed) {
+      for (auto& d : out.devices) d.pose_rms_px.push_back(nan);
+      continue;
+    }
+    cv::Mat r;
+    cv::Rodrigues(rvec, r);
+    Eigen::Matrix3d rm;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) rm(i, j) = r.at<double>(i, j);
+    const Rigid3d photo_from_board(Eigen::Quaterniond(rm), Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+    const Rigid3d rig_from_board = devices[0]->rig_from_device * photo_from_board;
+    for (int d = 0; d < 3; ++d) {
+      const Rigid3d device_from_board = devices[d]->rig_from_device.inverse() * rig_from_board;
+      double sum = 0;
+      int n = 0;
+      for (size_t i = 0; i < obs[d]->size(); ++i) {
+        const auto it = board_points.find(obs[d]->ids[i]);
+        if (it == board_points.end()) continue;
+        const auto predicted = devices[d]->model.project(device_from_board * it->second);
+        if (!predicted) continue;
+        const Eigen::Vector2d res = obs[d]->pixels[i] - *predicted;
+        out.devices[static_cast<size_t>(d)].residuals.push_back({static_cast<int>(p), obs[d]->pixels[i], res});
+        sum += res.squaredNorm();
+        ++n;
+      }
+      out.devices[static_cast<size_t>(d)].pose_rms_px.push_back(n ? std::sqrt(sum / n) : nan);
+    }
+    // Range finder triangulation: closest point of the range camera's and the projector's rays.
+    std::map<int, Eigen::Vector2d> projector_pixel;
+    for (size_t i = 0; i < obs[2]->size(); ++i) projector_pixel[obs[2]->ids[i]] = obs[2]->pixels[i];
+    for (size_t i = 0; i < obs[1]->size(); ++i) {
+      const auto pp = projector_pixel.find(obs[1]->ids[i]);
+      const auto bp = board_points.find(obs[1]->ids[i]);
+      if (pp == projector_pixel.end() || bp == board_points.end()) continue;
+      const auto rc = devices[1]->model.unproject(obs[1]->pixels[i]);
+      const auto rp = devices[2]->model.unproject(pp->second);
+      if (!rc || !rp) continue;
+      const Eigen::Vector3d o1 = devices[1]->rig_from_device.translation, o2 = devices[2]->rig_from_device.translation;
+      const Eigen::Vector3d d1 = (devices[1]->rig_from_device.rotation * *rc).normalized();
+      const Eigen::Vector3d d2 = (devices[2]->rig_from_device.rotation * *rp).normalized();
+      const Eigen::Vector3d w = o1 - o2;
+      const double b = d1.dot(d2), dd = d1.dot(w), e = d2.dot(w), denom = 1 - b * b;
+      if (denom < 1e-9) continue;  // parallel rays
+      const double s1 = (b * e - dd) / denom, s2 = (e - b * dd) / denom;
+      const Eigen::Vector3d x = 0.5 * ((o1 + s1 * d1) + (o2 + s2 * d2));
+      out.range_errors_mm.push_back((x - rig_from_board * bp->second).norm() * 1000);
+    }
+  }
+  for (auto& d : out.devices) {
+    double sum = 0;
+    for (const auto& r : d.residuals) sum += r.residual.squaredNorm();
+    d.rms_px = d.residuals.empty() ? 0 : std::sqrt(sum / static_cast<double>(d.residuals.size()));
+  }
+  double sum = 0;
+  for (double e : out.range_errors_mm) {
+    sum += e * e;
+    out.range_max_mm = std::max(out.range_max_mm, e);
+  }
+  out.range_rms_mm = out.range_errors_mm.empty() ? 0 : std::sqrt(sum / static_cast<double>(out.range_errors_mm.size()));
+  out.passed = true;
+  int checked = 0;
+  for (bool c : out.pose_checked) checked += c ? 1 : 0;
+  if (checked == 0) {
+    out.passed = false;
+    out.failure = "the photo camera did not see the board in any capture";
+  }
+  for (const auto& d : out.devices)
+    if (out.passed && d.rms_px > options.max_reprojection_px) {
+      out.passed = false;
+      out.failure = d.name + " reprojection RMS " + fmt(d.rms_px, 3) + " px is over the tolerance " +
+                    fmt(options.max_reprojection_px, 3) + " px";
+    }
+  if (out.passed && out.range_errors_mm.empty()) {
+    out.passed = false;
+    out.failure = "the range finder triangulated no board corner";
+  }
+  if (out.passed && out.range_rms_mm > options.max_range_mm) {
+    out.passed = false;
+    out.failure = "range-vs-photo RMS " + fmt(out.range_rms_mm, 3) + " mm is over the tolerance " +
+                  fmt(options.max_range_mm, 3) + " mm";
+  }
+  return out;
+}
+
+std::string RigCheckSummary::FullReport() const {
+  std::ostringstream s;
+  s << "Rig check over " << pose_names.size() << " capture(s): " << (passed ? "passed" : "FAILED: " + failure) << "\n";
+  for (const auto& d : devices)
+    s << "  " << d.name << ": reprojection RMS " << fmt(d.rms_px, 3) << " px over " << d.residuals.size() << " corners\n";
+  s << "  range vs photo: " << range_errors_mm.size() << " corners, RMS " << fmt(range_rms_mm, 3) << " mm, max "
+    << fmt(range_max_mm, 3) << " mm\n";
+  return s.str();
+}
+
+}  // namespace facecap::calib
