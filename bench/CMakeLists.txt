@@ -13,6 +13,7 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
+facecap_benchmark(bench_calib SOURCES calib_bench.cpp DEPENDS facecap::calib)
 
 set(run_commands)
 foreach(b ${FACECAP_BENCHMARKS})

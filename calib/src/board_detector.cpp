@@ -188,10 +188,24 @@ void BoardDetector::Impl::detect_charuco(const cv::Mat& grey, BoardObservation* 
 void BoardDetector::Impl::detect_chessboard(const cv::Mat& grey, BoardObservation* obs) const {
   const cv::Size pattern(spec.squares_x - 1, spec.squares_y - 1);
   std::vector<cv::Point2f> corners;
-  // The quick search first; the exhaustive one (several times slower) only when it fails.
-  if (!cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_ACCURACY) &&
-      !cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY))
+  // OpenCV's classic finder on a half-size copy (fast), refined to sub-pixel saddles at full
+  // size; the sector-based finder (robust but about a second per megapixel) only when it fails.
+  cv::Mat half;
+  cv::resize(grey, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  if (cv::findChessboardCorners(half, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    for (auto& c : corners) c = c * 2.0f + cv::Point2f(0.5f, 0.5f);  // half-size pixel centres -> full size
+    // Window: a third of the smallest spacing between neighbouring corners, so it holds one saddle.
+    double spacing = 1e9;
+    for (int j = 0; j < pattern.height; ++j)
+      for (int i = 0; i + 1 < pattern.width; ++i)
+        spacing = std::min(spacing, static_cast<double>(cv::norm(corners[static_cast<size_t>(j * pattern.width + i + 1)] -
+                                                                 corners[static_cast<size_t>(j * pattern.width + i)])));
+    const int win = std::clamp(static_cast<int>(spacing / 3), 3, 15);
+    cv::cornerSubPix(grey, corners, cv::Size(win, win), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.005));
+  } else if (!cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
     return;
+  }
   // A chessboard has no marker to tell its ends apart: OpenCV may list it from either end. We
   // take the end nearer the image's top-left as corner 0, so a pose sequence stays consistent.
   if (corners.front().x + corners.front().y > corners.back().x + corners.back().y)
