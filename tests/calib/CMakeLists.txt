@@ -14,3 +14,8 @@ facecap_test(calib_cli_test
   SOURCES calib_cli_test.cpp
   DEPENDS facecap::core nlohmann_json::nlohmann_json
   LABELS quick)
+facecap_test(calib_rig_end_to_end_test
+  SOURCES rig_end_to_end_test.cpp
+  DEPENDS facecap::calib nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 900)
