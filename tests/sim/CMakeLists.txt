@@ -1,0 +1,9 @@
+facecap_test(sim_landmark_test
+  SOURCES landmark_projection_test.cpp
+  DEPENDS facecap::sim
+  LABELS slow)
+facecap_test(sim_recording_test
+  SOURCES recording_test.cpp
+  DEPENDS facecap::sim facecap::capture facecap::structured_light nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 600)

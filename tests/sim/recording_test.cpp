@@ -1,0 +1,114 @@
+// Recordings of the virtual rig: determinism, formats, and what the ground truth holds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "facecap/capture/session.h"
+#include "facecap/core/image_io.h"
+#include "facecap/core/rig.h"
+#include "facecap/structured_light/scan_frames.h"
+#include "test_support.h"
+
+namespace facecap {
+namespace {
+namespace fs = std::filesystem;
+using test::run_facecap;
+using test::ScratchDir;
+
+std::map<std::string, std::string> all_files(const fs::path& root) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    out[fs::relative(e.path(), root).generic_string()] = s.str();
+  }
+  return out;
+}
+
+TEST(SimRecording, SameSeedGivesByteIdenticalScansAndAnotherSeedDoesNot) {
+  ScratchDir dir("sim_determinism");
+  for (const auto& [name, seed] : {std::pair{"a", "7"}, std::pair{"b", "7"}, std::pair{"c", "8"}}) {
+    const auto r = run_facecap({"sim", "scan", "--out", (dir / name).string(), "--size", "160x128", "--seed", seed});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto a = all_files(dir / "a"), b = all_files(dir / "b"), c = all_files(dir / "c");
+  ASSERT_EQ(a.size(), 42u + 1 + 2);  // frames, sequence.json, ground_truth/{rig.yaml,depth.tiff}
+  EXPECT_TRUE(a == b) << "the same seed must give the same bytes";
+  // Another seed draws other noise: the frames differ, the geometry (ground truth) does not.
+  EXPECT_NE(a.at("frames/040.png"), c.at("frames/040.png"));
+  EXPECT_EQ(a.at("ground_truth/depth.tiff"), c.at("ground_truth/depth.tiff"));
+}
+
+TEST(SimRecording, PlaneScanDepthIsThePlaneAndFramesFollowThePatterns) {
+  ScratchDir dir("sim_plane");
+  const auto r = run_facecap({"sim", "scan", "--out", dir.path().string(), "--size", "320x256", "--target", "plane"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto scan = structured_light::read_scan_frames(dir.path());
+  ASSERT_EQ(scan.images.size(), 42u);
+  EXPECT_EQ(scan.images[0].size(), cv::Size(320, 256));
+  const cv::Mat depth = read_image(dir / "ground_truth/depth.tiff");
+  ASSERT_EQ(depth.type(), CV_32F);
+  // The card stands 0.7 m in front of the rig, turned by 8 and 12 degrees: seen from the range
+  // camera its depth lies within a few centimetres of 0.7 m everywhere.
+  const float centre = depth.at<float>(128, 160);
+  EXPECT_NEAR(centre, 0.70, 0.03);
+  // White and black frames (the last two of the OpenCV layout): lit is much brighter than unlit.
+  const cv::Scalar white = cv::mean(scan.images[40](cv::Rect(120, 96, 80, 64)));
+  const cv::Scalar black = cv::mean(scan.images[41](cv::Rect(120, 96, 80, 64)));
+  EXPECT_GT(white[0], 4 * black[0] + 20);
+}
+
+TEST(SimRecording, CalibrationCapturesHaveTheAgreedLayout) {
+  ScratchDir dir("sim_calib");
+  const auto r = run_facecap({"sim", "calib", "--out", dir.path().string(), "--size", "320x256", "--poses", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto manifest = nlohmann::json::parse(all_files(dir.path()).at("manifest.json"));
+  EXPECT_EQ(manifest["format"], "facecap-calib-captures");
+  EXPECT_EQ(manifest["version"], 1);
+  ASSERT_EQ(manifest["poses"].size(), 2u);
+  EXPECT_EQ(read_image(dir / "poses/000/photo.png").size(), cv::Size(320, 256));
+  EXPECT_EQ(structured_light::read_scan_frames(dir / "poses/001/range").images.size(), 42u);
+  const Rig rig = read_rig_file(dir / "ground_truth/rig.yaml");
+  EXPECT_NEAR(rig.require("photo").model.fx(), 600.0, 1e-9);  // 2400 px at 1280 wide, scaled to 320
+  EXPECT_TRUE(fs::exists(dir / "ground_truth/poses/001/board_pose.yaml"));
+}
+
+TEST(SimRecording, BadFlagsAreUsageErrors) {
+  ScratchDir dir("sim_bad");
+  auto r = run_facecap({"sim", "scan", "--out", dir.path().string(), "--size", "12x"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--size"), std::string::npos);
+  r = run_facecap({"sim", "scan", "--out", dir.path().string(), "--supersample", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_facecap({"sim", "scan", "--out", dir.path().string(), "--data", (dir / "nothing").string()});
+  EXPECT_EQ(r.exit_code, 3) << r.err;  // the head scan is missing: bad input data
+}
+
+TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
+  ScratchDir dir("sim_session");
+  const auto r = run_facecap({"sim", "session", "--out", dir.path().string(), "--size", "160x128", "--poses", "1"}, 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const capture::SessionManifest m = capture::read_session(dir.path());
+  ASSERT_EQ(m.plan.size(), 27u);  // neutral, eleven base faces, fifteen visemes
+  EXPECT_EQ(m.takes.size(), 27u);
+  ASSERT_TRUE(m.calibration.has_value());
+  EXPECT_TRUE(capture::verify_session(dir.path()).empty());
+  const auto lm = nlohmann::json::parse(all_files(dir / "ground_truth/takes/neutral").at("landmarks.json"));
+  ASSERT_EQ(lm["photo"]["points"].size(), 68u);
+  // The nose tip (iBUG 30) of the neutral sits ~0.72 m in front of the photo camera.
+  EXPECT_NEAR(lm["photo"]["points"][30][2].get<double>(), 0.72, 0.01);
+  const auto wr = nlohmann::json::parse(all_files(dir / "ground_truth/takes/brow_raise").at("wrinkles.json"));
+  ASSERT_GE(wr["polylines"].size(), 4u);  // forehead lines
+  EXPECT_EQ(wr["polylines"][0]["region"], "forehead");
+  // The head moved between photo and scan: the two true surfaces differ, but by millimetres.
+  const auto gt = all_files(dir / "ground_truth/takes/neutral");
+  EXPECT_NE(gt.at("surface.ply"), gt.at("surface_scan.ply"));
+}
+
+}  // namespace
+}  // namespace facecap
