@@ -16,11 +16,11 @@ facecap_layer(calib
   DEPENDS
     facecap::core
     facecap::devices
+    facecap::structured_light
     opencv_core
     opencv_imgproc
     opencv_aruco
     opencv_calib3d
-    opencv_structured_light
     Ceres::ceres
     PkgConfig::APRILTAG
     nlohmann_json::nlohmann_json

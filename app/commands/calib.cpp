@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <ctime>
+#include <glog/logging.h>
+#include <optional>
 #include <iostream>
 #include <sstream>
 #include <spdlog/spdlog.h>
@@ -21,6 +23,10 @@
 
 namespace facecap::app {
 namespace {
+
+// Ceres talks through glog on stderr (rank-deficiency warnings and the like); facecap reports those
+// findings itself, and stderr is for facecap's own lines (CONTRACT.md §1).
+void quiet_solver_logs() { FLAGS_minloglevel = google::GLOG_FATAL; }
 
 const char* const kParamNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
 
@@ -62,6 +68,15 @@ nlohmann::json summary_json(const calib::CameraCalibrationSummary& s) {
   return j;
 }
 
+// A rig file holds only finite figures: sigmas the data could not determine are left out.
+template <typename A>
+std::optional<A> finite_or_none(const std::optional<A>& values) {
+  if (!values) return std::nullopt;
+  for (double v : *values)
+    if (!std::isfinite(v)) return std::nullopt;
+  return values;
+}
+
 // The rig file to update: the existing one at `path` if there is one (its other devices are
 // kept), else an empty rig.
 Rig rig_to_update(const std::string& path) {
@@ -96,6 +111,7 @@ void add_camera_command(CLI::App& group, Context& ctx) {
   cmd->add_option("IMAGE_OR_DIR", args->inputs, "board photos, or folders of them")->required();
   cmd->callback([&ctx, args] {
     ctx.action = [&ctx, args] {
+      quiet_solver_logs();
       const calib::BoardSpec spec = calib::read_board_file(args->board);
       calib::CameraCalibrationOptions options;
       options.min_corners_per_view = args->min_corners;
@@ -135,7 +151,7 @@ void add_camera_command(CLI::App& group, Context& ctx) {
       }
       device->kind = DeviceKind::camera;
       device->model = s.model;
-      device->params_stddev = s.stddev;
+      device->params_stddev = finite_or_none(std::optional<CameraModel::Params>(s.stddev));
       device->rms_reprojection_px = s.rms_px;
       rig.provenance["solved_at"] = utc_now();
       rig.provenance["solved_by"] = "facecap calib camera (" + args->name + ", " + std::to_string(s.views.size()) +
@@ -194,6 +210,7 @@ void add_rig_command(CLI::App& group, Context& ctx) {
                                             "coverage, projection-uncertainty map");
   cmd->callback([&ctx, args] {
     ctx.action = [&ctx, args] {
+      quiet_solver_logs();
       const calib::BoardSpec spec = calib::read_board_file(args->board);
       const auto projector = parse_size(args->projector, "--projector");
       const calib::Captures captures = calib::read_captures(args->captures);
@@ -223,6 +240,10 @@ void add_rig_command(CLI::App& group, Context& ctx) {
       const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices);
       if (!s.usable) throw Error(ErrorKind::malformed, args->captures, "rig calibration failed: " + s.message);
       Rig rig = s.rig();
+      for (RigDevice& d : rig.devices) {
+        d.params_stddev = finite_or_none(d.params_stddev);
+        d.pose_stddev = finite_or_none(d.pose_stddev);
+      }
       rig.provenance["solved_at"] = utc_now();
       rig.provenance["solved_by"] = "facecap calib rig (" + std::to_string(captures.poses.size()) + " poses of " +
                                     args->captures + ")";

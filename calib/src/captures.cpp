@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
+#include "facecap/structured_light/decode.h"
+#include "facecap/structured_light/scan_frames.h"
+#include "facecap/structured_light/sequence.h"
 
 namespace facecap::calib {
 namespace {
@@ -21,12 +25,6 @@ std::vector<std::filesystem::path> pngs_in(const std::filesystem::path& dir) {
 }
 
 }  // namespace
-
-int opencv_graycode_frame_count(int projector_width, int projector_height) {
-  const int columns = static_cast<int>(std::ceil(std::log2(projector_width)));
-  const int rows = static_cast<int>(std::ceil(std::log2(projector_height)));
-  return 2 * (columns + rows) + 2;
-}
 
 Captures read_captures(const std::filesystem::path& dir) {
   const std::filesystem::path manifest_path = dir / "manifest.json";
@@ -62,60 +60,23 @@ Captures read_captures(const std::filesystem::path& dir) {
   return c;
 }
 
-namespace {
-
-// Projector size and frame files of a scan folder, checked against the OpenCV layout.
-std::vector<std::filesystem::path> scan_layout(const std::filesystem::path& scan_dir, int default_projector_width,
-                                               int default_projector_height, ScanFrames* info) {
-  ScanFrames& scan = *info;
-  scan.projector_width = default_projector_width;
-  scan.projector_height = default_projector_height;
+void check_scan(const std::filesystem::path& scan_dir, int default_projector_width, int default_projector_height) {
   std::error_code ec;
-  const auto sequence = scan_dir / "sequence.json";
-  if (std::filesystem::exists(sequence, ec)) {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(read_file(sequence, 16u << 20));
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(ErrorKind::malformed, sequence.string(), std::string("not JSON: ") + e.what());
-    }
-    if (j.contains("projector") && j["projector"].is_object()) {
-      scan.projector_width = j["projector"].value("width", 0);
-      scan.projector_height = j["projector"].value("height", 0);
-    } else {
-      scan.projector_width = j.value("projector_width", 0);
-      scan.projector_height = j.value("projector_height", 0);
-    }
-    if (scan.projector_width < 2 || scan.projector_height < 2)
-      throw Error(ErrorKind::malformed, sequence.string(), "no projector width/height");
-  }
+  if (!std::filesystem::is_directory(scan_dir, ec))
+    throw Error(ErrorKind::file_not_found, scan_dir.string(), "no such scan folder");
+  const auto sequence_path = scan_dir / "sequence.json";
+  const bool has_sequence = std::filesystem::exists(sequence_path, ec);
+  const structured_light::PatternSequence sequence =
+      has_sequence ? structured_light::read_sequence(sequence_path)
+                   : structured_light::opencv_graycode_layout(default_projector_width, default_projector_height);
   const auto frames_dir = std::filesystem::is_directory(scan_dir / "frames", ec) ? scan_dir / "frames" : scan_dir;
   const auto files = pngs_in(frames_dir);
-  const int expected = opencv_graycode_frame_count(scan.projector_width, scan.projector_height);
-  if (static_cast<int>(files.size()) != expected)
+  if (static_cast<int>(files.size()) != sequence.size())
     throw Error(ErrorKind::inconsistent, frames_dir.string(),
-                std::to_string(files.size()) + " frames, but the Gray-code sequence of a " +
-                    std::to_string(scan.projector_width) + "x" + std::to_string(scan.projector_height) +
-                    " projector has " + std::to_string(expected) + " (patterns missing?)");
-  return files;
-}
-
-}  // namespace
-
-void check_scan(const std::filesystem::path& scan_dir, int default_projector_width, int default_projector_height) {
-  ScanFrames info;
-  scan_layout(scan_dir, default_projector_width, default_projector_height, &info);
-}
-
-ScanFrames read_scan(const std::filesystem::path& scan_dir, int default_projector_width, int default_projector_height) {
-  ScanFrames scan;
-  const auto files = scan_layout(scan_dir, default_projector_width, default_projector_height, &scan);
-  for (const auto& f : files) {
-    scan.frames.push_back(read_image(f));
-    if (scan.frames.back().size() != scan.frames.front().size())
-      throw Error(ErrorKind::inconsistent, f.string(), "frame size differs from the sequence's first frame");
-  }
-  return scan;
+                std::to_string(files.size()) + " frames, but the sequence " +
+                    (has_sequence ? "of " + sequence_path.string() : std::string("(OpenCV Gray-code layout)")) +
+                    " for a " + std::to_string(sequence.width()) + "x" + std::to_string(sequence.height()) +
+                    " projector has " + std::to_string(sequence.size()) + " (patterns missing?)");
 }
 
 PoseObservations observe_pose(const BoardSpec& board, const CapturePose& pose, int default_projector_width,
@@ -123,17 +84,21 @@ PoseObservations observe_pose(const BoardSpec& board, const CapturePose& pose, i
   PoseObservations out;
   BoardDetector detector(board);
   out.photo = detector.detect(read_image(pose.photo));
-  const ScanFrames scan = read_scan(pose.range_dir, default_projector_width, default_projector_height);
-  out.projector_width = scan.projector_width;
-  out.projector_height = scan.projector_height;
-  out.range_camera = detector.detect(scan.white());
-  std::vector<cv::Mat> grey;
-  for (const cv::Mat& f : scan.frames) {
-    cv::Mat g = to_grey8(f);
-    grey.push_back(g);
-  }
-  const DecodedMap decoded = decode_opencv_graycode(grey, scan.projector_width, scan.projector_height);
-  out.range_projector = projector_corners(out.range_camera, decoded, scan.projector_width, scan.projector_height);
+  std::error_code ec;
+  const bool has_sequence = std::filesystem::exists(pose.range_dir / "sequence.json", ec);
+  const structured_light::ScanFrames scan = structured_light::read_scan_frames(
+      pose.range_dir,
+      has_sequence ? std::nullopt : std::optional<cv::Size>(cv::Size(default_projector_width, default_projector_height)));
+  const structured_light::Decoded decoded = structured_light::decode(scan.sequence, scan.images);
+  out.projector_width = scan.sequence.width();
+  out.projector_height = scan.sequence.height();
+  const int white = scan.sequence.find(structured_light::PatternKind::white);
+  cv::Mat white_frame;
+  if (white >= 0) white_frame = to_grey8(scan.images[static_cast<size_t>(white)]);
+  else decoded.white.convertTo(white_frame, CV_8U);  // a sequence without white: max of a Gray pair
+  out.range_camera = detector.detect(white_frame);
+  out.range_projector = projector_corners(out.range_camera, {decoded.column, decoded.row}, out.projector_width,
+                                          out.projector_height);
   return out;
 }
 

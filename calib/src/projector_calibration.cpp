@@ -3,51 +3,10 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/structured_light.hpp>
 
 #include "facecap/core/error.h"
 
 namespace facecap::calib {
-
-DecodedMap decode_opencv_graycode(const std::vector<cv::Mat>& frames, int projector_width, int projector_height,
-                                  int black_threshold, int white_threshold) {
-  const cv::Ptr<cv::structured_light::GrayCodePattern> pattern =
-      cv::structured_light::GrayCodePattern::create(projector_width, projector_height);
-  const size_t n = pattern->getNumberOfPatternImages();
-  if (frames.size() != n + 2)
-    throw Error(ErrorKind::inconsistent, "graycode frames",
-                std::to_string(frames.size()) + " frames, but a " + std::to_string(projector_width) + "x" +
-                    std::to_string(projector_height) + " projector's sequence has " + std::to_string(n + 2) +
-                    " (patterns, white, black)");
-  std::vector<cv::Mat> grey(frames.size());
-  for (size_t i = 0; i < frames.size(); ++i) {
-    if (frames[i].size() != frames[0].size())
-      throw Error(ErrorKind::inconsistent, "graycode frame " + std::to_string(i), "size differs from frame 0");
-    if (frames[i].type() == CV_8UC1) grey[i] = frames[i];
-    else if (frames[i].depth() == CV_16U && frames[i].channels() == 1) frames[i].convertTo(grey[i], CV_8U, 1.0 / 257);
-    else throw Error(ErrorKind::malformed, "graycode frame " + std::to_string(i), "must be 8- or 16-bit grey");
-  }
-  pattern->setBlackThreshold(static_cast<size_t>(black_threshold));
-  pattern->setWhiteThreshold(static_cast<size_t>(white_threshold));
-  const std::vector<cv::Mat> patterns(grey.begin(), grey.begin() + static_cast<long>(n));
-  const cv::Mat& white = grey[n];
-  const cv::Mat& black = grey[n + 1];
-  DecodedMap out;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  out.column = cv::Mat(white.size(), CV_32F, cv::Scalar(nan));
-  out.row = cv::Mat(white.size(), CV_32F, cv::Scalar(nan));
-  for (int y = 0; y < white.rows; ++y) {
-    for (int x = 0; x < white.cols; ++x) {
-      if (white.at<unsigned char>(y, x) - black.at<unsigned char>(y, x) <= black_threshold) continue;  // shadow
-      cv::Point p;
-      if (pattern->getProjPixel(patterns, x, y, p)) continue;  // true = not decodable
-      if (p.x < 0 || p.y < 0 || p.x >= projector_width || p.y >= projector_height) continue;
-      out.column.at<float>(y, x) = static_cast<float>(p.x);
-      out.row.at<float>(y, x) = static_cast<float>(p.y);
-    }
-  }
-  return out;
-}
 
 bool ProjectorCornerOptions::IsValid(std::string* error) const {
   std::string why;

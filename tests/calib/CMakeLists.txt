@@ -4,7 +4,7 @@ facecap_test(calib_test
   LABELS quick)
 facecap_test(calib_real_data_test
   SOURCES real_data_test.cpp
-  DEPENDS facecap::calib opencv_imgcodecs
+  DEPENDS facecap::calib facecap::structured_light opencv_imgcodecs
   LABELS quick)
 facecap_test(calib_synthetic_test
   SOURCES synthetic_rig_test.cpp
@@ -16,6 +16,6 @@ facecap_test(calib_cli_test
   LABELS quick)
 facecap_test(calib_rig_end_to_end_test
   SOURCES rig_end_to_end_test.cpp
-  DEPENDS facecap::calib nlohmann_json::nlohmann_json
+  DEPENDS facecap::calib facecap::structured_light nlohmann_json::nlohmann_json
   LABELS slow
   TIMEOUT 900)

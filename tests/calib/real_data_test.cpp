@@ -8,6 +8,8 @@
 #include "facecap/calib/board_detector.h"
 #include "facecap/calib/camera_calibration.h"
 #include "facecap/calib/projector_calibration.h"
+#include "facecap/structured_light/decode.h"
+#include "facecap/structured_light/scan_frames.h"
 #include "facecap/calib/tag_detector.h"
 #include "facecap/core/image_io.h"
 #include "test_support.h"
@@ -141,7 +143,7 @@ namespace facecap::calib {
 namespace {
 
 // The projector of kamino410's sample, from the one pose with a full Gray-code sequence
-// (capture_0): decoded with OpenCV's GrayCodePattern (thresholds 40 / 5 as for the reference),
+// (capture_0): decoded by devices/structured_light (the frames are OpenCV's GrayCodePattern layout),
 // corners by local homographies, then solved as an inverse camera.
 // One planar pose gives a homography: 8 numbers, 6 of them spent on the pose, so only two
 // intrinsics can be found. We solve one focal length (square pixels) with the principal point
@@ -152,14 +154,11 @@ namespace {
 // the projector corners must sit on the board's homography within a fraction of a pixel, and
 // freeing the principal point must be reported as undetermined (infinite or huge sigma).
 TEST(RealData, ProjectorFromProcamCapture0) {
-  const auto dir = data() / "structured_light/procam-graycode/capture_0";
-  std::vector<cv::Mat> frames;
-  for (int i = 0; i < 42; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "graycode_%02d.png", i);
-    frames.push_back(read_image(dir / name));
-  }
-  const DecodedMap decoded = decode_opencv_graycode(frames, 1024, 768, 40, 5);
+  const auto scan = structured_light::read_scan_frames(data() / "structured_light/procam-graycode/capture_0",
+                                                       cv::Size(1024, 768));
+  const auto decoded_scan = structured_light::decode(scan.sequence, scan.images);
+  const DecodedMap decoded{decoded_scan.column, decoded_scan.row};
+  const std::vector<cv::Mat>& frames = scan.images;
   const BoardSpec spec = parse_board("type: chessboard\nsquares_x: 10\nsquares_y: 8\nsquare_size: 0.075\n", "chess.yaml");
   const BoardObservation cam = BoardDetector(spec).detect(frames[40]);
   ASSERT_EQ(cam.size(), 63u);

@@ -1,7 +1,7 @@
 // facecap calib rig and calib check end to end on rendered captures: a small virtual rig (photo
 // camera, range camera, projector) looks at a charuco_apriltag board in several poses; the test
 // renders the photos and the range camera's Gray-code frames (board albedo x projected pattern)
-// with core's camera model and OpenCV's GrayCodePattern, writes the captures folder of
+// with core's camera model and structured_light's OpenCV-layout sequence, writes the captures folder of
 // docs/formats.md, and runs the real commands on it. (The full virtual rig, with defocus, gamma
 // and the 20-seed checks, is `facecap sim calib` on branch sim.)
 #include <gtest/gtest.h>
@@ -9,13 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/structured_light.hpp>
 #include <random>
 
 #include "facecap/calib/board.h"
 #include "facecap/calib/board_render.h"
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
+#include "facecap/structured_light/scan_frames.h"
+#include "facecap/structured_light/sequence.h"
 #include "test_support.h"
 
 namespace facecap::calib {
@@ -105,8 +106,10 @@ void write_captures(const fs::path& dir, const Rig& rig, int n, unsigned seed) {
   render_board(board(), kTexturePpm, kTextureMargin).convertTo(texture, CV_32F, 1 / 255.0);
   cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.0);
   const auto& proj = rig.require("range_projector");
+  const structured_light::PatternSequence sequence =
+      structured_light::opencv_graycode_layout(proj.model.width(), proj.model.height());
   std::vector<cv::Mat> patterns;
-  cv::structured_light::GrayCodePattern::create(proj.model.width(), proj.model.height())->generate(patterns);
+  for (int i = 0; i < sequence.size(); ++i) patterns.push_back(sequence.render(i));
   nlohmann::json manifest = {{"format", "facecap-calib-captures"}, {"version", 1}, {"board", "board.yaml"}, {"poses", nlohmann::json::array()}};
   test::write_text(dir / "board.yaml", format_board(board()));
   for (int p = 0; p < n; ++p) {
@@ -118,7 +121,7 @@ void write_captures(const fs::path& dir, const Rig& rig, int n, unsigned seed) {
     const Eigen::Vector3d at(0.05 + 0.04 * u(rng), 0.02 + 0.03 * u(rng), 0.55 + 0.05 * u(rng));
     const Rigid3d rig_from_board(r, at - r * Eigen::Vector3d(board().width_m() / 2, board().height_m() / 2, 0));
     const fs::path pose_dir = dir / "poses" / name;
-    fs::create_directories(pose_dir / "range" / "frames");
+    fs::create_directories(pose_dir);
     // Photo: ambient light on the board.
     const cv::Mat photo_albedo = albedo_at(board_points_seen(rig.require("photo"), rig_from_board), texture);
     write_image(pose_dir / "photo.png", to8(photo_albedo * 220 + 20, rng));
@@ -136,21 +139,18 @@ void write_captures(const fs::path& dir, const Rig& rig, int n, unsigned seed) {
         if (q && proj.model.in_image(*q))
           proj_pixel.at<cv::Vec2i>(v, x) = cv::Vec2i(static_cast<int>(std::lround(q->x())), static_cast<int>(std::lround(q->y())));
       }
-    const size_t nframes = patterns.size() + 2;
-    for (size_t f = 0; f < nframes; ++f) {
+    std::vector<cv::Mat> frames;
+    for (size_t f = 0; f < patterns.size(); ++f) {
       cv::Mat light(points.size(), CV_32F, cv::Scalar(0));
       for (int v = 0; v < points.rows; ++v)
         for (int x = 0; x < points.cols; ++x) {
           const cv::Vec2i q = proj_pixel.at<cv::Vec2i>(v, x);
           if (q[0] < 0) continue;
-          const float on = f < patterns.size() ? patterns[f].at<unsigned char>(q[1], q[0]) / 255.f : (f == patterns.size() ? 1.f : 0.f);
-          light.at<float>(v, x) = on;
+          light.at<float>(v, x) = patterns[f].at<unsigned char>(q[1], q[0]) / 255.f;
         }
-      const cv::Mat frame = albedo.mul(light * 225 + 12);
-      char fname[32];
-      std::snprintf(fname, sizeof fname, "%03zu.png", f);
-      write_image(pose_dir / "range" / "frames" / fname, to8(frame, rng));
+      frames.push_back(to8(albedo.mul(light * 225 + 12), rng));
     }
+    structured_light::write_scan_frames(pose_dir / "range", sequence, frames);  // with sequence.json
   }
   test::write_text(dir / "manifest.json", manifest.dump(2));
 }

@@ -28,31 +28,16 @@ struct Captures {
 // range folder), malformed (not JSON, missing keys), unsupported_version (format/version).
 Captures read_captures(const std::filesystem::path& dir);
 
-// One raw scan folder: its frames in sequence order and the projector's size.
-struct ScanFrames {
-  std::vector<cv::Mat> frames;
-  int projector_width = 0;
-  int projector_height = 0;
-  const cv::Mat& white() const { return frames[frames.size() - 2]; }
-};
-
-// Reads SCAN/frames/*.png (or, for a folder without frames/, its own *.png in name order, as
-// ../shared/data's procam captures are laid out). The projector size comes from
-// SCAN/sequence.json when there is one (keys projector.width/height or projector_width/height),
-// else from `default_projector_width/height`. Only the OpenCV GrayCodePattern layout (column then
-// row bit planes with inverses, then white and black) is decoded here. Throws facecap::Error:
-// file_not_found (no frames), inconsistent (frame count not that of the layout, naming the
-// folder; a pose missing its patterns), malformed (unreadable frames).
-ScanFrames read_scan(const std::filesystem::path& scan_dir, int default_projector_width, int default_projector_height);
-
-// The checks of read_scan that need no pixels (projector size, frame count), so that a captures
-// folder with one incomplete pose fails at once, before any pose is decoded.
+// Checks, without reading pixels, that a raw scan folder holds every frame of its sequence
+// (sequence.json's frames, or for a folder without it the OpenCV GrayCodePattern layout of the
+// default projector size), so that a captures folder with one incomplete pose fails at once,
+// before any pose is decoded. Throws facecap::Error: file_not_found, inconsistent (naming the
+// folder), malformed / unsupported_version (sequence.json).
 void check_scan(const std::filesystem::path& scan_dir, int default_projector_width, int default_projector_height);
 
-// Number of frames the OpenCV Gray-code layout has for a projector (patterns + white + black).
-int opencv_graycode_frame_count(int projector_width, int projector_height);
-
-// What every device saw at one pose.
+// What every device saw at one pose. The range finder's scan is read and decoded with
+// devices/structured_light (read_scan_frames, decode); the range camera's view of the board is
+// the sequence's white frame.
 struct PoseObservations {
   BoardObservation photo;
   BoardObservation range_camera;     // in the range camera's white frame

@@ -13,22 +13,12 @@
 
 namespace facecap::calib {
 
-// A decoded sequence as CONTRACT.md's `facecap decode` writes it: per camera pixel the projector
-// column and row (CV_32F, NaN where not decoded), camera resolution.
+// A decoded sequence as CONTRACT.md's `facecap decode` writes it (and structured_light::decode
+// returns it): per camera pixel the projector column and row (CV_32F, NaN where not decoded).
 struct DecodedMap {
   cv::Mat column;
   cv::Mat row;
 };
-
-// Decodes frames in OpenCV structured_light::GrayCodePattern order for a projector of
-// `projector_width` x `projector_height` (column bit planes then row bit planes, each as pattern
-// and inverse) followed by the white and the black frame, with OpenCV's own decoder
-// (GrayCodePattern::getProjPixel). A pixel is decoded when white - black > black_threshold and
-// every bit's |pattern - inverse| > white_threshold.
-// Stand-in until devices/structured_light's decoder lands on main; the calibration only needs
-// the DecodedMap. Throws facecap::Error (inconsistent) for a wrong frame count or mixed sizes.
-DecodedMap decode_opencv_graycode(const std::vector<cv::Mat>& frames, int projector_width, int projector_height,
-                                  int black_threshold = 40, int white_threshold = 5);
 
 struct ProjectorCornerOptions {
   int half_window_px = 23;     // the window around a corner (Moreno & Taubin use 47 x 47 px)
