@@ -4,6 +4,7 @@ add_library(facecap_cli STATIC
   commands/blend.cpp
   commands/board.cpp
   commands/decode.cpp
+  commands/calib.cpp
   commands/demo.cpp
   commands/devices.cpp
   commands/rig.cpp

@@ -75,6 +75,7 @@ int run(int argc, char** argv) {
   add_decode_command(root, ctx);
   add_scan_command(root, ctx);
   add_board_commands(root, ctx);
+  add_calib_commands(root, ctx);
   add_sim_commands(root, ctx);
 
   try {

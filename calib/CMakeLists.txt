@@ -7,15 +7,23 @@ facecap_layer(calib
     src/tag_detector.cpp
     src/board_detector.cpp
     src/camera_calibration.cpp
+    src/views.cpp
+    src/projector_calibration.cpp
+    src/rig_calibration.cpp
+    src/captures.cpp
+    src/rig_check.cpp
+    src/report.cpp
   DEPENDS
     facecap::core
     facecap::devices
+    facecap::structured_light
     opencv_core
     opencv_imgproc
     opencv_aruco
     opencv_calib3d
     Ceres::ceres
     PkgConfig::APRILTAG
+    nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS
     PkgConfig::CAIRO
 )
