@@ -3,6 +3,7 @@
 
 #include "../cli.h"
 #include "facecap/core/error.h"
+#include "facecap/core/image_io.h"
 #include "facecap/sim/virtual_rig.h"
 
 namespace facecap::app {
@@ -24,7 +25,7 @@ struct SimFlags {
 };
 
 void add_common(CLI::App* cmd, SimFlags& f) {
-  cmd->add_option("--out", f.out, "folder to write (created; files in it are replaced)")->required();
+  cmd->add_option("--out", f.out, "folder to write (created; files in it are replaced); for sheet, the image file")->required();
   cmd->add_option("--seed", f.seed, "random seed: the same seed gives byte-identical recordings (default 1)");
   cmd->add_option("--size", f.size, "both cameras' size WxH (default 1280x1024; focal lengths scale with the width)");
   cmd->add_flag("--no-noise", f.no_noise, "no shot or read noise (quantisation only)");
@@ -98,6 +99,21 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
     };
   });
 
+  CLI::App* sheet = group->add_subcommand(
+      "sheet", "a contact sheet (PNG/JPEG): every expression as the photo camera sees it, one Gray-code frame on the face");
+  add_common(sheet, *flags);
+  auto tile = std::make_shared<int>(180);
+  sheet->add_option("--tile", *tile, "width of one face in the sheet, pixels (default 180)");
+  sheet->callback([&ctx, flags, tile] {
+    ctx.action = [&ctx, flags, tile] {
+      if (*tile < 32 || *tile > 1024) throw Error(ErrorKind::usage, "--tile", "must be 32..1024");
+      sim::VirtualRig rig(options_from(*flags));
+      write_image(flags->out, rig.contact_sheet(*tile));
+      ctx.report({{"out", flags->out}}, [&](std::ostream& o) { o << "contact sheet -> " << flags->out << "\n"; });
+      return 0;
+    };
+  });
+
   CLI::App* session = group->add_subcommand(
       "session", "a whole capture session: neutral, base faces and visemes (photo + scan each) and calibration captures");
   add_common(session, *flags);
@@ -112,3 +128,4 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
 }
 
 }  // namespace facecap::app
+

@@ -39,9 +39,10 @@ TEST(SimRecording, SameSeedGivesByteIdenticalScansAndAnotherSeedDoesNot) {
   const auto a = all_files(dir / "a"), b = all_files(dir / "b"), c = all_files(dir / "c");
   ASSERT_EQ(a.size(), 42u + 1 + 2);  // frames, sequence.json, ground_truth/{rig.yaml,depth.tiff}
   EXPECT_TRUE(a == b) << "the same seed must give the same bytes";
-  // Another seed draws other noise: the frames differ, the geometry (ground truth) does not.
-  EXPECT_NE(a.at("frames/040.png"), c.at("frames/040.png"));
-  EXPECT_EQ(a.at("ground_truth/depth.tiff"), c.at("ground_truth/depth.tiff"));
+  // Another seed draws other noise and another head pose: frames and true depth differ.
+  EXPECT_TRUE(a.at("frames/040.png") != c.at("frames/040.png"));
+  EXPECT_TRUE(a.at("ground_truth/depth.tiff") != c.at("ground_truth/depth.tiff"));
+  EXPECT_TRUE(a.at("ground_truth/rig.yaml") == c.at("ground_truth/rig.yaml"));
 }
 
 TEST(SimRecording, PlaneScanDepthIsThePlaneAndFramesFollowThePatterns) {
@@ -100,14 +101,15 @@ TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
   EXPECT_TRUE(capture::verify_session(dir.path()).empty());
   const auto lm = nlohmann::json::parse(all_files(dir / "ground_truth/takes/neutral").at("landmarks.json"));
   ASSERT_EQ(lm["photo"]["points"].size(), 68u);
-  // The nose tip (iBUG 30) of the neutral sits ~0.72 m in front of the photo camera.
-  EXPECT_NEAR(lm["photo"]["points"][30][2].get<double>(), 0.72, 0.01);
+  // The nose tip (iBUG 30) of the neutral sits at the subject distance (0.7 m) in front of the
+  // photo camera, give or take the sway of a seated person (millimetres).
+  EXPECT_NEAR(lm["photo"]["points"][30][2].get<double>(), 0.70, 0.01);
   const auto wr = nlohmann::json::parse(all_files(dir / "ground_truth/takes/brow_raise").at("wrinkles.json"));
   ASSERT_GE(wr["polylines"].size(), 4u);  // forehead lines
   EXPECT_EQ(wr["polylines"][0]["region"], "forehead");
   // The head moved between photo and scan: the two true surfaces differ, but by millimetres.
   const auto gt = all_files(dir / "ground_truth/takes/neutral");
-  EXPECT_NE(gt.at("surface.ply"), gt.at("surface_scan.ply"));
+  EXPECT_TRUE(gt.at("surface.ply") != gt.at("surface_scan.ply"));
 }
 
 }  // namespace

@@ -88,6 +88,11 @@ class VirtualRig {
   RecordingSummary record_calibration(const std::filesystem::path& dir);
   RecordingSummary record_session(const std::filesystem::path& dir);
 
+  // A picture to judge the subject by: the neutral, the base faces and the visemes as the photo
+  // camera sees them (face crops, labelled), and one Gray-code frame on the face as the range
+  // camera sees it. `tile_width` px per face (8-bit BGR).
+  cv::Mat contact_sheet(int tile_width);
+
  private:
   SimOptions options_;
   Rig rig_;
