@@ -13,6 +13,7 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
+facecap_benchmark(bench_sim SOURCES sim_bench.cpp DEPENDS facecap::sim)
 facecap_benchmark(bench_structured_light SOURCES structured_light_bench.cpp
   DEPENDS facecap::structured_light opencv_structured_light)
 
