@@ -298,8 +298,25 @@ cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
   });
   const bool spread = subsurface_px_ > 0.3;
   if (spread) {
-    // Light entering skin leaves it a little way off: fine stripes lose contrast on a face.
-    cv::GaussianBlur(s.lit, s.spread, cv::Size(), subsurface_px_, subsurface_px_, cv::BORDER_REPLICATE);
+    // Light entering skin leaves it a little way off: fine stripes lose contrast on a face. The
+    // spread is wide (several pixels), so it is computed down an image pyramid (whose levels stay
+    // pixel-registered: fine pixel 2i is coarse pixel i), where the same Gaussian costs far less,
+    // and brought back up. The pyramid's own smoothing (~1 fine pixel per level) is negligible
+    // next to the spread.
+    double sigma = subsurface_px_;
+    if (sigma > 6) {  // two levels down
+      cv::pyrDown(s.lit, s.half);
+      cv::pyrDown(s.half, s.quarter);
+      cv::GaussianBlur(s.quarter, s.quarter_blur, cv::Size(), sigma / 4, sigma / 4, cv::BORDER_REPLICATE);
+      cv::pyrUp(s.quarter_blur, s.half, s.half.size());
+      cv::pyrUp(s.half, s.spread, s.lit.size());
+    } else if (sigma > 3) {
+      cv::pyrDown(s.lit, s.half);
+      cv::GaussianBlur(s.half, s.quarter_blur, cv::Size(), sigma / 2, sigma / 2, cv::BORDER_REPLICATE);
+      cv::pyrUp(s.quarter_blur, s.spread, s.lit.size());
+    } else {
+      cv::GaussianBlur(s.lit, s.spread, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+    }
   }
   cv::parallel_for_(cv::Range(0, s.lit.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {

@@ -7,3 +7,7 @@ facecap_test(sim_recording_test
   DEPENDS facecap::sim facecap::capture facecap::structured_light nlohmann_json::nlohmann_json
   LABELS slow
   TIMEOUT 600)
+facecap_test(sim_backend_test
+  SOURCES backend_test.cpp
+  DEPENDS facecap::sim
+  LABELS quick)

@@ -91,7 +91,7 @@ class ProjectedScan {
   double subsurface_px_ = 0;
   cv::Mat true_depth_;
   struct Scratch {
-    cv::Mat lit, spread, a, b, radiance, fine, sensor;
+    cv::Mat lit, half, quarter, quarter_blur, spread, a, b, radiance, fine, sensor;
   };
   mutable Scratch scratch_;
 };
