@@ -11,3 +11,7 @@ facecap_test(sim_backend_test
   SOURCES backend_test.cpp
   DEPENDS facecap::sim
   LABELS quick)
+facecap_test(sim_board_test
+  SOURCES board_calibration_test.cpp
+  DEPENDS facecap::sim facecap::calib
+  LABELS slow)
