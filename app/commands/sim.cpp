@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "../cli.h"
+#include "facecap/calib/board.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/sim/virtual_rig.h"
@@ -22,6 +23,7 @@ struct SimFlags {
   int poses = 12;
   double head_motion = 1.0;
   std::string data;
+  std::string board;
 };
 
 void add_common(CLI::App* cmd, SimFlags& f) {
@@ -58,6 +60,7 @@ sim::SimOptions options_from(const SimFlags& f) {
   if (!(f.head_motion >= 0 && f.head_motion <= 10)) throw Error(ErrorKind::usage, "--head-motion", "must be 0..10");
   o.head_motion = f.head_motion;
   if (!f.data.empty()) o.shared_data = f.data;
+  if (!f.board.empty()) o.board = calib::read_board_file(f.board);
   std::string why;
   if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "facecap sim", why);
   return o;
@@ -81,6 +84,8 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
       "calib", "calibration captures: a board at poses covering both views, the pattern sequence projected on it");
   add_common(calib, *flags);
   calib->add_option("--poses", flags->poses, "board poses (default 12)");
+  calib->add_option("--board", flags->board,
+                    "board file of any CONTRACT.md type (default: charuco_apriltag 9x7, 30 mm squares, tag36h11)");
   calib->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
@@ -118,6 +123,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
       "session", "a whole capture session: neutral, base faces and visemes (photo + scan each) and calibration captures");
   add_common(session, *flags);
   session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
+  session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
   session->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {

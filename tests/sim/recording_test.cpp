@@ -79,6 +79,26 @@ TEST(SimRecording, CalibrationCapturesHaveTheAgreedLayout) {
   EXPECT_TRUE(fs::exists(dir / "ground_truth/poses/001/board_pose.yaml"));
 }
 
+TEST(SimRecording, EveryBoardTypeIsRecorded) {
+  ScratchDir dir("sim_boards");
+  const std::vector<std::pair<std::string, std::string>> boards = {
+      {"charuco", "type: charuco\nsquares_x: 7\nsquares_y: 5\nsquare_size: 0.035\nmarker_size: 0.026\ndictionary: DICT_6X6_250\n"},
+      {"chessboard", "type: chessboard\nsquares_x: 10\nsquares_y: 7\nsquare_size: 0.025\n"},
+      {"aprilgrid", "type: aprilgrid\ntag_cols: 6\ntag_rows: 5\ntag_size: 0.03\ntag_spacing: 0.3\ndictionary: tag36h11\n"}};
+  for (const auto& [name, yaml] : boards) {
+    test::write_text(dir / (name + ".yaml"), "%YAML:1.0\n---\n" + yaml);
+    const auto r = run_facecap({"sim", "calib", "--out", (dir / name).string(), "--size", "320x256", "--poses", "1",
+                                "--board", (dir / (name + ".yaml")).string()});
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    // The board is in the middle of the first pose: its photo there has both black and white.
+    cv::Mat photo = read_image(dir / name / "poses/000/photo.png");
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(photo.reshape(1)(cv::Rect(100, 80, 120, 96)), &lo, &hi);
+    EXPECT_GT(hi - lo, 100) << name;
+    EXPECT_NE(all_files(dir / name).at("board.yaml").find(name), std::string::npos) << name;
+  }
+}
+
 TEST(SimRecording, BadFlagsAreUsageErrors) {
   ScratchDir dir("sim_bad");
   auto r = run_facecap({"sim", "scan", "--out", dir.path().string(), "--size", "12x"});
