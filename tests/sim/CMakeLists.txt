@@ -15,3 +15,7 @@ facecap_test(sim_board_test
   SOURCES board_calibration_test.cpp
   DEPENDS facecap::sim facecap::calib
   LABELS slow)
+facecap_test(sim_decode_test
+  SOURCES decode_truth_test.cpp
+  DEPENDS facecap::sim facecap::structured_light
+  LABELS slow)

@@ -51,7 +51,7 @@ struct ScanOptions {
   double projector_blur_px = 0.8;  // projector optics, sigma in projector pixels
   double projector_gain = 1.8;     // linear signal of white light on a white patch at the focus distance (skin ~0.45)
   double ambient = 0.04;           // room light, as a share of white
-  double subsurface_mm = 1.0;      // sigma of the light's spread under skin
+  double subsurface_mm = 0.6;      // sigma of the light's spread under skin (white light, adult facial skin)
 };
 
 // The still camera's frame of `surface`. Returns CV_8UC3/CV_16UC3 (or C1 when !colour).
