@@ -19,6 +19,7 @@ if(TARGET facecap_head_model)
   facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_head_model)
 endif()
 facecap_benchmark(bench_calib SOURCES calib_bench.cpp DEPENDS facecap::calib)
+facecap_benchmark(bench_sim SOURCES sim_bench.cpp DEPENDS facecap::sim)
 facecap_benchmark(bench_structured_light SOURCES structured_light_bench.cpp
   DEPENDS facecap::structured_light opencv_structured_light)
 

@@ -2,7 +2,9 @@
 #include <cstdio>
 
 #include "../cli.h"
+#include "facecap/calib/board.h"
 #include "facecap/core/error.h"
+#include "facecap/core/image_io.h"
 #include "facecap/sim/virtual_rig.h"
 
 namespace facecap::app {
@@ -21,10 +23,11 @@ struct SimFlags {
   int poses = 12;
   double head_motion = 1.0;
   std::string data;
+  std::string board;
 };
 
 void add_common(CLI::App* cmd, SimFlags& f) {
-  cmd->add_option("--out", f.out, "folder to write (created; files in it are replaced)")->required();
+  cmd->add_option("--out", f.out, "folder to write (created; files in it are replaced); for sheet, the image file")->required();
   cmd->add_option("--seed", f.seed, "random seed: the same seed gives byte-identical recordings (default 1)");
   cmd->add_option("--size", f.size, "both cameras' size WxH (default 1280x1024; focal lengths scale with the width)");
   cmd->add_flag("--no-noise", f.no_noise, "no shot or read noise (quantisation only)");
@@ -57,6 +60,7 @@ sim::SimOptions options_from(const SimFlags& f) {
   if (!(f.head_motion >= 0 && f.head_motion <= 10)) throw Error(ErrorKind::usage, "--head-motion", "must be 0..10");
   o.head_motion = f.head_motion;
   if (!f.data.empty()) o.shared_data = f.data;
+  if (!f.board.empty()) o.board = calib::read_board_file(f.board);
   std::string why;
   if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "facecap sim", why);
   return o;
@@ -80,6 +84,8 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
       "calib", "calibration captures: a board at poses covering both views, the pattern sequence projected on it");
   add_common(calib, *flags);
   calib->add_option("--poses", flags->poses, "board poses (default 12)");
+  calib->add_option("--board", flags->board,
+                    "board file of any CONTRACT.md type (default: charuco_apriltag 9x7, 30 mm squares, tag36h11)");
   calib->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
@@ -98,10 +104,26 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
     };
   });
 
+  CLI::App* sheet = group->add_subcommand(
+      "sheet", "a contact sheet (PNG/JPEG): every expression as the photo camera sees it, one Gray-code frame on the face");
+  add_common(sheet, *flags);
+  auto tile = std::make_shared<int>(180);
+  sheet->add_option("--tile", *tile, "width of one face in the sheet, pixels (default 180)");
+  sheet->callback([&ctx, flags, tile] {
+    ctx.action = [&ctx, flags, tile] {
+      if (*tile < 32 || *tile > 1024) throw Error(ErrorKind::usage, "--tile", "must be 32..1024");
+      sim::VirtualRig rig(options_from(*flags));
+      write_image(flags->out, rig.contact_sheet(*tile));
+      ctx.report({{"out", flags->out}}, [&](std::ostream& o) { o << "contact sheet -> " << flags->out << "\n"; });
+      return 0;
+    };
+  });
+
   CLI::App* session = group->add_subcommand(
       "session", "a whole capture session: neutral, base faces and visemes (photo + scan each) and calibration captures");
   add_common(session, *flags);
   session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
+  session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
   session->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
@@ -112,3 +134,4 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
 }
 
 }  // namespace facecap::app
+

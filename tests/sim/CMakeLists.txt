@@ -7,3 +7,15 @@ facecap_test(sim_recording_test
   DEPENDS facecap::sim facecap::capture facecap::structured_light nlohmann_json::nlohmann_json
   LABELS slow
   TIMEOUT 600)
+facecap_test(sim_backend_test
+  SOURCES backend_test.cpp
+  DEPENDS facecap::sim
+  LABELS quick)
+facecap_test(sim_board_test
+  SOURCES board_calibration_test.cpp
+  DEPENDS facecap::sim facecap::calib
+  LABELS slow)
+facecap_test(sim_decode_test
+  SOURCES decode_truth_test.cpp
+  DEPENDS facecap::sim facecap::structured_light
+  LABELS slow)
