@@ -8,6 +8,7 @@ add_library(facecap_cli STATIC
   commands/demo.cpp
   commands/devices.cpp
   commands/rig.cpp
+  commands/session.cpp
   commands/scan.cpp
   commands/sim.cpp
 )

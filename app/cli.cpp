@@ -69,6 +69,7 @@ int run(int argc, char** argv) {
 
   add_rig_commands(root, ctx);
   add_demo_command(root, ctx);
+  add_session_commands(root, ctx);
   add_devices_command(root, ctx);
   add_snap_command(root, ctx);
   add_blend_command(root, ctx);

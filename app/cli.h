@@ -23,6 +23,7 @@ struct Context {
 // Each file under app/commands/ adds one subcommand (or a group) to the root.
 void add_rig_commands(CLI::App& root, Context& ctx);
 void add_demo_command(CLI::App& root, Context& ctx);
+void add_session_commands(CLI::App& root, Context& ctx);
 void add_devices_command(CLI::App& root, Context& ctx);
 void add_snap_command(CLI::App& root, Context& ctx);
 void add_blend_command(CLI::App& root, Context& ctx);

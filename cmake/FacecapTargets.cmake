@@ -6,6 +6,9 @@ if(FACECAP_SANITIZE)
   set(FACECAP_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
       -fno-omit-frame-pointer)
   add_compile_options(${FACECAP_SANITIZER_FLAGS})
+  # GCC's flow analysis under -fsanitize reports false "may be used uninitialized" inside
+  # libstdc++ (std::regex, std::function); GCC's manual warns that sanitizers make it unreliable.
+  list(APPEND FACECAP_WARNINGS -Wno-maybe-uninitialized)
   add_link_options(${FACECAP_SANITIZER_FLAGS})
 endif()
 

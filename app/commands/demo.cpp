@@ -1,96 +1,134 @@
-// facecap demo [--out DIR]: the main job on the embedded default, stage by stage. Stages whose
-// code has not landed yet are listed as such, plainly, rather than faked.
+// facecap demo [--out DIR] [--size WxH] [--seed N]: the main job on the embedded default, stage by
+// stage, each stage being the very command an operator would type (run in this process, so the
+// demo exercises exactly the code paths of those commands). Stages whose code has not landed yet
+// are listed as such, plainly, rather than faked.
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
+#include <iostream>
+#include <sstream>
 
 #include "../cli.h"
-#include "facecap/core/rig.h"
+#include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
-#include <spdlog/spdlog.h>
 
 namespace facecap::app {
 namespace {
 
-struct Stage {
-  std::string name;
-  std::function<std::string(const std::filesystem::path&)> run;  // empty: not available yet
+struct DemoOptions {
+  std::string out = "demo-out";
+  std::string size = "640x512";
+  int seed = 1;
 };
 
-// A rig that looks like a real face rig (CONTRACT.md §3 layout): photo camera at the rig origin,
-// range camera 0.12 m to its left, projector 0.25 m from the range camera, all toed in towards a
-// subject at 0.7 m. It stands in for the calibrated rig until the virtual rig calibrates itself.
-Rig example_rig() {
-  auto toward_subject = [](const Eigen::Vector3d& position) {
-    const Eigen::Vector3d target(0, 0, 0.7);
-    const Eigen::Vector3d z = (target - position).normalized();
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-    Eigen::Matrix3d r;
-    r.col(0) = x;
-    r.col(1) = z.cross(x);
-    r.col(2) = z;
-    return Rigid3d(Eigen::Quaterniond(r), position);
+struct Stage {
+  std::string name;
+  // The commands of the stage (without "facecap"), each run with --json; empty: not there yet.
+  std::vector<std::vector<std::string>> commands;
+};
+
+std::vector<Stage> demo_stages(const DemoOptions& o) {
+  const std::filesystem::path out(o.out);
+  const std::string session = (out / "session").string();
+  const std::string captures = (out / "session" / "calibration").string();
+  const std::string rig = (out / "rig.yaml").string();
+  const std::string seed = std::to_string(o.seed);
+  return {
+      {"capture a session of the virtual subject (neutral, 11 base faces, visemes; with its calibration captures)",
+       {{"sim", "session", "--out", session, "--size", o.size, "--seed", seed}}},
+      {"verify the session on disk (manifest, takes, checksums)", {{"session", "check", session}}},
+      {"calibrate the rig from the session's AprilTag board captures",
+       {{"calib", "rig", "--board", (std::filesystem::path(captures) / "board.yaml").string(), "--captures", captures,
+         "--out", rig, "--report", (out / "calibration-report").string()}}},
+      {"show the calibrated rig", {{"rig", "show", rig}}},
+      {"build the base-face model from the session (fusion)", {}},
+      {"write the expression contact sheet (needs the model)", {}},
+      {"write the lip-sync video (needs the model and visemes over time)", {}},
   };
-  Rig rig;
-  rig.devices.push_back({"photo", DeviceKind::camera,
-                         CameraModel(1280, 1024, {2400, 2400, 639.5, 511.5, -0.08, 0.12, 0.0002, -0.0001, 0}),
-                         Rigid3d::identity(), {}, {}, {}});
-  rig.devices.push_back({"range_camera", DeviceKind::camera,
-                         CameraModel(1280, 1024, {2200, 2200, 641.0, 510.0, -0.1, 0.15, 0, 0, 0}),
-                         toward_subject({-0.12, 0, 0}), {}, {}, {}});
-  rig.devices.push_back({"range_projector", DeviceKind::projector,
-                         CameraModel(1024, 768, {1900, 1900, 511.5, 700.0, 0.02, 0, 0, 0, 0}),
-                         toward_subject({0.13, 0.02, 0}), {}, {}, {}});
-  rig.provenance["source"] = "facecap demo example rig (not calibrated)";
-  return rig;
 }
 
-std::vector<Stage> demo_stages() {
-  return {
-      {"write and re-read the rig file",
-       [](const std::filesystem::path& out) {
-         const auto path = out / "rig.yaml";
-         write_rig_file(example_rig(), path);
-         const Rig back = read_rig_file(path);
-         return path.string() + " (" + std::to_string(back.devices.size()) + " devices; see facecap rig show)";
-       }},
-      {"calibrate the virtual rig from AprilTag board captures", {}},
-      {"capture a session of the virtual subject (neutral, 11 base faces, visemes)", {}},
-      {"build the base-face model", {}},
-      {"write the expression contact sheet", {}},
-      {"write the lip-sync video", {}},
-  };
+// Runs one facecap command in this process with --json and returns its result object. Its stdout
+// (the JSON) is captured; its human output and logs go to stderr as usual. A failing step throws
+// facecap::Error with the step's own kind, so the demo exits as that command would have.
+nlohmann::json run_step(std::vector<std::string> args) {
+  args.insert(args.begin(), "facecap");
+  args.push_back("--json");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  // The step's JSON result is captured from stdout; its own error line (std::cerr) too, since the
+  // demo reports a failing step in its one line. Logs (spdlog) still reach stderr.
+  std::ostringstream captured, captured_error;
+  std::streambuf* saved_out = std::cout.rdbuf(captured.rdbuf());
+  std::streambuf* saved_err = std::cerr.rdbuf(captured_error.rdbuf());
+  int code = 0;
+  try {
+    code = run(static_cast<int>(args.size()), argv.data());
+  } catch (...) {
+    std::cout.rdbuf(saved_out);
+    std::cerr.rdbuf(saved_err);
+    throw;
+  }
+  std::cout.rdbuf(saved_out);
+  std::cerr.rdbuf(saved_err);
+  std::string command;
+  for (std::size_t i = 1; i + 1 < args.size(); ++i) command += (i > 1 ? " " : "") + args[i];
+  nlohmann::json result = nlohmann::json::parse(captured.str(), nullptr, false);
+  if (code != 0) {
+    ErrorKind kind = code == 1 ? ErrorKind::check_failed : code == 4 ? ErrorKind::disconnected : ErrorKind::internal;
+    if (code == 2) kind = ErrorKind::usage;
+    if (code == 3) kind = ErrorKind::malformed;
+    std::string message = "failed";
+    if (result.is_object() && result.contains("error")) message = result["error"].value("message", message);
+    throw Error(kind, "demo step 'facecap " + command + "'", message);
+  }
+  if (!result.is_object()) throw Error(ErrorKind::internal, "demo step 'facecap " + command + "'", "printed no JSON result");
+  result.erase("ok");
+  return result;
 }
 
 }  // namespace
 
 void add_demo_command(CLI::App& root, Context& ctx) {
   CLI::App* demo = root.add_subcommand(
-      "demo", "the whole job on the virtual rig: calibrate, capture, build, contact sheet, lip-sync video");
-  auto out = std::make_shared<std::string>("demo-out");
-  demo->add_option("--out", *out, "folder for everything the demo writes")->capture_default_str();
-  demo->callback([&ctx, out] {
-    ctx.action = [&ctx, out] {
-      ensure_directory(*out);
+      "demo", "the whole job on the virtual rig: capture a session, calibrate, build, contact sheet, lip-sync video");
+  auto o = std::make_shared<DemoOptions>();
+  demo->add_option("--out", o->out, "folder for everything the demo writes")->capture_default_str();
+  demo->add_option("--size", o->size, "the virtual cameras' size WxH (1280x1024 is the real rig's; smaller is faster)")
+      ->capture_default_str();
+  demo->add_option("--seed", o->seed, "the virtual rig's random seed")->capture_default_str();
+  demo->callback([&ctx, o] {
+    ctx.action = [&ctx, o] {
+      ensure_directory(o->out);
       nlohmann::json stages = nlohmann::json::array();
       int missing = 0;
-      for (const Stage& stage : demo_stages()) {
-        if (!stage.run) {
+      for (const Stage& stage : demo_stages(*o)) {
+        if (stage.commands.empty()) {
           ++missing;
           spdlog::warn("not there yet: {}", stage.name);
           stages.push_back({{"stage", stage.name}, {"status", "not_available"}});
           continue;
         }
         spdlog::info("{} ...", stage.name);
-        const std::string detail = stage.run(*out);
-        stages.push_back({{"stage", stage.name}, {"status", "done"}, {"result", detail}});
-      }
-      ctx.report({{"out", *out}, {"stages", stages}, {"not_available", missing}}, [&](std::ostream& o) {
-        o << "facecap demo wrote " << *out << "\n";
-        for (const auto& s : stages) {
-          o << (s["status"] == "done" ? "  done           " : "  not there yet  ") << s["stage"].get<std::string>();
-          if (s.contains("result")) o << ": " << s["result"].get<std::string>();
-          o << "\n";
+        nlohmann::json results = nlohmann::json::array();
+        nlohmann::json commands = nlohmann::json::array();
+        for (const auto& command : stage.commands) {
+          std::string line = "facecap";
+          for (const auto& a : command) line += " " + a;
+          commands.push_back(line);
+          results.push_back(run_step(command));
         }
-        if (missing > 0) o << missing << " stage(s) of the pipeline are not built yet; see the open issues.\n";
+        stages.push_back({{"stage", stage.name}, {"status", "done"}, {"commands", commands}, {"results", results}});
+      }
+      ctx.report({{"out", o->out}, {"stages", stages}, {"not_available", missing}}, [&](std::ostream& os) {
+        os << "facecap demo wrote " << o->out << "\n";
+        for (const auto& s : stages) {
+          os << (s["status"] == "done" ? "  done           " : "  not there yet  ") << s["stage"].get<std::string>()
+             << "\n";
+          if (s.contains("commands"))
+            for (const auto& c : s["commands"]) os << "                   $ " << c.get<std::string>() << "\n";
+        }
+        if (missing > 0) os << missing << " stage(s) of the pipeline are not built yet; see the open issues.\n";
       });
       return 0;
     };

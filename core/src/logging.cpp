@@ -6,7 +6,9 @@
 namespace facecap {
 
 void configure_logging(int verbosity) {
-  auto logger = spdlog::stderr_color_mt("facecap");
+  // Configured again when a command runs other commands in-process (facecap demo): reuse the logger.
+  auto logger = spdlog::get("facecap");
+  if (!logger) logger = spdlog::stderr_color_mt("facecap");
   logger->set_pattern("%^%l%$: %v");
   spdlog::level::level_enum level = spdlog::level::info;
   if (verbosity < 0) level = spdlog::level::err;

@@ -3,3 +3,10 @@ facecap_test(cli_test
   DEPENDS facecap::core nlohmann_json::nlohmann_json
   LABELS quick)
 add_dependencies(cli_test facecap)
+
+facecap_test(demo_test
+  SOURCES demo_test.cpp
+  DEPENDS facecap::core nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 1200)
+add_dependencies(demo_test facecap)

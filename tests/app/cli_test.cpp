@@ -95,18 +95,5 @@ TEST(Cli, JsonErrorsAreOneObjectOnStdoutAndOneLineOnStderr) {
   EXPECT_EQ(j["error"]["exit_code"], 3);
 }
 
-TEST(Cli, DemoRunsWhatExistsAndSaysWhatDoesNot) {
-  ScratchDir dir("cli-demo");
-  const auto r = run_facecap({"demo", "--out", dir.path().string(), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  int done = 0;
-  for (const auto& stage : j["stages"]) done += stage["status"] == "done";
-  EXPECT_GE(done, 1);
-  EXPECT_EQ(j["not_available"].get<int>() + done, static_cast<int>(j["stages"].size()));
-  // What the demo wrote is a rig file that reads back with its three devices.
-  EXPECT_EQ(read_rig_file(dir / "rig.yaml").devices.size(), 3u);
-}
-
 }  // namespace
 }  // namespace facecap
