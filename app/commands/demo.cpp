@@ -75,11 +75,13 @@ nlohmann::json run_step(std::vector<std::string> args) {
   for (std::size_t i = 1; i + 1 < args.size(); ++i) command += (i > 1 ? " " : "") + args[i];
   nlohmann::json result = nlohmann::json::parse(captured.str(), nullptr, false);
   if (code != 0) {
-    ErrorKind kind = code == 1 ? ErrorKind::check_failed : code == 4 ? ErrorKind::disconnected : ErrorKind::internal;
-    if (code == 2) kind = ErrorKind::usage;
-    if (code == 3) kind = ErrorKind::malformed;
+    // The step's JSON error names its kind, so the demo exits exactly as the step did.
+    ErrorKind kind = ErrorKind::internal;
     std::string message = "failed";
-    if (result.is_object() && result.contains("error")) message = result["error"].value("message", message);
+    if (result.is_object() && result.contains("error")) {
+      message = result["error"].value("message", message);
+      kind = error_kind_from_string(result["error"].value("kind", "")).value_or(ErrorKind::internal);
+    }
     throw Error(kind, "demo step 'facecap " + command + "'", message);
   }
   if (!result.is_object()) throw Error(ErrorKind::internal, "demo step 'facecap " + command + "'", "printed no JSON result");

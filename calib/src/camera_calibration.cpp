@@ -1,3 +1,4 @@
+#include "format_number.h"
 #include "facecap/calib/camera_calibration.h"
 
 #include <algorithm>
@@ -220,11 +221,7 @@ void projection_difference(const CameraModel& a, const CameraModel& b, double* r
   *rms = n ? std::sqrt(sum / n) : 0;
 }
 
-std::string fmt(double v, int precision) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(precision) << v;
-  return s.str();
-}
+using detail::fmt;
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 // The HTML report. Pictures are inline SVG so the page is one file that opens anywhere.
+#include "format_number.h"
 #include "facecap/calib/report.h"
 
 #include <algorithm>
@@ -13,11 +14,7 @@
 namespace facecap::calib {
 namespace {
 
-std::string fmt(double v, int precision) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(precision) << v;
-  return s.str();
-}
+using detail::fmt;
 
 std::string escape(const std::string& text) {
   std::string out;

@@ -1,3 +1,4 @@
+#include "format_number.h"
 #include "facecap/calib/rig_calibration.h"
 
 #include <algorithm>
@@ -60,11 +61,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::string fmt(double v, int precision) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(precision) << v;
-  return s.str();
-}
+using detail::fmt;
 
 }  // namespace
 

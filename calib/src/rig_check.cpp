@@ -1,3 +1,4 @@
+#include "format_number.h"
 #include "facecap/calib/rig_check.h"
 
 #include <cmath>
@@ -21,11 +22,7 @@ cv::Mat distortion(const CameraModel& m) {
   return (cv::Mat_<double>(1, 5) << p[4], p[5], p[6], p[7], p[8]);
 }
 
-std::string fmt(double v, int precision) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(precision) << v;
-  return s.str();
-}
+using detail::fmt;
 
 }  // namespace
 

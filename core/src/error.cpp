@@ -65,4 +65,11 @@ std::string_view to_string(ErrorKind kind) noexcept {
   return "internal";
 }
 
+std::optional<ErrorKind> error_kind_from_string(std::string_view name) noexcept {
+  for (int k = 0; k <= static_cast<int>(ErrorKind::internal); ++k) {
+    if (to_string(static_cast<ErrorKind>(k)) == name) return static_cast<ErrorKind>(k);
+  }
+  return std::nullopt;
+}
+
 }  // namespace facecap

@@ -17,6 +17,14 @@ TEST(Error, ExitCodesFollowTheContract) {
   EXPECT_EQ(exit_code_for(ErrorKind::internal), 70);
 }
 
+TEST(Error, KindNamesRoundTrip) {
+  for (int k = 0; k <= static_cast<int>(ErrorKind::internal); ++k) {
+    const auto kind = static_cast<ErrorKind>(k);
+    EXPECT_EQ(error_kind_from_string(to_string(kind)), kind) << to_string(kind);
+  }
+  EXPECT_FALSE(error_kind_from_string("no_such_kind"));
+}
+
 TEST(Error, MessageIsOneLineLedBySubject) {
   const Error e(ErrorKind::malformed, "rig.yaml", "line one\nline two");
   EXPECT_STREQ(e.what(), "rig.yaml: line one line two");

@@ -3,6 +3,7 @@
 // facecap::Error with a kind; the executable maps kinds to the exit codes of CONTRACT.md
 // (docs/errors.md). Assertions are kept for the project's own bugs.
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -31,6 +32,8 @@ int exit_code_for(ErrorKind kind) noexcept;
 
 // Stable lower-case name of a kind ("malformed", "timeout", ...), used in --json output.
 std::string_view to_string(ErrorKind kind) noexcept;
+// The kind named by to_string(), or empty for a name that is not one.
+std::optional<ErrorKind> error_kind_from_string(std::string_view name) noexcept;
 
 class Error : public std::runtime_error {
  public:
