@@ -25,7 +25,7 @@ function(facecap_layer name)
   set_target_properties(facecap_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow [hardware] [TIMEOUT s] [RESOURCE_LOCK name])
+# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow [hardware] [sweep] [TIMEOUT s] [RESOURCE_LOCK name])
 # One GoogleTest executable registered with CTest as one test per test case.
 # A test that needs absent hardware exits 77 (GTEST_SKIP in a fixture does this through
 # tests/support/skip_main.cpp), which CTest reports as skipped.

@@ -24,6 +24,8 @@ struct SimFlags {
   double head_motion = 1.0;
   std::string data;
   std::string board;
+  int phase_steps = 0;
+  int phase_period = 16;
 };
 
 void add_common(CLI::App* cmd, SimFlags& f) {
@@ -35,6 +37,9 @@ void add_common(CLI::App* cmd, SimFlags& f) {
   cmd->add_option("--full-well", f.full_well_e, "electrons at full scale: sets the shot noise (default 10000 photo, 8000 range)");
   cmd->add_option("--supersample", f.supersample, "sub-pixels per pixel along each axis, 1..8 (default 2)");
   cmd->add_option("--bit-depth", f.bit_depth, "8 or 16 bits per sample in the written PNGs (default 8)");
+  cmd->add_option("--phase-steps", f.phase_steps,
+                  "range finder: N-step phase shifting after the Gray code, 0 for none or 3..32 (default 0: OpenCV's 42-frame layout)");
+  cmd->add_option("--phase-period", f.phase_period, "range finder: phase period in projector pixels, dividing 1024 and 768 (default 16)");
   cmd->add_option("--data", f.data, "the shared data folder holding face/leeperrysmith-head (default: as configured)");
 }
 
@@ -59,6 +64,10 @@ sim::SimOptions options_from(const SimFlags& f) {
   o.calibration_poses = f.poses;
   if (!(f.head_motion >= 0 && f.head_motion <= 10)) throw Error(ErrorKind::usage, "--head-motion", "must be 0..10");
   o.head_motion = f.head_motion;
+  if (f.phase_steps != 0 && (f.phase_steps < 3 || f.phase_steps > 32))
+    throw Error(ErrorKind::usage, "--phase-steps", "must be 0 or 3..32");
+  o.phase_steps = f.phase_steps;
+  o.phase_period = f.phase_period;
   if (!f.data.empty()) o.shared_data = f.data;
   if (!f.board.empty()) o.board = calib::read_board_file(f.board);
   std::string why;

@@ -86,6 +86,14 @@ bool SimOptions::IsValid(std::string* error) const {
     why = "calibration poses must be 1..200";
   } else if (const std::string b = board.validate(); !b.empty()) {
     why = "board: " + b;
+  } else if (phase_steps != 0 && (phase_steps < 3 || phase_steps > 32)) {
+    why = "phase steps must be 0 (none) or 3..32";
+  } else if (phase_steps != 0 && phase_period < 2) {
+    why = "phase period must be at least 2 projector pixels";
+  } else if (phase_steps != 0 && (rig.projector_width % phase_period != 0 ||
+                                  (phase_rows && rig.projector_height % phase_period != 0))) {
+    why = "phase period " + std::to_string(phase_period) + " must divide the projector size " +
+          std::to_string(rig.projector_width) + "x" + std::to_string(rig.projector_height);
   }
   if (error) *error = why;
   return why.empty();
@@ -107,7 +115,17 @@ VirtualRig::VirtualRig(const SimOptions& options) : options_(options) {
   photo_view_ = make_lens_view(rig_.require("photo").model, options.photo.optics.supersample);
   range_view_ = make_lens_view(rig_.require("range_camera").model, options.scan.optics.supersample);
   const CameraModel& projector = rig_.require("range_projector").model;
-  sequence_ = structured_light::opencv_graycode_layout(projector.width(), projector.height());
+  if (options.phase_steps == 0) {
+    sequence_ = structured_light::opencv_graycode_layout(projector.width(), projector.height());
+  } else {
+    structured_light::SequenceOptions so;
+    so.width = projector.width();
+    so.height = projector.height();
+    so.phase_steps = options.phase_steps;
+    so.phase_period = options.phase_period;
+    so.phase_rows = options.phase_rows;
+    sequence_ = structured_light::make_sequence(so);
+  }
   for (int i = 0; i < sequence_.size(); ++i) patterns_.push_back(sequence_.render(i));
   // Board print: 0.2 mm texels (finer than a camera pixel on the board at these distances), a
   // white margin of one square as on a real print.

@@ -32,6 +32,12 @@ struct SimOptions {
   double head_motion = 1.0;           // scale of the subject's sway between and within takes
   int calibration_poses = 12;
   calib::BoardSpec board;             // defaults to a 9x7 charuco_apriltag, 30 mm squares
+  // The range finder's sequence: OpenCV's Gray-code layout with white and black (42 frames at
+  // 1024x768), then, when phase_steps > 0, N-step phase shifting along columns (and rows when
+  // phase_rows) at phase_period projector pixels, for sub-pixel depth.
+  int phase_steps = 0;
+  int phase_period = 16;
+  bool phase_rows = true;
 
   SimOptions();
   bool IsValid(std::string* error) const;
