@@ -5,6 +5,7 @@ facecap_layer(devices
   SOURCES
     src/backend.cpp
     src/hardware.cpp
+    src/paired_range_finder.cpp
     src/uri.cpp
     convert/pixel_convert.cpp
     aravis/aravis_backend.cpp

@@ -15,6 +15,7 @@
 
 #include "facecap/core/error.h"
 #include "facecap/devices/aravis.h"
+#include "facecap/devices/paired_range_finder.h"
 #include "facecap/devices/pixel_convert.h"
 
 namespace facecap::devices {
@@ -581,6 +582,19 @@ class AravisBackend final : public Backend {
   }
 
   std::unique_ptr<Camera> open_camera(const DeviceUri& uri) override { return std::make_unique<AravisCamera>(uri); }
+
+  // aravis://ID?projector=URI: this camera beside a projector of any backend (paired_range_finder.h).
+  RangeFinderDevices open_range_finder(const DeviceUri& uri) override {
+    const std::string projector_uri = uri.param("projector");
+    if (projector_uri.empty()) {
+      throw Error(ErrorKind::unsupported_setting, uri.to_string(),
+                  "an Aravis camera is a range finder only beside a projector: aravis://ID?projector=URI");
+    }
+    DeviceUri camera_uri = uri;
+    camera_uri.params.erase("projector");
+    auto camera = std::make_unique<AravisCamera>(camera_uri);
+    return pair_range_finder(std::move(camera), devices::open_projector(projector_uri));
+  }
 };
 
 }  // namespace
