@@ -4,6 +4,7 @@
 facecap_layer(sim
   SOURCES
     src/backend.cpp
+    src/gige_source.cpp
     src/lens.cpp
     src/mesh.cpp
     src/raster.cpp

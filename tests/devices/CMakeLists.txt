@@ -53,3 +53,11 @@ facecap_test(devices_cli_test
   DEPENDS facecap::core nlohmann_json::nlohmann_json
   LABELS quick)
 add_dependencies(devices_cli_test facecap)
+
+# The virtual rig served over GigE Vision (sim/gige_source.h) and scanned through aravis://.
+facecap_test(devices_sim_gige_test
+  SOURCES sim_gige_test.cpp
+  DEPENDS facecap::devices facecap::sim facecap::structured_light
+  LABELS slow
+  TIMEOUT 180
+  RESOURCE_LOCK gige_loopback)

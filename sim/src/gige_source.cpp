@@ -1,0 +1,85 @@
+// GigeServedRig (gige_source.h): the sim:// devices behind a FakeGigeServer's frame source.
+#include "facecap/sim/gige_source.h"
+
+#include <mutex>
+
+#include "facecap/core/error.h"
+#include "facecap/devices/backend.h"
+#include "facecap/sim/backend.h"
+
+namespace facecap::sim {
+
+struct GigeServedRig::Scene {
+  std::mutex lock;  // held while a frame renders and while the projector changes its pattern
+  std::string uri;
+  std::unique_ptr<devices::Camera> camera;
+  std::unique_ptr<devices::Projector> projector;  // null for the photo camera
+
+  cv::Mat render() {
+    std::lock_guard<std::mutex> hold(lock);
+    // Free running: the sim camera renders on demand; the GigE side does the triggering.
+    return camera->next_frame(std::chrono::milliseconds(10000)).image;
+  }
+};
+
+namespace {
+
+class LockedProjector final : public devices::Projector {
+ public:
+  explicit LockedProjector(std::shared_ptr<GigeServedRig::Scene> scene) : scene_(std::move(scene)) {}
+  devices::ProjectorInfo info() const override { return scene_->projector->info(); }
+  void show(const cv::Mat& pattern, int pattern_index) override {
+    std::lock_guard<std::mutex> hold(scene_->lock);
+    scene_->projector->show(pattern, pattern_index);
+  }
+  int current_pattern() const override {
+    std::lock_guard<std::mutex> hold(scene_->lock);
+    return scene_->projector->current_pattern();
+  }
+  void blank() override {
+    std::lock_guard<std::mutex> hold(scene_->lock);
+    scene_->projector->blank();
+  }
+
+ private:
+  std::shared_ptr<GigeServedRig::Scene> scene_;
+};
+
+}  // namespace
+
+GigeServedRig::GigeServedRig(const std::string& sim_uri, ServedCamera which, devices::FakeGigeOptions options)
+    : scene_(std::make_shared<Scene>()) {
+  const devices::DeviceUri parsed = devices::parse_device_uri(sim_uri);
+  if (parsed.backend != "sim") throw Error(ErrorKind::usage, sim_uri, "is not a sim:// URI");
+  register_sim_backend();
+  scene_->uri = sim_uri;
+  if (which == ServedCamera::range) {
+    auto devices = devices::open_range_finder(sim_uri);
+    scene_->camera = std::move(devices.camera);
+    scene_->projector = std::move(devices.projector);
+  } else {
+    scene_->camera = devices::open_camera(sim_uri);
+    scene_->camera->set_pixel_format(devices::PixelFormat::mono8);  // the fake camera sends Mono8
+  }
+  const devices::CameraInfo info = scene_->camera->info();
+  options.width = info.sensor_width;
+  options.height = info.sensor_height;
+  scene_->camera->start(1);
+  scene_->render();  // sets up the scene's geometry now, not while a client waits (gige_source.h)
+  std::shared_ptr<Scene> scene = scene_;
+  server_ = std::make_unique<devices::FakeGigeServer>(options,
+                                                      [scene](const devices::FakeGigeRequest&) { return scene->render(); });
+}
+
+GigeServedRig::~GigeServedRig() {
+  server_.reset();  // no frame renders after this
+  if (scene_->camera) scene_->camera->stop();
+}
+
+std::unique_ptr<devices::Projector> GigeServedRig::projector() const {
+  if (!scene_->projector)
+    throw Error(ErrorKind::unsupported_setting, scene_->uri, "the photo camera is served: there is no projector");
+  return std::make_unique<LockedProjector>(scene_);
+}
+
+}  // namespace facecap::sim

@@ -1,0 +1,166 @@
+// The virtual rig served over real GigE Vision on 127.0.0.1 (sim/gige_source.h) and received
+// through facecap's aravis:// backend: a whole range scan (the virtual projector lights each
+// pattern, the aravis:// camera is triggered and streams the sim's frame of it) decodes and
+// triangulates, with the true rig, to the sim's true depth; and a still of the photo camera is
+// the sim's own frame pixel for pixel. RESOURCE_LOCK gige_loopback: the server binds GVCP port 3956.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <unistd.h>
+
+#include "facecap/core/error.h"
+#include "facecap/devices/aravis.h"
+#include "facecap/devices/paired_range_finder.h"
+#include "facecap/sim/backend.h"
+#include "facecap/sim/gige_source.h"
+#include "facecap/sim/virtual_rig.h"
+#include "facecap/structured_light/acquire.h"
+#include "facecap/structured_light/decode.h"
+#include "facecap/structured_light/triangulate.h"
+
+namespace facecap {
+namespace {
+
+using namespace std::chrono_literals;
+namespace sl = structured_light;
+
+// A small sensor keeps the 42-frame scan to a few seconds; the plane is the target whose whole
+// surface the projector lights, so every true-depth pixel can be checked.
+constexpr int kWidth = 320, kHeight = 256;
+constexpr std::uint64_t kSeed = 5;
+const std::string kSimUri = "sim://rig?size=320x256&target=plane&seed=5";
+
+std::string unique_serial(const std::string& prefix) { return prefix + std::to_string(::getpid() % 10000); }
+
+bool wait_listed(devices::Backend& backend, const std::string& uri) {
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline)
+    for (const auto& d : backend.enumerate())
+      if (d.uri == uri) return true;
+  return false;
+}
+
+devices::FakeGigeOptions server_options(const std::string& serial) {
+  devices::FakeGigeOptions o;
+  o.serial = unique_serial(serial);
+  // In software-trigger mode the fake camera looks for a trigger once per period: 10 ms.
+  o.frame_rate_hz = 100;
+  return o;
+}
+
+TEST(SimOverGige, ARangeScanThroughAravisIsTheSimsScanAndMatchesItsTrueDepth) {
+  sim::GigeServedRig served(kSimUri, sim::ServedCamera::range, server_options("FCRNG"));
+  auto backend = devices::make_aravis_backend();
+  ASSERT_TRUE(wait_listed(*backend, served.camera_uri()));
+  auto rf = devices::pair_range_finder(backend->open_camera(devices::parse_device_uri(served.camera_uri())),
+                                       served.projector());
+  EXPECT_EQ(rf.camera->info().sensor_width, kWidth);
+  sl::SequenceOptions so;
+  so.width = rf.projector->info().width;
+  so.height = rf.projector->info().height;
+  const sl::PatternSequence sequence = sl::make_sequence(so);
+  sl::AcquisitionOptions acquisition;
+  acquisition.frame_timeout = 5000ms;
+  // acquire_sequence checks every frame's pattern index: a frame of the wrong pattern fails here.
+  const sl::ScanFrames over_gige = sl::acquire_sequence(*rf.camera, *rf.projector, sequence, acquisition);
+  const devices::StreamStats stats = rf.camera->stream_stats();
+  EXPECT_EQ(stats.frames_delivered, static_cast<std::uint64_t>(sequence.size()));
+  EXPECT_EQ(stats.frames_incomplete, 0u);
+
+  // The same scan straight from sim:// (same URI, so the same seeds), after the one frame the
+  // server rendered before serving: the frames must be identical, bit for bit.
+  auto direct = devices::open_range_finder(kSimUri);
+  direct.camera->start(1);
+  direct.camera->next_frame(5000ms);
+  direct.camera->stop();
+  const sl::ScanFrames reference = sl::acquire_sequence(*direct.camera, *direct.projector, sequence, acquisition);
+  ASSERT_EQ(over_gige.images.size(), reference.images.size());
+  for (std::size_t i = 0; i < reference.images.size(); ++i) {
+    ASSERT_EQ(over_gige.images[i].size(), cv::Size(kWidth, kHeight));
+    ASSERT_EQ(cv::norm(over_gige.images[i], reference.images[i], cv::NORM_INF), 0) << "pattern " << i;
+  }
+
+  // Decode and triangulate with the true rig; compare with the true depth of the plane.
+  sim::SimOptions options;
+  options.seed = kSeed;
+  options.rig.set_camera_size(kWidth, kHeight);
+  sim::VirtualRig truth_rig(options);
+  const cv::Mat truth = truth_rig.projected_scan(truth_rig.plane_surface()).true_depth();
+  const sl::Decoded decoded = sl::decode(over_gige.sequence, over_gige.images);
+  const sl::RangeScan scan = sl::triangulate(decoded, sl::RangeGeometry::from_rig(truth_rig.rig()));
+  ASSERT_EQ(scan.depth.size(), truth.size());
+  long truth_pixels = 0, both = 0;
+  double sum2 = 0;
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float t = truth.at<float>(y, x), d = scan.depth.at<float>(y, x);
+      if (std::isnan(t)) continue;
+      ++truth_pixels;
+      if (std::isnan(d)) continue;
+      ++both;
+      sum2 += double(d - t) * double(d - t);
+    }
+  const double rms_m = std::sqrt(sum2 / std::max(1L, both));
+  std::cout << "depth RMS " << rms_m * 1e3 << " mm on " << both << " of " << truth_pixels << " true-depth pixels\n";
+  ASSERT_GT(truth_pixels, kWidth * kHeight / 4);  // the plane fills a good part of the view
+  // Tolerances: the sim accuracy test (structured_light) holds the same plane to 0.5 mm RMS at
+  // 1280x1024; here a camera pixel is 4x wider and spans about three projector columns of the
+  // finest Gray planes, so decoding is coarser and edge pixels of the card mix plane and backdrop.
+  // 1.5 mm RMS and 90 % coverage still fail at once for a frame of the wrong pattern, a shifted or
+  // damaged image, or a wrong rig (each moves depth by centimetres or loses decoding).
+  EXPECT_LT(rms_m, 1.5e-3);
+  EXPECT_GT(both, 0.90 * truth_pixels);
+}
+
+TEST(SimOverGige, AStillOfThePhotoCameraThroughAravisIsTheSimsFramePixelForPixel) {
+  const std::string uri = "sim://rig?size=320x256&seed=5";
+  sim::GigeServedRig served(uri, sim::ServedCamera::photo, server_options("FCPHO"));
+  auto backend = devices::make_aravis_backend();
+  ASSERT_TRUE(wait_listed(*backend, served.camera_uri()));
+  // Software trigger: exactly one frame is rendered and sent for the still.
+  auto camera = backend->open_camera(devices::parse_device_uri(served.camera_uri() + "?trigger=software"));
+  const devices::Frame still = camera->capture(5000ms);
+  EXPECT_EQ(still.meta.pixel_format, devices::PixelFormat::mono8);
+
+  auto direct = devices::open_camera(uri);
+  direct->set_pixel_format(devices::PixelFormat::mono8);
+  direct->capture(5000ms);  // the frame the server rendered before serving
+  const devices::Frame reference = direct->capture(5000ms);
+  ASSERT_EQ(reference.image.type(), CV_8UC1);
+  ASSERT_EQ(still.image.size(), reference.image.size());
+  EXPECT_EQ(cv::norm(still.image, reference.image, cv::NORM_INF), 0);
+  EXPECT_GT(cv::mean(reference.image)[0], 5);  // not a black frame on both sides
+  EXPECT_THROW(served.projector(), Error);
+}
+
+TEST(SimOverGige, TheAravisRangeFinderUriPairsTheCameraWithTheNamedProjector) {
+  sim::GigeServedRig served(kSimUri, sim::ServedCamera::range, server_options("FCURI"));
+  auto backend = devices::make_aravis_backend();
+  ASSERT_TRUE(wait_listed(*backend, served.camera_uri()));
+  devices::register_backend(devices::make_aravis_backend());
+  sim::register_sim_backend();
+  // The projector this URI opens is a sim projector of its own (not the served scene's), so
+  // only the pairing is checked here: frames carry the index of the pattern lit at the trigger.
+  auto rf = devices::open_range_finder(served.camera_uri() + "?projector=sim://rig");
+  ASSERT_TRUE(rf.camera && rf.projector);
+  EXPECT_EQ(rf.camera->info().uri, served.camera_uri());
+  const auto p = rf.projector->info();
+  rf.camera->set_trigger(devices::TriggerSource::software);
+  rf.camera->start(2);
+  for (int index : {7, 3}) {
+    rf.projector->show(cv::Mat(p.height, p.width, CV_8U, cv::Scalar(index * 20)), index);
+    rf.camera->trigger_software();
+    EXPECT_EQ(rf.camera->next_frame(5000ms).meta.pattern_index, index);
+  }
+  rf.camera->stop();
+  try {
+    devices::open_range_finder(served.camera_uri());
+    FAIL() << "an Aravis camera without a projector is no range finder";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::unsupported_setting);
+  }
+}
+
+}  // namespace
+}  // namespace facecap
