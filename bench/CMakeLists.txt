@@ -13,7 +13,7 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
-facecap_benchmark(bench_aravis SOURCES aravis_bench.cpp DEPENDS facecap::devices)
+facecap_benchmark(bench_aravis SOURCES aravis_bench.cpp DEPENDS facecap::devices facecap::sim)
 # The blend benchmark builds its geometry model from the head scan with the tests' helper.
 if(TARGET facecap_head_model)
   facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_head_model)

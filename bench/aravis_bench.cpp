@@ -2,12 +2,17 @@
 // 127.0.0.1: an in-process FakeGigeServer (ArvGvFakeCamera) sends, the Aravis backend receives.
 // The fake camera paces itself at the requested rate, so fps shows whether the receive path keeps
 // up (fps = rate, no incomplete frames) and copies/frame shows what the backend costs per frame.
+// BM_SimRigOverGige serves the virtual rig's range camera (sim/gige_source.h) instead of a fixed
+// image, triggered per frame as a scan does: there fps is what a scan through aravis:// gets, the
+// sim's rendering on the server side included.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 
 #include "facecap/devices/aravis.h"
 #include "facecap/devices/fake_gige_server.h"
+#include "facecap/devices/paired_range_finder.h"
+#include "facecap/sim/gige_source.h"
 
 namespace {
 
@@ -57,6 +62,50 @@ BENCHMARK(BM_AravisLoopback)
     ->Iterations(200)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+void BM_SimRigOverGige(benchmark::State& state) {
+  const std::string uri = "sim://rig?target=plane&size=" + std::to_string(state.range(0)) + "x" +
+                          std::to_string(state.range(1));
+  FakeGigeOptions options;
+  options.serial = "FCBENCHSIM";
+  options.frame_rate_hz = 200;  // how often the fake camera looks for a software trigger
+  std::unique_ptr<facecap::sim::GigeServedRig> served;
+  try {
+    served = std::make_unique<facecap::sim::GigeServedRig>(uri, facecap::sim::ServedCamera::range, options);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  auto backend = make_aravis_backend();
+  std::unique_ptr<Camera> camera;
+  for (int attempt = 0; attempt < 10 && !camera; ++attempt) {
+    for (const auto& d : backend->enumerate())
+      if (d.uri == served->camera_uri()) camera = backend->open_camera(parse_device_uri(d.uri + "?packet_size=8000"));
+  }
+  if (!camera) {
+    state.SkipWithError("the sim-fed camera was never listed");
+    return;
+  }
+  auto rf = pair_range_finder(std::move(camera), served->projector());
+  const ProjectorInfo p = rf.projector->info();
+  const cv::Mat white(p.height, p.width, CV_8UC1, cv::Scalar(255));
+  rf.camera->set_trigger(TriggerSource::software);
+  rf.camera->start(4);
+  const StreamStats before = rf.camera->stream_stats();
+  int index = 0;
+  for (auto _ : state) {
+    rf.projector->show(white, index++);
+    rf.camera->trigger_software();
+    benchmark::DoNotOptimize(rf.camera->next_frame(std::chrono::milliseconds(5000)));
+  }
+  const StreamStats after = rf.camera->stream_stats();
+  rf.camera->stop();
+  const double frames = static_cast<double>(after.frames_delivered - before.frames_delivered);
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["copies_per_frame"] = static_cast<double>(after.image_copies - before.image_copies) / frames;
+  state.counters["incomplete"] = static_cast<double>(after.frames_incomplete - before.frames_incomplete);
+}
+BENCHMARK(BM_SimRigOverGige)->Args({320, 256})->Args({640, 512})->Iterations(40)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -1,5 +1,5 @@
 facecap_test(devices_test
-  SOURCES uri_registry_test.cpp
+  SOURCES uri_registry_test.cpp paired_range_finder_test.cpp
   DEPENDS facecap::devices
   LABELS quick)
 

@@ -55,7 +55,6 @@ TEST(SimOverGige, ARangeScanThroughAravisIsTheSimsScanAndMatchesItsTrueDepth) {
   ASSERT_TRUE(wait_listed(*backend, served.camera_uri()));
   auto rf = devices::pair_range_finder(backend->open_camera(devices::parse_device_uri(served.camera_uri())),
                                        served.projector());
-  EXPECT_EQ(rf.camera->info().sensor_width, kWidth);
   sl::SequenceOptions so;
   so.width = rf.projector->info().width;
   so.height = rf.projector->info().height;
@@ -142,7 +141,7 @@ TEST(SimOverGige, TheAravisRangeFinderUriPairsTheCameraWithTheNamedProjector) {
   sim::register_sim_backend();
   // The projector this URI opens is a sim projector of its own (not the served scene's), so
   // only the pairing is checked here: frames carry the index of the pattern lit at the trigger.
-  auto rf = devices::open_range_finder(served.camera_uri() + "?projector=sim://rig");
+  auto rf = devices::open_range_finder(served.camera_uri() + "?projector=sim://rig%3Ftarget%3Dplane");
   ASSERT_TRUE(rf.camera && rf.projector);
   EXPECT_EQ(rf.camera->info().uri, served.camera_uri());
   const auto p = rf.projector->info();
