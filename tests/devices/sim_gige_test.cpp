@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "facecap/core/error.h"
+#include "facecap/core/rig.h"
 #include "facecap/devices/aravis.h"
 #include "facecap/devices/paired_range_finder.h"
 #include "facecap/sim/backend.h"
@@ -39,6 +40,25 @@ bool wait_listed(devices::Backend& backend, const std::string& uri) {
     for (const auto& d : backend.enumerate())
       if (d.uri == uri) return true;
   return false;
+}
+
+// The true-depth pixels the projector lights (their surface point projects into its image, true
+// rig): only those can be decoded. On a plane nothing shadows the light, so no visibility test.
+cv::Mat lit_by_projector(const cv::Mat& truth, const Rig& rig) {
+  const auto& cam = rig.require("range_camera");
+  const auto& proj = rig.require("range_projector");
+  const Rigid3d projector_from_camera = proj.rig_from_device.inverse() * cam.rig_from_device;
+  cv::Mat lit(truth.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float z = truth.at<float>(y, x);
+      if (std::isnan(z)) continue;
+      const auto ray = cam.model.unproject({double(x), double(y)});
+      if (!ray) continue;
+      const auto q = proj.model.project(projector_from_camera * (*ray * (z / ray->z())));
+      if (q && proj.model.in_image(*q)) lit.at<uchar>(y, x) = 255;
+    }
+  return lit;
 }
 
 devices::FakeGigeOptions server_options(const std::string& serial) {
@@ -89,27 +109,30 @@ TEST(SimOverGige, ARangeScanThroughAravisIsTheSimsScanAndMatchesItsTrueDepth) {
   const sl::Decoded decoded = sl::decode(over_gige.sequence, over_gige.images);
   const sl::RangeScan scan = sl::triangulate(decoded, sl::RangeGeometry::from_rig(truth_rig.rig()));
   ASSERT_EQ(scan.depth.size(), truth.size());
+  const cv::Mat lit = lit_by_projector(truth, truth_rig.rig());
   long truth_pixels = 0, both = 0;
   double sum2 = 0;
   for (int y = 0; y < truth.rows; ++y)
     for (int x = 0; x < truth.cols; ++x) {
       const float t = truth.at<float>(y, x), d = scan.depth.at<float>(y, x);
-      if (std::isnan(t)) continue;
+      if (std::isnan(t) || !lit.at<uchar>(y, x)) continue;
       ++truth_pixels;
       if (std::isnan(d)) continue;
       ++both;
       sum2 += double(d - t) * double(d - t);
     }
   const double rms_m = std::sqrt(sum2 / std::max(1L, both));
-  std::cout << "depth RMS " << rms_m * 1e3 << " mm on " << both << " of " << truth_pixels << " true-depth pixels\n";
+  std::cout << decoded.summary.FullReport() << "depth RMS " << rms_m * 1e3 << " mm on " << both << " of " << truth_pixels << " true-depth pixels the projector lights\n";
   ASSERT_GT(truth_pixels, kWidth * kHeight / 4);  // the plane fills a good part of the view
-  // Tolerances: the sim accuracy test (structured_light) holds the same plane to 0.5 mm RMS at
-  // 1280x1024; here a camera pixel is 4x wider and spans about three projector columns of the
-  // finest Gray planes, so decoding is coarser and edge pixels of the card mix plane and backdrop.
-  // 1.5 mm RMS and 90 % coverage still fail at once for a frame of the wrong pattern, a shifted or
-  // damaged image, or a wrong rig (each moves depth by centimetres or loses decoding).
-  EXPECT_LT(rms_m, 1.5e-3);
-  EXPECT_GT(both, 0.90 * truth_pixels);
+  // Tolerances: the sim accuracy test (structured_light) holds this plane to 0.5 mm RMS and 97 %
+  // coverage at 1280x1024. Here a camera pixel is 4x wider and spans about three projector columns
+  // of the finest Gray planes, which then average to grey: the decoder marks such pixels uncertain
+  // (about 16 % of the lit ones) instead of guessing, and the rest decode a little coarser (0.6 mm
+  // RMS seen). 1 mm RMS and 75 % coverage still fail at once for a frame of the wrong pattern, a
+  // shifted or damaged image, or a wrong rig, each of which moves depth by centimetres or stops
+  // decoding. (The frames are already known to be the sim's own, bit for bit, above.)
+  EXPECT_LT(rms_m, 1.0e-3);
+  EXPECT_GT(both, 0.75 * truth_pixels);
 }
 
 TEST(SimOverGige, AStillOfThePhotoCameraThroughAravisIsTheSimsFramePixelForPixel) {
