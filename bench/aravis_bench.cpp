@@ -9,6 +9,7 @@
 
 #include <chrono>
 
+#include "facecap/core/error.h"
 #include "facecap/devices/aravis.h"
 #include "facecap/devices/fake_gige_server.h"
 #include "facecap/devices/paired_range_finder.h"
@@ -93,10 +94,25 @@ void BM_SimRigOverGige(benchmark::State& state) {
   rf.camera->start(4);
   const StreamStats before = rf.camera->stream_stats();
   int index = 0;
+  double retriggers = 0;
   for (auto _ : state) {
     rf.projector->show(white, index++);
-    rf.camera->trigger_software();
-    benchmark::DoNotOptimize(rf.camera->next_frame(std::chrono::milliseconds(5000)));
+    // A frame that loses a packet is dropped (the fake camera does not resend): trigger again,
+    // as a scan would have to, and count it.
+    for (int attempt = 0;; ++attempt) {
+      rf.camera->trigger_software();
+      try {
+        benchmark::DoNotOptimize(rf.camera->next_frame(std::chrono::milliseconds(2000)));
+        break;
+      } catch (const facecap::Error& e) {
+        if (e.kind() != facecap::ErrorKind::timeout || attempt == 2) {
+          state.SkipWithError(e.what());
+          rf.camera->stop();
+          return;
+        }
+        ++retriggers;
+      }
+    }
   }
   const StreamStats after = rf.camera->stream_stats();
   rf.camera->stop();
@@ -104,6 +120,7 @@ void BM_SimRigOverGige(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
   state.counters["copies_per_frame"] = static_cast<double>(after.image_copies - before.image_copies) / frames;
   state.counters["incomplete"] = static_cast<double>(after.frames_incomplete - before.frames_incomplete);
+  state.counters["retriggers"] = retriggers;
 }
 BENCHMARK(BM_SimRigOverGige)->Args({320, 256})->Args({640, 512})->Iterations(40)->Unit(benchmark::kMillisecond)->UseRealTime();
 
