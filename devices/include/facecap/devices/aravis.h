@@ -13,6 +13,9 @@
 //   trigger=free_run|software|hardware   initial trigger mode (default free_run)
 //   trigger_line=NAME        the hardware trigger input (default: the first non-software source)
 //   frame_rate=HZ            acquisition frame rate where the camera has one
+//   projector=URI            opened as a range finder: this camera beside that projector, frames
+//                            tagged with the pattern lit at each software trigger
+//                            (paired_range_finder.h); percent-encode '?', '&', '=' inside URI
 //
 // Frames: a buffer Aravis marks anything but complete (missing packets, timeout, size mismatch)
 // is counted in StreamStats::frames_incomplete, recycled, and never returned. A lost control
