@@ -11,6 +11,7 @@ facecap_layer(sim
     src/scene.cpp
     src/sensor.cpp
     src/subject.cpp
+    src/truth_model.cpp
     src/virtual_rig.cpp
   DEPENDS
     facecap::core

@@ -1,11 +1,15 @@
 // facecap sim calib|scan|session: recordings of the virtual rig, with DIR/ground_truth/ beside them.
+#include <chrono>
 #include <cstdio>
 
 #include "../cli.h"
 #include "facecap/calib/board.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
+#include "facecap/sim/truth_model.h"
 #include "facecap/sim/virtual_rig.h"
+#include "facecap/blend/model.h"
+#include "facecap/core/rig.h"
 
 namespace facecap::app {
 namespace {
@@ -140,7 +144,47 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
       return report(ctx, flags->out, rig.record_session(flags->out));
     };
   });
+  // The ground-truth base-face model: what a perfect fusion of a session would build.
+  CLI::App* model = group->add_subcommand(
+      "model", "the virtual subject's ground-truth base-face model (a model directory, as fusion will write one)");
+  auto model_flags = std::make_shared<sim::TruthModelOptions>();
+  auto model_out = std::make_shared<std::string>();
+  auto model_data = std::make_shared<std::string>();
+  auto model_no_visemes = std::make_shared<bool>(false);
+  model->add_option("--out", *model_out, "model directory to write (created; files in it are replaced)")->required();
+  model->add_option("--texture-size", model_flags->texture_size, "side of the square textures, 64..4096 (default 1024)");
+  model->add_option("--seed", model_flags->seed,
+                    "recorded in model.json's subject like the other sim commands' seeds (the ground truth has no random part)");
+  model->add_flag("--no-visemes", *model_no_visemes, "the eleven base faces only (faster)");
+  model->add_option("--data", *model_data, "the shared data folder holding face/leeperrysmith-head (default: as configured)");
+  model->callback([&ctx, model_flags, model_out, model_data, model_no_visemes] {
+    ctx.action = [&ctx, model_flags, model_out, model_data, model_no_visemes] {
+      const auto start = std::chrono::steady_clock::now();
+      sim::TruthModelOptions o = *model_flags;
+      o.shared_data = model_data->empty() ? sim::default_shared_data() : std::filesystem::path(*model_data);
+      o.with_visemes = !*model_no_visemes;
+      const sim::SimOptions defaults;
+      o.subject_distance_m = defaults.rig.subject_distance_m;
+      std::string why;
+      if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "--texture-size", why);
+      const blend::Model m = sim::make_truth_model(o);
+      blend::write_model_dir(m, *model_out);
+      // The true rig beside it, so that `facecap blend` renders from the photo camera.
+      write_rig_file(sim::make_sim_rig(defaults.rig), std::filesystem::path(*model_out) / "rig.yaml");
+      const nlohmann::json result = {{"out", *model_out},
+                                     {"targets", m.targets.size()},
+                                     {"vertex_count", m.topology.vertex_count()},
+                                     {"triangle_count", m.topology.triangle_count()},
+                                     {"texture_size", o.texture_size},
+                                     {"wrinkle_regions", m.wrinkles.regions.size()},
+                                     {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+      ctx.report(result, [&](std::ostream& os) {
+        os << "ground-truth model: " << m.targets.size() << " targets, " << m.topology.vertex_count() << " vertices, "
+           << o.texture_size << " px textures, " << m.wrinkles.regions.size() << " wrinkle regions -> " << *model_out << "\n";
+      });
+      return 0;
+    };
+  });
 }
 
 }  // namespace facecap::app
-
