@@ -11,6 +11,7 @@
 #include "facecap/blend/model.h"
 #include "facecap/blend/texture.h"
 #include "facecap/core/error.h"
+#include "blend_checks.h"
 #include "head_model.h"
 
 namespace facecap::blend {
@@ -29,48 +30,10 @@ std::vector<cv::Mat> random_textures(int count, cv::Size size, unsigned seed) {
   return out;
 }
 
-double luminance(const cv::Vec3b& bgr) { return std::round(0.299 * bgr[2] + 0.587 * bgr[1] + 0.114 * bgr[0]); }
+using test::max_level_difference;
 
-// The rules, straight from the text.
 cv::Mat reference(TextureMethod method, const cv::Mat& n, const std::vector<cv::Mat>& faces, const std::vector<float>& w, double threshold) {
-  cv::Mat out(n.size(), CV_8UC3);
-  double sum = 0, rmax = 0;
-  for (float r : w) {
-    sum += r;
-    rmax = std::max(rmax, static_cast<double>(r));
-  }
-  for (int y = 0; y < n.rows; ++y) {
-    for (int x = 0; x < n.cols; ++x) {
-      const cv::Vec3b rn = n.at<cv::Vec3b>(y, x);
-      for (int c = 0; c < 3; ++c) {
-        double value = 0;
-        if (method == TextureMethod::diff) {
-          value = rn[c];
-          for (std::size_t i = 0; i < faces.size(); ++i) value += w[i] * (faces[i].at<cv::Vec3b>(y, x)[c] - static_cast<double>(rn[c]));
-          value = std::clamp(value, 0.0, 255.0);
-        } else {
-          double num = (1 - rmax) * rn[c];
-          for (std::size_t i = 0; i < faces.size(); ++i) {
-            const cv::Vec3b ri = faces[i].at<cv::Vec3b>(y, x);
-            const bool wrinkle = std::abs(luminance(ri) - luminance(rn)) > threshold;
-            const double v = method == TextureMethod::rgb || wrinkle ? ri[c] : rn[c];
-            num += w[i] * v;
-          }
-          value = num / (sum + (1 - rmax));
-        }
-        out.at<cv::Vec3b>(y, x)[c] = static_cast<uchar>(std::lround(value));
-      }
-    }
-  }
-  return out;
-}
-
-double max_level_difference(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat d;
-  cv::absdiff(a, b, d);
-  double mx = 0;
-  cv::minMaxLoc(d.reshape(1), nullptr, &mx);
-  return mx;
+  return test::reference_texture_rule(method, n, faces, w, threshold);
 }
 
 cv::Mat run(TextureMethod method, const cv::Mat& n, const std::vector<cv::Mat>& faces, const std::vector<float>& w, double threshold = 8) {

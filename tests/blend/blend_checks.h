@@ -1,0 +1,57 @@
+#pragma once
+// What the blend tests measure, shared by the tests on the head-scan model and on the virtual rig's
+// ground-truth model: the texture rules recomputed from the formulas (independently of the
+// SIMD kernel), and the measures of where a wrinkle lies in a texture and whether a strip shows a seam.
+
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "facecap/blend/model.h"
+#include "facecap/blend/texture.h"
+#include "facecap/blend/wrinkles.h"
+
+namespace facecap::test {
+
+// rgb, diff or emphasis straight from the text, in double precision pixel by pixel.
+cv::Mat reference_texture_rule(blend::TextureMethod method, const cv::Mat& neutral, const std::vector<cv::Mat>& faces,
+                               const std::vector<float>& weights, double threshold);
+// The largest difference of any channel of any pixel, in levels.
+double max_level_difference(const cv::Mat& a, const cv::Mat& b);
+
+// BT.601 luminance as CV_32F.
+cv::Mat luminance_image(const cv::Mat& bgr);
+// Bilinear sample of a CV_32F image at a sub-pixel point.
+float sample_at(const cv::Mat& image, cv::Point2f p);
+
+// `count` points along the middle of an axis (fractions `from`..`to` of its arc length), each with
+// the unit normal there.
+std::vector<std::pair<cv::Point2f, cv::Point2f>> axis_stations(const blend::Polyline& axis, int count, float from, float to);
+
+// Where the darkest point of `blend - neutral` (luminance images) lies across the axis at a station,
+// searched within +-`reach` px in quarter pixels and refined by a parabola: the signed offset in
+// px, and the darkening there (negative when darker) in `depth`.
+float ridge_offset(const cv::Mat& blend_y, const cv::Mat& neutral_y, cv::Point2f at, cv::Point2f normal, float reach,
+                   float* depth);
+
+// Mean |d luminance / d across| at distance `d` from the axis, both sides, over `stations` stations
+// between 20 % and 80 % of its length.
+double gradient_across(const cv::Mat& y, const blend::Polyline& axis, float d, int stations = 25);
+
+// The ground-truth axis of a region under weights (one per model target): the model's polylines
+// interpolated by the weights at equal fractions of arc length, A = A_n + sum_i R_i (A_i - A_n), at
+// 128 points. Empty when no weighted target wrinkles the region.
+blend::Polyline weighted_axis(const blend::Model& model, const blend::WrinkleRegion& region, const std::vector<float>& weights);
+
+// The seam measure of the wrinkle rule over several blends of a model: the mean gradient across each
+// wrinkled region's true axis, summed over the blends, at distances d from the axis; `edge` is its
+// largest value across the strip's edge (h - 1 to h + 1 px, h the half width, where alpha reaches 0)
+// and `skin` its largest in the skin just outside (h + 1.5 to h + 4 px, where the blend is the
+// neutral's own skin). Inside h - 1 the wrinkles' own slopes dominate.
+struct SeamFigures {
+  double edge = 0, skin = 0;
+};
+SeamFigures seam_figures(const blend::Model& model, const std::vector<std::vector<float>>& weight_sets, double feather);
+
+}  // namespace facecap::test
