@@ -33,6 +33,7 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
   const std::string captures = (out / "session" / "calibration").string();
   const std::string rig = (out / "rig.yaml").string();
   const std::string seed = std::to_string(o.seed);
+  const std::string truth_model = (out / "ground-truth-model").string();
   return {
       {"capture a session of the virtual subject (neutral, 11 base faces, visemes; with its calibration captures)",
        {{"sim", "session", "--out", session, "--size", o.size, "--seed", seed}}},
@@ -42,7 +43,12 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
          "--out", rig, "--report", (out / "calibration-report").string()}}},
       {"show the calibrated rig", {{"rig", "show", rig}}},
       {"build the base-face model from the session (fusion)", {}},
-      {"write the expression contact sheet (needs the model)", {}},
+      // Until fusion builds models from the session, the contact sheet is made from the model a
+      // perfect fusion would build: the virtual subject's ground truth, written by the simulator.
+      {"write the virtual rig's ground-truth base-face model (stands in for fusion's)",
+       {{"sim", "model", "--out", truth_model, "--texture-size", "512", "--no-visemes", "--seed", seed}}},
+      {"write the expression contact sheet, from the virtual rig's ground truth until fusion builds models from the session",
+       {{"blend", "--model", truth_model, "--sheet", "--size", "192", "--out", (out / "contact-sheet.png").string()}}},
       {"write the lip-sync video (needs the model and visemes over time)", {}},
   };
 }

@@ -21,7 +21,7 @@ TEST(Demo, CapturesCalibratesAndSaysWhatIsNotThereYet) {
   const auto j = nlohmann::json::parse(r.out);
   int done = 0;
   for (const auto& stage : j["stages"]) done += stage["status"] == "done";
-  EXPECT_EQ(done, 4) << r.out;
+  EXPECT_EQ(done, 6) << r.out;
   EXPECT_EQ(j["not_available"].get<int>() + done, static_cast<int>(j["stages"].size()));
 
   // The rig the demo solved from the session's own board captures agrees with the virtual rig's
