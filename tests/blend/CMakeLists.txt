@@ -18,5 +18,5 @@ endif()
 facecap_test(blend_truth_test
   SOURCES truth_model_test.cpp
   DEPENDS facecap::blend facecap::sim facecap_head_model nlohmann_json::nlohmann_json
-  LABELS quick)
+  LABELS slow)
 add_dependencies(blend_truth_test facecap)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "head_model.h"
+
 namespace facecap::test {
 namespace {
 
@@ -94,19 +96,6 @@ float ridge_offset(const cv::Mat& blend_y, const cv::Mat& neutral_y, cv::Point2f
   return offset;
 }
 
-double gradient_across(const cv::Mat& y, const blend::Polyline& axis, float d, int stations) {
-  double sum = 0;
-  int n = 0;
-  for (const auto& [p, nrm] : axis_stations(axis, stations, 0.2f, 0.8f)) {
-    for (float side : {-1.0f, 1.0f}) {
-      const cv::Point2f q = p + side * d * nrm;
-      sum += std::abs(sample_at(y, q + 0.5f * nrm) - sample_at(y, q - 0.5f * nrm));
-      ++n;
-    }
-  }
-  return sum / n;
-}
-
 blend::Polyline weighted_axis(const blend::Model& model, const blend::WrinkleRegion& region, const std::vector<float>& weights) {
   constexpr int kPoints = 128;
   const blend::Polyline rest = blend::resample_polyline(region.neutral, kPoints);
@@ -122,18 +111,51 @@ blend::Polyline weighted_axis(const blend::Model& model, const blend::WrinkleReg
   return any ? axis : blend::Polyline{};
 }
 
-SeamFigures seam_figures(const blend::Model& model, const std::vector<std::vector<float>>& weight_sets, double feather) {
+SeamFigures seam_figures(const blend::Model& model, const std::vector<std::vector<float>>& weight_sets, double feather,
+                         double isolation_px, double max_skin_change, blend::TextureMethod method) {
+  const cv::Mat yn = luminance_image(model.neutral.texture);
+  std::vector<cv::Mat> yt;
+  for (const blend::Face& f : model.targets) yt.push_back(luminance_image(f.texture));
   blend::TextureBlendOptions o;
-  o.method = blend::TextureMethod::wrinkle;
+  o.method = method;
   o.feather = feather;
   const float h = static_cast<float>(o.strip_width_px / 2);
   std::vector<double> profile(static_cast<std::size_t>(2 * (h + 4)) + 1, 0.0);
   for (const auto& w : weight_sets) {
     const cv::Mat y = luminance_image(blend::blend_texture(model, w, o));
+    std::vector<blend::Polyline> axes;
     for (const blend::WrinkleRegion& r : model.wrinkles.regions) {
-      const blend::Polyline axis = weighted_axis(model, r, w);
-      if (axis.empty()) continue;
-      for (float d = 0; d <= h + 4.0f; d += 0.5f) profile[static_cast<std::size_t>(2 * d)] += gradient_across(y, axis, d);
+      blend::Polyline axis = weighted_axis(model, r, w);
+      if (!axis.empty()) axes.push_back(std::move(axis));
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      std::vector<std::pair<cv::Point2f, cv::Point2f>> kept;
+      for (const auto& station : axis_stations(axes[a], 25, 0.2f, 0.8f)) {
+        bool isolated = true;
+        for (std::size_t b = 0; b < axes.size() && isolated; ++b)
+          if (b != a && distance_to_polyline(station.first, axes[b]) < isolation_px) isolated = false;
+        // The skin around the strip's edge as the weighted targets show it: where they change it
+        // (beyond their wrinkles), the strip necessarily cuts that change off.
+        for (std::size_t i = 0; i < w.size() && isolated; ++i) {
+          if (w[i] == 0) continue;
+          for (float d = h - 1.0f; d <= h + 4.0f && isolated; d += 1.0f)
+            for (float side : {-1.0f, 1.0f}) {
+              const cv::Point2f q = station.first + side * d * station.second;
+              if (std::abs(sample_at(yt[i], q) - sample_at(yn, q)) > max_skin_change) isolated = false;
+            }
+        }
+        if (isolated) kept.push_back(station);
+      }
+      if (kept.empty()) continue;
+      for (float d = 0; d <= h + 4.0f; d += 0.5f) {
+        double sum = 0;
+        for (const auto& [p, nrm] : kept)
+          for (float side : {-1.0f, 1.0f}) {
+            const cv::Point2f q = p + side * d * nrm;
+            sum += std::abs(sample_at(y, q + 0.5f * nrm) - sample_at(y, q - 0.5f * nrm));
+          }
+        profile[static_cast<std::size_t>(2 * d)] += sum / (2.0 * static_cast<double>(kept.size()));
+      }
     }
   }
   SeamFigures f;

@@ -35,10 +35,6 @@ std::vector<std::pair<cv::Point2f, cv::Point2f>> axis_stations(const blend::Poly
 float ridge_offset(const cv::Mat& blend_y, const cv::Mat& neutral_y, cv::Point2f at, cv::Point2f normal, float reach,
                    float* depth);
 
-// Mean |d luminance / d across| at distance `d` from the axis, both sides, over `stations` stations
-// between 20 % and 80 % of its length.
-double gradient_across(const cv::Mat& y, const blend::Polyline& axis, float d, int stations = 25);
-
 // The ground-truth axis of a region under weights (one per model target): the model's polylines
 // interpolated by the weights at equal fractions of arc length, A = A_n + sum_i R_i (A_i - A_n), at
 // 128 points. Empty when no weighted target wrinkles the region.
@@ -48,10 +44,17 @@ blend::Polyline weighted_axis(const blend::Model& model, const blend::WrinkleReg
 // wrinkled region's true axis, summed over the blends, at distances d from the axis; `edge` is its
 // largest value across the strip's edge (h - 1 to h + 1 px, h the half width, where alpha reaches 0)
 // and `skin` its largest in the skin just outside (h + 1.5 to h + 4 px, where the blend is the
-// neutral's own skin). Inside h - 1 the wrinkles' own slopes dominate.
+// neutral's own skin). Inside h - 1 the wrinkles' own slopes dominate. Stations (25 between 20 % and
+// 80 % of each axis) closer than `isolation_px` to another wrinkled axis are left out, so that a
+// neighbouring wrinkle's own slopes are not taken for a seam; so are stations where a weighted target
+// changes the skin's luminance by more than `max_skin_change` levels between h - 1 and h + 4 px
+// (an expression that repaints the eye or the mouth next to a wrinkle), whose change a strip cuts off.
+// `method` other than wrinkle measures the same places in a blend that pastes no strips.
 struct SeamFigures {
   double edge = 0, skin = 0;
 };
-SeamFigures seam_figures(const blend::Model& model, const std::vector<std::vector<float>>& weight_sets, double feather);
+SeamFigures seam_figures(const blend::Model& model, const std::vector<std::vector<float>>& weight_sets, double feather,
+                         double isolation_px = 0, double max_skin_change = 1e9,
+                         blend::TextureMethod method = blend::TextureMethod::wrinkle);
 
 }  // namespace facecap::test
