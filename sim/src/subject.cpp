@@ -186,6 +186,10 @@ Subject::Subject(const SubjectOptions& options) {
     if (scan.positions[i].z() < scan.positions[tip].z() && std::abs(scan.positions[i].x()) < 0.02f) tip = int(i);
   const V3 origin = scan.positions[tip];
   for (auto& p : scan.positions) p -= origin;
+  // This scan's TEXCOORD_0 counts v up from the bottom of Map-COL.jpg (the OBJ convention; three.js
+  // loads the map with flipY for it), against glTF's v down from the top that the renderer and
+  // every texture-space drawing here use. Read as glTF, the lips' colour lands on the chin.
+  for (auto& t : scan.uvs) t.y() = 1.f - t.y();
   for (int i = 0; i < options.subdivisions; ++i) {
     coarse_triangles_ = scan.triangles;
     scan = scan.subdivided();
@@ -198,6 +202,15 @@ Subject::Subject(const SubjectOptions& options) {
   std::vector<Eigen::Vector3f> cam(rest_.positions.size());
   for (std::size_t i = 0; i < cam.size(); ++i) cam[i] = rest_.positions[i] + V3(0, 0, float(kRefDistance));
   const GBuffer g = rasterize(cam, rest_.triangles, reference_pinhole());
+  // Each vertex's pixel in the reference view, or (-1, -1) where it is hidden there (the back of
+  // the head projects onto the face too).
+  reference_vertex_pixels_.reserve(cam.size());
+  for (const V3& c : cam) {
+    const cv::Point2f q(float(kRefFocal * c.x() / c.z() + kRefCx), float(kRefFocal * c.y() / c.z() + kRefCy));
+    const int x = cvRound(q.x), y = cvRound(q.y);
+    const bool seen = x >= 0 && y >= 0 && x < g.depth.cols && y < g.depth.rows && c.z() < g.depth.at<float>(y, x) + 0.002f;
+    reference_vertex_pixels_.push_back(seen ? q : cv::Point2f(-1, -1));
+  }
   reference_triangle_ = g.triangle;
   reference_bary_ = g.bary;
   const auto pts = read_pts(options.landmark_template);
@@ -474,61 +487,90 @@ FaceState Subject::face(const std::string& expression, double strength) const {
       }
   }
 
-  // Eyes: the scan's eyes are closed; an open eye shows sclera, iris and pupil between the lids,
-  // the aperture scaled by openness about the line joining the corners.
-  if (f.eye_openness > 0.05) {
-    for (int side = 0; side < 2; ++side) {
-      const int o = side == 0 ? 36 : 42;  // corners o and o+3, upper o+1,o+2, lower o+4,o+5
-      const cv::Point2d a = landmark_pixels_[o], b = landmark_pixels_[o + 3];
-      const double k = std::min(f.eye_openness, 1.4) * 0.8;
-      auto squeeze = [&](const cv::Point2d& p) {
-        const cv::Point2d d = b - a;
-        const double t = ((p - a).dot(d)) / d.dot(d);
-        const cv::Point2d on = a + d * t;
-        return on + (p - on) * k;
-      };
-      std::vector<cv::Point2d> outline = {a, squeeze(landmark_pixels_[o + 1]), squeeze(landmark_pixels_[o + 2]), b,
-                                          squeeze(landmark_pixels_[o + 4]), squeeze(landmark_pixels_[o + 5]), a};
-      // Smooth the almond with a few points per side.
-      std::vector<cv::Point2d> dense;
-      for (std::size_t i = 0; i + 1 < outline.size(); ++i)
-        for (int s = 0; s < 6; ++s) dense.push_back(outline[i] + (outline[i + 1] - outline[i]) * (s / 6.0));
-      std::vector<cv::Point> texels;
-      for (const auto& p : dense) {
-        const SurfacePoint sp = cast(p);
+  // Eyes. The scan's lids are closed: its surface there is the closed lids over the eyeballs. An
+  // open eye is an almond between the lid margins, its size scaled by openness about the line
+  // joining the corners; inside it the skin gives way to the eyeball, which lies ~1 mm behind the
+  // closed lids' surface, and shows sclera, iris and pupil. Closing (openness -> 0) brings both
+  // margins to the seam, the almond vanishes and the lids' own skin and geometry are left.
+  // A blink is eyes_close at a strength between 0 and 1.
+  f.landmarks = landmarks_;
+  const double aperture = std::min(f.eye_openness, 1.4) * 0.8;
+  for (int side = 0; side < 2; ++side) {
+    const int o = side == 0 ? 36 : 42;  // corners o and o+3, upper o+1,o+2, lower o+5,o+4 (paired)
+    const cv::Point2d a = landmark_pixels_[o], b = landmark_pixels_[o + 3];
+    const cv::Point2d d = b - a;
+    auto on_line = [&](const cv::Point2d& p) { return a + d * ((p - a).dot(d) / d.dot(d)); };
+    // A lid point at this aperture: its height above the corner line scaled; when nearly shut,
+    // an upper point and its lower partner also meet along the line, so the seam is one line.
+    const double meet = std::min(1.0, aperture / 0.4);
+    auto lid_point = [&](int index, int partner) {
+      const cv::Point2d p = landmark_pixels_[index];
+      const cv::Point2d on = on_line(p), mid = 0.5 * (on + on_line(landmark_pixels_[partner]));
+      return mid + (on - mid) * meet + (p - on) * aperture;
+    };
+    const int upper[2] = {o + 1, o + 2}, lower[2] = {o + 5, o + 4};
+    cv::Point2d lid[6];  // outline order: a, upper 1, upper 2, b, lower 2, lower 1
+    for (int j = 0; j < 2; ++j) {
+      lid[1 + j] = lid_point(upper[j], lower[j]);
+      lid[5 - j] = lid_point(lower[j], upper[j]);
+    }
+    lid[0] = a, lid[3] = b;
+    for (int j = 0; j < 2; ++j) {
+      for (const auto& [index, pixel] : {std::pair{upper[j], lid[1 + j]}, std::pair{lower[j], lid[5 - j]}}) {
+        const SurfacePoint sp = cast(pixel);
+        if (sp.triangle >= 0) f.landmarks[index] = sp;
+      }
+    }
+    if (f.eye_openness <= 0.05) continue;
+    // Smooth the almond with a few points per side.
+    std::vector<cv::Point2f> dense;
+    for (int i = 0; i < 6; ++i)
+      for (int s = 0; s < 6; ++s) dense.push_back(lid[i] + (lid[(i + 1) % 6] - lid[i]) * (s / 6.0));
+    // Geometry: the eyeball 1 mm behind the lids' surface, reached within 0.6 mm of the margin
+    // (the lid margin is about that thick).
+    const cv::Rect2f box = cv::boundingRect(dense);
+    for (std::size_t i = 0; i < f.positions.size(); ++i) {
+      const cv::Point2f& q = reference_vertex_pixels_[i];
+      if (!box.contains(q)) continue;
+      const double inside_px = cv::pointPolygonTest(dense, q, true);
+      if (inside_px <= 0) continue;
+      f.positions[i] += rest_.normals[i] * (-0.001f * smoothstep(float(inside_px / (0.6 * kMmPx))));
+    }
+    std::vector<cv::Point> texels;
+    for (const auto& p : dense) {
+      const SurfacePoint sp = cast(p);
+      if (sp.triangle < 0) continue;
+      const cv::Point2f t = to_texel(sp);
+      texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
+    }
+    if (texels.size() < 3) continue;
+    cv::Mat eye(th, tw, CV_8U, cv::Scalar(0)), iris(th, tw, CV_8U, cv::Scalar(0)), pupil(th, tw, CV_8U, cv::Scalar(0));
+    cv::fillPoly(eye, std::vector<std::vector<cv::Point>>{texels}, cv::Scalar(255), cv::LINE_AA, 4);
+    const cv::Point2d centre = 0.5 * (a + b) + cv::Point2d(0, 0.3 * kMmPx);
+    for (auto [mask, radius] : {std::pair{&iris, 5.8 * kMmPx}, std::pair{&pupil, 2.0 * kMmPx}}) {
+      std::vector<cv::Point> circle;
+      for (int s = 0; s < 32; ++s) {
+        const SurfacePoint sp = cast(centre + cv::Point2d(std::cos(s * M_PI / 16), std::sin(s * M_PI / 16)) * radius);
         if (sp.triangle < 0) continue;
         const cv::Point2f t = to_texel(sp);
-        texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
+        circle.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
       }
-      if (texels.size() < 3) continue;
-      cv::Mat eye(th, tw, CV_8U, cv::Scalar(0)), iris(th, tw, CV_8U, cv::Scalar(0)), pupil(th, tw, CV_8U, cv::Scalar(0));
-      cv::fillPoly(eye, std::vector<std::vector<cv::Point>>{texels}, cv::Scalar(255), cv::LINE_AA, 4);
-      const cv::Point2d centre = 0.5 * (a + b) + cv::Point2d(0, 0.3 * kMmPx);
-      for (auto [mask, radius] : {std::pair{&iris, 5.8 * kMmPx}, std::pair{&pupil, 2.0 * kMmPx}}) {
-        std::vector<cv::Point> circle;
-        for (int s = 0; s < 32; ++s) {
-          const SurfacePoint sp = cast(centre + cv::Point2d(std::cos(s * M_PI / 16), std::sin(s * M_PI / 16)) * radius);
-          if (sp.triangle < 0) continue;
-          const cv::Point2f t = to_texel(sp);
-          circle.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
-        }
-        if (circle.size() > 3) cv::fillPoly(*mask, std::vector<std::vector<cv::Point>>{circle}, cv::Scalar(255), cv::LINE_AA, 4);
-      }
-      const cv::Rect box = cv::boundingRect(texels);
-      const cv::Rect area = cv::Rect(box.x / 16 - 2, box.y / 16 - 2, box.width / 16 + 5, box.height / 16 + 5) &
-                            cv::Rect(0, 0, tw, th);
-      for (int y = area.y; y < area.y + area.height; ++y)
-        for (int x = area.x; x < area.x + area.width; ++x) {
-          const float e = eye.at<std::uint8_t>(y, x) / 255.f;
-          if (e <= 0) continue;
-          const float ir = iris.at<std::uint8_t>(y, x) / 255.f, pu = pupil.at<std::uint8_t>(y, x) / 255.f;
-          cv::Vec3f c = cv::Vec3f(0.50f, 0.55f, 0.60f);                 // sclera
-          c = c * (1 - ir) + cv::Vec3f(0.035f, 0.07f, 0.09f) * ir;      // hazel iris
-          c = c * (1 - pu) + cv::Vec3f(0.005f, 0.005f, 0.005f) * pu;    // pupil
-          cv::Vec3f& dst = f.albedo.at<cv::Vec3f>(y, x);
-          dst = dst * (1 - e) + c * e;
-        }
+      if (circle.size() > 3) cv::fillPoly(*mask, std::vector<std::vector<cv::Point>>{circle}, cv::Scalar(255), cv::LINE_AA, 4);
     }
+    const cv::Rect tbox = cv::boundingRect(texels);
+    const cv::Rect area = cv::Rect(tbox.x / 16 - 2, tbox.y / 16 - 2, tbox.width / 16 + 5, tbox.height / 16 + 5) &
+                          cv::Rect(0, 0, tw, th);
+    for (int y = area.y; y < area.y + area.height; ++y)
+      for (int x = area.x; x < area.x + area.width; ++x) {
+        const float e = eye.at<std::uint8_t>(y, x) / 255.f;
+        if (e <= 0) continue;
+        const float ir = iris.at<std::uint8_t>(y, x) / 255.f, pu = pupil.at<std::uint8_t>(y, x) / 255.f;
+        cv::Vec3f c = cv::Vec3f(0.50f, 0.55f, 0.60f);                 // sclera
+        c = c * (1 - ir) + cv::Vec3f(0.035f, 0.07f, 0.09f) * ir;      // hazel iris
+        c = c * (1 - pu) + cv::Vec3f(0.005f, 0.005f, 0.005f) * pu;    // pupil
+        cv::Vec3f& dst = f.albedo.at<cv::Vec3f>(y, x);
+        dst = dst * (1 - e) + c * e;
+      }
   }
 
   TriMesh tmp;

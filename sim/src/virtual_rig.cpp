@@ -301,6 +301,46 @@ RecordingSummary VirtualRig::record_scan(const fs::path& dir, ScanTarget target)
   return sum;
 }
 
+std::vector<bool> VirtualRig::sees(const std::string& device, const Surface& surface,
+                                   const std::vector<SurfacePoint>& points) const {
+  const RigDevice& dev = rig_.require(device);
+  const LensView& view = device == "photo" ? photo_view_ : range_view_;
+  const Rigid3d device_from_rig = dev.rig_from_device.inverse();
+  // A depth map at about sensor resolution through the view's pinhole (which covers the whole
+  // field the lens sees); sub-pixel detail does not matter for who hides whom.
+  const int ss = std::max(1, view.supersample);
+  const Pinhole& fine = view.pinhole;
+  const Pinhole coarse{fine.fx / ss, fine.fy / ss, (fine.cx + 0.5) / ss - 0.5, (fine.cy + 0.5) / ss - 0.5,
+                       std::max(1, fine.width / ss), std::max(1, fine.height / ss)};
+  const Eigen::Matrix3f r = device_from_rig.rotation.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = device_from_rig.translation.cast<float>();
+  std::vector<Eigen::Vector3f> in_device(surface.positions.size());
+  for (std::size_t i = 0; i < in_device.size(); ++i) in_device[i] = r * surface.positions[i] + t;
+  const GBuffer g = rasterize(in_device, surface.triangles, coarse);
+  std::vector<bool> out;
+  for (const SurfacePoint& sp : points) {
+    const Eigen::Vector3i& tri = surface.triangles[sp.triangle];
+    Eigen::Vector3f p = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
+    for (int k = 0; k < 3; ++k) p += sp.bary[k] * in_device[tri[k]], n += sp.bary[k] * (r * surface.normals[tri[k]]);
+    const auto px = dev.model.project(p.cast<double>());
+    bool seen = px && dev.model.in_image(*px) && p.z() > 0 && n.dot(-p) > 0;  // the camera is at the origin
+    if (seen) {
+      // Hidden when the surface in front along its ray is more than 2 mm nearer: well above the
+      // depth step across one pixel of skin seen obliquely, well below a nose's or cheek's.
+      const int x = cvRound(coarse.fx * p.x() / p.z() + coarse.cx), y = cvRound(coarse.fy * p.y() / p.z() + coarse.cy);
+      float farthest_nearby = 0;  // the farthest surface among the 3x3 pixels around it
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = std::clamp(x + dx, 0, coarse.width - 1), yy = std::clamp(y + dy, 0, coarse.height - 1);
+          farthest_nearby = std::max(farthest_nearby, g.depth.at<float>(yy, xx));
+        }
+      seen = farthest_nearby > p.z() - 0.002f;
+    }
+    out.push_back(seen);
+  }
+  return out;
+}
+
 namespace {
 
 void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path& truth, std::uint64_t seed,
@@ -381,15 +421,19 @@ RecordingSummary VirtualRig::record_session(const fs::path& dir) {
     write_surface_ply(gt / "surface.ply", photo_pts, coarse);
     write_surface_ply(gt / "surface_scan.ply", scan_pts, coarse);
     json lm = {{"format", "facecap-landmarks"}, {"version", 1}, {"scheme", "ibug68"}, {"frame", "rig"},
-               {"photo", {{"points", json::array()}, {"pixels", json::array()}}},
-               {"scan", {{"points", json::array()}, {"range_pixels", json::array()}}}};
-    for (const SurfacePoint& p : s.landmarks()) {
-      const Eigen::Vector3d head = s.point(face, p);
+               {"photo", {{"points", json::array()}, {"pixels", json::array()}, {"visible", json::array()}}},
+               {"scan", {{"points", json::array()}, {"range_pixels", json::array()}, {"visible", json::array()}}}};
+    const std::vector<bool> photo_sees = sees("photo", photo_surface, face.landmarks);
+    const std::vector<bool> range_sees = sees("range_camera", scan_surface, face.landmarks);
+    for (std::size_t k = 0; k < face.landmarks.size(); ++k) {
+      const Eigen::Vector3d head = s.point(face, face.landmarks[k]);
       const Eigen::Vector3d rp = at_photo * head, rs = at_scan * head;
       lm["photo"]["points"].push_back(point_json(rp));
       lm["photo"]["pixels"].push_back(pixel_json(photo_dev.model, photo_from_rig, rp));
+      lm["photo"]["visible"].push_back(bool(photo_sees[k]));
       lm["scan"]["points"].push_back(point_json(rs));
       lm["scan"]["range_pixels"].push_back(pixel_json(range_dev.model, range_from_rig, rs));
+      lm["scan"]["visible"].push_back(bool(range_sees[k]));
     }
     write_file_atomic(gt / "landmarks.json", lm.dump(1) + "\n");
     json wr = {{"format", "facecap-wrinkles"}, {"version", 1}, {"frame", "rig"}, {"expression", name},

@@ -19,3 +19,7 @@ facecap_test(sim_decode_test
   SOURCES decode_truth_test.cpp
   DEPENDS facecap::sim facecap::structured_light
   LABELS slow)
+facecap_test(sim_subject_test
+  SOURCES subject_test.cpp
+  DEPENDS facecap::sim
+  LABELS slow)

@@ -52,8 +52,8 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
     for (int i = group; i < 68; i += 3) {
       // A disc 1.2 mm across on the skin: every texel whose rest position lies within 0.6 mm
       // of the landmark's, whatever the texture's own scale and seams do there.
-      const Eigen::Vector3f centre = rest_point(subject.landmarks()[i]);
-      const Eigen::Vector2f uv = subject.uv(subject.landmarks()[i]);
+      const Eigen::Vector3f centre = rest_point(face.landmarks[i]);
+      const Eigen::Vector2f uv = subject.uv(face.landmarks[i]);
       const int cx = static_cast<int>(uv.x() * tex), cy = static_cast<int>(uv.y() * tex);
       for (int y = std::max(0, cy - 60); y < std::min(tex, cy + 60); ++y)
         for (int x = std::max(0, cx - 60); x < std::min(tex, cx + 60); ++x) {
@@ -70,7 +70,7 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
     grey.convertTo(grey, CV_64F);
     std::vector<std::pair<int, double>> found;  // landmark, error
     for (int i : ids) {
-      const Eigen::Vector3d p = pose * subject.point(face, subject.landmarks()[i]);
+      const Eigen::Vector3d p = pose * subject.point(face, face.landmarks[i]);
       const auto px = photo.model.project(photo_from_rig * p);
       ASSERT_TRUE(px.has_value());
       // Intensity-weighted centroid above the background within a window around the prediction.
@@ -87,6 +87,8 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
       found.emplace_back(i, std::hypot(mx / m - px->x(), my / m - px->y()));
     }
     for (const auto& [id, err] : found) (id >= 17 && id <= 35 ? firm : all).push_back(err);
+    for (const auto& [id, err] : found)
+      if (err > 0.3) std::printf("landmark %d: %.3f px\n", id, err);
   }
   ASSERT_EQ(firm.size(), 19u);
   all.insert(all.end(), firm.begin(), firm.end());
@@ -102,6 +104,118 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
   // still be well within 0.5 px.
   EXPECT_LT(firm.back(), 0.5);
   EXPECT_LT(all[all.size() / 2], 0.2);
+}
+
+// The same agreement for every landmark the photo camera sees, measured without a marker's
+// shape: around each landmark the skin is painted with a colour that encodes where on the skin a
+// point lies (blue and green grow along two directions tangent to the skin at the landmark, red
+// is constant), so the rendered photo says, at each pixel, which point of the skin it sees. The
+// pixel where that code is zero is where the renderer drew the landmark; a local affine fit of the
+// code over the pixels around it finds that place to a small fraction of a pixel, however the
+// skin curves, folds or turns away (as long as the pixels around it see one smooth piece of it).
+TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
+  SimOptions o;
+  o.set_noise(false);
+  o.photo.ambient = 1.0;           // uniform light: the code is not shaded
+  o.photo.sensor.bit_depth = 16;   // the code resolves ~0.002 mm per step, not 8 bits' ~0.1 mm
+  VirtualRig vr(o);
+  const Subject& subject = vr.subject();
+  const FaceState face = subject.face("viseme_aa");
+  const Rigid3d pose = vr.head_pose(3, false);
+  const RigDevice& photo = vr.rig().require("photo");
+  const Rigid3d photo_from_rig = photo.rig_from_device.inverse();
+  const std::vector<bool> visible = vr.sees("photo", subject.surface(face, pose), face.landmarks);
+
+  const int tex = 4096;
+  const TriMesh& mesh = subject.rest_mesh();
+  std::vector<Eigen::Vector3f> in_texture(mesh.positions.size());
+  for (std::size_t v = 0; v < in_texture.size(); ++v)
+    in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * tex - 0.5f, mesh.uvs[v].y() * tex - 0.5f, 1.f);
+  const GBuffer uv_raster = rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, tex, tex});
+  const cv::Mat texel_position = interpolate(uv_raster, mesh.triangles, mesh.positions);
+  auto on_rest = [&](const SurfacePoint& sp, const std::vector<Eigen::Vector3f>& attr) {
+    const Eigen::Vector3i& t = mesh.triangles[sp.triangle];
+    return Eigen::Vector3f(sp.bary[0] * attr[t[0]] + sp.bary[1] * attr[t[1]] + sp.bary[2] * attr[t[2]]);
+  };
+  constexpr float kRadius = 0.004f;   // the coded patch around a landmark, metres
+  constexpr float kSlope = 100.f;     // code per metre: +-0.4 across the patch around 0.5
+  struct Found { int id; double error; double residual_mm; };
+  std::vector<Found> found;
+  int checked = 0;
+  for (int group = 0; group < 4; ++group) {  // every fourth landmark at a time: patches stay apart
+    FaceState coded = face;
+    coded.albedo = cv::Mat(tex, tex, CV_32FC3, cv::Scalar::all(0.0));
+    std::vector<std::pair<int, std::pair<Eigen::Vector3f, Eigen::Vector3f>>> tangents;
+    for (int i = group; i < 68; i += 4) {
+      if (!visible[i]) continue;
+      const Eigen::Vector3f centre = on_rest(face.landmarks[i], mesh.positions);
+      const Eigen::Vector3f n = on_rest(face.landmarks[i], mesh.normals).normalized();
+      const Eigen::Vector3f t1 = (Eigen::Vector3f::UnitX() - n * n.x()).normalized(), t2 = n.cross(t1);
+      const Eigen::Vector2f uv = subject.uv(face.landmarks[i]);
+      const int cx = static_cast<int>(uv.x() * tex), cy = static_cast<int>(uv.y() * tex);
+      for (int y = std::max(0, cy - 200); y < std::min(tex, cy + 200); ++y)
+        for (int x = std::max(0, cx - 200); x < std::min(tex, cx + 200); ++x) {
+          if (uv_raster.triangle.at<int>(y, x) < 0) continue;
+          const cv::Vec3f p = texel_position.at<cv::Vec3f>(y, x);
+          const Eigen::Vector3f d = Eigen::Vector3f(p[0], p[1], p[2]) - centre;
+          if (d.norm() > kRadius) continue;
+          coded.albedo.at<cv::Vec3f>(y, x) = cv::Vec3f(0.5f + kSlope * d.dot(t1), 0.5f + kSlope * d.dot(t2), 0.5f);
+        }
+      ++checked;
+      tangents.push_back({i, {t1, t2}});
+    }
+    const cv::Mat image = vr.photo(subject.surface(coded, pose), 1);
+    cv::Mat linear;
+    image.convertTo(linear, CV_64FC3, 1.0 / 65535);
+    cv::pow(linear, o.photo.sensor.response_gamma, linear);  // back to the light the sensor got
+    for (const auto& [i, axes] : tangents) {
+      const Eigen::Vector3d p = pose * subject.point(face, face.landmarks[i]);
+      const auto px = photo.model.project(photo_from_rig * p);
+      ASSERT_TRUE(px.has_value());
+      // The code at each pixel within 2 px of the prediction: (blue, green) / red, minus 1, is the
+      // seen point's offset from the landmark along the tangents over kSlope / 0.5.
+      const int r = 2, u0 = static_cast<int>(std::lround(px->x())), v0 = static_cast<int>(std::lround(px->y()));
+      double red_max = 0;
+      for (int y = v0 - r; y <= v0 + r; ++y)
+        for (int x = u0 - r; x <= u0 + r; ++x) red_max = std::max(red_max, linear.at<cv::Vec3d>(y, x)[2]);
+      Eigen::MatrixXd a(0, 3);
+      Eigen::MatrixXd b(0, 2);
+      for (int y = v0 - r; y <= v0 + r; ++y)
+        for (int x = u0 - r; x <= u0 + r; ++x) {
+          const cv::Vec3d c = linear.at<cv::Vec3d>(y, x);
+          // Pixels that see the backdrop or the uncoded skin beyond a silhouette mix in a
+          // different red: only those that see coded skin alone.
+          if (c[2] < 0.9 * red_max) continue;
+          a.conservativeResize(a.rows() + 1, Eigen::NoChange);
+          b.conservativeResize(b.rows() + 1, Eigen::NoChange);
+          a.row(a.rows() - 1) << 1.0, x - px->x(), y - px->y();
+          b.row(b.rows() - 1) << (c[0] / c[2] - 1) * 0.5 / kSlope, (c[1] / c[2] - 1) * 0.5 / kSlope;
+        }
+      if (a.rows() < 6) {
+        found.push_back({i, 99, 99});
+        continue;
+      }
+      const Eigen::MatrixXd fit = a.colPivHouseholderQr().solve(b);  // 3x2: offset, d/du, d/dv
+      const double residual_mm = 1000 * std::sqrt((a * fit - b).squaredNorm() / double(a.rows()));
+      // Where the fitted code is zero: offset + J * delta = 0.
+      Eigen::Matrix2d jac;
+      jac << fit(1, 0), fit(2, 0), fit(1, 1), fit(2, 1);
+      const Eigen::Vector2d delta = -jac.inverse() * Eigen::Vector2d(fit(0, 0), fit(0, 1));
+      found.push_back({i, delta.norm(), residual_mm});
+    }
+  }
+  int visible_count = 0;
+  for (bool v : visible) visible_count += v;
+  ASSERT_EQ(checked, visible_count);
+  ASSERT_GE(visible_count, 60);  // a three-quarter-frontal face: a few jaw points turn away
+  double worst = 0;
+  for (const Found& f : found) {
+    std::printf("landmark %2d: %.3f px (fit residual %.4f mm)\n", f.id, f.error, f.residual_mm);
+    worst = std::max(worst, f.error);
+    // Tolerance of issue 3: 0.5 px, for every landmark the photo camera sees.
+    EXPECT_LT(f.error, 0.5) << "landmark " << f.id;
+  }
+  std::printf("skin-coded landmarks: %zu checked, worst %.3f px\n", found.size(), worst);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Recordings of the virtual rig: determinism, formats, and what the ground truth holds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -64,6 +65,68 @@ TEST(SimRecording, PlaneScanDepthIsThePlaneAndFramesFollowThePatterns) {
   EXPECT_GT(white[0], 4 * black[0] + 20);
 }
 
+TEST(SimRecording, PhaseFramesFollowTheSinusoidAtTheTrueProjectorColumn) {
+  ScratchDir dir("sim_phase");
+  const auto r = run_facecap(
+      {"sim", "scan", "--out", dir.path().string(), "--size", "320x256", "--target", "plane", "--phase-steps", "4"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto scan = structured_light::read_scan_frames(dir.path());
+  // OpenCV's 42 Gray/white/black frames, then 4 column and 4 row phase steps.
+  ASSERT_EQ(scan.images.size(), 42u + 4 + 4);
+  ASSERT_EQ(scan.sequence.phase_column_steps(), 4);
+  const int period = scan.sequence.phase_column_period();
+  ASSERT_GT(period, 0);
+  std::vector<cv::Mat> steps;
+  for (int n = 0; n < 4; ++n) {
+    const int i = scan.sequence.find(structured_light::PatternKind::phase_column, -1, false, n);
+    ASSERT_GE(i, 0) << "phase column step " << n;
+    cv::Mat f;
+    scan.images[static_cast<std::size_t>(i)].convertTo(f, CV_64F);
+    steps.push_back(f);
+  }
+  // The true projector column of every camera pixel on the card, from the true depth and rig.
+  const Rig rig = read_rig_file(dir / "ground_truth/rig.yaml");
+  const RigDevice& cam = rig.require("range_camera");
+  const RigDevice& proj = rig.require("range_projector");
+  const Rigid3d proj_from_cam = proj.rig_from_device.inverse() * cam.rig_from_device;
+  const cv::Mat depth = read_image(dir / "ground_truth/depth.tiff");
+  std::vector<double> phase_error, imbalance;
+  for (int y = 8; y < depth.rows - 8; y += 2)
+    for (int x = 8; x < depth.cols - 8; x += 2) {
+      const float z = depth.at<float>(y, x);
+      if (!std::isfinite(z)) continue;
+      const auto ray = cam.model.unproject({double(x), double(y)});
+      if (!ray) continue;
+      const auto column = proj.model.project(proj_from_cam * (*ray * double(z)));
+      if (!column || !proj.model.in_image(*column)) continue;
+      // Step n shows 127.5 + 127.5 cos(phi - 2 pi n / 4): the four samples give phi by atan2.
+      const double i0 = steps[0].at<double>(y, x), i1 = steps[1].at<double>(y, x);
+      const double i2 = steps[2].at<double>(y, x), i3 = steps[3].at<double>(y, x);
+      const double amplitude = 0.5 * std::hypot(i0 - i2, i1 - i3);
+      if (amplitude < 10) continue;  // in the projector's shadow or off its field
+      const double measured = std::atan2(i1 - i3, i0 - i2);
+      const double truth = 2 * M_PI * column->x() / period;
+      phase_error.push_back(std::abs(std::remainder(measured - truth, 2 * M_PI)));
+      // A sinusoid sampled at quarter periods has i0 + i2 = i1 + i3 (both twice the offset).
+      imbalance.push_back(std::abs((i0 + i2) - (i1 + i3)) / amplitude);
+    }
+  ASSERT_GT(phase_error.size(), 2000u);  // the card fills most of the view
+  std::sort(phase_error.begin(), phase_error.end());
+  std::sort(imbalance.begin(), imbalance.end());
+  const double median = phase_error[phase_error.size() / 2], p90 = phase_error[phase_error.size() * 9 / 10];
+  std::printf("phase frames: %zu pixels, |phase - true| median %.3f rad, 90%% %.3f rad; offset imbalance median %.3f\n",
+              phase_error.size(), median, p90, imbalance[imbalance.size() / 2]);
+  // Tolerances: a frame taken with a column off by half a projector pixel would be 0.2 rad off
+  // at period 16. Projector and camera gamma and blur bend the sinusoid (harmonics that ripple
+  // the 4-step phase), and read and shot noise add ~0.05 rad, so a median of 0.2 rad and a 90th
+  // percentile of 0.45 rad still show that every pixel sees the sinusoid of its true column.
+  EXPECT_LT(median, 0.2);
+  EXPECT_LT(p90, 0.45);
+  // Gamma makes the mean of the light depend on the phase a little; a sinusoid plus noise keeps
+  // the two sums within a third of the amplitude at the median.
+  EXPECT_LT(imbalance[imbalance.size() / 2], 0.35);
+}
+
 TEST(SimRecording, CalibrationCapturesHaveTheAgreedLayout) {
   ScratchDir dir("sim_calib");
   const auto r = run_facecap({"sim", "calib", "--out", dir.path().string(), "--size", "320x256", "--poses", "2"});
@@ -121,6 +184,13 @@ TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
   EXPECT_TRUE(capture::verify_session(dir.path()).empty());
   const auto lm = nlohmann::json::parse(all_files(dir / "ground_truth/takes/neutral").at("landmarks.json"));
   ASSERT_EQ(lm["photo"]["points"].size(), 68u);
+  // Per camera, which landmarks it can see: face on, the nose tip and eye corners are seen.
+  ASSERT_EQ(lm["photo"]["visible"].size(), 68u);
+  ASSERT_EQ(lm["scan"]["visible"].size(), 68u);
+  for (int i : {30, 36, 39, 42, 45}) {
+    EXPECT_TRUE(lm["photo"]["visible"][i].get<bool>()) << i;
+    EXPECT_TRUE(lm["scan"]["visible"][i].get<bool>()) << i;
+  }
   // The nose tip (iBUG 30) of the neutral sits at the subject distance (0.7 m) in front of the
   // photo camera, give or take the sway of a seated person (millimetres).
   EXPECT_NEAR(lm["photo"]["points"][30][2].get<double>(), 0.70, 0.01);

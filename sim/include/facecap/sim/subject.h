@@ -46,6 +46,10 @@ struct FaceState {
   cv::Mat albedo;  // CV_32FC3 linear
   std::vector<WrinklePolyline> wrinkles;
   double eye_openness = 1.0;  // 0 closed, 1 neutral, >1 wide
+  // The 68 iBUG landmarks of this face: the rest ones, except the lid points (37, 38, 40, 41,
+  // 43, 44, 46, 47), which sit on the lid margins of this face's eye opening (on the seam of the
+  // closed lids when eye_openness is 0).
+  std::vector<SurfacePoint> landmarks;
 };
 
 struct SubjectOptions {
@@ -72,6 +76,7 @@ class Subject {
   // A point of `face` in the head frame.
   Eigen::Vector3d point(const FaceState& face, const SurfacePoint& p) const;
   Eigen::Vector2f uv(const SurfacePoint& p) const;
+  // The landmarks of the rest mesh (a face's own are FaceState::landmarks).
   const std::vector<SurfacePoint>& landmarks() const { return landmarks_; }
   const TriMesh& rest_mesh() const { return rest_; }
   // The triangles one subdivision level up: their vertices are the first vertices of the fine
@@ -93,6 +98,7 @@ class Subject {
   std::vector<SurfacePoint> landmarks_;
   std::vector<cv::Point2d> landmark_pixels_;  // in the reference view
   cv::Mat reference_triangle_, reference_bary_;  // the reference view's G-buffer (for casting)
+  std::vector<cv::Point2f> reference_vertex_pixels_;  // each rest vertex (before the identity morph) in the reference view
 };
 
 // The head pose of the standard sitting position: nose tip `distance_m` in front of the photo

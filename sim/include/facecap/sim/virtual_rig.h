@@ -78,6 +78,10 @@ class VirtualRig {
   // The range finder's view of a surface, for rendering single frames on demand (the backend).
   ProjectedScan projected_scan(const Surface& surface) const;
   const LensView& photo_view() const { return photo_view_; }
+  // Which of `points` (on `surface`) the camera `device` ("photo" or "range_camera") sees: in
+  // its image, on the side of the skin that faces it, and not hidden by other parts of the
+  // surface (the nose, a cheek, the far side of the head).
+  std::vector<bool> sees(const std::string& device, const Surface& surface, const std::vector<SurfacePoint>& points) const;
 
   // A matte grey card, 0.5 x 0.4 m, facing the rig at the subject distance (slightly turned).
   Surface plane_surface() const;
