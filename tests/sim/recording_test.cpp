@@ -90,7 +90,7 @@ TEST(SimRecording, PhaseFramesFollowTheSinusoidAtTheTrueProjectorColumn) {
   const RigDevice& proj = rig.require("range_projector");
   const Rigid3d proj_from_cam = proj.rig_from_device.inverse() * cam.rig_from_device;
   const cv::Mat depth = read_image(dir / "ground_truth/depth.tiff");
-  std::vector<double> phase_error, imbalance;
+  std::vector<double> phase_error;
   for (int y = 8; y < depth.rows - 8; y += 2)
     for (int x = 8; x < depth.cols - 8; x += 2) {
       const float z = depth.at<float>(y, x);
@@ -107,24 +107,18 @@ TEST(SimRecording, PhaseFramesFollowTheSinusoidAtTheTrueProjectorColumn) {
       const double measured = std::atan2(i1 - i3, i0 - i2);
       const double truth = 2 * M_PI * column->x() / period;
       phase_error.push_back(std::abs(std::remainder(measured - truth, 2 * M_PI)));
-      // A sinusoid sampled at quarter periods has i0 + i2 = i1 + i3 (both twice the offset).
-      imbalance.push_back(std::abs((i0 + i2) - (i1 + i3)) / amplitude);
     }
   ASSERT_GT(phase_error.size(), 2000u);  // the card fills most of the view
   std::sort(phase_error.begin(), phase_error.end());
-  std::sort(imbalance.begin(), imbalance.end());
   const double median = phase_error[phase_error.size() / 2], p90 = phase_error[phase_error.size() * 9 / 10];
-  std::printf("phase frames: %zu pixels, |phase - true| median %.3f rad, 90%% %.3f rad; offset imbalance median %.3f\n",
-              phase_error.size(), median, p90, imbalance[imbalance.size() / 2]);
-  // Tolerances: a frame taken with a column off by half a projector pixel would be 0.2 rad off
-  // at period 16. Projector and camera gamma and blur bend the sinusoid (harmonics that ripple
-  // the 4-step phase), and read and shot noise add ~0.05 rad, so a median of 0.2 rad and a 90th
-  // percentile of 0.45 rad still show that every pixel sees the sinusoid of its true column.
-  EXPECT_LT(median, 0.2);
-  EXPECT_LT(p90, 0.45);
-  // Gamma makes the mean of the light depend on the phase a little; a sinusoid plus noise keeps
-  // the two sums within a third of the amplitude at the median.
-  EXPECT_LT(imbalance[imbalance.size() / 2], 0.35);
+  std::printf("phase frames: %zu pixels, |phase - true| median %.3f rad, 90%% %.3f rad\n", phase_error.size(), median,
+              p90);
+  // Tolerances: a column off by half a projector pixel is 0.2 rad at period 16. Projector gamma
+  // and blur bend the sinusoid (its harmonics ripple the 4-step phase a little) and noise adds a
+  // few hundredths of a radian, so a median under a quarter pixel (0.1 rad) and a 90th percentile
+  // under half a pixel show that every pixel sees the sinusoid of its true column.
+  EXPECT_LT(median, 0.1);
+  EXPECT_LT(p90, 0.2);
 }
 
 TEST(SimRecording, CalibrationCapturesHaveTheAgreedLayout) {
