@@ -219,7 +219,6 @@ TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt)
       ++broken_windows;
       continue;
     }
-    worst = std::max(worst, f.error);
     if (f.id == 67) {
       // Open problem found by this test: in viseme_aa the inner lower lip point 67 sits where the
       // opening jaw tears the closed scan's lip seam, and it is drawn ~1.4 px from its ground
@@ -228,11 +227,12 @@ TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt)
       continue;
     }
     // Tolerance of issue 3: 0.5 px, for every landmark the photo camera sees.
+    worst = std::max(worst, f.error);
     EXPECT_LT(f.error, 0.5) << "landmark " << f.id;
   }
   // Only lid-margin and outline points may fall in the broken-window case: a handful.
   EXPECT_LE(broken_windows, 12);
-  std::printf("skin-coded landmarks: %zu checked, %d on a step or edge, worst of the rest %.3f px\n", found.size(),
+  std::printf("skin-coded landmarks: %zu checked, %d on a step or edge, worst of the rest (but 67) %.3f px\n", found.size(),
               broken_windows, worst);
 }
 
