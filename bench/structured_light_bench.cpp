@@ -1,7 +1,8 @@
 // Decoding speed on the real procam-graycode capture_0 (1280x1024 camera, 42 frames, 1024x768
 // projector): facecap's decoder, OpenCV's per-pixel GrayCodePattern::getProjPixel over the same
 // frames, and the floor, merely reading the 42 frames' pixels once. Prints the ratios at the end.
-// One thread throughout (issue 5 asks for the comparison on one core).
+// One thread for the comparisons (issue 5 asks for them on one core, CPU time); the decoder on two
+// threads (wall time, against the same read) shows what the rig's two cores give.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -59,6 +60,20 @@ void BM_FacecapDecode(benchmark::State& state) {
 }
 BENCHMARK(BM_FacecapDecode)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
+// The same on two threads (OpenCV's pool, bands of rows), timed by the wall clock.
+void BM_FacecapDecodeTwoThreads(benchmark::State& state) {
+  const auto& scan = capture();
+  sl::Decoded d;
+  cv::setNumThreads(2);
+  for (auto _ : state) {
+    sl::decode_into(scan.sequence, scan.images, {}, d);
+    benchmark::DoNotOptimize(d.column.data);
+  }
+  cv::setNumThreads(1);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(scan.images[0].total()));
+}
+BENCHMARK(BM_FacecapDecodeTwoThreads)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+
 // OpenCV's own per-pixel decoding with the reference thresholds (black 40, white 5), every pixel:
 // its shadow mask from white and black, then getProjPixel where lit.
 void BM_OpenCvGetProjPixel(benchmark::State& state) {
@@ -89,11 +104,13 @@ BENCHMARK(BM_OpenCvGetProjPixel)->Unit(benchmark::kMillisecond)->Iterations(1);
 // not wall time: the build machine is shared, and a loaded neighbour stretches wall time only.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, double> seconds;
+  std::map<std::string, double> seconds, wall_seconds;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration && r.iterations > 0)
+      if (r.run_type == Run::RT_Iteration && r.iterations > 0) {
         seconds[r.run_name.function_name] = r.GetAdjustedCPUTime() / 1e3;  // reported in ms
+        wall_seconds[r.run_name.function_name] = r.GetAdjustedRealTime() / 1e3;
+      }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -115,6 +132,11 @@ int main(int argc, char** argv) {
   if (ours != s.end() && cv != s.end())
     std::cout << "structured-light decode: OpenCV getProjPixel " << cv->second * 1e3 << " ms: facecap is "
               << cv->second / ours->second << "x faster (goal >= 30x)\n";
+  const auto two = reporter.wall_seconds.find("BM_FacecapDecodeTwoThreads");
+  const auto read_wall = reporter.wall_seconds.find("BM_ReadFramesOnce");
+  if (two != reporter.wall_seconds.end() && read_wall != reporter.wall_seconds.end())
+    std::cout << "structured-light decode on two threads (wall time): facecap " << two->second * 1e3
+              << " ms: " << two->second / read_wall->second << "x the one-thread read\n";
   benchmark::Shutdown();
   return 0;
 }

@@ -61,7 +61,7 @@ void add_decode_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--min-phase-modulation", o.min_phase_modulation, "phase amplitude below this is not decoded")
       ->capture_default_str();
   cmd->add_option("--max-phase-gap", o.max_phase_gray_gap,
-                  "projector px by which phase and Gray code may disagree before a pixel is rejected")
+                  "projector px by which phase and Gray code may disagree before a pixel is rejected (0: automatic, from the period)")
       ->capture_default_str();
   cmd->callback([&ctx, args] {
     ctx.action = [&ctx, args] {

@@ -9,6 +9,7 @@
 #include "facecap/core/rig.h"
 #include "facecap/structured_light/acquire.h"
 #include "facecap/structured_light/decode.h"
+#include "facecap/structured_light/dlpc350.h"
 #include "facecap/structured_light/replay.h"
 #include "facecap/structured_light/triangulate.h"
 
@@ -16,8 +17,12 @@ namespace facecap::app {
 namespace {
 
 struct ScanArgs {
-  std::string rangefinder, rig, out, method = "auto";
+  std::string rangefinder, rig, out, method = "auto", sync = "software", camera, projector;
+  // The range finder's own phase choice: 8 steps cancel the projector gamma's harmonics up to the
+  // 6th (4 steps leave the 3rd, ~0.1 projector px of ripple at gamma 2.2); a 16-px period stays
+  // sharp through camera and projector blur, and its Gray code needs to be right only to 4 px.
   int phase_steps = 8, phase_period = 16;
+  bool phase_rows = true;
   int timeout_ms = 3000, settle_ms = 0;
   structured_light::DecodeOptions decode;
   structured_light::TriangulationOptions triangulation;
@@ -34,13 +39,21 @@ void add_scan_command(CLI::App& root, Context& ctx) {
       "DIR/points.ply (rig frame, binary PLY: x y z intensity nx ny nz normal_x normal_y normal_z).\n"
       "The rig file must hold range_camera and range_projector. A replay uses its recorded sequence;\n"
       "a live range finder gets Gray code for columns and rows, white, black and --phase-steps steps.");
-  cmd->add_option("--rangefinder", a->rangefinder, "range finder URI, e.g. replay://DIR or sim://rig")->required();
+  cmd->add_option("--rangefinder", a->rangefinder, "range finder URI, e.g. replay://DIR or sim://rig (software sync)");
+  cmd->add_option("--sync", a->sync,
+                  "software (show, settle, trigger the camera) or hardware (the projector's trigger output drives "
+                  "the camera's trigger input; needs --camera and --projector)")
+      ->check(CLI::IsMember({"software", "hardware"}))
+      ->capture_default_str();
+  cmd->add_option("--camera", a->camera, "hardware sync: the range camera's URI, in hardware-trigger mode");
+  cmd->add_option("--projector", a->projector, "hardware sync: the pattern-sequence projector, dlpc350://[SERIAL]");
   cmd->add_option("--rig", a->rig, "rig file with range_camera and range_projector")->required();
   cmd->add_option("--out", a->out, "folder for the scan")->required();
   cmd->add_option("--phase-steps", a->phase_steps, "phase-shift steps (0 for Gray code only; live devices)")
       ->capture_default_str();
   cmd->add_option("--phase-period", a->phase_period, "phase period in projector pixels (divides the width)")
       ->capture_default_str();
+  cmd->add_flag("!--no-phase-rows", a->phase_rows, "phase along columns only (live devices; rows get phase where the period divides the height)");
   cmd->add_option("--settle-ms", a->settle_ms, "extra wait after each pattern, on top of the projector's own")
       ->capture_default_str();
   cmd->add_option("--timeout-ms", a->timeout_ms, "longest wait for one frame")->capture_default_str();
@@ -74,43 +87,67 @@ void add_scan_command(CLI::App& root, Context& ctx) {
       acq.extra_settle = std::chrono::milliseconds(a->settle_ms);
       if (!acq.IsValid(&why)) throw Error(ErrorKind::usage, "--timeout-ms / --settle-ms", why);
 
+      const bool hardware = a->sync == "hardware";
+      if (hardware && (a->camera.empty() || a->projector.empty() || !a->rangefinder.empty()))
+        throw Error(ErrorKind::usage, "--sync hardware", "needs --camera and --projector, and no --rangefinder");
+      if (!hardware && (a->rangefinder.empty() || !a->camera.empty() || !a->projector.empty()))
+        throw Error(ErrorKind::usage, "--rangefinder", "is required (--camera and --projector go with --sync hardware)");
       const Rig rig = read_rig_file(a->rig);
       const sl::RangeGeometry geometry = sl::RangeGeometry::from_rig(rig);
-      auto devices = sl::open_scan_range_finder(a->rangefinder);
-      if (!devices.camera || !devices.projector)
-        throw Error(ErrorKind::device_not_found, a->rangefinder, "is not a camera + projector range finder");
-      const devices::DeviceUri uri = devices::parse_device_uri(a->rangefinder);
-      sl::PatternSequence sequence;
-      if (uri.backend == "replay" && sl::is_scan_folder(uri.id)) {
-        sequence = sl::read_sequence(std::filesystem::path(uri.id) / "sequence.json");
-      } else {
+      auto live_sequence = [&](int width, int height) {
         sl::SequenceOptions so;
-        so.width = devices.projector->info().width;
-        so.height = devices.projector->info().height;
+        so.width = width;
+        so.height = height;
         so.phase_steps = a->phase_steps;
         so.phase_period = a->phase_period;
+        // Rows get phase too where the period divides the height (not on the DLPC350's 1140 rows).
+        so.phase_rows = a->phase_steps > 0 && a->phase_rows && a->phase_period > 0 && height % a->phase_period == 0;
         if (!so.IsValid(&why)) throw Error(ErrorKind::usage, "--phase-steps / --phase-period", why);
-        sequence = sl::make_sequence(so);
+        return sl::make_sequence(so);
+      };
+      const std::string source = hardware ? a->camera : a->rangefinder;
+      sl::ScanFrames frames;
+      bool rescanning_in_place = false;
+      if (hardware) {
+        const devices::DeviceUri puri = devices::parse_device_uri(a->projector);
+        if (puri.backend != "dlpc350")
+          throw Error(ErrorKind::usage, "--projector", "hardware sync needs a pattern-sequence projector, dlpc350://[SERIAL]");
+        auto camera = devices::open_camera(a->camera);
+        sl::dlpc350::SequenceProjector projector(puri.id);
+        const sl::PatternSequence sequence = live_sequence(projector.size().width, projector.size().height);
+        frames = sl::acquire_sequence_triggered(*camera, projector, sequence, acq);
+      } else {
+        auto devices = sl::open_scan_range_finder(a->rangefinder);
+        if (!devices.camera || !devices.projector)
+          throw Error(ErrorKind::device_not_found, a->rangefinder, "is not a camera + projector range finder");
+        const devices::DeviceUri uri = devices::parse_device_uri(a->rangefinder);
+        sl::PatternSequence sequence;
+        if (uri.backend == "replay" && sl::is_scan_folder(uri.id)) {
+          sequence = sl::read_sequence(std::filesystem::path(uri.id) / "sequence.json");
+        } else {
+          sequence = live_sequence(devices.projector->info().width, devices.projector->info().height);
+        }
+        frames = sl::acquire_sequence(*devices.camera, *devices.projector, sequence, acq);
+        std::error_code ec;
+        rescanning_in_place = uri.backend == "replay" && std::filesystem::equivalent(a->out, uri.id, ec);
       }
-      const sl::ScanFrames frames = sl::acquire_sequence(*devices.camera, *devices.projector, sequence, acq);
       const std::filesystem::path out(a->out);
       ensure_directory(out);
-      std::error_code ec;
-      const bool rescanning_in_place = uri.backend == "replay" && std::filesystem::equivalent(out, uri.id, ec);
       if (!rescanning_in_place)
         sl::write_scan_frames(out, frames.sequence, frames.images);  // first: kept even if decoding fails
       sl::Decoded decoded;
       try {
         decoded = sl::decode(frames.sequence, frames.images, a->decode);
       } catch (const Error& e) {
-        throw Error(e.kind(), a->rangefinder, e.problem());
+        throw Error(e.kind(), source, e.problem());
       }
       const sl::RangeScan scan = sl::triangulate(decoded, geometry, a->triangulation);
       sl::write_depth(scan, out / "depth.tiff");
       const long points = sl::write_ply(scan, out / "points.ply");
       const auto& ds = decoded.summary;
       const auto& ts = scan.summary;
-      ctx.report({{"rangefinder", a->rangefinder},
+      ctx.report({{"rangefinder", source},
+                  {"sync", a->sync},
                   {"out", a->out},
                   {"frames", frames.sequence.size()},
                   {"decoded_pixels", ds.decoded},
@@ -123,7 +160,7 @@ void add_scan_command(CLI::App& root, Context& ctx) {
                   {"rms_row_disagreement_px", ts.rms_row_disagreement_px},
                   {"method", ts.method == sl::TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane"}},
                  [&](std::ostream& o) {
-                   o << a->rangefinder << ": " << ds.FullReport() << ts.FullReport() << "wrote " << a->out
+                   o << source << ": " << ds.FullReport() << ts.FullReport() << "wrote " << a->out
                      << " (depth.tiff, points.ply with " << points << " points, raw frames)\n";
                  });
       return 0;

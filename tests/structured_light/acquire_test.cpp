@@ -179,3 +179,108 @@ TEST(Acquire, ReplayedScanReDecodesIdentically) {
   EXPECT_THROW(sl::acquire_sequence(*again.camera, *again.projector, sl::make_sequence(columns_only)), facecap::Error);
   EXPECT_THROW(sl::open_scan_range_finder("replay://" + (dir / "nothing").string()), facecap::Error);
 }
+
+// Hardware synchronisation: a pattern-sequence projector whose trigger output is wired into a
+// camera in hardware-trigger mode. The camera double knows nothing of patterns (pattern_index -1):
+// each pulse exposes the pattern the projector shows at that moment, and frames queue in order.
+namespace {
+
+enum class Pulse { once, missed, doubled };
+
+class TriggeredCamera final : public dv::Camera {
+ public:
+  dv::CameraInfo info() const override { return {"test://hw-camera", "test", "double", "0", 64, 32, {}}; }
+  void set_exposure_us(double) override {}
+  void set_gain_db(double) override {}
+  void set_pixel_format(dv::PixelFormat) override {}
+  void set_trigger(dv::TriggerSource t) override { trigger = t; }
+  void start(int) override { streaming = true; }
+  void stop() override {
+    streaming = false;
+    queue_.clear();
+  }
+  void trigger_software() override { ADD_FAILURE() << "software trigger in a hardware-synchronised scan"; }
+  // The trigger input: one exposure, only while streaming in hardware-trigger mode.
+  void pulse(const cv::Mat& lit) {
+    if (!streaming || trigger != dv::TriggerSource::hardware) return;
+    dv::Frame f;
+    f.image = lit.clone();
+    f.meta.sequence = counter_++;
+    f.meta.trigger = dv::TriggerSource::hardware;
+    queue_.push_back(f);
+  }
+  dv::Frame next_frame(std::chrono::milliseconds) override {
+    if (queue_.empty()) throw facecap::Error(facecap::ErrorKind::timeout, "test://hw-camera", "no frame in time");
+    dv::Frame f = queue_.front();
+    queue_.erase(queue_.begin());
+    return f;
+  }
+  dv::TriggerSource trigger = dv::TriggerSource::software;
+  bool streaming = false;
+
+ private:
+  std::vector<dv::Frame> queue_;
+  std::uint64_t counter_ = 100;  // a camera's counter need not start at 0
+};
+
+class TestSequenceProjector final : public sl::TriggeringProjector {
+ public:
+  TestSequenceProjector(TriggeredCamera& camera, Pulse pulse, int at) : camera_(camera), pulse_(pulse), at_(at) {}
+  std::string uri() const override { return "test://sequence-projector"; }
+  cv::Size size() const override { return {64, 32}; }
+  void load(const sl::PatternSequence& s) override { sequence_ = s; }
+  // Plays at once (the double has no clock): one pulse per pattern, or none / two at pattern `at`.
+  void play() override {
+    playing = true;
+    for (int i = 0; i < sequence_.size(); ++i) {
+      const cv::Mat lit = sequence_.render(i);
+      if (i == at_ && pulse_ == Pulse::missed) continue;
+      camera_.pulse(lit);
+      if (i == at_ && pulse_ == Pulse::doubled) camera_.pulse(lit);
+    }
+  }
+  void stop() override { playing = false; }
+  bool playing = false;
+
+ private:
+  TriggeredCamera& camera_;
+  Pulse pulse_;
+  int at_;
+  sl::PatternSequence sequence_;
+};
+
+}  // namespace
+
+TEST(AcquireTriggered, FramesAreMatchedToPatternsByTriggerOrder) {
+  TriggeredCamera camera;
+  TestSequenceProjector projector(camera, Pulse::once, -1);
+  const sl::PatternSequence seq = sl::opencv_graycode_layout(64, 32);
+  const sl::ScanFrames scan = sl::acquire_sequence_triggered(camera, projector, seq);
+  ASSERT_EQ(scan.images.size(), static_cast<std::size_t>(seq.size()));
+  for (int i = 0; i < seq.size(); ++i)  // frame i shows pattern i, pixel for pixel
+    EXPECT_EQ(cv::norm(scan.images[static_cast<std::size_t>(i)], seq.render(i), cv::NORM_INF), 0.0) << i;
+  EXPECT_EQ(camera.trigger, dv::TriggerSource::hardware);
+  EXPECT_FALSE(camera.streaming);
+  EXPECT_FALSE(projector.playing);
+  const sl::Decoded d = sl::decode(scan.sequence, scan.images);
+  EXPECT_FLOAT_EQ(d.column.at<float>(5, 40), 40.0f);
+  EXPECT_FLOAT_EQ(d.row.at<float>(5, 40), 5.0f);
+}
+
+TEST(AcquireTriggered, MissedOrDoubledTriggerFailsTheScan) {
+  const sl::PatternSequence seq = sl::opencv_graycode_layout(64, 32);
+  for (const auto& [pulse, word] : {std::pair{Pulse::missed, "missed trigger"}, std::pair{Pulse::doubled, "doubled trigger"}})
+    for (int at : {0, 9, seq.size() - 1}) {
+      TriggeredCamera camera;
+      TestSequenceProjector projector(camera, pulse, at);
+      try {
+        sl::acquire_sequence_triggered(camera, projector, seq);
+        ADD_FAILURE() << word << " at " << at << ": the scan went through";
+      } catch (const facecap::Error& e) {
+        EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+        EXPECT_EQ(facecap::exit_code_for(e.kind()), 4) << e.what();
+      }
+      EXPECT_FALSE(camera.streaming) << word;
+      EXPECT_FALSE(projector.playing) << word;
+    }
+}

@@ -190,6 +190,39 @@ TEST(Dlpc350, PatternLutEncoding) {
   EXPECT_EQ(reports[1][3], 0x50);  // entry 20, low byte: 20 << 2 = 0x50
 }
 
+// A sequence played from flash for hardware-triggered scans: 1-bit frames 24 to an image, 8-bit
+// phase frames 3 to an image, a buffer swap at each new image, one trigger-out pulse per pattern.
+TEST(Dlpc350, FlashPlanOfAPhaseSequence) {
+  facecap::structured_light::SequenceOptions o;
+  o.width = 912;
+  o.height = 1140;
+  o.phase_steps = 4;
+  o.phase_period = 16;  // divides 912 (columns only: 1140 is not a multiple of 16)
+  const auto seq = facecap::structured_light::make_sequence(o);
+  ASSERT_EQ(seq.size(), 2 * 10 + 2 * 11 + 2 + 4);  // 48 frames
+  const dl::FlashPlan plan = dl::flash_plan(seq, 5);
+  ASSERT_EQ(plan.entries.size(), 48u);
+  // 44 one-bit frames fill images 5 (24) and 6 (20); the 4 phase steps take images 7 (3) and 8 (1).
+  EXPECT_EQ(plan.images, (std::vector<std::uint8_t>{5, 6, 7, 8}));
+  EXPECT_EQ(plan.entries[0].pattern_number, 0);
+  EXPECT_FALSE(plan.entries[0].buffer_swap);
+  EXPECT_EQ(plan.entries[23].pattern_number, 23);
+  EXPECT_EQ(plan.entries[24].pattern_number, 0);
+  EXPECT_TRUE(plan.entries[24].buffer_swap);
+  EXPECT_EQ(plan.entries[44].bit_depth, 8);
+  EXPECT_EQ(plan.entries[44].pattern_number, 0);
+  EXPECT_TRUE(plan.entries[44].buffer_swap);
+  EXPECT_EQ(plan.entries[46].pattern_number, 2);
+  EXPECT_EQ(plan.entries[47].pattern_number, 0);
+  EXPECT_TRUE(plan.entries[47].buffer_swap);
+  for (const auto& e : plan.entries) EXPECT_FALSE(e.trigger_out_previous);  // a pulse per pattern
+  const auto cmds = dl::sequence_commands(plan, 10000, 10500);
+  ASSERT_GE(cmds.size(), 4u);
+  EXPECT_EQ(cmds.front().cmd3, 0x24);  // stop first
+  EXPECT_EQ(cmds.back().cmd3, 0x1A);   // validate last
+  EXPECT_EQ(cmds[cmds.size() - 2].payload, (std::vector<std::uint8_t>{47, 0, 0, 3}));  // 48 entries, once, 4 images
+}
+
 // The hardware itself: skipped (77) without a LightCrafter 4500 on USB.
 TEST(Dlpc350, DeviceAnswersStatusRead) {
   if (dl::Dlpc350Device::list().empty()) GTEST_SKIP() << "no DLPC350 (USB 0451:6401) attached";

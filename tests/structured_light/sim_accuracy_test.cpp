@@ -1,13 +1,15 @@
 // Accuracy of the whole range-finder pipeline on the virtual rig: `facecap sim scan` records a raw
 // scan (noise on, 1280x1024) with the true depth beside it in ground_truth/, and `facecap scan`
-// replays it through acquisition, decoding and triangulation with the true rig file. The simulator
-// writes Gray code and white/black only (OpenCV's layout), so these are the Gray-code-alone figures.
-// The face check of issue 5 (0.3 mm, 97 %) is not here: on the simulated face the two finest Gray
-// planes are washed out (pattern ~ inverse), which only phase frames could make up for, and the
-// simulator does not render them yet.
+// replays it through acquisition, decoding and triangulation with the true rig file. By default the
+// simulator writes Gray code and white/black only (OpenCV's layout): the Gray-code-alone figure.
+// With --phase-steps it adds N-step phase along columns and rows, through the projector's gamma
+// (2.2, not compensated): the phase figures, with the range finder's own choice of 8 steps at a
+// 16-pixel period (8 steps cancel the gamma's harmonics up to the 6th; see decode.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
@@ -63,9 +65,11 @@ struct Accuracy {
   long truth = 0, both = 0;
 };
 
-Accuracy scan_and_compare(const std::string& target, const facecap::test::ScratchDir& dir) {
+Accuracy scan_and_compare(const std::string& target, const facecap::test::ScratchDir& dir, int phase_steps = 0) {
   const fs::path rec = dir / ("sim_" + target), out = dir / ("scan_" + target);
-  auto r = run_facecap({"sim", "scan", "--target", target, "--out", rec.string()}, 400);
+  std::vector<std::string> sim = {"sim", "scan", "--target", target, "--out", rec.string()};
+  if (phase_steps > 0) sim.insert(sim.end(), {"--phase-steps", std::to_string(phase_steps), "--phase-period", "16"});
+  auto r = run_facecap(sim, 400);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   r = run_facecap({"scan", "--rangefinder", "replay://" + rec.string(), "--rig", (rec / "ground_truth" / "rig.yaml").string(),
                    "--out", out.string()},
@@ -101,5 +105,25 @@ TEST(SimAccuracy, PlaneGrayCodeAlone) {
   const Accuracy a = scan_and_compare("plane", dir);
   EXPECT_GT(a.truth, 100000);
   EXPECT_LT(a.rms_m, 0.5e-3);
+  EXPECT_GT(a.both, 0.97 * a.truth);
+}
+
+// Plane at 0.7 m with phase: issue 5 asks for at most 0.15 mm depth RMS, and the plane, lit all
+// over, must decode as fully as with Gray code alone.
+TEST(SimAccuracy, PlanePhaseShifting) {
+  facecap::test::ScratchDir dir("sl_sim_plane_phase");
+  const Accuracy a = scan_and_compare("plane", dir, 8);
+  EXPECT_GT(a.truth, 100000);
+  EXPECT_LT(a.rms_m, 0.15e-3);
+  EXPECT_GT(a.both, 0.97 * a.truth);
+}
+
+// The face with phase: issue 5 asks for at most 0.3 mm depth RMS where both decode, and at least
+// 97 % of the surface that both the camera and the projector see decoded (projector_sees).
+TEST(SimAccuracy, FacePhaseShifting) {
+  facecap::test::ScratchDir dir("sl_sim_face_phase");
+  const Accuracy a = scan_and_compare("face", dir, 8);
+  EXPECT_GT(a.truth, 50000);
+  EXPECT_LT(a.rms_m, 0.3e-3);
   EXPECT_GT(a.both, 0.97 * a.truth);
 }

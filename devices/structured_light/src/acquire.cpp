@@ -40,6 +40,10 @@ bool AcquisitionOptions::IsValid(std::string* error) const {
     if (error) *error = "frame_timeout must be positive";
     return false;
   }
+  if (extra_frame_wait.count() <= 0) {
+    if (error) *error = "extra_frame_wait must be positive";
+    return false;
+  }
   if (extra_settle.count() < 0) {
     if (error) *error = "extra_settle must not be negative";
     return false;
@@ -87,6 +91,95 @@ ScanFrames acquire_sequence(devices::Camera& camera, devices::Projector& project
     previous_index = got;
     progress.step();
   }
+  progress.done();
+  return scan;
+}
+
+namespace {
+
+struct TriggeredCleanup {
+  devices::Camera& camera;
+  TriggeringProjector& projector;
+  ~TriggeredCleanup() {
+    try {
+      projector.stop();
+    } catch (...) {  // a device already gone has nothing left to stop
+    }
+    try {
+      camera.stop();
+    } catch (...) {
+    }
+  }
+};
+
+}  // namespace
+
+ScanFrames acquire_sequence_triggered(devices::Camera& camera, TriggeringProjector& projector,
+                                      const PatternSequence& sequence, const AcquisitionOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "acquisition options", why);
+  const cv::Size psize = projector.size();
+  if (psize.width != sequence.width() || psize.height != sequence.height())
+    throw Error(ErrorKind::inconsistent, projector.uri(),
+                "is " + std::to_string(psize.width) + "x" + std::to_string(psize.height) + " but the sequence is for " +
+                    std::to_string(sequence.width()) + "x" + std::to_string(sequence.height()));
+  const std::string cam = camera.info().uri;
+  const int n = sequence.size();
+  ScanFrames scan;
+  scan.sequence = sequence;
+  TriggeredCleanup cleanup{camera, projector};
+  projector.load(sequence);
+  camera.set_trigger(devices::TriggerSource::hardware);
+  // Every frame of the sequence may queue up before the host takes one, and one more buffer
+  // catches a doubled trigger rather than losing it.
+  camera.start(n + 1);
+  projector.play();
+  Progress progress("scanning (hardware trigger)", static_cast<std::size_t>(n));
+  std::uint64_t first_counter = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::string at = "pattern " + std::to_string(i) + " of " + std::to_string(n) + ": ";
+    devices::Frame frame;
+    try {
+      frame = camera.next_frame(options.frame_timeout);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::timeout) throw;
+      throw Error(ErrorKind::incomplete_frame, cam,
+                  at + "no frame within " + std::to_string(options.frame_timeout.count()) + " ms: only " +
+                      std::to_string(i) + " of " + std::to_string(n) +
+                      " triggers reached the camera (a missed trigger); the scan is abandoned rather than mis-decoded");
+    }
+    if (i == 0) first_counter = frame.meta.sequence;
+    const std::uint64_t expected = first_counter + static_cast<std::uint64_t>(i);
+    if (frame.meta.sequence != expected)
+      throw Error(ErrorKind::incomplete_frame, cam,
+                  at + "the camera's frame counter jumped from " + std::to_string(expected - 1) + " to " +
+                      std::to_string(frame.meta.sequence) + " (a dropped frame); the scan is abandoned rather than mis-decoded");
+    // Some cameras (the virtual rig's) know the pattern too: it must agree with the trigger order.
+    if (frame.meta.pattern_index >= 0 && frame.meta.pattern_index != i)
+      throw Error(ErrorKind::incomplete_frame, cam,
+                  at + "the frame in this trigger's place shows pattern " + std::to_string(frame.meta.pattern_index) +
+                      "; the scan is abandoned rather than mis-decoded");
+    if (frame.image.empty()) throw Error(ErrorKind::incomplete_frame, cam, at + "empty frame");
+    cv::Mat grey = as_grey(frame.image);
+    if (!scan.images.empty() && grey.size() != scan.images.front().size())
+      throw Error(ErrorKind::inconsistent, cam, at + "frame size changed during the scan");
+    scan.images.push_back(grey.clone());  // the device may reuse its buffer
+    progress.step();
+  }
+  // One frame more than patterns means some pulse triggered twice, and from there on the order no
+  // longer tells which frame shows which pattern.
+  bool extra = false;
+  try {
+    camera.next_frame(options.extra_frame_wait);
+    extra = true;
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::timeout) throw;
+  }
+  if (extra)
+    throw Error(ErrorKind::incomplete_frame, cam,
+                "a frame more than the " + std::to_string(n) +
+                    " patterns arrived (a doubled trigger), so frames cannot be matched to patterns by trigger order; "
+                    "the scan is abandoned rather than mis-decoded");
   progress.done();
   return scan;
 }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <sstream>
 
 #include "facecap/core/error.h"
@@ -21,6 +23,10 @@ struct Direction {
   std::vector<int> pattern, inverse;  // [k]: plane bits-1-k
   std::vector<int> phase;             // [n]: phase step n
   int bits = 0, extent = 0, period = 0;
+  // With phase, the Gray code only has to pick the period: its finest `lenient` planes may be
+  // uncertain (washed out by blur or a coarse camera), since wrong low bits move the integer by
+  // less than 2^lenient <= P/4 and the rounding to the nearest period still lands right.
+  int lenient = 0;
   bool present() const { return bits > 0; }
 };
 
@@ -37,6 +43,8 @@ Direction direction_of(const PatternSequence& s, bool columns) {
   const int steps = columns ? s.phase_column_steps() : s.phase_row_steps();
   d.period = columns ? s.phase_column_period() : s.phase_row_period();
   for (int n = 0; n < steps; ++n) d.phase.push_back(s.find(phase, -1, false, n));
+  if (steps > 0)
+    while (d.lenient + 1 < d.bits && (2 << d.lenient) * 4 <= d.period) ++d.lenient;
   return d;
 }
 
@@ -235,7 +243,7 @@ class RowDecoder {
   RowDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
       : frames_(frames), out_(out), w_(frames.front().cols) {
     for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &code_hi_, &code_lo_, &weak_, &ok_, &ok_all_, &margin_,
-                    &beyond_})
+                    &beyond_, &spare_ok_, &spare_weak_, &spare_margin_})
       v->assign(static_cast<std::size_t>(w_), Acc(0));
     scale_ = sizeof(T) == 1 ? 1.0 : 65535.0 / 255.0;
     min_white_black_ = static_cast<Acc>(std::ceil(o.min_white_black * scale_));
@@ -249,14 +257,19 @@ class RowDecoder {
     white_index_ = s.find(PatternKind::white);
     black_index_ = s.find(PatternKind::black);
     // The finest planes carry the direct/global separation (a pixel is lit in about half of them).
+    // With phase, the lenient planes are left out here too: light that spreads under skin washes
+    // them out, and as estimates of the direct light they would call a well-lit pixel dark.
     for (const Direction* d : {&cols_, &rows_}) {
-      const int n = std::min(d->bits, o.direct_light_planes);
-      for (int k = d->bits - n; k < d->bits; ++k) {
+      const int strict = d->bits - d->lenient;
+      const int n = std::min(strict, o.direct_light_planes);
+      for (int k = strict - n; k < strict; ++k) {
         hf_.push_back(d->pattern[static_cast<std::size_t>(k)]);
         hf_.push_back(d->inverse[static_cast<std::size_t>(k)]);
       }
     }
   }
+
+  DecodeSummary counts;  // this decoder's rows only
 
   void run_row(int y) {
     const int w = w_;
@@ -302,11 +315,15 @@ class RowDecoder {
       ok_ = lit_;
       constexpr int kLaneBits = 8 * sizeof(Acc);
       const int lo_bits = std::min(D.bits, kLaneBits);
-      for (int k = 0; k < D.bits; ++k)
-        k_classify_plane(row_of(D.pattern[static_cast<std::size_t>(k)]),
-                               row_of(D.inverse[static_cast<std::size_t>(k)]), d_.data(), g_.data(), strong_.data(), min_contrast_,
-                               (k < D.bits - lo_bits ? code_hi_ : code_lo_).data(), ok_.data(), weak_.data(),
-                         margin_.data(), w);
+      for (int k = 0; k < D.bits; ++k) {
+        // A lenient plane's bit still enters the code, but its doubts (and its contrast, which is
+        // not what the confidence should report) go to scratch buffers that nothing reads.
+        const bool lenient = D.bits - 1 - k < D.lenient;
+        k_classify_plane(row_of(D.pattern[static_cast<std::size_t>(k)]), row_of(D.inverse[static_cast<std::size_t>(k)]),
+                         d_.data(), g_.data(), strong_.data(), min_contrast_,
+                         (k < D.bits - lo_bits ? code_hi_ : code_lo_).data(), (lenient ? spare_ok_ : ok_).data(),
+                         (lenient ? spare_weak_ : weak_).data(), (lenient ? spare_margin_ : margin_).data(), w);
+      }
       k_gray_to_position(code_hi_.data(), code_lo_.data(), lo_bits, weak_.data(), ok_.data(), beyond_.data(), D.extent, dst, w);
       if (!D.phase.empty()) refine_phase(D, row_of, dst);
       k_and(ok_all_.data(), ok_.data(), w);
@@ -317,9 +334,9 @@ class RowDecoder {
     int decoded = 0, lit = 0, beyond = 0;
     k_count(ok_all_.data(), lit_.data(), beyond_.data(), w, &decoded, &lit, &beyond);
     const int shadowed = w - lit;
-    out_.summary.decoded += decoded;
-    out_.summary.shadowed += shadowed;
-    out_.summary.out_of_range += beyond;
+    counts.decoded += decoded;
+    counts.shadowed += shadowed;
+    counts.out_of_range += beyond;
   }
 
  private:
@@ -342,6 +359,8 @@ class RowDecoder {
     }
     const double period = D.period;
     const double min_amp = min_modulation_ * n_steps / 2.0;
+    // Automatic gap: what the lenient planes can be off by, plus a pixel for the phase itself.
+    const double max_gap = max_gap_ > 0 ? max_gap_ : double(1 << D.lenient) + 1.0;
     long rejected = 0;
     for (int x = 0; x < w; ++x) {
       if (!ok[x]) continue;
@@ -358,7 +377,7 @@ class RowDecoder {
       const double gray = dst[x];
       const double k = std::round((gray - within) / period);
       const double refined = k * period + within;
-      if (std::abs(refined - gray) > max_gap_ || refined < -0.5 || refined > D.extent - 0.5) {
+      if (std::abs(refined - gray) > max_gap || refined < -0.5 || refined > D.extent - 0.5) {
         ok[x] = 0;
         dst[x] = kNaN;
         ++rejected;
@@ -366,13 +385,14 @@ class RowDecoder {
       }
       dst[x] = static_cast<float>(refined);
     }
-    out_.summary.phase_rejected += rejected;
+    counts.phase_rejected += rejected;
   }
 
   const std::vector<cv::Mat>& frames_;
   Decoded& out_;
   int w_;
   std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, code_hi_, code_lo_, weak_, ok_, ok_all_, margin_, beyond_;
+  std::vector<Acc> spare_ok_, spare_weak_, spare_margin_;  // sinks for the lenient planes' doubts
   Direction cols_, rows_;
   std::vector<int> hf_;
   int white_index_ = -1, black_index_ = -1;
@@ -383,8 +403,23 @@ class RowDecoder {
 
 template <typename T, typename Acc>
 void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out) {
-  RowDecoder<T, Acc> decoder(s, frames, o, out);
-  for (int y = 0; y < frames.front().rows; ++y) decoder.run_row(y);
+  // Rows are independent: OpenCV's thread pool takes bands of rows (cv::setNumThreads sets how many
+  // threads; 1 keeps it on the calling thread), each band with its own row buffers and counts.
+  std::mutex merge;
+  const int rows = frames.front().rows;
+  cv::parallel_for_(
+      cv::Range(0, rows),
+      [&](const cv::Range& band) {
+        RowDecoder<T, Acc> decoder(s, frames, o, out);
+        for (int y = band.start; y < band.end; ++y) decoder.run_row(y);
+        const std::lock_guard<std::mutex> lock(merge);
+        out.summary.decoded += decoder.counts.decoded;
+        out.summary.shadowed += decoder.counts.shadowed;
+        out.summary.out_of_range += decoder.counts.out_of_range;
+        out.summary.phase_rejected += decoder.counts.phase_rejected;
+      },
+      // A band of ~64 rows amortises the decoder's set-up and keeps the pool's hand-offs rare.
+      std::max(1.0, rows / 64.0));
 }
 
 }  // namespace
@@ -400,7 +435,8 @@ bool DecodeOptions::IsValid(std::string* error) const {
   if (!(projector_black >= 0 && projector_black < 1)) return fail("projector_black must be in [0, 1)");
   if (direct_light_planes < 1 || direct_light_planes > 16) return fail("direct_light_planes must be in 1 .. 16");
   if (!(min_phase_modulation >= 0 && min_phase_modulation <= 255)) return fail("min_phase_modulation must be in 0 .. 255");
-  if (!(max_phase_gray_gap > 0 && max_phase_gray_gap <= 8)) return fail("max_phase_gray_gap must be in (0, 8]");
+  if (!(max_phase_gray_gap >= 0 && max_phase_gray_gap <= 64))
+    return fail("max_phase_gray_gap must be in 0 (automatic) .. 64");
   return true;
 }
 

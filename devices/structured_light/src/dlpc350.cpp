@@ -225,4 +225,61 @@ std::vector<std::uint8_t> Dlpc350Device::send(const Command& command) {
   return std::vector<std::uint8_t>(in.begin() + 4, in.begin() + 4 + static_cast<std::ptrdiff_t>(len));
 }
 
+// ---- playing a sequence from flash ----
+
+FlashPlan flash_plan(const PatternSequence& sequence, int first_image) {
+  if (sequence.size() < 1 || sequence.size() > 128)
+    throw Error(ErrorKind::unsupported_setting, "dlpc350", "the pattern LUT holds 1..128 patterns, not " + std::to_string(sequence.size()));
+  FlashPlan plan;
+  int depth_in_image = 0, used = 0;  // bit depth and slots used of the current image
+  for (const PatternFrame& f : sequence.frames()) {
+    const bool phase = f.kind == PatternKind::phase_column || f.kind == PatternKind::phase_row;
+    const int depth = phase ? 8 : 1;
+    const int slots = 24 / depth;
+    LutEntry e;
+    e.trigger = PatternTrigger::internal;
+    e.bit_depth = depth;
+    e.led = Led::white;
+    e.insert_black = true;
+    e.trigger_out_previous = false;
+    if (plan.images.empty() || depth != depth_in_image || used == slots) {
+      plan.images.push_back(static_cast<std::uint8_t>(first_image + static_cast<int>(plan.images.size())));
+      e.buffer_swap = plan.images.size() > 1;
+      depth_in_image = depth;
+      used = 0;
+    }
+    e.pattern_number = used++;
+    plan.entries.push_back(e);
+  }
+  if (plan.images.size() > 64 || first_image + static_cast<int>(plan.images.size()) > 256)
+    throw Error(ErrorKind::unsupported_setting, "dlpc350", "the sequence needs more than 64 flash images");
+  return plan;
+}
+
+std::vector<Command> sequence_commands(const FlashPlan& plan, std::uint32_t exposure_us, std::uint32_t period_us) {
+  std::vector<Command> c = {play(PlayState::stop), display_mode(true), pattern_source(PatternSource::flash),
+                            trigger_mode(TriggerMode::internal_or_external), exposure_and_period(exposure_us, period_us),
+                            trigger_out1(false, 0, 0)};
+  for (Command& x : load_pattern_lut(plan.entries)) c.push_back(std::move(x));
+  for (Command& x : load_image_lut(plan.images)) c.push_back(std::move(x));
+  c.push_back(pattern_config(static_cast<int>(plan.entries.size()), false, 1, static_cast<int>(plan.images.size())));
+  c.push_back(validate_lut());
+  return c;
+}
+
+SequenceProjector::SequenceProjector(const std::string& serial, std::uint32_t exposure_us, int first_image)
+    : serial_(serial), exposure_us_(exposure_us), first_image_(first_image), device_(serial) {}
+
+void SequenceProjector::load(const PatternSequence& sequence) {
+  if (sequence.width() != 912 || sequence.height() != 1140)
+    throw Error(ErrorKind::inconsistent, uri(), "plays 912x1140 patterns, not " + std::to_string(sequence.width()) + "x" +
+                                                    std::to_string(sequence.height()));
+  // The period leaves the DMD a little dark time after each exposure (insert_black).
+  for (const Command& c : sequence_commands(flash_plan(sequence, first_image_), exposure_us_, exposure_us_ + 500))
+    device_.send(c);
+}
+
+void SequenceProjector::play() { device_.send(dlpc350::play(PlayState::start)); }
+void SequenceProjector::stop() { device_.send(dlpc350::play(PlayState::stop)); }
+
 }  // namespace facecap::structured_light::dlpc350

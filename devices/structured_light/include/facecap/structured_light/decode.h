@@ -16,7 +16,17 @@
 //
 // Speed: the work runs one camera row at a time over all frames (the rows stay in cache), with flat
 // branch-free loops over pixels that the compiler vectorises, and bit planes packed into one
-// integer code per pixel. Threads: decode() runs on the calling thread only.
+// integer code per pixel. Threads: bands of rows run on OpenCV's thread pool (cv::setNumThreads;
+// with 1, on the calling thread only); decode() of different outputs may run concurrently.
+//
+// Phase: the phase of the N steps, phi = atan2(sum I_n sin t_n, sum I_n cos t_n), gives the position
+// within a period; the Gray integer only picks the period (round((gray - within) / P)). So the Gray
+// planes finer than a quarter period may be uncertain without losing the pixel (blur or a coarse
+// camera washes them out first): their errors move the integer by less than P/4. A pixel whose
+// refined position lies further from the Gray integer than those planes can explain is rejected.
+// Gamma: a projector shows value v as (v/255)^gamma, which adds harmonics to the sinusoid; N steps
+// cancel harmonics 2 .. N-2, so the range finder uses 8 steps (facecap scan's default), which leaves
+// the 7th, negligible at gamma ~2.2, instead of estimating the gamma or pre-compensating patterns.
 
 #include <filesystem>
 #include <opencv2/core.hpp>
@@ -37,7 +47,9 @@ struct DecodeOptions {
   double projector_black = 0.0;   // Moreno & Taubin's b, in [0, 1): the projector's black level / white
   int direct_light_planes = 4;    // finest Gray planes per direction used to estimate Ld and Lg
   double min_phase_modulation = 4;  // phase amplitude below this: keep the pixel out (phase present)
-  double max_phase_gray_gap = 1.0;  // projector px: phase and Gray code disagreeing more is rejected
+  // Projector px: phase and Gray code disagreeing more is rejected. 0: automatic, what the Gray
+  // planes finer than a quarter period (whose doubts phase makes up for) can be off by, plus 1.
+  double max_phase_gray_gap = 0;
 
   bool IsValid(std::string* error) const;
 };

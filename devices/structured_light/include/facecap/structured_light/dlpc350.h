@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "facecap/structured_light/acquire.h"
+
 namespace facecap::structured_light::dlpc350 {
 
 inline constexpr std::uint16_t kVendorId = 0x0451;   // Texas Instruments
@@ -93,6 +95,41 @@ class Dlpc350Device {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// How a pattern sequence plays from the controller's flash: the flash holds the sequence's frames
+// in order, 1-bit frames (Gray planes, white, black) packed 24 to a 24-bit image as bit planes
+// 0..23, 8-bit frames (phase steps) three to an image as groups 0..2, a fresh image wherever the bit
+// depth changes; the images start at flash index `first_image`. Every LUT entry pulses TRIG_OUT_1
+// on its own (no shared pulses), so the camera gets one trigger per pattern. Throws
+// facecap::Error (unsupported_setting) for a sequence the LUT cannot hold (over 128 frames or 64 images).
+struct FlashPlan {
+  std::vector<LutEntry> entries;      // one per frame of the sequence
+  std::vector<std::uint8_t> images;   // flash image index of each image buffer, in play order
+};
+FlashPlan flash_plan(const PatternSequence& sequence, int first_image = 0);
+
+// The commands that make the controller play `plan` once, internally timed (`exposure_us` per
+// pattern, `period_us` between pattern starts), with TRIG_OUT_1 high at each pattern's start.
+std::vector<Command> sequence_commands(const FlashPlan& plan, std::uint32_t exposure_us, std::uint32_t period_us);
+
+// A DLPC350 as the TriggeringProjector of hardware-synchronised scans (acquire.h): load() checks the
+// plan and sends sequence_commands, play() starts, stop() stops. The DMD is 912x1140.
+class SequenceProjector final : public TriggeringProjector {
+ public:
+  // Throws as Dlpc350Device's constructor.
+  explicit SequenceProjector(const std::string& serial = {}, std::uint32_t exposure_us = 16667, int first_image = 0);
+  std::string uri() const override { return "dlpc350://" + serial_; }
+  cv::Size size() const override { return {912, 1140}; }
+  void load(const PatternSequence& sequence) override;
+  void play() override;
+  void stop() override;
+
+ private:
+  std::string serial_;
+  std::uint32_t exposure_us_;
+  int first_image_;
+  Dlpc350Device device_;
 };
 
 }  // namespace facecap::structured_light::dlpc350
