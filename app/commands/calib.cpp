@@ -92,7 +92,7 @@ void add_camera_command(CLI::App& group, Context& ctx) {
       "outliers rejected), standard deviations, per-view RMS, cross-validation on halves. Writes (or updates the "
       "named device of) RIG.yaml");
   struct Args {
-    std::string board, out, name = "photo";
+    std::string board, out, report, name = "photo";
     std::vector<std::string> inputs;
     std::vector<std::string> fix;
     bool skip_missing = false;
@@ -106,6 +106,8 @@ void add_camera_command(CLI::App& group, Context& ctx) {
       ->delimiter(',');
   cmd->add_option("--min-corners", args->min_corners, "corners a view needs to be used (default 8)")
       ->check(CLI::Range(4, 100000));
+  cmd->add_option("--report", args->report, "write DIR/report.html: residual vectors, histogram, per-view RMS, "
+                                            "coverage, projection-uncertainty map");
   cmd->add_flag("--skip-missing", args->skip_missing,
                 "leave out images where the board is not found instead of failing (exit 3)");
   cmd->add_option("IMAGE_OR_DIR", args->inputs, "board photos, or folders of them")->required();
@@ -157,6 +159,9 @@ void add_camera_command(CLI::App& group, Context& ctx) {
       rig.provenance["solved_by"] = "facecap calib camera (" + args->name + ", " + std::to_string(s.views.size()) +
                                     " views of " + args->board + ")";
       write_rig_file(rig, args->out);
+      if (!args->report.empty())
+        calib::write_report(args->report, "facecap calib camera: " + args->name, s.FullReport(),
+                            {calib::report_device(args->name, s)});
 
       nlohmann::json result = summary_json(s);
       result["out"] = args->out;

@@ -2,6 +2,7 @@
 #include "facecap/calib/camera_calibration.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -37,7 +38,8 @@ struct Solution {
 
 // Solves intrinsics and poses over `corners` of the views marked in `use`, starting from `start`.
 Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use, const Solution& start,
-               const CameraCalibrationOptions& options, bool robust, CameraModel::Params* stddev) {
+               const CameraCalibrationOptions& options, bool robust, CameraModel::Params* stddev,
+               std::optional<std::array<double, 81>>* covariance = nullptr) {
   Solution s = start;
   ceres::Problem problem;
   problem.AddParameterBlock(s.intrinsics.data(), CameraModel::kNumParams);
@@ -87,6 +89,11 @@ Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use,
       for (int i = 0; i < CameraModel::kNumParams; ++i)
         (*stddev)[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * CameraModel::kNumParams + i)] * sigma2));
       if (options.same_focal) (*stddev)[CameraModel::kFy] = (*stddev)[CameraModel::kFx];
+      if (covariance) {
+        std::array<double, 81> scaled{};
+        for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = c[i] * sigma2;
+        *covariance = scaled;
+      }
     }
   }
   if (options.same_focal) s.intrinsics[CameraModel::kFy] = s.intrinsics[CameraModel::kFx];
@@ -301,7 +308,7 @@ CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vec
 
   // Stage 2: plain least squares on the inliers, with the covariance.
   CameraModel::Params stddev{};
-  Solution final_solution = solve(inliers, all, robust, options, false, &stddev);
+  Solution final_solution = solve(inliers, all, robust, options, false, &stddev, &out.covariance);
   out.model = CameraModel(width, height, final_solution.intrinsics);
   out.stddev = stddev;
   out.iterations = robust.iterations + final_solution.iterations;

@@ -167,6 +167,28 @@ ReportDevice report_device(const RigDeviceReport& solved) {
   return d;
 }
 
+ReportDevice report_device(const std::string& name, const CameraCalibrationSummary& solved) {
+  ReportDevice d;
+  d.name = name;
+  d.width = solved.model.width();
+  d.height = solved.model.height();
+  // The report's pose axis is the input views' order; a view left out has no RMS (NaN).
+  std::vector<double> sum2;
+  std::vector<int> count;
+  for (const auto& r : solved.residuals) {
+    d.residuals.push_back({r.view, r.pixel, r.residual});
+    const size_t v = static_cast<size_t>(r.view);
+    if (v >= sum2.size()) sum2.resize(v + 1, 0), count.resize(v + 1, 0);
+    sum2[v] += r.residual.squaredNorm();
+    ++count[v];
+  }
+  for (size_t v = 0; v < sum2.size(); ++v)
+    d.pose_rms_px.push_back(count[v] ? std::sqrt(sum2[v] / count[v]) : std::numeric_limits<double>::quiet_NaN());
+  d.model = solved.model;
+  d.covariance = solved.covariance;
+  return d;
+}
+
 ReportDevice report_device(const DeviceCheck& checked, const RigDevice& device) {
   ReportDevice d;
   d.name = checked.name;

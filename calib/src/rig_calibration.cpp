@@ -29,13 +29,14 @@ struct RigState {
   std::vector<CameraModel::Params> intrinsics;
   std::vector<PoseParams> rig_from_device;
   std::vector<PoseParams> rig_from_board;
+  std::vector<detail::BowParams> board_bow;  // per pose
 };
 
-Eigen::Vector2d residual_of(const RigCorner& c, const RigState& s, bool tie) {
-  detail::RigPointReprojection f(c.board, c.pixel, tie);
+Eigen::Vector2d residual_of(const RigCorner& c, const RigState& s, bool tie, const detail::BoardBow& bow) {
+  detail::RigPointReprojection f(c.board, c.pixel, tie, bow);
   double r[2] = {1e9, 1e9};
   f(s.intrinsics[static_cast<size_t>(c.device)].data(), s.rig_from_device[static_cast<size_t>(c.device)].data(),
-    s.rig_from_board[static_cast<size_t>(c.pose)].data(), r);
+    s.rig_from_board[static_cast<size_t>(c.pose)].data(), s.board_bow[static_cast<size_t>(c.pose)].data(), r);
   return Eigen::Vector2d(r[0], r[1]);
 }
 
@@ -72,6 +73,7 @@ bool RigCalibrationOptions::IsValid(std::string* error) const {
   else if (!(min_outlier_px > 0)) why = "min_outlier_px must be positive";
   else if (max_iterations < 1) why = "max_iterations must be at least 1";
   else if (min_poses < 1) why = "min_poses must be at least 1";
+  else if (min_corners_for_bow < 3) why = "min_corners_for_bow must be at least 3";
   if (error) *error = why;
   return why.empty();
 }
@@ -103,6 +105,8 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
   state.intrinsics.resize(ndev);
   state.rig_from_device.resize(ndev, detail::to_params(Rigid3d()));
   state.rig_from_board.resize(npose, detail::to_params(Rigid3d()));
+  state.board_bow.resize(npose, detail::BowParams{});
+  const detail::BoardBow bow{board.width_m() / 2, board.height_m() / 2};
   out.pose_used.assign(npose, false);
   std::vector<std::map<int, Rigid3d>> device_from_board(ndev);
   for (size_t d = 0; d < ndev; ++d) {
@@ -164,6 +168,10 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     const double per_axis = std::max(out.devices[d].seed.rms_px / std::sqrt(2.0), 1e-3);
     weight[d] = 1.0 / per_axis;
   }
+  // A pose's bend is solved only where enough corners pin it down (three per parameter and more);
+  // elsewhere, and when the options say the board is rigid, it stays flat.
+  std::vector<int> corners_at_pose(npose, 0);
+  for (const RigCorner& c : corners) ++corners_at_pose[static_cast<size_t>(c.pose)];
   auto solve = [&](const std::vector<RigCorner>& use, bool robust, ceres::Problem* problem, ceres::Solver::Summary* summary) {
     for (size_t d = 0; d < ndev; ++d) {
       problem->AddParameterBlock(state.intrinsics[d].data(), CameraModel::kNumParams);
@@ -173,14 +181,21 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
       problem->AddParameterBlock(state.rig_from_device[d].data(), 6);
     }
     problem->SetParameterBlockConstant(state.rig_from_device[0].data());  // the rig frame
+    for (size_t p = 0; p < npose; ++p) {
+      if (!out.pose_used[p]) continue;
+      problem->AddParameterBlock(state.board_bow[p].data(), 3);
+      if (!options.solve_board_bow || corners_at_pose[p] < options.min_corners_for_bow)
+        problem->SetParameterBlockConstant(state.board_bow[p].data());
+    }
     for (const RigCorner& c : use) {
       const size_t d = static_cast<size_t>(c.device);
       ceres::LossFunction* loss =
           robust ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(options.huber_px)) : nullptr;
       problem->AddResidualBlock(
-          detail::RigPointReprojection::Create(c.board, c.pixel, devices[d].intrinsics.same_focal),
+          detail::RigPointReprojection::Create(c.board, c.pixel, devices[d].intrinsics.same_focal, bow),
           new ceres::ScaledLoss(loss, weight[d] * weight[d], ceres::TAKE_OWNERSHIP), state.intrinsics[d].data(),
-          state.rig_from_device[d].data(), state.rig_from_board[static_cast<size_t>(c.pose)].data());
+          state.rig_from_device[d].data(), state.rig_from_board[static_cast<size_t>(c.pose)].data(),
+          state.board_bow[static_cast<size_t>(c.pose)].data());
     }
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::SPARSE_SCHUR;
@@ -203,7 +218,7 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
   std::vector<std::vector<double>> norms(ndev);
   std::vector<double> norm_of(corners.size());
   for (size_t i = 0; i < corners.size(); ++i) {
-    norm_of[i] = residual_of(corners[i], state, devices[static_cast<size_t>(corners[i].device)].intrinsics.same_focal).norm();
+    norm_of[i] = residual_of(corners[i], state, devices[static_cast<size_t>(corners[i].device)].intrinsics.same_focal, bow).norm();
     norms[static_cast<size_t>(corners[i].device)].push_back(norm_of[i]);
   }
   std::vector<double> threshold(ndev);
@@ -227,6 +242,8 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
 
   // Covariance of every device's intrinsics and pose, scaled by the whitened residual variance.
   int free_params = 6 * poses_used;
+  for (size_t p = 0; p < npose; ++p)
+    if (out.pose_used[p] && options.solve_board_bow && corners_at_pose[p] >= options.min_corners_for_bow) free_params += 3;
   for (size_t d = 0; d < ndev; ++d) {
     for (int i = 0; i < CameraModel::kNumParams; ++i)
       free_params += devices[d].intrinsics.fixed[static_cast<size_t>(i)] ||
@@ -280,7 +297,7 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     double dev2 = 0;
     for (const RigCorner& c : inliers) {
       if (c.device != static_cast<int>(d)) continue;
-      const Eigen::Vector2d res = residual_of(c, state, devices[d].intrinsics.same_focal);
+      const Eigen::Vector2d res = residual_of(c, state, devices[d].intrinsics.same_focal, bow);
       const double e2 = res.squaredNorm();
       r.residuals.push_back({c.pose, c.pixel, -res});  // observed - predicted
       sum[static_cast<size_t>(c.pose)] += e2;

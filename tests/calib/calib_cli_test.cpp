@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "facecap/core/file_io.h"
 #include "facecap/core/rig.h"
 #include "test_support.h"
 
@@ -25,7 +26,8 @@ TEST(CalibCameraCommand, WritesARigFileWithUncertainties) {
   test::ScratchDir dir("calib_camera_cli");
   test::write_text(dir / "board.yaml", kCharuco);
   std::vector<std::string> args = {"--json", "calib", "camera", "--board", (dir / "board.yaml").string(), "--out",
-                                   (dir / "rig.yaml").string(), "--name", "photo"};
+                                   (dir / "rig.yaml").string(), "--name", "photo", "--report",
+                                   (dir / "report").string()};
   for (const auto& p : charuco_photos()) args.push_back(p);
   const auto r = test::run_facecap(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -37,6 +39,10 @@ TEST(CalibCameraCommand, WritesARigFileWithUncertainties) {
   ASSERT_TRUE(photo.params_stddev.has_value());
   EXPECT_GT((*photo.params_stddev)[0], 0);  // four views leave fx a few px uncertain
   EXPECT_NEAR(photo.model.fx(), j["intrinsics"]["fx"].get<double>(), 1e-9);
+  // The report is one page with its pictures inline.
+  const std::string html = read_file(dir / "report" / "report.html");
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("photo"), std::string::npos);
 }
 
 TEST(CalibCameraCommand, BadInputExitsThreeNamingTheFile) {

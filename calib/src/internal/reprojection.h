@@ -69,18 +69,38 @@ struct BoardPointReprojection {
   bool tie = false;
 };
 
-// Same, for a device at rig_from_device on a rig posed at rig_from_board (the joint rig
-// problem): the point goes board -> rig -> device, p_device = R_d^T (p_rig - t_d).
-struct RigPointReprojection {
-  RigPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed, bool same_focal)
-      : point(board_point), pixel(observed), tie(same_focal) {}
+// A board's bend at one pose, as a displacement along the board's z axis:
+// z = b0 u^2 + b1 v^2 + b2 u^2 v^2, with u, v the point's position across the board scaled to
+// -1..1. A bend along each axis and their product: this spans the "pillow" of a board sagging or
+// bowing between its edges, (1 - a u^2)(1 - b v^2) up to a constant, and a constant offset along
+// z is the board's pose itself. Flat boards solve to b = 0.
+using BowParams = std::array<double, 3>;
+
+struct BoardBow {
+  double half_width = 1, half_height = 1;  // the board's extent / 2, metres
 
   template <typename T>
-  bool operator()(const T* given_intrinsics, const T* rig_from_device, const T* rig_from_board, T* residual) const {
+  T displacement(const Eigen::Vector3d& p, const T* bow) const {
+    const double u = (p.x() - half_width) / half_width, v = (p.y() - half_height) / half_height;
+    return bow[0] * (u * u) + bow[1] * (v * v) + bow[2] * (u * u * v * v);
+  }
+};
+
+// Same, for a device at rig_from_device on a rig posed at rig_from_board (the joint rig
+// problem): the point goes board -> rig -> device, p_device = R_d^T (p_rig - t_d), after the
+// board's bend at that pose.
+struct RigPointReprojection {
+  RigPointReprojection(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed, bool same_focal,
+                       const BoardBow& board_bow)
+      : point(board_point), pixel(observed), tie(same_focal), bow(board_bow) {}
+
+  template <typename T>
+  bool operator()(const T* given_intrinsics, const T* rig_from_device, const T* rig_from_board, const T* bend,
+                  T* residual) const {
     T intrinsics[CameraModel::kNumParams];
     for (int i = 0; i < CameraModel::kNumParams; ++i) intrinsics[i] = given_intrinsics[i];
     if (tie) intrinsics[CameraModel::kFy] = given_intrinsics[CameraModel::kFx];
-    const T p[3] = {T(point.x()), T(point.y()), T(point.z())};
+    const T p[3] = {T(point.x()), T(point.y()), T(point.z()) + bow.displacement(point, bend)};
     T in_rig[3], in_device[3];
     ceres::AngleAxisRotatePoint(rig_from_board, p, in_rig);
     for (int i = 0; i < 3; ++i) in_rig[i] += rig_from_board[3 + i] - rig_from_device[3 + i];
@@ -94,14 +114,15 @@ struct RigPointReprojection {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed,
-                                     bool same_focal) {
-    return new ceres::AutoDiffCostFunction<RigPointReprojection, 2, CameraModel::kNumParams, 6, 6>(
-        new RigPointReprojection(board_point, observed, same_focal));
+                                     bool same_focal, const BoardBow& board_bow) {
+    return new ceres::AutoDiffCostFunction<RigPointReprojection, 2, CameraModel::kNumParams, 6, 6, 3>(
+        new RigPointReprojection(board_point, observed, same_focal, board_bow));
   }
 
   Eigen::Vector3d point;
   Eigen::Vector2d pixel;
   bool tie = false;
+  BoardBow bow;
 };
 
 // Holds the parameters of `fixed` constant (SubsetManifold), or the whole block when all are.

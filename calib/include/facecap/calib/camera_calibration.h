@@ -10,6 +10,7 @@
 // the difference should be comparable to the uncertainty, not to the residual RMS).
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,8 @@ struct CameraCalibrationSummary {
   std::string message;
   CameraModel model;
   CameraModel::Params stddev{};  // one sigma per parameter (0 for fixed ones)
+  // The intrinsics' 9x9 covariance (row-major, scaled like `stddev`), when the views determine it.
+  std::optional<std::array<double, CameraModel::kNumParams * CameraModel::kNumParams>> covariance;
   double rms_px = 0;             // over all inlier corners
   int corners = 0;
   int iterations = 0;

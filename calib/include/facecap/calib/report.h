@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "facecap/calib/camera_calibration.h"
 #include "facecap/calib/rig_calibration.h"
 #include "facecap/calib/rig_check.h"
 
@@ -25,6 +26,8 @@ struct ReportDevice {
 };
 
 ReportDevice report_device(const RigDeviceReport& solved);
+// One camera alone (`facecap calib camera`): residuals and RMS per view rather than per pose.
+ReportDevice report_device(const std::string& name, const CameraCalibrationSummary& solved);
 ReportDevice report_device(const DeviceCheck& checked, const RigDevice& device);
 
 // 1-sigma projection uncertainty (px, RMS of the two axes) at a pixel from the intrinsics'

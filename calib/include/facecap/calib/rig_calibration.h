@@ -31,6 +31,12 @@ struct RigCalibrationOptions {
   double min_outlier_px = 1.0;
   int max_iterations = 200;
   int min_poses = 3;  // poses the reference device (devices[0]) must see
+  // A held board bends (a millimetre at its centre is common): solve each pose's bend (a bow
+  // along each axis and their product, see internal/reprojection.h) instead of assuming it flat.
+  // Left flat, a bend biases the focal lengths and the extrinsics, since the devices see the
+  // bulge from different sides.
+  bool solve_board_bow = true;
+  int min_corners_for_bow = 24;  // corners (all devices) a pose needs for its bend to be solved
 
   bool IsValid(std::string* error) const;
 };
