@@ -242,7 +242,9 @@ void add_rig_command(CLI::App& group, Context& ctx) {
           dev.poses.push_back(*obs[d]);
         }
       }
-      const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices);
+      calib::RigCalibrationOptions rig_options;
+      rig_options.solve_board_bow = true;  // hand-held boards bend (the virtual rig's do too)
+      const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices, rig_options);
       if (!s.usable) throw Error(ErrorKind::malformed, args->captures, "rig calibration failed: " + s.message);
       Rig rig = s.rig();
       for (RigDevice& d : rig.devices) {

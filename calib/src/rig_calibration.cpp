@@ -168,10 +168,22 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     const double per_axis = std::max(out.devices[d].seed.rms_px / std::sqrt(2.0), 1e-3);
     weight[d] = 1.0 / per_axis;
   }
-  // A pose's bend is solved only where enough corners pin it down (three per parameter and more);
+  // A pose's bend is solved only where it is pinned down: enough corners, seen by at least two
+  // devices (from one viewpoint a bend of a near-frontal board is almost a change of pose);
   // elsewhere, and when the options say the board is rigid, it stays flat.
   std::vector<int> corners_at_pose(npose, 0);
-  for (const RigCorner& c : corners) ++corners_at_pose[static_cast<size_t>(c.pose)];
+  {
+    std::vector<std::vector<int>> per_device(npose, std::vector<int>(ndev, 0));
+    for (const RigCorner& c : corners) ++per_device[static_cast<size_t>(c.pose)][static_cast<size_t>(c.device)];
+    for (size_t p = 0; p < npose; ++p) {
+      int devices_seeing = 0, total = 0;
+      for (int n : per_device[p]) {
+        devices_seeing += n >= 8 ? 1 : 0;
+        total += n;
+      }
+      corners_at_pose[p] = devices_seeing >= 2 ? total : 0;
+    }
+  }
   auto solve = [&](const std::vector<RigCorner>& use, bool robust, ceres::Problem* problem, ceres::Solver::Summary* summary) {
     for (size_t d = 0; d < ndev; ++d) {
       problem->AddParameterBlock(state.intrinsics[d].data(), CameraModel::kNumParams);

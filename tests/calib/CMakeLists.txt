@@ -19,3 +19,8 @@ facecap_test(calib_rig_end_to_end_test
   DEPENDS facecap::calib facecap::structured_light nlohmann_json::nlohmann_json
   LABELS slow
   TIMEOUT 900)
+facecap_test(calib_virtual_rig_test
+  SOURCES virtual_rig_test.cpp
+  DEPENDS facecap::core
+  LABELS slow
+  TIMEOUT 900)

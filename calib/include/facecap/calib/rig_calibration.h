@@ -34,9 +34,11 @@ struct RigCalibrationOptions {
   // A held board bends (a millimetre at its centre is common): solve each pose's bend (a bow
   // along each axis and their product, see internal/reprojection.h) instead of assuming it flat.
   // Left flat, a bend biases the focal lengths and the extrinsics, since the devices see the
-  // bulge from different sides.
-  bool solve_board_bow = true;
-  int min_corners_for_bow = 24;  // corners (all devices) a pose needs for its bend to be solved
+  // bulge from different sides. Off by default: for a truly flat (e.g. glass) board the three
+  // extra parameters per pose only cost precision (the principal point most); `calib rig`
+  // turns it on, as hand-held boards bend.
+  bool solve_board_bow = false;
+  int min_corners_for_bow = 24;  // corners (all devices, two or more seeing 8+) for its bend to be solved
 
   bool IsValid(std::string* error) const;
 };
