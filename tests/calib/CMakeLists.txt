@@ -24,3 +24,8 @@ facecap_test(calib_virtual_rig_test
   DEPENDS facecap::core
   LABELS slow
   TIMEOUT 900)
+facecap_test(calib_virtual_rig_sweep_test
+  SOURCES virtual_rig_sweep_test.cpp
+  DEPENDS facecap::core
+  LABELS slow sweep
+  TIMEOUT 1500)
