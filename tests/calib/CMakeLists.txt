@@ -27,5 +27,5 @@ facecap_test(calib_virtual_rig_test
 facecap_test(calib_virtual_rig_sweep_test
   SOURCES virtual_rig_sweep_test.cpp
   DEPENDS facecap::core
-  LABELS slow sweep
+  LABELS sweep
   TIMEOUT 1500)
