@@ -19,6 +19,18 @@ namespace {
 
 using namespace facecap::devices;
 
+// The fake camera at `uri` opened through facecap's Aravis backend with jumbo packets, or null when
+// discovery never lists it (it answers discovery a moment after it starts).
+std::unique_ptr<Camera> open_listed_camera(const std::string& uri) {
+  auto backend = make_aravis_backend();
+  std::unique_ptr<Camera> camera;
+  for (int attempt = 0; attempt < 10 && !camera; ++attempt) {
+    for (const auto& d : backend->enumerate())
+      if (d.uri == uri) camera = backend->open_camera(parse_device_uri(d.uri + "?packet_size=8000"));
+  }
+  return camera;
+}
+
 void BM_AravisLoopback(benchmark::State& state) {
   FakeGigeOptions options;
   options.serial = "FCBENCH";
@@ -34,12 +46,7 @@ void BM_AravisLoopback(benchmark::State& state) {
     state.SkipWithError(e.what());
     return;
   }
-  auto backend = make_aravis_backend();
-  std::unique_ptr<Camera> camera;
-  for (int attempt = 0; attempt < 10 && !camera; ++attempt) {
-    for (const auto& d : backend->enumerate())
-      if (d.uri == server->uri()) camera = backend->open_camera(parse_device_uri(d.uri + "?packet_size=8000"));
-  }
+  std::unique_ptr<Camera> camera = open_listed_camera(server->uri());
   if (!camera) {
     state.SkipWithError("the fake camera was never listed");
     return;
@@ -77,12 +84,7 @@ void BM_SimRigOverGige(benchmark::State& state) {
     state.SkipWithError(e.what());
     return;
   }
-  auto backend = make_aravis_backend();
-  std::unique_ptr<Camera> camera;
-  for (int attempt = 0; attempt < 10 && !camera; ++attempt) {
-    for (const auto& d : backend->enumerate())
-      if (d.uri == served->camera_uri()) camera = backend->open_camera(parse_device_uri(d.uri + "?packet_size=8000"));
-  }
+  std::unique_ptr<Camera> camera = open_listed_camera(served->camera_uri());
   if (!camera) {
     state.SkipWithError("the sim-fed camera was never listed");
     return;
