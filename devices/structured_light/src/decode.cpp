@@ -2,9 +2,11 @@
 #include "facecap/structured_light/decode.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
@@ -48,27 +50,76 @@ Direction direction_of(const PatternSequence& s, bool columns) {
   return d;
 }
 
-// The per-row kernels. Every buffer holds one value per camera pixel in the frames' own type `Acc`
-// (uint8 for 8-bit frames: sixteen lanes per SSE2 register), flags are 0/1 in the same type, codes
-// are packed eight (sixteen) bit planes to a lane, and every pointer is a restrict parameter, so
-// GCC vectorises each loop.
+// The kernels. Per camera row, one fused pass (k_fuse_row) reads each frame's row once, a register of
+// pixels at a time, and keeps the per-pixel state of the rule (code, certainty, faint-bit count,
+// weakest contrast) in registers across all the bit planes of both directions. It leaves a handful of
+// row buffers (Gray codes, flags, margin, direct light: one value per camera pixel in the frames' own
+// type `Acc`, a few KB that stay in L1) for the short passes that turn codes into positions and write
+// the float outputs. Writing the state of every plane back to memory instead, as a loop per plane
+// does, costs more than the classification itself.
 
-template <typename T, typename Acc>
-[[gnu::always_inline]] inline void max_min(const T* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int w) {
-  for (int x = 0; x < w; ++x) {
-    const Acc v = p[x];
-    hi[x] = std::max(hi[x], v);
-    lo[x] = std::min(lo[x], v);
-  }
-}
-
-// Direct/global separation once per pixel (float), giving the integer thresholds of the per-bit
-// rule. Light that is there in the black frame too (ambient) is neither direct nor global: it is
-// taken off before the separation and the thresholds sit on top of it.
+// One camera row's frame rows and row buffers, for k_fuse_row.
 template <typename Acc>
-[[gnu::always_inline]] inline void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict wh, const Acc* __restrict amb,
-              float b, Acc min_direct, Acc min_white_black, Acc* __restrict d, Acc* __restrict g,
-              Acc* __restrict strong, Acc* __restrict lit, int w) {
+struct RowPlan {
+  static constexpr int kMaxBits = 16;  // projectors up to 65536 px (sequences allow 16384)
+  const Acc* wh = nullptr;
+  const Acc* amb = nullptr;
+  const Acc* hf[4 * kMaxBits] = {};  // the planes that estimate direct and global light
+  int n_hf = 0;
+  // Set when the separation ran apart (projector black b > 0 needs float); else k_fuse_row does it
+  // in integers, which is exact for b = 0 (Ld = L+ - L-, Lg = 2 L-).
+  const Acc* given_d = nullptr;
+  const Acc* given_g = nullptr;
+  const Acc* given_strong = nullptr;
+  Acc min_direct = 0, min_white_black = 0, min_contrast = 1;
+  struct Dir {
+    const Acc* p[kMaxBits] = {};  // [k]: plane bits-1-k and its inverse
+    const Acc* q[kMaxBits] = {};
+    int bits = 0;       // 0: direction absent
+    int strict = 0;     // planes k < strict decide certainty; the rest (lenient) give only their bit
+    int hi_planes = 0;  // planes k < hi_planes go to code_hi, the rest to code_lo
+    Acc* code_hi = nullptr;
+    Acc* code_lo = nullptr;
+    Acc* ok = nullptr;  // out: 0/1, lit and every strict bit certain, at most one faint
+  } dir[2];
+  Acc* margin = nullptr;  // out: weakest |p - q| over the strict planes of both directions
+  Acc* d = nullptr;       // out: direct light + ambient (the separation's d, clamped)
+  Acc* lit = nullptr;     // in/out: 0/1 enough direct light and white-black (in when given_d)
+};
+
+#define FACECAP_INLINE [[gnu::always_inline]] inline
+// Vectors pass by value only between the inlined helpers of one instruction set, so GCC's note that
+// vector arguments wider than the baseline's registers change the ABI does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v4")
+#define FACECAP_LANES_BYTES 64
+namespace avx512 {
+#include "decode_kernels.inc"
+}  // namespace avx512
+#undef FACECAP_LANES_BYTES
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define FACECAP_LANES_BYTES 32
+namespace avx2 {
+#include "decode_kernels.inc"
+}  // namespace avx2
+#undef FACECAP_LANES_BYTES
+#pragma GCC pop_options
+#define FACECAP_LANES_BYTES 16
+namespace sse2 {
+#include "decode_kernels.inc"
+}  // namespace sse2
+#undef FACECAP_LANES_BYTES
+// The float separation for b > 0 (a pass of its own; b = 0, the default, is done in fuse_row).
+// Light that is there in the black frame too (ambient) is neither direct nor global: it is taken
+// off before the separation and the thresholds sit on top of it.
+template <typename Acc>
+FACECAP_INLINE void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict wh,
+                             const Acc* __restrict amb, float b, Acc min_direct, Acc min_white_black,
+                             Acc* __restrict d, Acc* __restrict g, Acc* __restrict strong, Acc* __restrict lit,
+                             int w) {
   const float fd = 1.0f / (1.0f - b);
   const float fg = 2.0f / (1.0f - b * b);
   const float top = static_cast<float>(std::numeric_limits<Acc>::max());
@@ -86,41 +137,22 @@ template <typename Acc>
   }
 }
 
-// One bit plane (pattern p, inverse q) by the rule of decode.h, shifted into `code`.
-template <typename T, typename Acc>
-[[gnu::always_inline]] inline void classify_plane(const T* __restrict p, const T* __restrict q, const Acc* __restrict d, const Acc* __restrict g,
-                    const Acc* __restrict strong, Acc min_contrast, Acc* __restrict code, Acc* __restrict ok,
-                    Acc* __restrict weak, Acc* __restrict margin, int w) {
+template <typename Acc>
+FACECAP_INLINE void max_min(const Acc* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int w) {
   for (int x = 0; x < w; ++x) {
-    const Acc pv = p[x], qv = q[x];
-    const Acc st = strong[x];
-    const Acc above = pv > qv;
-    const Acc is0 = (pv <= d[x]) & (qv >= g[x]);
-    const Acc is1 = (pv >= g[x]) & (qv <= d[x]);
-    const Acc bit = static_cast<Acc>((st & above) | ((st ^ 1) & (is0 ^ 1) & is1));
-    const Acc diff = static_cast<Acc>(pv > qv ? pv - qv : qv - pv);
-    // Where the direct light dominates, p vs q decides. A pixel on a stripe edge has p ~ q in one
-    // plane, and either answer there is a neighbouring column (Gray code: neighbours differ in one
-    // bit); p ~ q in a second plane means the optics wash the pattern out and noise would decide:
-    // `weak` counts those bits, and more than one makes the pixel uncertain (gray_to_position).
-    const Acc faint = static_cast<Acc>(st & (diff < min_contrast));
-    weak[x] = static_cast<Acc>(weak[x] + faint);
-    const Acc differs = pv != qv;
-    ok[x] = static_cast<Acc>(ok[x] & ((st & differs) | ((st ^ 1) & (is0 | is1))));
-    code[x] = static_cast<Acc>((code[x] << 1) | bit);
-    margin[x] = std::min(margin[x], diff);
+    hi[x] = std::max(hi[x], p[x]);
+    lo[x] = std::min(lo[x], p[x]);
   }
 }
 
 // Gray to binary by prefix xor, range check, and the float map (NaN where not decoded).
 // `hi` holds the more significant planes, `lo` the last `lo_bits` ones.
 template <typename Acc>
-[[gnu::always_inline]] inline void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits,
-                                                   const Acc* __restrict weak, Acc* __restrict ok,
-                                                   Acc* __restrict beyond, int extent, float* __restrict dst, int w) {
+FACECAP_INLINE void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits,
+                                     Acc* __restrict ok, Acc* __restrict beyond, int extent, float* __restrict dst,
+                                     int w) {
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {
-    ok[x] = static_cast<Acc>(ok[x] & (weak[x] <= 1));
     std::int32_t v = (static_cast<std::int32_t>(hi[x]) << lo_bits) | static_cast<std::int32_t>(lo[x]);
     v ^= v >> 1;
     v ^= v >> 2;
@@ -136,9 +168,10 @@ template <typename Acc>
 // The row's outputs: mask, confidence (weakest bit over the direct light), white in 8-bit levels,
 // and NaN in both maps where either direction failed.
 template <typename Acc>
-[[gnu::always_inline]] inline void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d, const Acc* __restrict amb,
-                const Acc* __restrict wh, float to8, std::uint8_t* __restrict mask, float* __restrict conf,
-                float* __restrict white, float* __restrict col, float* __restrict row, int w) {
+FACECAP_INLINE void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
+                               const Acc* __restrict amb, const Acc* __restrict wh, float to8,
+                               std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
+                               float* __restrict col, float* __restrict row, int w) {
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {
     const bool good = ok[x] != 0;
@@ -154,42 +187,9 @@ template <typename Acc>
   }
 }
 
-// 8-bit frames are the common case: their kernels are compiled three times, for AVX-512 (x86-64-v4,
-// 64 lanes), AVX2 (32 lanes) and the SSE2 baseline, and the loader picks one for the CPU at hand
-// (GCC target_clones, glibc ifunc).
-#define FACECAP_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-using u8 = std::uint8_t;
-FACECAP_SIMD_CLONES void k_max_min(const u8* __restrict p, u8* __restrict hi, u8* __restrict lo, int w) {
-  max_min<u8, u8>(p, hi, lo, w);
-}
-FACECAP_SIMD_CLONES void k_separate(const u8* __restrict hi, const u8* __restrict lo, const u8* __restrict wh,
-                                    const u8* __restrict amb, float b, u8 min_direct, u8 min_white_black,
-                                    u8* __restrict d, u8* __restrict g, u8* __restrict strong, u8* __restrict lit,
-                                    int w) {
-  separate<u8>(hi, lo, wh, amb, b, min_direct, min_white_black, d, g, strong, lit, w);
-}
-FACECAP_SIMD_CLONES void k_classify_plane(const u8* __restrict p, const u8* __restrict q, const u8* __restrict d,
-                                          const u8* __restrict g, const u8* __restrict strong, u8 min_contrast,
-                                          u8* __restrict code, u8* __restrict ok, u8* __restrict weak,
-                                          u8* __restrict margin, int w) {
-  classify_plane<u8, u8>(p, q, d, g, strong, min_contrast, code, ok, weak, margin, w);
-}
-FACECAP_SIMD_CLONES void k_gray_to_position(const u8* __restrict hi, const u8* __restrict lo, int lo_bits,
-                                            const u8* __restrict weak, u8* __restrict ok, u8* __restrict beyond,
-                                            int extent, float* __restrict dst, int w) {
-  gray_to_position<u8>(hi, lo, lo_bits, weak, ok, beyond, extent, dst, w);
-}
-FACECAP_SIMD_CLONES void k_finish_row(const u8* __restrict ok, const u8* __restrict margin, const u8* __restrict d,
-                                      const u8* __restrict amb, const u8* __restrict wh, float to8,
-                                      std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
-                                      float* __restrict col, float* __restrict row, int w) {
-  finish_row<u8>(ok, margin, d, amb, wh, to8, mask, conf, white, col, row, w);
-}
-FACECAP_SIMD_CLONES void k_and(u8* __restrict a, const u8* __restrict b, int w) {
-  for (int x = 0; x < w; ++x) a[x] = static_cast<u8>(a[x] & b[x]);
-}
-FACECAP_SIMD_CLONES void k_count(const u8* __restrict a, const u8* __restrict b, const u8* __restrict c, int w,
-                                 int* na, int* nb, int* nc) {
+template <typename Acc>
+FACECAP_INLINE void count(const Acc* __restrict a, const Acc* __restrict b, const Acc* __restrict c, int w, int* na,
+                          int* nb, int* nc) {
   int sa = 0, sb = 0, sc = 0;
   for (int x = 0; x < w; ++x) {
     sa += a[x];
@@ -200,81 +200,107 @@ FACECAP_SIMD_CLONES void k_count(const u8* __restrict a, const u8* __restrict b,
   *nb = sb;
   *nc = sc;
 }
+
 template <typename Acc>
-void k_and(Acc* a, const Acc* b, int w) {
+FACECAP_INLINE void bit_and(Acc* __restrict a, const Acc* __restrict b, int w) {
   for (int x = 0; x < w; ++x) a[x] = static_cast<Acc>(a[x] & b[x]);
 }
-template <typename Acc>
-void k_count(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc) {
-  *na = *nb = *nc = 0;
-  for (int x = 0; x < w; ++x) {
-    *na += a[x];
-    *nb += b[x];
-    *nc += c[x];
-  }
-}
-// Other depths: the templates as they are.
-template <typename T, typename Acc>
-void k_max_min(const T* p, Acc* hi, Acc* lo, int w) { max_min<T, Acc>(p, hi, lo, w); }
-template <typename Acc>
-void k_separate(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b, Acc md, Acc mwb, Acc* d, Acc* g,
-                Acc* strong, Acc* lit, int w) {
-  separate<Acc>(hi, lo, wh, amb, b, md, mwb, d, g, strong, lit, w);
-}
-template <typename T, typename Acc>
-void k_classify_plane(const T* p, const T* q, const Acc* d, const Acc* g, const Acc* strong, Acc min_contrast,
-                      Acc* code, Acc* ok, Acc* weak, Acc* margin, int w) {
-  classify_plane<T, Acc>(p, q, d, g, strong, min_contrast, code, ok, weak, margin, w);
-}
-template <typename Acc>
-void k_gray_to_position(const Acc* hi, const Acc* lo, int lo_bits, const Acc* weak, Acc* ok, Acc* beyond, int extent,
-                        float* dst, int w) {
-  gray_to_position<Acc>(hi, lo, lo_bits, weak, ok, beyond, extent, dst, w);
-}
-template <typename Acc>
-void k_finish_row(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
-                  std::uint8_t* mask, float* conf, float* white, float* col, float* row, int w) {
-  finish_row<Acc>(ok, margin, d, amb, wh, to8, mask, conf, white, col, row, w);
-}
 
-template <typename T, typename Acc>
+// Each kernel is compiled three times, for AVX-512 (x86-64-v4), AVX2 and the SSE2 baseline, and the
+// loader picks one for the CPU at hand (GCC target_clones or function versions, glibc ifunc); one call
+// covers a row. The fused kernel's versions are the three inclusions of decode_kernels.inc above.
+#define FACECAP_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#define FACECAP_KERNELS(Acc)                                                                                    \
+  [[gnu::target("arch=x86-64-v4")]] void k_fuse_row(const RowPlan<Acc>& r, int w) { avx512::fuse_row(r, w); } \
+  [[gnu::target("avx2")]] void k_fuse_row(const RowPlan<Acc>& r, int w) { avx2::fuse_row(r, w); }              \
+  [[gnu::target("default")]] void k_fuse_row(const RowPlan<Acc>& r, int w) { sse2::fuse_row(r, w); }           \
+  FACECAP_SIMD_CLONES void k_max_min(const Acc* p, Acc* hi, Acc* lo, int w) { max_min<Acc>(p, hi, lo, w); }     \
+  FACECAP_SIMD_CLONES void k_separate(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b,     \
+                                      Acc md, Acc mwb, Acc* d, Acc* g, Acc* strong, Acc* lit, int w) {          \
+    separate<Acc>(hi, lo, wh, amb, b, md, mwb, d, g, strong, lit, w);                                           \
+  }                                                                                                             \
+  FACECAP_SIMD_CLONES void k_gray_to_position(const Acc* hi, const Acc* lo, int lo_bits, Acc* ok, Acc* beyond,  \
+                                              int extent, float* dst, int w) {                                  \
+    gray_to_position<Acc>(hi, lo, lo_bits, ok, beyond, extent, dst, w);                                         \
+  }                                                                                                             \
+  FACECAP_SIMD_CLONES void k_finish_row(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb,         \
+                                        const Acc* wh, float to8, std::uint8_t* mask, float* conf,              \
+                                        float* white, float* col, float* row, int w) {                          \
+    finish_row<Acc>(ok, margin, d, amb, wh, to8, mask, conf, white, col, row, w);                               \
+  }                                                                                                             \
+  FACECAP_SIMD_CLONES void k_and(Acc* a, const Acc* b, int w) { bit_and<Acc>(a, b, w); }                        \
+  FACECAP_SIMD_CLONES void k_count(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc) { \
+    count<Acc>(a, b, c, w, na, nb, nc);                                                                         \
+  }
+FACECAP_KERNELS(std::uint8_t)
+FACECAP_KERNELS(std::uint16_t)
+#undef FACECAP_KERNELS
+
+// Decodes rows; one per thread, its row buffers reused from row to row.
+template <typename Acc>
 class RowDecoder {
  public:
   RowDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
       : frames_(frames), out_(out), w_(frames.front().cols) {
-    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &code_hi_, &code_lo_, &weak_, &ok_, &ok_all_, &margin_,
-                    &beyond_, &spare_ok_, &spare_weak_, &spare_margin_})
+    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &margin_, &beyond_, &code_hi_[0],
+                    &code_hi_[1], &code_lo_[0], &code_lo_[1], &ok_[0], &ok_[1]})
       v->assign(static_cast<std::size_t>(w_), Acc(0));
-    scale_ = sizeof(T) == 1 ? 1.0 : 65535.0 / 255.0;
-    min_white_black_ = static_cast<Acc>(std::ceil(o.min_white_black * scale_));
-    min_direct_ = static_cast<Acc>(std::ceil(o.min_direct * scale_));
-    min_contrast_ = static_cast<Acc>(std::max(1.0, std::ceil(o.min_bit_contrast * scale_)));
+    scale_ = sizeof(Acc) == 1 ? 1.0 : 65535.0 / 255.0;
     b_ = static_cast<float>(o.projector_black);
     min_modulation_ = o.min_phase_modulation * scale_;
     max_gap_ = o.max_phase_gray_gap;
-    cols_ = direction_of(s, true);
-    rows_ = direction_of(s, false);
+    dirs_[0] = direction_of(s, true);
+    dirs_[1] = direction_of(s, false);
     white_index_ = s.find(PatternKind::white);
     black_index_ = s.find(PatternKind::black);
+    plan_.min_white_black = static_cast<Acc>(std::ceil(o.min_white_black * scale_));
+    plan_.min_direct = static_cast<Acc>(std::ceil(o.min_direct * scale_));
+    plan_.min_contrast = static_cast<Acc>(std::max(1.0, std::ceil(o.min_bit_contrast * scale_)));
     // The finest planes carry the direct/global separation (a pixel is lit in about half of them).
     // With phase, the lenient planes are left out here too: light that spreads under skin washes
     // them out, and as estimates of the direct light they would call a well-lit pixel dark.
-    for (const Direction* d : {&cols_, &rows_}) {
-      const int strict = d->bits - d->lenient;
+    for (const Direction& d : dirs_) {
+      if (d.bits > RowPlan<Acc>::kMaxBits) throw Error(ErrorKind::internal, "decode", "more Gray planes than the kernel holds");
+      const int strict = d.bits - d.lenient;
       const int n = std::min(strict, o.direct_light_planes);
       for (int k = strict - n; k < strict; ++k) {
-        hf_.push_back(d->pattern[static_cast<std::size_t>(k)]);
-        hf_.push_back(d->inverse[static_cast<std::size_t>(k)]);
+        hf_.push_back(d.pattern[static_cast<std::size_t>(k)]);
+        hf_.push_back(d.inverse[static_cast<std::size_t>(k)]);
       }
     }
+    plan_.n_hf = static_cast<int>(hf_.size());
+    for (int i = 0; i < 2; ++i) {
+      auto& P = plan_.dir[i];
+      const Direction& D = dirs_[i];
+      constexpr int kLaneBits = 8 * sizeof(Acc);
+      P.bits = D.bits;
+      P.strict = D.bits - D.lenient;
+      P.hi_planes = D.bits - std::min(D.bits, kLaneBits);
+      P.code_hi = code_hi_[i].data();
+      P.code_lo = code_lo_[i].data();
+      P.ok = ok_[i].data();
+    }
+    plan_.margin = margin_.data();
+    plan_.d = d_.data();
+    plan_.lit = lit_.data();
+    if (b_ != 0.0f) {
+      plan_.given_d = d_.data();
+      plan_.given_g = g_.data();
+      plan_.given_strong = strong_.data();
+    }
+    for (const Direction& D : dirs_)
+      if (!D.phase.empty()) {
+        sin_.assign(static_cast<std::size_t>(w_), 0.0f);
+        cos_.assign(static_cast<std::size_t>(w_), 0.0f);
+      }
   }
 
   DecodeSummary counts;  // this decoder's rows only
 
   void run_row(int y) {
     const int w = w_;
-    auto row_of = [&](int index) { return frames_[static_cast<std::size_t>(index)].template ptr<T>(y); };
-    const Direction& first = cols_.present() ? cols_ : rows_;
+    auto row_of = [&](int index) { return frames_[static_cast<std::size_t>(index)].template ptr<Acc>(y); };
+    const Direction& first = dirs_[0].present() ? dirs_[0] : dirs_[1];
     // White and black straight from their frames (Acc is the frames' type), else built.
     const Acc* wh = wh_.data();
     const Acc* amb = amb_.data();
@@ -284,58 +310,55 @@ class RowDecoder {
     } else {
       // No white and black frames: the brighter of the coarsest pair is white, and nothing is known
       // of the ambient light.
-      const T* pp = row_of(first.pattern[0]);
-      const T* qp = row_of(first.inverse[0]);
+      const Acc* pp = row_of(first.pattern[0]);
+      const Acc* qp = row_of(first.inverse[0]);
       for (int x = 0; x < w; ++x) {
         wh_[static_cast<std::size_t>(x)] = std::max<Acc>(pp[x], qp[x]);
         amb_[static_cast<std::size_t>(x)] = 0;
       }
     }
-    std::fill(hi_.begin(), hi_.end(), Acc(0));
-    std::fill(lo_.begin(), lo_.end(), std::numeric_limits<Acc>::max());
-    for (int index : hf_) k_max_min(row_of(index), hi_.data(), lo_.data(), w);
-    k_separate(hi_.data(), lo_.data(), wh, amb, b_, min_direct_, min_white_black_, d_.data(),
-                  g_.data(), strong_.data(), lit_.data(), w);
+    plan_.wh = wh;
+    plan_.amb = amb;
+    for (int i = 0; i < plan_.n_hf; ++i) plan_.hf[i] = row_of(hf_[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < dirs_[i].bits; ++k) {
+        plan_.dir[i].p[k] = row_of(dirs_[i].pattern[static_cast<std::size_t>(k)]);
+        plan_.dir[i].q[k] = row_of(dirs_[i].inverse[static_cast<std::size_t>(k)]);
+      }
+    if (plan_.given_d) {
+      std::fill(hi_.begin(), hi_.end(), Acc(0));
+      std::fill(lo_.begin(), lo_.end(), std::numeric_limits<Acc>::max());
+      for (int index : hf_) k_max_min(row_of(index), hi_.data(), lo_.data(), w);
+      k_separate(hi_.data(), lo_.data(), wh, amb, b_, plan_.min_direct, plan_.min_white_black, d_.data(), g_.data(),
+                 strong_.data(), lit_.data(), w);
+    }
+    k_fuse_row(plan_, w);
 
-    std::fill(margin_.begin(), margin_.end(), std::numeric_limits<Acc>::max());
     std::fill(beyond_.begin(), beyond_.end(), Acc(0));
-    ok_all_ = lit_;
     float* col_out = out_.column.template ptr<float>(y);
     float* row_out = out_.row.template ptr<float>(y);
-    for (int dir = 0; dir < 2; ++dir) {
-      const Direction& D = dir == 0 ? cols_ : rows_;
-      float* dst = dir == 0 ? col_out : row_out;
+    Acc* ok_all = lit_.data();  // lit is not needed past here: it becomes lit and both directions' ok
+    int lit = 0, unused = 0;
+    k_count(lit_.data(), lit_.data(), lit_.data(), w, &lit, &unused, &unused);
+    for (int i = 0; i < 2; ++i) {
+      const Direction& D = dirs_[i];
+      float* dst = i == 0 ? col_out : row_out;
       if (!D.present()) {
         std::fill(dst, dst + w, kNaN);
         continue;
       }
-      std::fill(code_hi_.begin(), code_hi_.end(), Acc(0));
-      std::fill(code_lo_.begin(), code_lo_.end(), Acc(0));
-      std::fill(weak_.begin(), weak_.end(), Acc(0));
-      ok_ = lit_;
-      constexpr int kLaneBits = 8 * sizeof(Acc);
-      const int lo_bits = std::min(D.bits, kLaneBits);
-      for (int k = 0; k < D.bits; ++k) {
-        // A lenient plane's bit still enters the code, but its doubts (and its contrast, which is
-        // not what the confidence should report) go to scratch buffers that nothing reads.
-        const bool lenient = D.bits - 1 - k < D.lenient;
-        k_classify_plane(row_of(D.pattern[static_cast<std::size_t>(k)]), row_of(D.inverse[static_cast<std::size_t>(k)]),
-                         d_.data(), g_.data(), strong_.data(), min_contrast_,
-                         (k < D.bits - lo_bits ? code_hi_ : code_lo_).data(), (lenient ? spare_ok_ : ok_).data(),
-                         (lenient ? spare_weak_ : weak_).data(), (lenient ? spare_margin_ : margin_).data(), w);
-      }
-      k_gray_to_position(code_hi_.data(), code_lo_.data(), lo_bits, weak_.data(), ok_.data(), beyond_.data(), D.extent, dst, w);
-      if (!D.phase.empty()) refine_phase(D, row_of, dst);
-      k_and(ok_all_.data(), ok_.data(), w);
+      k_gray_to_position(code_hi_[i].data(), code_lo_[i].data(), plan_.dir[i].bits - plan_.dir[i].hi_planes,
+                         ok_[i].data(), beyond_.data(), D.extent, dst, w);
+      if (!D.phase.empty()) refine_phase(D, ok_[i].data(), row_of, dst);
+      k_and(ok_all, ok_[i].data(), w);
     }
-    k_finish_row(ok_all_.data(), margin_.data(), d_.data(), amb, wh,
-               static_cast<float>(1.0 / scale_), out_.mask.template ptr<std::uint8_t>(y),
-               out_.confidence.template ptr<float>(y), out_.white.template ptr<float>(y), col_out, row_out, w);
-    int decoded = 0, lit = 0, beyond = 0;
-    k_count(ok_all_.data(), lit_.data(), beyond_.data(), w, &decoded, &lit, &beyond);
-    const int shadowed = w - lit;
+    k_finish_row(ok_all, margin_.data(), d_.data(), amb, wh, static_cast<float>(1.0 / scale_),
+                 out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
+                 out_.white.template ptr<float>(y), col_out, row_out, w);
+    int decoded = 0, beyond = 0;
+    k_count(ok_all, beyond_.data(), beyond_.data(), w, &decoded, &beyond, &unused);
     counts.decoded += decoded;
-    counts.shadowed += shadowed;
+    counts.shadowed += w - lit;
     counts.out_of_range += beyond;
   }
 
@@ -343,18 +366,20 @@ class RowDecoder {
   // N-step phase: phi = atan2(sum I_n sin t_n, sum I_n cos t_n), t_n = 2 pi n / N, is 2 pi x / P at
   // projector position x; the Gray integer picks the period.
   template <typename RowOf>
-  void refine_phase(const Direction& D, RowOf& row_of, float* dst) {
-    Acc* ok = ok_.data();
+  void refine_phase(const Direction& D, Acc* ok, RowOf& row_of, float* dst) {
     const int w = w_;
     const int n_steps = static_cast<int>(D.phase.size());
-    std::vector<float> s(static_cast<std::size_t>(w), 0.0f), c(static_cast<std::size_t>(w), 0.0f);
+    float* s = sin_.data();
+    float* c = cos_.data();
+    std::fill(s, s + w, 0.0f);
+    std::fill(c, c + w, 0.0f);
     for (int n = 0; n < n_steps; ++n) {
       const float sn = static_cast<float>(std::sin(2.0 * M_PI * n / n_steps));
       const float cn = static_cast<float>(std::cos(2.0 * M_PI * n / n_steps));
-      const T* p = row_of(D.phase[static_cast<std::size_t>(n)]);
+      const Acc* p = row_of(D.phase[static_cast<std::size_t>(n)]);
       for (int x = 0; x < w; ++x) {
-        s[static_cast<std::size_t>(x)] += sn * static_cast<float>(p[x]);
-        c[static_cast<std::size_t>(x)] += cn * static_cast<float>(p[x]);
+        s[x] += sn * static_cast<float>(p[x]);
+        c[x] += cn * static_cast<float>(p[x]);
       }
     }
     const double period = D.period;
@@ -364,7 +389,7 @@ class RowDecoder {
     long rejected = 0;
     for (int x = 0; x < w; ++x) {
       if (!ok[x]) continue;
-      const double sx = s[static_cast<std::size_t>(x)], cx = c[static_cast<std::size_t>(x)];
+      const double sx = s[x], cx = c[x];
       if (std::hypot(sx, cx) < min_amp) {
         ok[x] = 0;
         dst[x] = kNaN;
@@ -391,17 +416,18 @@ class RowDecoder {
   const std::vector<cv::Mat>& frames_;
   Decoded& out_;
   int w_;
-  std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, code_hi_, code_lo_, weak_, ok_, ok_all_, margin_, beyond_;
-  std::vector<Acc> spare_ok_, spare_weak_, spare_margin_;  // sinks for the lenient planes' doubts
-  Direction cols_, rows_;
+  std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, margin_, beyond_;
+  std::vector<Acc> code_hi_[2], code_lo_[2], ok_[2];  // per direction: columns, rows
+  std::vector<float> sin_, cos_;                       // phase sums
+  Direction dirs_[2];                                  // columns, rows
   std::vector<int> hf_;
+  RowPlan<Acc> plan_;
   int white_index_ = -1, black_index_ = -1;
   double scale_ = 1, min_modulation_ = 0, max_gap_ = 1;
   float b_ = 0;
-  Acc min_white_black_ = 0, min_direct_ = 0, min_contrast_ = 1;
 };
 
-template <typename T, typename Acc>
+template <typename Acc>
 void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out) {
   // Rows are independent: OpenCV's thread pool takes bands of rows (cv::setNumThreads sets how many
   // threads; 1 keeps it on the calling thread), each band with its own row buffers and counts.
@@ -410,7 +436,7 @@ void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, co
   cv::parallel_for_(
       cv::Range(0, rows),
       [&](const cv::Range& band) {
-        RowDecoder<T, Acc> decoder(s, frames, o, out);
+        RowDecoder<Acc> decoder(s, frames, o, out);
         for (int y = band.start; y < band.end; ++y) decoder.run_row(y);
         const std::lock_guard<std::mutex> lock(merge);
         out.summary.decoded += decoder.counts.decoded;
@@ -480,8 +506,8 @@ void decode_into(const PatternSequence& sequence, const std::vector<cv::Mat>& fr
   out.confidence.create(size, CV_32FC1);
   out.white.create(size, CV_32FC1);
   out.summary = DecodeSummary{};
-  if (frames.front().depth() == CV_8U) decode_all<std::uint8_t, std::uint8_t>(sequence, frames, options, out);
-  else decode_all<std::uint16_t, std::uint16_t>(sequence, frames, options, out);
+  if (frames.front().depth() == CV_8U) decode_all<std::uint8_t>(sequence, frames, options, out);
+  else decode_all<std::uint16_t>(sequence, frames, options, out);
   DecodeSummary& s = out.summary;
   s.camera_width = size.width;
   s.camera_height = size.height;

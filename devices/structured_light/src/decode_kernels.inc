@@ -1,0 +1,114 @@
+// The fused row kernel of decode.cpp, included there once per instruction set, each time inside
+// `#pragma GCC target` and a namespace of its own, with FACECAP_LANES_BYTES the register width
+// (64 AVX-512, 32 AVX2, 16 SSE2). The vector code has to be compiled for its target from the start:
+// GCC lowers vector operations wider than the target's registers, or helpers compiled for the
+// baseline and inlined later, to scalar code. No include guard: it is meant to be included repeatedly.
+
+// GCC vector extensions, one register of lanes. Comparisons give lanes of all ones or zero (Mask), so
+// every select is branch-free.
+template <typename Acc>
+struct Lanes {
+  typedef Acc V __attribute__((vector_size(FACECAP_LANES_BYTES)));
+  typedef std::make_signed_t<Acc> Mask __attribute__((vector_size(FACECAP_LANES_BYTES)));
+};
+
+template <typename V>
+FACECAP_INLINE V vmax(V a, V b) {
+  return a > b ? a : b;
+}
+template <typename V>
+FACECAP_INLINE V vmin(V a, V b) {
+  return a < b ? a : b;
+}
+template <typename V>
+FACECAP_INLINE V sat_sub(V a, V b) {  // max(a - b, 0)
+  return vmax(a, b) - b;
+}
+template <typename V>
+FACECAP_INLINE V sat_add(V a, V b) {  // min(a + b, the type's top)
+  return a + vmin(b, static_cast<V>(~a));
+}
+// `n` lanes from p (n < all: the rest zero; only a row's last, partial register).
+template <typename V, typename Acc>
+FACECAP_INLINE V load(const Acc* p, int n) {
+  V v{};
+  std::memcpy(&v, p, static_cast<std::size_t>(n) * sizeof(Acc));
+  return v;
+}
+template <typename V, typename Acc>
+FACECAP_INLINE void store(Acc* p, V v, int n) {
+  std::memcpy(p, &v, static_cast<std::size_t>(n) * sizeof(Acc));
+}
+
+// Pixels [x, x + n) of the row, by the rule of decode.h.
+template <typename Acc>
+FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, int x, int n) {
+  using V = typename Lanes<Acc>::V;
+  using Mask = typename Lanes<Acc>::Mask;
+  const V zero{};
+  const V top = ~zero;
+  const V amb = load<V>(r.amb + x, n);
+  V d, g;
+  Mask strong, lit;
+  if (r.given_d) {
+    d = load<V>(r.given_d + x, n);
+    g = load<V>(r.given_g + x, n);
+    strong = load<V>(r.given_strong + x, n) != zero;
+    lit = load<V>(r.lit + x, n) != zero;
+  } else {
+    V hi = zero, lo = top;
+    for (int i = 0; i < r.n_hf; ++i) {
+      const V v = load<V>(r.hf[i] + x, n);
+      hi = vmax(hi, v);
+      lo = vmin(lo, v);
+    }
+    const V wh = load<V>(r.wh + x, n);
+    const V h = sat_sub(hi, amb), l = sat_sub(lo, amb);  // max(0, L -+ ambient)
+    const V ld = h - l;                                   // h >= l: hi >= lo
+    const V lg = sat_add(l, l);                           // 2 l, clamped where Ld > Lg is false anyway
+    strong = ld > lg;
+    d = sat_add(ld, amb);
+    g = sat_add(lg, amb);
+    lit = (ld >= static_cast<Acc>(r.min_direct)) & (wh >= amb) & (sat_sub(wh, amb) >= static_cast<Acc>(r.min_white_black));
+    store(r.lit + x, std::bit_cast<V>(lit) & static_cast<Acc>(1), n);
+  }
+  store(r.d + x, d, n);
+  const Mask weak_light = ~strong;
+  V margin = top;
+  for (const auto& D : r.dir) {
+    if (D.bits == 0) continue;
+    V code_hi = zero, code_lo = zero, faint = zero;
+    Mask ok = lit;
+    for (int k = 0; k < D.bits; ++k) {
+      const V p = load<V>(D.p[k] + x, n), q = load<V>(D.q[k] + x, n);
+      const Mask is0 = (p <= d) & (q >= g);
+      const Mask is1 = (p >= g) & (q <= d);
+      const Mask bit = (strong & (p > q)) | (weak_light & ~is0 & is1);
+      // code << 1 | bit, with bit all ones: 2 code - (-1).
+      if (k < D.hi_planes) code_hi = code_hi + code_hi - std::bit_cast<V>(bit);
+      else code_lo = code_lo + code_lo - std::bit_cast<V>(bit);
+      if (k < D.strict) {
+        const V diff = vmax(p, q) - vmin(p, q);
+        // Where the direct light dominates, p vs q decides; p ~ q there is a faint bit (a stripe
+        // edge, harmless once: either answer is a neighbouring column; twice: washed out).
+        faint -= std::bit_cast<V>(strong & (diff < static_cast<Acc>(r.min_contrast)));
+        ok &= (strong & (p != q)) | (weak_light & (is0 | is1));
+        margin = vmin(margin, diff);
+      }
+    }
+    ok &= faint <= static_cast<Acc>(1);
+    store(D.code_hi + x, code_hi, n);
+    store(D.code_lo + x, code_lo, n);
+    store(D.ok + x, std::bit_cast<V>(ok) & static_cast<Acc>(1), n);
+  }
+  store(r.margin + x, margin, n);
+}
+
+template <typename Acc>
+void fuse_row(const RowPlan<Acc>& r, int w) {
+  constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
+  int x = 0;
+  for (; x + kLanes <= w; x += kLanes) fuse_chunk(r, x, kLanes);
+  if (x < w) fuse_chunk(r, x, w - x);
+}
+
