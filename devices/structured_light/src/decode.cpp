@@ -58,13 +58,16 @@ Direction direction_of(const PatternSequence& s, bool columns) {
 // the float outputs. Writing the state of every plane back to memory instead, as a loop per plane
 // does, costs more than the classification itself.
 
-// One camera row's frame rows and row buffers, for k_fuse_row.
+// One camera row's frame rows and row buffers, for k_fuse_row. Frame rows are named by their index
+// in `streams` (k_fuse_row reads them through a staging copy).
 template <typename Acc>
 struct RowPlan {
   static constexpr int kMaxBits = 16;  // projectors up to 65536 px (sequences allow 16384)
-  const Acc* wh = nullptr;
-  const Acc* amb = nullptr;
-  const Acc* hf[4 * kMaxBits] = {};  // the planes that estimate direct and global light
+  static constexpr int kMaxStreams = 4 * kMaxBits + 2;
+  const Acc* streams[kMaxStreams] = {};  // white, black, then each direction's planes and inverses
+  int n_streams = 0;
+  static constexpr int kWhite = 0, kBlack = 1;
+  int hf[4 * kMaxBits] = {};  // the planes that estimate direct and global light
   int n_hf = 0;
   // Set when the separation ran apart (projector black b > 0 needs float); else k_fuse_row does it
   // in integers, which is exact for b = 0 (Ld = L+ - L-, Lg = 2 L-).
@@ -73,8 +76,8 @@ struct RowPlan {
   const Acc* given_strong = nullptr;
   Acc min_direct = 0, min_white_black = 0, min_contrast = 1;
   struct Dir {
-    const Acc* p[kMaxBits] = {};  // [k]: plane bits-1-k and its inverse
-    const Acc* q[kMaxBits] = {};
+    int p[kMaxBits] = {};  // [k]: plane bits-1-k and its inverse
+    int q[kMaxBits] = {};
     int bits = 0;       // 0: direction absent
     int strict = 0;     // planes k < strict decide certainty; the rest (lenient) give only their bit
     int hi_planes = 0;  // planes k < hi_planes go to code_hi, the rest to code_lo
@@ -88,6 +91,14 @@ struct RowPlan {
 };
 
 #define FACECAP_INLINE [[gnu::always_inline]] inline
+// k_fuse_row copies the frames' rows a tile at a time into one small block (10 KB for 42 frames)
+// before it reads them register by register. Read in place, the 40-odd frames' lines for the same
+// pixels would all fall in one L1 set (frames are separate page-aligned allocations, so their rows
+// lie at the same offsets modulo 4 KB) and evict each other before use. Each tile's lines are
+// prefetched into L2 a few tiles ahead: that many streams are more than the hardware prefetchers
+// follow.
+constexpr int kTileBytes = 256;
+constexpr int kPrefetchAheadBytes = 1024;
 // Vectors pass by value only between the inlined helpers of one instruction set, so GCC's note that
 // vector arguments wider than the baseline's registers change the ABI does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -259,19 +270,25 @@ class RowDecoder {
     // The finest planes carry the direct/global separation (a pixel is lit in about half of them).
     // With phase, the lenient planes are left out here too: light that spreads under skin washes
     // them out, and as estimates of the direct light they would call a well-lit pixel dark.
-    for (const Direction& d : dirs_) {
-      if (d.bits > RowPlan<Acc>::kMaxBits) throw Error(ErrorKind::internal, "decode", "more Gray planes than the kernel holds");
-      const int strict = d.bits - d.lenient;
-      const int n = std::min(strict, o.direct_light_planes);
-      for (int k = strict - n; k < strict; ++k) {
-        hf_.push_back(d.pattern[static_cast<std::size_t>(k)]);
-        hf_.push_back(d.inverse[static_cast<std::size_t>(k)]);
-      }
-    }
-    plan_.n_hf = static_cast<int>(hf_.size());
+    // Streams: white, black, then the planes and inverses of columns, then of rows.
+    int stream = 2;
     for (int i = 0; i < 2; ++i) {
       auto& P = plan_.dir[i];
       const Direction& D = dirs_[i];
+      if (D.bits > RowPlan<Acc>::kMaxBits)
+        throw Error(ErrorKind::internal, "decode", "more Gray planes than the kernel holds");
+      for (int k = 0; k < D.bits; ++k) {
+        P.p[k] = stream++;
+        P.q[k] = stream++;
+      }
+      const int strict = D.bits - D.lenient;
+      const int n = std::min(strict, o.direct_light_planes);
+      for (int k = strict - n; k < strict; ++k) {
+        hf_.push_back(D.pattern[static_cast<std::size_t>(k)]);
+        hf_.push_back(D.inverse[static_cast<std::size_t>(k)]);
+        plan_.hf[plan_.n_hf++] = P.p[k];
+        plan_.hf[plan_.n_hf++] = P.q[k];
+      }
       constexpr int kLaneBits = 8 * sizeof(Acc);
       P.bits = D.bits;
       P.strict = D.bits - D.lenient;
@@ -280,6 +297,7 @@ class RowDecoder {
       P.code_lo = code_lo_[i].data();
       P.ok = ok_[i].data();
     }
+    plan_.n_streams = stream;
     plan_.margin = margin_.data();
     plan_.d = d_.data();
     plan_.lit = lit_.data();
@@ -317,13 +335,12 @@ class RowDecoder {
         amb_[static_cast<std::size_t>(x)] = 0;
       }
     }
-    plan_.wh = wh;
-    plan_.amb = amb;
-    for (int i = 0; i < plan_.n_hf; ++i) plan_.hf[i] = row_of(hf_[static_cast<std::size_t>(i)]);
+    plan_.streams[RowPlan<Acc>::kWhite] = wh;
+    plan_.streams[RowPlan<Acc>::kBlack] = amb;
     for (int i = 0; i < 2; ++i)
       for (int k = 0; k < dirs_[i].bits; ++k) {
-        plan_.dir[i].p[k] = row_of(dirs_[i].pattern[static_cast<std::size_t>(k)]);
-        plan_.dir[i].q[k] = row_of(dirs_[i].inverse[static_cast<std::size_t>(k)]);
+        plan_.streams[plan_.dir[i].p[k]] = row_of(dirs_[i].pattern[static_cast<std::size_t>(k)]);
+        plan_.streams[plan_.dir[i].q[k]] = row_of(dirs_[i].inverse[static_cast<std::size_t>(k)]);
       }
     if (plan_.given_d) {
       std::fill(hi_.begin(), hi_.end(), Acc(0));

@@ -40,14 +40,24 @@ FACECAP_INLINE void store(Acc* p, V v, int n) {
   std::memcpy(p, &v, static_cast<std::size_t>(n) * sizeof(Acc));
 }
 
-// Pixels [x, x + n) of the row, by the rule of decode.h.
+// True when every lane is set.
+template <typename Mask>
+FACECAP_INLINE bool all_lanes(Mask m) {
+  typedef unsigned long long Words __attribute__((vector_size(FACECAP_LANES_BYTES)));
+  const Words words = std::bit_cast<Words>(m);
+  unsigned long long all = ~0ull;
+  for (int i = 0; i < FACECAP_LANES_BYTES / 8; ++i) all &= words[i];
+  return all == ~0ull;
+}
+
+// Pixels [x, x + n) of the row, by the rule of decode.h; frame row i is read at in[i] + xin.
 template <typename Acc>
-FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, int x, int n) {
+FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, const Acc* const* in, int xin, int x, int n) {
   using V = typename Lanes<Acc>::V;
   using Mask = typename Lanes<Acc>::Mask;
   const V zero{};
   const V top = ~zero;
-  const V amb = load<V>(r.amb + x, n);
+  const V amb = load<V>(in[r.kBlack] + xin, n);
   V d, g;
   Mask strong, lit;
   if (r.given_d) {
@@ -58,11 +68,11 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, int x, int n) {
   } else {
     V hi = zero, lo = top;
     for (int i = 0; i < r.n_hf; ++i) {
-      const V v = load<V>(r.hf[i] + x, n);
+      const V v = load<V>(in[r.hf[i]] + xin, n);
       hi = vmax(hi, v);
       lo = vmin(lo, v);
     }
-    const V wh = load<V>(r.wh + x, n);
+    const V wh = load<V>(in[r.kWhite] + xin, n);
     const V h = sat_sub(hi, amb), l = sat_sub(lo, amb);  // max(0, L -+ ambient)
     const V ld = h - l;                                   // h >= l: hi >= lo
     const V lg = sat_add(l, l);                           // 2 l, clamped where Ld > Lg is false anyway
@@ -73,30 +83,53 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, int x, int n) {
     store(r.lit + x, std::bit_cast<V>(lit) & static_cast<Acc>(1), n);
   }
   store(r.d + x, d, n);
-  const Mask weak_light = ~strong;
   V margin = top;
+  // Where every lit pixel of the register has more direct than global light (the common case), the
+  // rule is p vs q alone, and "every strict bit differs, at most one faint" is "the smallest |p - q|
+  // is not 0 and the second smallest is at least min_contrast": two running minima instead of the
+  // per-plane flags. Unlit pixels are never decoded, so what their bits come to does not matter.
+  const bool all_strong = all_lanes(strong | ~lit);
   for (const auto& D : r.dir) {
     if (D.bits == 0) continue;
-    V code_hi = zero, code_lo = zero, faint = zero;
+    V code_hi = zero, code_lo = zero;
     Mask ok = lit;
-    for (int k = 0; k < D.bits; ++k) {
-      const V p = load<V>(D.p[k] + x, n), q = load<V>(D.q[k] + x, n);
-      const Mask is0 = (p <= d) & (q >= g);
-      const Mask is1 = (p >= g) & (q <= d);
-      const Mask bit = (strong & (p > q)) | (weak_light & ~is0 & is1);
-      // code << 1 | bit, with bit all ones: 2 code - (-1).
-      if (k < D.hi_planes) code_hi = code_hi + code_hi - std::bit_cast<V>(bit);
-      else code_lo = code_lo + code_lo - std::bit_cast<V>(bit);
-      if (k < D.strict) {
-        const V diff = vmax(p, q) - vmin(p, q);
-        // Where the direct light dominates, p vs q decides; p ~ q there is a faint bit (a stripe
-        // edge, harmless once: either answer is a neighbouring column; twice: washed out).
-        faint -= std::bit_cast<V>(strong & (diff < static_cast<Acc>(r.min_contrast)));
-        ok &= (strong & (p != q)) | (weak_light & (is0 | is1));
-        margin = vmin(margin, diff);
+    if (all_strong) {
+      V min1 = top, min2 = top;
+      for (int k = 0; k < D.bits; ++k) {
+        const V p = load<V>(in[D.p[k]] + xin, n), q = load<V>(in[D.q[k]] + xin, n);
+        // code << 1 | bit, with bit all ones: 2 code - (-1).
+        const V bit = std::bit_cast<V>(p > q);
+        if (k < D.hi_planes) code_hi = code_hi + code_hi - bit;
+        else code_lo = code_lo + code_lo - bit;
+        if (k < D.strict) {
+          const V diff = vmax(p, q) - vmin(p, q);
+          min2 = vmin(min2, vmax(min1, diff));
+          min1 = vmin(min1, diff);
+        }
       }
+      ok &= (min1 != zero) & (min2 >= static_cast<Acc>(r.min_contrast));
+      margin = vmin(margin, min1);
+    } else {
+      const Mask weak_light = ~strong;
+      V faint = zero;
+      for (int k = 0; k < D.bits; ++k) {
+        const V p = load<V>(in[D.p[k]] + xin, n), q = load<V>(in[D.q[k]] + xin, n);
+        const Mask is0 = (p <= d) & (q >= g);
+        const Mask is1 = (p >= g) & (q <= d);
+        const Mask bit = (strong & (p > q)) | (weak_light & ~is0 & is1);
+        if (k < D.hi_planes) code_hi = code_hi + code_hi - std::bit_cast<V>(bit);
+        else code_lo = code_lo + code_lo - std::bit_cast<V>(bit);
+        if (k < D.strict) {
+          const V diff = vmax(p, q) - vmin(p, q);
+          // Where the direct light dominates, p vs q decides; p ~ q there is a faint bit (a stripe
+          // edge, harmless once: either answer is a neighbouring column; twice: washed out).
+          faint -= std::bit_cast<V>(strong & (diff < static_cast<Acc>(r.min_contrast)));
+          ok &= (strong & (p != q)) | (weak_light & (is0 | is1));
+          margin = vmin(margin, diff);
+        }
+      }
+      ok &= faint <= static_cast<Acc>(1);
     }
-    ok &= faint <= static_cast<Acc>(1);
     store(D.code_hi + x, code_hi, n);
     store(D.code_lo + x, code_lo, n);
     store(D.ok + x, std::bit_cast<V>(ok) & static_cast<Acc>(1), n);
@@ -104,11 +137,25 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, int x, int n) {
   store(r.margin + x, margin, n);
 }
 
+// The row a tile at a time: the tile of every frame row copied into `stage` (see kTileBytes), then
+// classified register by register.
 template <typename Acc>
 void fuse_row(const RowPlan<Acc>& r, int w) {
   constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
-  int x = 0;
-  for (; x + kLanes <= w; x += kLanes) fuse_chunk(r, x, kLanes);
-  if (x < w) fuse_chunk(r, x, w - x);
+  constexpr int kTile = kTileBytes / sizeof(Acc);
+  alignas(64) Acc stage[RowPlan<Acc>::kMaxStreams][kTile];
+  const Acc* in[RowPlan<Acc>::kMaxStreams];
+  for (int i = 0; i < r.n_streams; ++i) in[i] = stage[i];
+  for (int x0 = 0; x0 < w; x0 += kTile) {
+    const int n = std::min(kTile, w - x0);
+    for (int i = 0; i < r.n_streams; ++i) {
+      const char* ahead = reinterpret_cast<const char*>(r.streams[i] + x0) + kPrefetchAheadBytes;
+      for (int b = 0; b < kTileBytes; b += 64) __builtin_prefetch(ahead + b, 0, 2);
+      if (n == kTile) std::memcpy(stage[i], r.streams[i] + x0, kTileBytes);
+      else std::memcpy(stage[i], r.streams[i] + x0, static_cast<std::size_t>(n) * sizeof(Acc));
+    }
+    int x = 0;
+    for (; x + kLanes <= n; x += kLanes) fuse_chunk(r, in, x, x0 + x, kLanes);
+    if (x < n) fuse_chunk(r, in, x, x0 + x, n - x);
+  }
 }
-
