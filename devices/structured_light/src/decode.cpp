@@ -81,10 +81,13 @@ struct RowPlan {
     int bits = 0;       // 0: direction absent
     int strict = 0;     // planes k < strict decide certainty; the rest (lenient) give only their bit
     int hi_planes = 0;  // planes k < hi_planes go to code_hi, the rest to code_lo
-    Acc* code_hi = nullptr;
-    Acc* code_lo = nullptr;
-    Acc* ok = nullptr;  // out: 0/1, lit and every strict bit certain, at most one faint
+    Acc extent_hi = 0, extent_lo = 0;  // the projector's extent as a position: hi * 256 + lo (8-bit), lo
+    Acc* pos_hi = nullptr;  // out: the binary position, in two parts for 8-bit lanes as code_hi, code_lo
+    Acc* pos_lo = nullptr;
+    Acc* ok = nullptr;  // out: 0/1, lit, every strict bit certain, at most one faint, within the projector
   } dir[2];
+  Acc* ok_all = nullptr;  // out: 0/1, lit and ok in every direction present
+  Acc* beyond = nullptr;  // out: 0/1, decodes in some direction to a code beyond the projector
   Acc* margin = nullptr;  // out: weakest |p - q| over the strict planes of both directions
   Acc* d = nullptr;       // out: direct light + ambient (the separation's d, clamped)
   Acc* lit = nullptr;     // in/out: 0/1 enough direct light and white-black (in when given_d)
@@ -156,23 +159,22 @@ FACECAP_INLINE void max_min(const Acc* __restrict p, Acc* __restrict hi, Acc* __
   }
 }
 
-// Gray to binary by prefix xor, range check, and the float map (NaN where not decoded).
-// `hi` holds the more significant planes, `lo` the last `lo_bits` ones.
+// A binary position from its parts (8-bit lanes: hi * 256 + lo; 16-bit: lo).
 template <typename Acc>
-FACECAP_INLINE void gray_to_position(const Acc* __restrict hi, const Acc* __restrict lo, int lo_bits,
-                                     Acc* __restrict ok, Acc* __restrict beyond, int extent, float* __restrict dst,
-                                     int w) {
+FACECAP_INLINE float position(Acc hi, Acc lo) {
+  constexpr int kHiShift = sizeof(Acc) == 1 ? 8 : 0;
+  constexpr int kHiMask = sizeof(Acc) == 1 ? 0xff : 0;
+  return static_cast<float>(((hi & kHiMask) << kHiShift) | lo);
+}
+
+// The float map of one direction, NaN where it did not decode (phase refines it afterwards).
+template <typename Acc>
+FACECAP_INLINE void positions(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict ok,
+                              float* __restrict dst, int w) {
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {
-    std::int32_t v = (static_cast<std::int32_t>(hi[x]) << lo_bits) | static_cast<std::int32_t>(lo[x]);
-    v ^= v >> 1;
-    v ^= v >> 2;
-    v ^= v >> 4;
-    v ^= v >> 8;
-    const Acc in = v < extent;
-    beyond[x] = static_cast<Acc>(beyond[x] | (ok[x] & (in ^ 1)));
-    ok[x] = static_cast<Acc>(ok[x] & in);
-    dst[x] = ok[x] ? static_cast<float>(v) : nan;
+    const float v = position(hi[x], lo[x]);
+    dst[x] = ok[x] ? v : nan;
   }
 }
 
@@ -195,6 +197,24 @@ FACECAP_INLINE void finish_row(const Acc* __restrict ok, const Acc* __restrict m
     white[x] = static_cast<float>(wh[x]) * to8;
     col[x] = good ? col[x] : nan;
     row[x] = good ? row[x] : nan;
+  }
+}
+
+// finish_row without the maps, for when they were written from ok_all already (no phase).
+template <typename Acc>
+FACECAP_INLINE void finish_common(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
+                                  const Acc* __restrict amb, const Acc* __restrict wh, float to8,
+                                  std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
+                                  int w) {
+  for (int x = 0; x < w; ++x) {
+    const bool good = ok[x] != 0;
+    mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
+    float direct = static_cast<float>(d[x] - amb[x]);
+    direct = direct > 1.0f ? direct : 1.0f;
+    float c = static_cast<float>(margin[x]) / direct;
+    c = c < 1.0f ? c : 1.0f;
+    conf[x] = good ? c : 0.0f;
+    white[x] = static_cast<float>(wh[x]) * to8;
   }
 }
 
@@ -230,9 +250,13 @@ FACECAP_INLINE void bit_and(Acc* __restrict a, const Acc* __restrict b, int w) {
                                       Acc md, Acc mwb, Acc* d, Acc* g, Acc* strong, Acc* lit, int w) {          \
     separate<Acc>(hi, lo, wh, amb, b, md, mwb, d, g, strong, lit, w);                                           \
   }                                                                                                             \
-  FACECAP_SIMD_CLONES void k_gray_to_position(const Acc* hi, const Acc* lo, int lo_bits, Acc* ok, Acc* beyond,  \
-                                              int extent, float* dst, int w) {                                  \
-    gray_to_position<Acc>(hi, lo, lo_bits, ok, beyond, extent, dst, w);                                         \
+  FACECAP_SIMD_CLONES void k_positions(const Acc* hi, const Acc* lo, const Acc* ok, float* dst, int w) {        \
+    positions<Acc>(hi, lo, ok, dst, w);                                                                         \
+  }                                                                                                             \
+  FACECAP_SIMD_CLONES void k_finish_common(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb,      \
+                                           const Acc* wh, float to8, std::uint8_t* mask, float* conf, float* white, \
+                                           int w) {                                                             \
+    finish_common<Acc>(ok, margin, d, amb, wh, to8, mask, conf, white, w);                                      \
   }                                                                                                             \
   FACECAP_SIMD_CLONES void k_finish_row(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb,         \
                                         const Acc* wh, float to8, std::uint8_t* mask, float* conf,              \
@@ -253,13 +277,14 @@ class RowDecoder {
  public:
   RowDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
       : frames_(frames), out_(out), w_(frames.front().cols) {
-    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &margin_, &beyond_, &code_hi_[0],
-                    &code_hi_[1], &code_lo_[0], &code_lo_[1], &ok_[0], &ok_[1]})
+    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &margin_, &beyond_, &ok_all_, &pos_hi_[0],
+                    &pos_hi_[1], &pos_lo_[0], &pos_lo_[1], &ok_[0], &ok_[1]})
       v->assign(static_cast<std::size_t>(w_), Acc(0));
     scale_ = sizeof(Acc) == 1 ? 1.0 : 65535.0 / 255.0;
     b_ = static_cast<float>(o.projector_black);
     min_modulation_ = o.min_phase_modulation * scale_;
     max_gap_ = o.max_phase_gray_gap;
+    has_phase_ = s.phase_column_steps() > 0 || s.phase_row_steps() > 0;
     dirs_[0] = direction_of(s, true);
     dirs_[1] = direction_of(s, false);
     white_index_ = s.find(PatternKind::white);
@@ -293,11 +318,20 @@ class RowDecoder {
       P.bits = D.bits;
       P.strict = D.bits - D.lenient;
       P.hi_planes = D.bits - std::min(D.bits, kLaneBits);
-      P.code_hi = code_hi_[i].data();
-      P.code_lo = code_lo_[i].data();
+      // Sequences are at most 16384 px wide: the high part fits 8 bits, the whole 16.
+      if constexpr (sizeof(Acc) == 1) {
+        P.extent_hi = static_cast<Acc>(D.extent >> 8);
+        P.extent_lo = static_cast<Acc>(D.extent & 255);
+      } else {
+        P.extent_lo = static_cast<Acc>(D.extent);
+      }
+      P.pos_hi = pos_hi_[i].data();
+      P.pos_lo = pos_lo_[i].data();
       P.ok = ok_[i].data();
     }
     plan_.n_streams = stream;
+    plan_.ok_all = ok_all_.data();
+    plan_.beyond = beyond_.data();
     plan_.margin = margin_.data();
     plan_.d = d_.data();
     plan_.lit = lit_.data();
@@ -351,29 +385,35 @@ class RowDecoder {
     }
     k_fuse_row(plan_, w);
 
-    std::fill(beyond_.begin(), beyond_.end(), Acc(0));
     float* col_out = out_.column.template ptr<float>(y);
     float* row_out = out_.row.template ptr<float>(y);
-    Acc* ok_all = lit_.data();  // lit is not needed past here: it becomes lit and both directions' ok
-    int lit = 0, unused = 0;
-    k_count(lit_.data(), lit_.data(), lit_.data(), w, &lit, &unused, &unused);
-    for (int i = 0; i < 2; ++i) {
-      const Direction& D = dirs_[i];
-      float* dst = i == 0 ? col_out : row_out;
-      if (!D.present()) {
-        std::fill(dst, dst + w, kNaN);
-        continue;
+    const float to8 = static_cast<float>(1.0 / scale_);
+    if (!has_phase_) {
+      k_positions(pos_hi_[0].data(), pos_lo_[0].data(), ok_all_.data(), col_out, w);
+      k_positions(pos_hi_[1].data(), pos_lo_[1].data(), ok_all_.data(), row_out, w);
+      k_finish_common(ok_all_.data(), margin_.data(), d_.data(), amb, wh, to8, out_.mask.template ptr<std::uint8_t>(y),
+                      out_.confidence.template ptr<float>(y), out_.white.template ptr<float>(y), w);
+      for (int i = 0; i < 2; ++i)
+        if (!dirs_[i].present()) std::fill(i == 0 ? col_out : row_out, (i == 0 ? col_out : row_out) + w, kNaN);
+    } else {
+      for (int i = 0; i < 2; ++i) {
+        const Direction& D = dirs_[i];
+        float* dst = i == 0 ? col_out : row_out;
+        if (!D.present()) {
+          std::fill(dst, dst + w, kNaN);
+          continue;
+        }
+        k_positions(pos_hi_[i].data(), pos_lo_[i].data(), ok_[i].data(), dst, w);
+        if (!D.phase.empty()) {
+          refine_phase(D, ok_[i].data(), row_of, dst);
+          k_and(ok_all_.data(), ok_[i].data(), w);
+        }
       }
-      k_gray_to_position(code_hi_[i].data(), code_lo_[i].data(), plan_.dir[i].bits - plan_.dir[i].hi_planes,
-                         ok_[i].data(), beyond_.data(), D.extent, dst, w);
-      if (!D.phase.empty()) refine_phase(D, ok_[i].data(), row_of, dst);
-      k_and(ok_all, ok_[i].data(), w);
+      k_finish_row(ok_all_.data(), margin_.data(), d_.data(), amb, wh, to8, out_.mask.template ptr<std::uint8_t>(y),
+                   out_.confidence.template ptr<float>(y), out_.white.template ptr<float>(y), col_out, row_out, w);
     }
-    k_finish_row(ok_all, margin_.data(), d_.data(), amb, wh, static_cast<float>(1.0 / scale_),
-                 out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
-                 out_.white.template ptr<float>(y), col_out, row_out, w);
-    int decoded = 0, beyond = 0;
-    k_count(ok_all, beyond_.data(), beyond_.data(), w, &decoded, &beyond, &unused);
+    int decoded = 0, lit = 0, beyond = 0;
+    k_count(ok_all_.data(), lit_.data(), beyond_.data(), w, &decoded, &lit, &beyond);
     counts.decoded += decoded;
     counts.shadowed += w - lit;
     counts.out_of_range += beyond;
@@ -434,7 +474,8 @@ class RowDecoder {
   Decoded& out_;
   int w_;
   std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, margin_, beyond_;
-  std::vector<Acc> code_hi_[2], code_lo_[2], ok_[2];  // per direction: columns, rows
+  std::vector<Acc> ok_all_;
+  std::vector<Acc> pos_hi_[2], pos_lo_[2], ok_[2];  // per direction: columns, rows
   std::vector<float> sin_, cos_;                       // phase sums
   Direction dirs_[2];                                  // columns, rows
   std::vector<int> hf_;
@@ -442,6 +483,7 @@ class RowDecoder {
   int white_index_ = -1, black_index_ = -1;
   double scale_ = 1, min_modulation_ = 0, max_gap_ = 1;
   float b_ = 0;
+  bool has_phase_ = false;
 };
 
 template <typename Acc>

@@ -40,6 +40,13 @@ FACECAP_INLINE void store(Acc* p, V v, int n) {
   std::memcpy(p, &v, static_cast<std::size_t>(n) * sizeof(Acc));
 }
 
+// Binary of a Gray code that fills the lane (prefix xor from the top bit down).
+template <typename V>
+FACECAP_INLINE V prefix_xor(V v) {
+  for (unsigned shift = 1; shift < 8 * sizeof(v[0]); shift *= 2) v ^= v >> shift;
+  return v;
+}
+
 // True when every lane is set.
 template <typename Mask>
 FACECAP_INLINE bool all_lanes(Mask m) {
@@ -89,6 +96,7 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, const Acc* const* in, int 
   // is not 0 and the second smallest is at least min_contrast": two running minima instead of the
   // per-plane flags. Unlit pixels are never decoded, so what their bits come to does not matter.
   const bool all_strong = all_lanes(strong | ~lit);
+  Mask ok_all = lit, beyond = lit ^ lit;
   for (const auto& D : r.dir) {
     if (D.bits == 0) continue;
     V code_hi = zero, code_lo = zero;
@@ -130,10 +138,25 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, const Acc* const* in, int 
       }
       ok &= faint <= static_cast<Acc>(1);
     }
-    store(D.code_hi + x, code_hi, n);
-    store(D.code_lo + x, code_lo, n);
+    // Gray to binary by prefix xor. 8-bit lanes hold the code in two parts, value hi * 256 + lo: the
+    // high part converts on its own, and its parity (its binary's lowest bit) flips every low bit.
+    V bin_hi = prefix_xor(code_hi), bin_lo = prefix_xor(code_lo);
+    Mask within;
+    if constexpr (sizeof(Acc) == 1) {
+      bin_lo ^= zero - (bin_hi & static_cast<Acc>(1));
+      within = (bin_hi < D.extent_hi) | ((bin_hi == D.extent_hi) & (bin_lo < D.extent_lo));
+    } else {
+      within = bin_lo < D.extent_lo;
+    }
+    beyond |= ok & ~within;
+    ok &= within;
+    ok_all &= ok;
+    store(D.pos_hi + x, bin_hi, n);
+    store(D.pos_lo + x, bin_lo, n);
     store(D.ok + x, std::bit_cast<V>(ok) & static_cast<Acc>(1), n);
   }
+  store(r.ok_all + x, std::bit_cast<V>(ok_all) & static_cast<Acc>(1), n);
+  store(r.beyond + x, std::bit_cast<V>(beyond) & static_cast<Acc>(1), n);
   store(r.margin + x, margin, n);
 }
 
