@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/structured_light.hpp>
 
@@ -152,6 +153,148 @@ TEST(Decode, BadInputIsRefused) {
   EXPECT_THROW(sl::decode(seq, black, o), facecap::Error);
 }
 
+namespace {
+
+// The rule of decode.h written plainly, one pixel at a time, for Gray code without phase and a
+// projector black of 0: what the decoder's vectorised kernels (fused passes, fast path, Gray code
+// split over two 8-bit lanes) must reproduce exactly.
+struct Reference {
+  cv::Mat column, row, mask, confidence, white;
+};
+
+template <typename T>
+Reference decode_plainly(const sl::PatternSequence& seq, const std::vector<cv::Mat>& frames, const sl::DecodeOptions& o) {
+  const double scale = sizeof(T) == 1 ? 1.0 : 65535.0 / 255.0;
+  const int min_white_black = static_cast<int>(std::ceil(o.min_white_black * scale));
+  const int min_direct = static_cast<int>(std::ceil(o.min_direct * scale));
+  const int min_contrast = static_cast<int>(std::max(1.0, std::ceil(o.min_bit_contrast * scale)));
+  const int top = sizeof(T) == 1 ? 255 : 65535;
+  struct Dir {
+    int bits, extent;
+    std::vector<int> p, q;  // most significant plane first
+  };
+  std::vector<Dir> dirs;
+  for (bool columns : {true, false}) {
+    Dir d{columns ? seq.column_bits() : seq.row_bits(), columns ? seq.width() : seq.height(), {}, {}};
+    const auto kind = columns ? sl::PatternKind::gray_column : sl::PatternKind::gray_row;
+    for (int b = d.bits - 1; b >= 0; --b) {
+      d.p.push_back(seq.find(kind, b, false));
+      d.q.push_back(seq.find(kind, b, true));
+    }
+    dirs.push_back(d);
+  }
+  std::vector<int> hf;  // the finest planes of each direction and their inverses
+  for (const Dir& d : dirs)
+    for (int k = d.bits - std::min(d.bits, o.direct_light_planes); k < d.bits; ++k) {
+      hf.push_back(d.p[static_cast<std::size_t>(k)]);
+      hf.push_back(d.q[static_cast<std::size_t>(k)]);
+    }
+  const int white_index = seq.find(sl::PatternKind::white), black_index = seq.find(sl::PatternKind::black);
+  const cv::Size size = frames.front().size();
+  Reference r{cv::Mat(size, CV_32F), cv::Mat(size, CV_32F), cv::Mat(size, CV_8U), cv::Mat(size, CV_32F),
+              cv::Mat(size, CV_32F)};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      auto at = [&](int frame) { return static_cast<int>(frames[static_cast<std::size_t>(frame)].at<T>(y, x)); };
+      const Dir& first = dirs[0].bits > 0 ? dirs[0] : dirs[1];
+      const int wh = white_index >= 0 ? at(white_index) : std::max(at(first.p[0]), at(first.q[0]));
+      const int amb = white_index >= 0 ? at(black_index) : 0;
+      int hi = 0, lo = top;
+      for (int f : hf) {
+        hi = std::max(hi, at(f));
+        lo = std::min(lo, at(f));
+      }
+      const int h = std::max(0, hi - amb), l = std::max(0, lo - amb);
+      const int direct = h - l, global = 2 * l;  // b = 0
+      const bool strong = direct > global;
+      const int d = std::min(direct + amb, top), g = std::min(global + amb, top);
+      bool good = direct >= min_direct && wh - amb >= min_white_black;
+      int margin = top;
+      float position[2] = {nan, nan};
+      for (int i = 0; i < 2; ++i) {
+        const Dir& D = dirs[static_cast<std::size_t>(i)];
+        if (D.bits == 0) continue;
+        int code = 0, faint = 0;
+        bool certain = true;
+        for (int k = 0; k < D.bits; ++k) {
+          const int p = at(D.p[static_cast<std::size_t>(k)]), q = at(D.q[static_cast<std::size_t>(k)]);
+          int bit;
+          if (strong) {
+            bit = p > q;
+            certain = certain && p != q;
+            faint += std::abs(p - q) < min_contrast;
+          } else {
+            const bool is0 = p <= d && q >= g, is1 = p >= g && q <= d;
+            bit = !is0 && is1;
+            certain = certain && (is0 || is1);
+          }
+          margin = std::min(margin, std::abs(p - q));
+          code = code << 1 | bit;
+        }
+        int binary = 0;
+        for (int b = D.bits - 1, acc = 0; b >= 0; --b) binary |= (acc ^= code >> b & 1) << b;
+        good = good && certain && faint <= 1 && binary < D.extent;
+        position[i] = static_cast<float>(binary);
+      }
+      r.mask.at<uchar>(y, x) = good ? 255 : 0;
+      r.column.at<float>(y, x) = good && dirs[0].bits > 0 ? position[0] : nan;
+      r.row.at<float>(y, x) = good && dirs[1].bits > 0 ? position[1] : nan;
+      r.confidence.at<float>(y, x) =
+          good ? std::min(1.0f, static_cast<float>(margin) / std::max(1.0f, static_cast<float>(d - amb))) : 0.0f;
+      r.white.at<float>(y, x) = static_cast<float>(wh) * static_cast<float>(1.0 / scale);
+    }
+  return r;
+}
+
+// Bit for bit, NaN equal to NaN.
+long differing(const cv::Mat& a, const cv::Mat& b) {
+  const cv::Mat ca = a.reshape(1, 1), cb = b.reshape(1, 1);
+  long n = 0;
+  for (int i = 0; i < static_cast<int>(ca.total() * ca.elemSize()); ++i) n += ca.data[i] != cb.data[i];
+  return n;
+}
+
+void expect_same_as_plain(const sl::PatternSequence& seq, const std::vector<cv::Mat>& frames,
+                          const sl::DecodeOptions& o, const std::string& what) {
+  const sl::Decoded dec = sl::decode(seq, frames, o);
+  const Reference ref = frames.front().depth() == CV_8U ? decode_plainly<std::uint8_t>(seq, frames, o)
+                                                        : decode_plainly<std::uint16_t>(seq, frames, o);
+  EXPECT_EQ(differing(dec.mask, ref.mask), 0) << what;
+  EXPECT_EQ(differing(dec.column, ref.column), 0) << what;
+  EXPECT_EQ(differing(dec.row, ref.row), 0) << what;
+  EXPECT_EQ(differing(dec.confidence, ref.confidence), 0) << what;
+  EXPECT_EQ(differing(dec.white, ref.white), 0) << what;
+  EXPECT_EQ(dec.summary.decoded, cv::countNonZero(ref.mask)) << what;
+  // Not vacuous: part decodes and part does not.
+  EXPECT_GT(dec.summary.decoded, 0) << what;
+  EXPECT_LT(dec.summary.decoded, static_cast<long>(ref.mask.total())) << what;
+}
+
+// Noisy frames with a veil of global light over the right third (where the slower branch of the rule
+// decides: global light above the direct), a dead patch, and a width that is no multiple of any
+// register (the partial last register of every row).
+std::vector<cv::Mat> messy_frames(const sl::PatternSequence& seq, int depth) {
+  AffineView view;
+  view.camera = cv::Size(333, 97);
+  std::vector<cv::Mat> frames = render_seen(seq, view, 0.7, 12);
+  cv::RNG rng(5);
+  const cv::Rect veil(222, 0, 111, 97);
+  for (cv::Mat& f : frames) {
+    cv::Mat noisy;
+    f.convertTo(noisy, CV_32F);
+    cv::Mat n(f.size(), CV_32F);
+    rng.fill(n, cv::RNG::NORMAL, 0, 2.0);
+    noisy += n;
+    noisy(veil) = noisy(veil) * 0.3 + 120;
+    noisy(cv::Rect(10, 10, 20, 20)).setTo(90);
+    noisy.convertTo(f, depth, depth == CV_8U ? 1.0 : 257.0);
+  }
+  return frames;
+}
+
+}  // namespace
+
 // The real capture (procam-graycode capture_0, 1280x1024 camera, 1024x768 projector): we decode at
 // least as many pixels as OpenCV's getProjPixel with the reference thresholds (black 40, white 5)
 // and agree with it within one projector pixel on at least 99 % of the pixels both decode (issue 5).
@@ -193,4 +336,32 @@ TEST(Decode, RealCaptureMatchesOpenCvGetProjPixel) {
   EXPECT_GT(theirs, 100000);  // the board fills much of the view: guards against a vacuous comparison
   EXPECT_GE(ours, theirs);
   EXPECT_GE(agree, 0.99 * both);
+  // And the vectorised kernels give exactly what the plain rule gives, on every pixel of the real
+  // frames (checked here to load the 42 PNGs only once).
+  expect_same_as_plain(scan.sequence, scan.images, {}, "procam-graycode capture_0");
+}
+
+TEST(Decode, KernelsMatchThePlainRuleExactly) {
+  const sl::PatternSequence seq = sl::opencv_graycode_layout(400, 300);
+  sl::SequenceOptions no_white_black;
+  no_white_black.width = 300;
+  no_white_black.height = 200;
+  no_white_black.white_black = false;
+  const sl::PatternSequence bare = sl::make_sequence(no_white_black);
+  sl::SequenceOptions columns_only;
+  columns_only.width = 640;
+  columns_only.height = 100;
+  columns_only.gray_rows = false;
+  const sl::PatternSequence columns = sl::make_sequence(columns_only);
+  sl::DecodeOptions strict;
+  strict.min_bit_contrast = 9;
+  strict.direct_light_planes = 2;
+  strict.min_white_black = 40;
+  for (int depth : {CV_8U, CV_16U}) {
+    const std::string d = depth == CV_8U ? " 8-bit" : " 16-bit";
+    expect_same_as_plain(seq, messy_frames(seq, depth), {}, "defaults" + d);
+    expect_same_as_plain(seq, messy_frames(seq, depth), strict, "strict thresholds" + d);
+    expect_same_as_plain(bare, messy_frames(bare, depth), {}, "no white and black" + d);
+    expect_same_as_plain(columns, messy_frames(columns, depth), {}, "columns only" + d);
+  }
 }
