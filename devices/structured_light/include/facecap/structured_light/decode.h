@@ -14,10 +14,15 @@
 // not decoded. Gray code goes to binary by prefix xor; where phase frames are present the Gray
 // integer is refined to sub-pixel by the N-step phase and checked against it.
 //
-// Speed: the work runs one camera row at a time over all frames (the rows stay in cache), with flat
-// branch-free loops over pixels that the compiler vectorises, and bit planes packed into one
-// integer code per pixel. Threads: bands of rows run on OpenCV's thread pool (cv::setNumThreads;
-// with 1, on the calling thread only); decode() of different outputs may run concurrently.
+// Speed: one pass over the frames, a camera row at a time: a tile of every frame's row is copied into
+// a small L1-resident block, then one fused kernel classifies every bit plane of both directions,
+// converts Gray to binary and checks the range a register of pixels at a time, keeping the per-pixel
+// state in registers (integer arithmetic, exact for projector black 0; a float pass separates the
+// light first otherwise). Branch-free per pixel, in 8- or 16-bit lanes, compiled for AVX-512, AVX2
+// and SSE2 and picked for the CPU at run time (src/decode_kernels.inc). Short passes over L1 row
+// buffers then write the float maps. Threads: bands of rows run on OpenCV's thread pool
+// (cv::setNumThreads; with 1, on the calling thread only); decode() of different outputs may run
+// concurrently.
 //
 // Phase: the phase of the N steps, phi = atan2(sum I_n sin t_n, sum I_n cos t_n), gives the position
 // within a period; the Gray integer only picks the period (round((gray - within) / P)). So the Gray
