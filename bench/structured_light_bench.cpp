@@ -9,6 +9,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <set>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/structured_light.hpp>
 
@@ -101,18 +102,27 @@ void BM_OpenCvGetProjPixel(benchmark::State& state) {
 BENCHMARK(BM_OpenCvGetProjPixel)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Keeps each benchmark's CPU time per iteration, for the ratios printed after the table. CPU time,
-// not wall time: the build machine is shared, and a loaded neighbour stretches wall time only.
+// not wall time: the build machine is shared, and a loaded neighbour stretches wall time only. With
+// --benchmark_repetitions=N the ratios use the medians of the N runs (a neighbour's burst then skews
+// one run, not the result).
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   std::map<std::string, double> seconds, wall_seconds;
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration && r.iterations > 0) {
-        seconds[r.run_name.function_name] = r.GetAdjustedCPUTime() / 1e3;  // reported in ms
-        wall_seconds[r.run_name.function_name] = r.GetAdjustedRealTime() / 1e3;
+    for (const Run& r : runs) {
+      const std::string& name = r.run_name.function_name;
+      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      if (median) medians_.insert(name);
+      if ((r.run_type == Run::RT_Iteration && r.iterations > 0 && !medians_.count(name)) || median) {
+        seconds[name] = r.GetAdjustedCPUTime() / 1e3;  // reported in ms
+        wall_seconds[name] = r.GetAdjustedRealTime() / 1e3;
       }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
+
+ private:
+  std::set<std::string> medians_;
 };
 
 }  // namespace
