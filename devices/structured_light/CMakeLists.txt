@@ -2,6 +2,7 @@
 # scans of the projector + camera range finder (issue 5).
 add_library(facecap_structured_light STATIC
   src/acquire.cpp
+  src/consistency.cpp
   src/decode.cpp
   src/dlpc350.cpp
   src/projector_backends.cpp

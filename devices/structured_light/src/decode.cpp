@@ -12,6 +12,7 @@
 
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
+#include "facecap/structured_light/consistency.h"
 
 namespace facecap::structured_light {
 namespace {
@@ -103,10 +104,11 @@ template <typename T, typename Acc>
     // plane, and either answer there is a neighbouring column (Gray code: neighbours differ in one
     // bit); p ~ q in a second plane means the optics wash the pattern out and noise would decide:
     // `weak` counts those bits, and more than one makes the pixel uncertain (gray_to_position).
+    // p == q exactly (frequent on a stripe edge with 8-bit frames) is such a faint bit, not an
+    // uncertain one: ruling it out made ~2 % of a face's pixels (noise speckle) undecodable.
     const Acc faint = static_cast<Acc>(st & (diff < min_contrast));
     weak[x] = static_cast<Acc>(weak[x] + faint);
-    const Acc differs = pv != qv;
-    ok[x] = static_cast<Acc>(ok[x] & ((st & differs) | ((st ^ 1) & (is0 | is1))));
+    ok[x] = static_cast<Acc>(ok[x] & (st | ((st ^ 1) & (is0 | is1))));
     code[x] = static_cast<Acc>((code[x] << 1) | bit);
     margin[x] = std::min(margin[x], diff);
   }
@@ -437,6 +439,8 @@ bool DecodeOptions::IsValid(std::string* error) const {
   if (!(min_phase_modulation >= 0 && min_phase_modulation <= 255)) return fail("min_phase_modulation must be in 0 .. 255");
   if (!(max_phase_gray_gap >= 0 && max_phase_gray_gap <= 64))
     return fail("max_phase_gray_gap must be in 0 (automatic) .. 64");
+  if (!(max_neighbour_jump_periods >= 0 && max_neighbour_jump_periods <= 64))
+    return fail("max_neighbour_jump_periods must be in 0 (off) .. 64");
   return true;
 }
 
@@ -451,7 +455,8 @@ std::string DecodeSummary::FullReport() const {
     << "  uncertain bits " << uncertain << ", codes beyond the projector " << out_of_range << "\n";
   if (phase_columns || phase_rows)
     o << "  phase refinement on " << (phase_columns ? "columns" : "") << (phase_columns && phase_rows ? " and " : "")
-      << (phase_rows ? "rows" : "") << ", rejected " << phase_rejected << "\n";
+      << (phase_rows ? "rows" : "") << ", rejected " << phase_rejected << ", inconsistent with neighbours "
+      << inconsistent << "\n";
   o.precision(3);
   o << "  " << seconds * 1000.0 << " ms\n";
   return o.str();
@@ -483,13 +488,18 @@ void decode_into(const PatternSequence& sequence, const std::vector<cv::Mat>& fr
   if (frames.front().depth() == CV_8U) decode_all<std::uint8_t, std::uint8_t>(sequence, frames, options, out);
   else decode_all<std::uint16_t, std::uint16_t>(sequence, frames, options, out);
   DecodeSummary& s = out.summary;
+  // The spatial-consistency pass (consistency.h), in phase periods of each direction.
+  const double jump = options.max_neighbour_jump_periods;
+  s.inconsistent = reject_neighbour_jumps(out, jump * sequence.phase_column_period() * (sequence.phase_column_steps() > 0),
+                                          jump * sequence.phase_row_period() * (sequence.phase_row_steps() > 0));
+  s.decoded -= s.inconsistent;
   s.camera_width = size.width;
   s.camera_height = size.height;
   s.projector_width = sequence.width();
   s.projector_height = sequence.height();
   s.phase_columns = sequence.phase_column_steps() > 0;
   s.phase_rows = sequence.phase_row_steps() > 0;
-  s.uncertain = static_cast<long>(size.area()) - s.decoded - s.shadowed - s.out_of_range - s.phase_rejected;
+  s.uncertain = static_cast<long>(size.area()) - s.decoded - s.shadowed - s.out_of_range - s.phase_rejected - s.inconsistent;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (s.decoded == 0)
     throw Error(ErrorKind::malformed, "frames",

@@ -24,6 +24,8 @@
 // planes finer than a quarter period may be uncertain without losing the pixel (blur or a coarse
 // camera washes them out first): their errors move the integer by less than P/4. A pixel whose
 // refined position lies further from the Gray integer than those planes can explain is rejected.
+// Then a spatial-consistency pass (consistency.h) rejects neighbours more than half a phase
+// period apart: the errors the per-pixel checks cannot see.
 // Gamma: a projector shows value v as (v/255)^gamma, which adds harmonics to the sinusoid; N steps
 // cancel harmonics 2 .. N-2, so the range finder uses 8 steps (facecap scan's default), which leaves
 // the 7th, negligible at gamma ~2.2, instead of estimating the gamma or pre-compensating patterns.
@@ -50,6 +52,12 @@ struct DecodeOptions {
   // Projector px: phase and Gray code disagreeing more is rejected. 0: automatic, what the Gray
   // planes finer than a quarter period (whose doubts phase makes up for) can be off by, plus 1.
   double max_phase_gray_gap = 0;
+  // Spatial consistency after the per-pixel decoding (consistency.h): two neighbouring camera
+  // pixels whose positions differ by more than this fraction of the phase period are both rejected
+  // (a wrong period, a washed-out phase, or a pixel mixing both sides of an occlusion). Half a
+  // period: a surface moves a few projector px per camera px even at grazing angles, a wrong
+  // period moves a whole one. 0 turns it off; directions without phase are never checked.
+  double max_neighbour_jump_periods = 0.5;
 
   bool IsValid(std::string* error) const;
 };
@@ -62,6 +70,7 @@ struct DecodeSummary {
   long uncertain = 0;       // lit, but some bit could not be classified
   long out_of_range = 0;    // a code beyond the projector
   long phase_rejected = 0;  // phase too weak or disagreeing with the Gray code
+  long inconsistent = 0;    // decoded, then rejected by the spatial-consistency pass
   bool phase_columns = false, phase_rows = false;
   double seconds = 0;
 
