@@ -63,6 +63,9 @@ void add_decode_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--max-phase-gap", o.max_phase_gray_gap,
                   "projector px by which phase and Gray code may disagree before a pixel is rejected (0: automatic, from the period)")
       ->capture_default_str();
+  cmd->add_option("--max-neighbour-jump", o.max_neighbour_jump_periods,
+                  "neighbours further apart than this fraction of the phase period are both rejected (0: off)")
+      ->capture_default_str();
   cmd->callback([&ctx, args] {
     ctx.action = [&ctx, args] {
       std::string why;
@@ -88,6 +91,7 @@ void add_decode_command(CLI::App& root, Context& ctx) {
            {"uncertain_pixels", s.uncertain},
            {"out_of_range_pixels", s.out_of_range},
            {"phase_rejected_pixels", s.phase_rejected},
+           {"inconsistent_pixels", s.inconsistent},
            {"seconds", s.seconds}},
           [&](std::ostream& out) { out << args->patterns << ": " << s.FullReport() << "wrote " << args->out << "\n"; });
       return 0;

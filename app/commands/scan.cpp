@@ -73,6 +73,9 @@ void add_scan_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--direct-planes", a->decode.direct_light_planes,
                   "decoding: finest Gray planes per direction that estimate direct and global light")
       ->capture_default_str();
+  cmd->add_option("--max-neighbour-jump", a->decode.max_neighbour_jump_periods,
+                  "decoding: neighbours further apart than this fraction of the phase period are both rejected (0: off)")
+      ->capture_default_str();
   cmd->callback([&ctx, a] {
     ctx.action = [&ctx, a] {
       namespace sl = structured_light;
@@ -154,6 +157,7 @@ void add_scan_command(CLI::App& root, Context& ctx) {
                   {"shadowed_pixels", ds.shadowed},
                   {"uncertain_pixels", ds.uncertain},
                   {"phase_rejected_pixels", ds.phase_rejected},
+                  {"inconsistent_pixels", ds.inconsistent},
                   {"triangulated_points", ts.triangulated},
                   {"ply_points", points},
                   {"rejected_disagreement", ts.rejected_disagreement},

@@ -5,11 +5,8 @@
 // With --phase-steps it adds N-step phase along columns and rows, through the projector's gamma
 // (2.2, not compensated): the phase figures, with the range finder's own choice of 8 steps at a
 // 16-pixel period (8 steps cancel the gamma's harmonics up to the 6th; see decode.h).
-// The face check of issue 5 (0.3 mm where both decode, 97 % coverage) is not met yet and so not
-// asserted here: with phase the median error on the face is ~0.06 mm, but ~1 % of the pixels are
-// off by more than 2 mm (Gray-code errors in high planes that the phase cannot catch and the
-// column/row check does not see, as they lie along the epipolar line), giving 1.2 mm RMS, and
-// 95.7 % of the lit surface decodes.
+// The face (FacePhaseShifting) is checked against issue 5's coverage goal; its RMS goal is not
+// met yet and is held by a regression bound (see that test).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,4 +118,22 @@ TEST(SimAccuracy, PlanePhaseShifting) {
   EXPECT_GT(a.truth, 100000);
   EXPECT_LT(a.rms_m, 0.15e-3);
   EXPECT_GT(a.both, 0.97 * a.truth);
+}
+
+// The face at the issue's settings (noise on, 1280x1024, 8-step phase at a 16-px period): issue 5
+// asks for at least 97 % of the surface that camera and projector both see to be decoded, and at
+// most 0.3 mm depth RMS where both decode. Coverage is asserted at the goal itself: the recording is
+// deterministic (seed 1), measured 97.09 %, and the margin is that small, so a change that loses
+// coverage fails here. The RMS goal is NOT met: measured 0.78 mm (median ~0.06 mm). About 0.3 % of
+// the pixels are still wrong by 3..20 projector px in self-consistent bands -- under the jaw and
+// along the nose and cheek silhouettes, where the surface is seen at grazing angles and the skin's
+// light spread carries a brighter neighbour's code into a dim strip -- and neither the per-pixel
+// checks nor the neighbour-jump pass (consistency.h) sees them. Without those pixels the RMS is
+// 0.29 mm. The 1.0 mm bound only guards the gain of the consistency pass (1.26 mm without it).
+TEST(SimAccuracy, FacePhaseShifting) {
+  facecap::test::ScratchDir dir("sl_sim_face_phase");
+  const Accuracy a = scan_and_compare("face", dir, 8);
+  EXPECT_GT(a.truth, 200000);
+  EXPECT_GE(a.both, 0.97 * a.truth);
+  EXPECT_LT(a.rms_m, 1.0e-3);
 }
