@@ -6,6 +6,10 @@ facecap_test(structured_light_decode_test
   SOURCES decode_test.cpp
   DEPENDS facecap::structured_light opencv_structured_light opencv_imgproc
   LABELS quick)
+facecap_test(structured_light_consistency_test
+  SOURCES consistency_test.cpp
+  DEPENDS facecap::structured_light
+  LABELS quick)
 facecap_test(structured_light_cli_test
   SOURCES decode_cli_test.cpp
   DEPENDS facecap::structured_light opencv_imgproc

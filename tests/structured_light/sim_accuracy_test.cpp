@@ -122,14 +122,14 @@ TEST(SimAccuracy, PlanePhaseShifting) {
 
 // The face at the issue's settings (noise on, 1280x1024, 8-step phase at a 16-px period): issue 5
 // asks for at least 97 % of the surface that camera and projector both see to be decoded, and at
-// most 0.3 mm depth RMS where both decode. Coverage is asserted at the goal itself: the recording is
-// deterministic (seed 1), measured 97.09 %, and the margin is that small, so a change that loses
-// coverage fails here. The RMS goal is NOT met: measured 0.78 mm (median ~0.06 mm). About 0.3 % of
-// the pixels are still wrong by 3..20 projector px in self-consistent bands -- under the jaw and
-// along the nose and cheek silhouettes, where the surface is seen at grazing angles and the skin's
-// light spread carries a brighter neighbour's code into a dim strip -- and neither the per-pixel
-// checks nor the neighbour-jump pass (consistency.h) sees them. Without those pixels the RMS is
-// 0.29 mm. The 1.0 mm bound only guards the gain of the consistency pass (1.26 mm without it).
+// most 0.3 mm depth RMS where both decode. Coverage is asserted at the goal itself: the recording
+// is deterministic (seed 1) and measures 97.9 %, so the 0.9 point of margin is all a change to the
+// subject or the decoder may lose. The RMS goal is NOT met: measured 0.70 mm (median ~0.06 mm).
+// About 0.3 % of the pixels are still wrong by 3..20 projector px in self-consistent bands -- under
+// the jaw and along the nose and cheek silhouettes, where the surface is seen at grazing angles and
+// the skin's light spread carries a brighter neighbour's code into a dim strip -- and neither the
+// per-pixel checks nor the neighbour-jump pass (consistency.h) sees them; without those pixels the
+// RMS is 0.29 mm. The 1.0 mm bound only guards the gain of the consistency pass (1.26 mm without).
 TEST(SimAccuracy, FacePhaseShifting) {
   facecap::test::ScratchDir dir("sl_sim_face_phase");
   const Accuracy a = scan_and_compare("face", dir, 8);

@@ -10,10 +10,12 @@
 namespace facecap::structured_light {
 namespace {
 
-// 1 where the map jumps by more than `limit` to the right or down neighbour, marking both pixels.
-// NaN compares false, so undecoded neighbours never mark anything.
+// 1 where the map jumps by more than `limit` to one of the 8 neighbours (sqrt(2) limit to the
+// diagonal ones, which are that much further away). NaN compares false, so undecoded neighbours
+// never mark anything.
 void mark_jumps(const cv::Mat& map, float limit, cv::Mat& reject) {
   const int h = map.rows, w = map.cols;
+  const float diagonal = limit * std::sqrt(2.0f);
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& band) {
     for (int y = band.start; y < band.end; ++y) {
       const float* here = map.ptr<float>(y);
@@ -21,13 +23,17 @@ void mark_jumps(const cv::Mat& map, float limit, cv::Mat& reject) {
       const float* down = y + 1 < h ? map.ptr<float>(y + 1) : nullptr;
       std::uint8_t* out = reject.ptr<std::uint8_t>(y);
       // Each row writes only itself, reading its neighbours' values: rows stay independent.
+      const float* lines[3] = {up, here, down};
       for (int x = 0; x < w; ++x) {
         const float c = here[x];
         bool jump = false;
-        if (x > 0) jump |= std::abs(here[x - 1] - c) > limit;
-        if (x + 1 < w) jump |= std::abs(here[x + 1] - c) > limit;
-        if (up) jump |= std::abs(up[x] - c) > limit;
-        if (down) jump |= std::abs(down[x] - c) > limit;
+        for (int dy = 0; dy < 3; ++dy) {
+          if (!lines[dy]) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dy == 1 && dx == 0) || x + dx < 0 || x + dx >= w) continue;
+            jump |= std::abs(lines[dy][x + dx] - c) > (dy != 1 && dx != 0 ? diagonal : limit);
+          }
+        }
         out[x] = static_cast<std::uint8_t>(out[x] | static_cast<std::uint8_t>(jump));
       }
     }

@@ -8,9 +8,11 @@
 // should be, and neither the phase-Gray check nor the triangulation's column/row check sees it: the
 // wrong column still lies on the epipolar line. On a surface, neighbouring camera pixels see
 // neighbouring projector pixels: a few projector pixels apart even at grazing angles. So two
-// 4-connected neighbours whose decoded columns (or rows) differ by more than
-// max_neighbour_jump_periods of the phase period are both rejected: one of them is wrong, or both
-// straddle an occlusion, where a camera pixel mixes two surfaces and belongs to neither.
+// 8-connected neighbours whose decoded columns (or rows) differ by more than
+// max_neighbour_jump_periods of the phase period (sqrt(2) times that for diagonal neighbours) are
+// both rejected: one of them is wrong, or both straddle an occlusion, where a camera pixel mixes two
+// surfaces and belongs to neither. (8 neighbours rather than 4: the wrong bands run along
+// silhouettes at any angle; on the virtual face 0.70 mm RMS against 0.78, for 0.1 % of coverage.)
 //
 // Only directions decoded with phase are checked: Gray code alone has no period, and its pixels
 // are already exact to +-0.5 px or wrong in a way the Moreno-Taubin bit rule has judged.
@@ -19,10 +21,11 @@
 
 namespace facecap::structured_light {
 
-// Rejects (NaN in column and row, 0 in mask and confidence) every decoded pixel with a 4-connected
-// decoded neighbour more than `max_jump_px` projector px away in `column` (when check_columns) or
-// `row` (when check_rows); max_jump_px <= 0 checks nothing. Decisions are taken on the maps as they
-// come in, so one wrong pixel does not reject a chain. Returns the number of pixels rejected.
+// Rejects (NaN in column and row, 0 in mask and confidence) every decoded pixel with an 8-connected
+// decoded neighbour more than max_column_jump_px projector px away in `column`, or
+// max_row_jump_px in `row` (sqrt(2) times that diagonally); a limit <= 0 checks nothing in that
+// direction. Decisions are taken on the maps as they come in, so rejections do not spread. Returns
+// the number of pixels rejected.
 long reject_neighbour_jumps(Decoded& decoded, double max_column_jump_px, double max_row_jump_px);
 
 }  // namespace facecap::structured_light

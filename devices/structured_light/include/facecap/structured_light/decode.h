@@ -41,7 +41,10 @@ namespace facecap::structured_light {
 
 struct DecodeOptions {
   // Thresholds are in 8-bit grey levels; 16-bit frames scale them by 65535 / 255.
-  double min_white_black = 20;    // white - black below this: shadow, not decoded
+  // White - black below this: shadow, not decoded. Only a shadow gate (each bit has its own tests
+  // below): 12 grey levels is ~6 sigma of an 8-bit camera's noise, and dark skin, brows and eyes
+  // (white - black 12..20 on the virtual face) decode as accurately as the rest.
+  double min_white_black = 12;
   double min_direct = 5;          // Moreno & Taubin's m: less direct light makes every bit uncertain
   // |p - q| below this is a faint bit even where direct light dominates: one faint bit per direction
   // is a stripe edge (either value is a neighbouring column), two mean the pattern is washed out.
