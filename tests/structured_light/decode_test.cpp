@@ -221,8 +221,7 @@ Reference decode_plainly(const sl::PatternSequence& seq, const std::vector<cv::M
           const int p = at(D.p[static_cast<std::size_t>(k)]), q = at(D.q[static_cast<std::size_t>(k)]);
           int bit;
           if (strong) {
-            bit = p > q;
-            certain = certain && p != q;
+            bit = p > q;  // p == q is a faint bit, not an uncertain one
             faint += std::abs(p - q) < min_contrast;
           } else {
             const bool is0 = p <= d && q >= g, is1 = p >= g && q <= d;

@@ -92,9 +92,8 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, const Acc* const* in, int 
   store(r.d + x, d, n);
   V margin = top;
   // Where every lit pixel of the register has more direct than global light (the common case), the
-  // rule is p vs q alone, and "every strict bit differs, at most one faint" is "the smallest |p - q|
-  // is not 0 and the second smallest is at least min_contrast": two running minima instead of the
-  // per-plane flags. Unlit pixels are never decoded, so what their bits come to does not matter.
+  // rule is p vs q alone, and "at most one strict bit faint" is "the second smallest |p - q| is at
+  // least min_contrast": two running minima instead of the per-plane flags. Unlit pixels are never decoded, so what their bits come to does not matter.
   const bool all_strong = all_lanes(strong | ~lit);
   Mask ok_all = lit, beyond = lit ^ lit;
   for (const auto& D : r.dir) {
@@ -115,7 +114,7 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, const Acc* const* in, int 
           min1 = vmin(min1, diff);
         }
       }
-      ok &= (min1 != zero) & (min2 >= static_cast<Acc>(r.min_contrast));
+      ok &= min2 >= static_cast<Acc>(r.min_contrast);
       margin = vmin(margin, min1);
     } else {
       const Mask weak_light = ~strong;
@@ -130,9 +129,10 @@ FACECAP_INLINE void fuse_chunk(const RowPlan<Acc>& r, const Acc* const* in, int 
         if (k < D.strict) {
           const V diff = vmax(p, q) - vmin(p, q);
           // Where the direct light dominates, p vs q decides; p ~ q there is a faint bit (a stripe
-          // edge, harmless once: either answer is a neighbouring column; twice: washed out).
+          // edge, harmless once: either answer is a neighbouring column; twice: washed out). p == q
+          // exactly, frequent on a stripe edge in 8-bit frames, is such a faint bit too.
           faint -= std::bit_cast<V>(strong & (diff < static_cast<Acc>(r.min_contrast)));
-          ok &= (strong & (p != q)) | (weak_light & (is0 | is1));
+          ok &= strong | (weak_light & (is0 | is1));
           margin = vmin(margin, diff);
         }
       }
