@@ -127,9 +127,14 @@ VirtualRig::VirtualRig(const SimOptions& options) : options_(options) {
     sequence_ = structured_light::make_sequence(so);
   }
   for (int i = 0; i < sequence_.size(); ++i) patterns_.push_back(sequence_.render(i));
-  // Board print: 0.2 mm texels (finer than a camera pixel on the board at these distances), a
-  // white margin of one square as on a real print.
-  board_ppm_ = 5000;
+  // Board print: 0.2 mm texels, but never finer than about a rendered sub-pixel on the board at
+  // the subject distance. The board is drawn by bilinear lookups in this texture, one per
+  // sub-pixel, with no mipmaps: a texture minified under the sub-pixel grid aliases its edges,
+  // which moved the corners of 640x512 renders by up to 0.1 px in a pattern that repeats with the
+  // board's columns, the same in every seed, and pulled the solved principal point 1.5 px off.
+  // A magnified texture keeps each edge's position (bilinear keeps the first moment of its ramp).
+  const double fine_px_per_m = std::min(photo_view_.pinhole.fx, range_view_.pinhole.fx) / options.rig.subject_distance_m;
+  board_ppm_ = std::min(5000.0, 100.0 * std::floor(0.8 * fine_px_per_m / 100.0));
   board_margin_px_ = static_cast<int>(std::lround(options.board.square_size * board_ppm_ * 0.5));
 }
 
@@ -149,13 +154,16 @@ cv::Mat VirtualRig::photo(const Surface& surface, std::uint64_t seed) {
   return render_photo(photo_view_, rig_.require("photo").rig_from_device, surface, options_.photo, seed);
 }
 
-ProjectedScan VirtualRig::projected_scan(const Surface& surface) const {
+ProjectedScan VirtualRig::projected_scan(const Surface& surface, double exposure) const {
+  ScanOptions options = options_.scan;
+  options.projector_gain *= exposure;  // the camera's exposure scales projector and room light alike
+  options.ambient *= exposure;
   return ProjectedScan(range_view_, rig_.require("range_camera").rig_from_device, rig_.require("range_projector").model,
-                       rig_.require("range_projector").rig_from_device, surface, options_.scan);
+                       rig_.require("range_projector").rig_from_device, surface, options);
 }
 
-std::vector<cv::Mat> VirtualRig::scan(const Surface& surface, std::uint64_t seed, cv::Mat* true_depth) {
-  const ProjectedScan scan = projected_scan(surface);
+std::vector<cv::Mat> VirtualRig::scan(const Surface& surface, std::uint64_t seed, cv::Mat* true_depth, double exposure) {
+  const ProjectedScan scan = projected_scan(surface, exposure);
   std::vector<cv::Mat> frames;
   for (std::size_t i = 0; i < patterns_.size(); ++i) frames.push_back(scan.frame(patterns_[i], mix_seed(seed, i)));
   if (true_depth) *true_depth = scan.true_depth().clone();
@@ -343,6 +351,13 @@ std::vector<bool> VirtualRig::sees(const std::string& device, const Surface& sur
 
 namespace {
 
+// The range camera's exposure for the board, relative to the face's: the projector's white on
+// white paper (0.85) would clip where skin (~0.45) does not, and clipped white squares moved the
+// range camera's corners by ~0.1 px on the near poses, which tilted the solved range camera by
+// 0.1 deg. An operator lowers the exposure for the board until its white frame does not clip;
+// this keeps the nearest pose's white paper at ~0.9 of full scale.
+constexpr double kBoardScanExposure = 0.45;
+
 void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path& truth, std::uint64_t seed,
                              RecordingSummary& sum) {
   const auto poses = vr.board_poses();
@@ -357,7 +372,7 @@ void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path
     const double flex = 0.0005 * double((i * 37) % 3);
     const Surface board = vr.board_surface(poses[i], flex);
     write_image(dir / "poses" / name / "photo.png", vr.photo(board, seed_for(seed, kBoardPhoto, i)));
-    const auto frames = vr.scan(board, seed_for(seed, kBoardScan, i), nullptr);
+    const auto frames = vr.scan(board, seed_for(seed, kBoardScan, i), nullptr, kBoardScanExposure);
     structured_light::write_scan_frames(dir / "poses" / name / "range", vr.sequence(), frames);
     write_file_atomic(truth / "poses" / name / "board_pose.yaml", yaml_pose(poses[i]));
     names.push_back(name);

@@ -72,11 +72,11 @@ class VirtualRig {
   // The still camera's photo of a surface.
   cv::Mat photo(const Surface& surface, std::uint64_t seed);
   // The range camera's frames of the whole pattern sequence on a surface holding still, and the
-  // true depth map.
-  std::vector<cv::Mat> scan(const Surface& surface, std::uint64_t seed, cv::Mat* true_depth);
+  // true depth map. `exposure` scales the range camera's exposure (1: the face's).
+  std::vector<cv::Mat> scan(const Surface& surface, std::uint64_t seed, cv::Mat* true_depth, double exposure = 1.0);
 
   // The range finder's view of a surface, for rendering single frames on demand (the backend).
-  ProjectedScan projected_scan(const Surface& surface) const;
+  ProjectedScan projected_scan(const Surface& surface, double exposure = 1.0) const;
   const LensView& photo_view() const { return photo_view_; }
   // Which of `points` (on `surface`) the camera `device` ("photo" or "range_camera") sees: in
   // its image, on the side of the skin that faces it, and not hidden by other parts of the
