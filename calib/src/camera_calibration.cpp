@@ -14,6 +14,7 @@
 
 #include "facecap/core/error.h"
 #include "internal/reprojection.h"
+#include "internal/solver_options.h"
 
 namespace facecap::calib {
 namespace {
@@ -233,14 +234,12 @@ using detail::fmt;
 }  // namespace
 
 bool CameraCalibrationOptions::IsValid(std::string* error) const {
-  std::string why;
-  if (!(huber_px > 0)) why = "huber_px must be positive";
-  else if (!(outlier_sigmas >= 2)) why = "outlier_sigmas must be at least 2";
-  else if (!(min_outlier_px > 0)) why = "min_outlier_px must be positive";
-  else if (min_corners_per_view < 4) why = "min_corners_per_view must be at least 4 (a homography)";
-  else if (min_views < 1) why = "min_views must be at least 1";
-  else if (max_iterations < 1) why = "max_iterations must be at least 1";
-  else if (!same_focal && fixed[CameraModel::kFx] != fixed[CameraModel::kFy]) why = "fix fx and fy together";
+  std::string why = detail::robust_solve_problem(huber_px, outlier_sigmas, min_outlier_px, max_iterations);
+  if (why.empty()) {
+    if (min_corners_per_view < 4) why = "min_corners_per_view must be at least 4 (a homography)";
+    else if (min_views < 1) why = "min_views must be at least 1";
+    else if (!same_focal && fixed[CameraModel::kFx] != fixed[CameraModel::kFy]) why = "fix fx and fy together";
+  }
   if (error) *error = why;
   return why.empty();
 }

@@ -11,6 +11,7 @@
 
 #include "facecap/core/error.h"
 #include "internal/reprojection.h"
+#include "internal/solver_options.h"
 
 namespace facecap::calib {
 namespace {
@@ -67,13 +68,11 @@ using detail::fmt;
 }  // namespace
 
 bool RigCalibrationOptions::IsValid(std::string* error) const {
-  std::string why;
-  if (!(huber_px > 0)) why = "huber_px must be positive";
-  else if (!(outlier_sigmas >= 2)) why = "outlier_sigmas must be at least 2";
-  else if (!(min_outlier_px > 0)) why = "min_outlier_px must be positive";
-  else if (max_iterations < 1) why = "max_iterations must be at least 1";
-  else if (min_poses < 1) why = "min_poses must be at least 1";
-  else if (min_corners_for_bow < 3) why = "min_corners_for_bow must be at least 3";
+  std::string why = detail::robust_solve_problem(huber_px, outlier_sigmas, min_outlier_px, max_iterations);
+  if (why.empty()) {
+    if (min_poses < 1) why = "min_poses must be at least 1";
+    else if (min_corners_for_bow < 3) why = "min_corners_for_bow must be at least 3";
+  }
   if (error) *error = why;
   return why.empty();
 }
