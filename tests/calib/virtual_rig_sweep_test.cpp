@@ -9,13 +9,20 @@ using virtual_rig_check::SeedResult;
 
 // The 20-seed check (label `sweep`: ~5 minutes on two cores, so CI runs it outside the
 // sanitizer pass), at the size and poses of the single-seed test (virtual_rig_test.cpp), for its
-// reasons. What it holds:
+// reasons. What it holds, and why at 640x512:
 // - honesty, the issue's own figure: over all seeds and all 24 parameters with a sigma, the true
-//   error is within 3 reported sigmas in at least 95 % of the cases;
-// - the focal length within the 0.1 % in at least 19 of the 20 seeds;
-// - the principal point and the extrinsics to the regression bounds of the single-seed test (the
-//   issue's 0.5 px / 0.05 deg / 0.2 mm are not reached at 640 px with 12 poses: see above).
-TEST(VirtualRigCalibration, TwentySeedsAccurateToRegressionBoundsAndHonest) {
+//   error is within 3 reported sigmas in at least 95 % of the cases (measured: 471 of 480);
+// - the focal length within the 0.1 % in every seed (measured: worst 0.047 %);
+// - the extrinsic rotations within 0.1 deg: the 0.05 deg at 1280x1024, doubled because a
+//   640 px pixel subtends twice the angle while the corners are found to about the same fraction
+//   of a pixel (one seed at 1280x1024: 0.011 and 0.019 deg; here worst 0.081 deg);
+// - the principal point and the translations to regression bounds (1.2 px, 0.7 mm), not the
+//   issue's targets. The principal point's formal sigma is ~0.5 px at both sizes with these 12
+//   poses, so its 0.5 px target is one sigma and needs a richer pose set (here worst 0.88 px; one
+//   seed at 1280x1024: 0.29 px); the extrinsic z translation's sigma is ~0.17 mm at 640 (0.09 mm
+//   at 1280x1024, where one seed gives 0.04 and 0.10 mm), so the scaled 0.4 mm is three sigma
+//   and the projector's reaches 0.58 mm in the worst seed.
+TEST(VirtualRigCalibration, TwentySeedsFocalLengthAndRotationsToTargetAndHonest) {
   int within = 0, cases = 0, fx_ok = 0, solved = 0;
   double worst_pp = 0, worst_rot = 0, worst_trans = 0;
   for (int seed = 1; seed <= 20; ++seed) {
@@ -36,10 +43,10 @@ TEST(VirtualRigCalibration, TwentySeedsAccurateToRegressionBoundsAndHonest) {
             << " mm\n";
   EXPECT_EQ(solved, 20);
   EXPECT_GE(within, 0.95 * cases) << within << "/" << cases;
-  EXPECT_GE(fx_ok, 19);
-  EXPECT_LT(worst_pp, 3.0);
-  EXPECT_LT(worst_rot, 0.12);
-  EXPECT_LT(worst_trans, 0.6);
+  EXPECT_EQ(fx_ok, 20);
+  EXPECT_LT(worst_rot, 0.1);
+  EXPECT_LT(worst_pp, 1.2);
+  EXPECT_LT(worst_trans, 0.7);
 }
 
 }  // namespace
