@@ -255,6 +255,7 @@ Subject::Subject(const SubjectOptions& options) {
   for (auto& p : morphed) p = V3(p.x() * 1.04f, p.y() * 0.97f, p.z());
   rest_.positions = morphed;
   rest_.compute_normals();
+  jaw_weight_ = jaw_weights();
 
   cv::Mat tex = read_image(options.scan_dir / "Map-COL.jpg");
   if (tex.channels() != 3) throw Error(ErrorKind::malformed, (options.scan_dir / "Map-COL.jpg").string(), "not colour");
@@ -262,6 +263,72 @@ Subject::Subject(const SubjectOptions& options) {
   tex.convertTo(albedo_, CV_32FC3, 1.0 / 255);
   cv::pow(albedo_, 2.2, albedo_);  // sRGB-encoded photograph to linear reflectance
   cv::multiply(albedo_, cv::Scalar(0.88, 0.95, 1.06), albedo_);  // warmer, olive complexion
+  build_mouth();
+}
+
+void Subject::build_mouth() {
+  // The mouth's inside is not in the scan: its lips curl inwards and end at an open hole, so an
+  // open mouth would show the inside of the back of the head. It is a closed bag here, an
+  // ellipsoid behind the lips (as wide as the mouth, ~4 cm high and deep, its front 2 cm behind
+  // the lips' seam), which the lips and cheeks hide when the mouth is shut. Its lower half
+  // turns with the jaw as the mouth's floor and tongue do.
+  const V3 upper = rest_landmark(62), lower = rest_landmark(66);
+  const V3 corner_right = rest_landmark(60), corner_left = rest_landmark(64);
+  const float mouth_y = 0.5f * (upper.y() + lower.y());
+  const float seam_z = 0.5f * (upper.z() + lower.z());
+  const V3 centre(0.5f * (corner_right.x() + corner_left.x()), mouth_y, seam_z + 0.040f);
+  const V3 axes(0.5f * (corner_left.x() - corner_right.x()), 0.020f, 0.020f);
+  constexpr int kRings = 16, kSegments = 32;
+  // Its colour: two texels of the albedo that no skin triangle uses, the throat's dark red (deep
+  // in the bag) and the tongue's lighter red on its floor at the front.
+  const int tw = albedo_.cols, th = albedo_.rows;
+  std::vector<Eigen::Vector3f> in_texture(rest_.positions.size());
+  for (std::size_t v = 0; v < in_texture.size(); ++v)
+    in_texture[v] = V3(rest_.uvs[v].x() * tw - 0.5f, rest_.uvs[v].y() * th - 0.5f, 1.f);
+  const GBuffer used = rasterize(in_texture, rest_.triangles, {1, 1, 0, 0, tw, th});
+  cv::Mat free_texel = used.triangle < 0;
+  cv::erode(free_texel, free_texel, cv::Mat(), cv::Point(-1, -1), 4);  // clear of bilinear reach
+  cv::Point spot(-1, -1);
+  for (int y = 0; y < th && spot.x < 0; ++y)
+    for (int x = 0; x + 8 < tw; ++x)
+      if (free_texel.at<std::uint8_t>(y, x) && free_texel.at<std::uint8_t>(y, x + 8)) {
+        spot = {x, y};
+        break;
+      }
+  if (spot.x < 0) throw Error(ErrorKind::internal, "sim subject", "no free texels for the mouth's inside");
+  const cv::Rect paint(spot.x - 3, spot.y - 3, 15, 7);
+  // BGR, linear; the cavity is dark also because little of the studio light reaches into it.
+  albedo_(paint & cv::Rect(0, 0, tw, th)).setTo(cv::Scalar(0.010, 0.008, 0.045));
+  albedo_(cv::Rect(spot.x + 5, spot.y - 3, 7, 7) & cv::Rect(0, 0, tw, th)).setTo(cv::Scalar(0.035, 0.03, 0.15));
+  const Eigen::Vector2f deep((spot.x + 0.5f) / tw, (spot.y + 0.5f) / th);
+  const Eigen::Vector2f front((spot.x + 8.5f) / tw, (spot.y + 0.5f) / th);
+
+  mouth_ = TriMesh{};
+  // Rings from the front pole (towards the face, -z) to the back pole.
+  auto add = [&](const V3& unit) {
+    mouth_.positions.push_back(centre + unit.cwiseProduct(axes));
+    mouth_.uvs.push_back(deep + (front - deep) * (smoothstep(unit.y() * 3 + 0.3f) * smoothstep(-unit.z() * 2)));  // the tongue
+    mouth_jaw_weight_.push_back(smoothstep(unit.y() * 2.5f + 0.5f));  // the lower half with the jaw
+  };
+  add(V3(0, 0, -1));
+  for (int ring = 1; ring < kRings; ++ring) {
+    const float polar = float(M_PI) * ring / kRings;
+    for (int seg = 0; seg < kSegments; ++seg) {
+      const float azimuth = 2 * float(M_PI) * seg / kSegments;
+      add(V3(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), -std::cos(polar)));
+    }
+  }
+  add(V3(0, 0, 1));
+  const int back = static_cast<int>(mouth_.positions.size()) - 1;
+  auto at = [&](int ring, int seg) { return 1 + (ring - 1) * kSegments + (seg % kSegments); };
+  for (int seg = 0; seg < kSegments; ++seg) {
+    mouth_.triangles.emplace_back(0, at(1, seg + 1), at(1, seg));
+    for (int ring = 1; ring + 1 < kRings; ++ring) {
+      mouth_.triangles.emplace_back(at(ring, seg), at(ring, seg + 1), at(ring + 1, seg));
+      mouth_.triangles.emplace_back(at(ring + 1, seg), at(ring, seg + 1), at(ring + 1, seg + 1));
+    }
+    mouth_.triangles.emplace_back(back, at(kRings - 1, seg), at(kRings - 1, seg + 1));
+  }
 }
 
 SurfacePoint Subject::cast(const cv::Point2d& px) const {
@@ -306,17 +373,10 @@ std::vector<Eigen::Vector3f> Subject::displaced(const std::vector<Move>& moves, 
   }
   if (jaw_deg != 0) {
     // The jaw turns about the jaw joints (a line across the head ~8.5 cm behind the nose tip at
-    // its height); everything below the lip line moves with it, the neck under the chin partly.
-    const V3 upper = rest_landmark(62), lower = rest_landmark(66), chin = rest_landmark(8);
-    const float mouth_y = 0.5f * (upper.y() + lower.y());
+    // its height), carrying each vertex by its share of the jaw (jaw_weight_).
     const V3 pivot(0, 0, 0.085f);
     for (std::size_t i = 0; i < out.size(); ++i) {
-      const V3& p = rest_.positions[i];
-      const float line = mouth_y + 0.35f * std::abs(p.x());  // the lip line bends down to the cheeks
-      float w = smoothstep((p.y() - line) / 0.0015f + 0.5f);
-      w *= smoothstep((0.095f - p.z()) / 0.02f);
-      w *= 1.f - 0.7f * smoothstep((p.y() - chin.y()) / 0.02f);
-      w *= smoothstep((0.075f - std::abs(p.x())) / 0.02f);
+      const float w = jaw_weight_[i];
       if (w <= 0) continue;
       const float a = static_cast<float>(jaw_deg * strength * M_PI / 180.0) * w;
       const Eigen::Matrix3f r = Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix();
@@ -324,6 +384,75 @@ std::vector<Eigen::Vector3f> Subject::displaced(const std::vector<Move>& moves, 
     }
   }
   return out;
+}
+
+std::vector<float> Subject::jaw_weights() const {
+  // Everything below the lip line moves with the jaw, the neck under the chin partly. The scan's
+  // lips are two sheets that touch along the closed mouth's seam and join only at the mouth
+  // corners (each curls into the mouth and ends at the mouth's hole), and the two sheets overlap
+  // in height along the seam by a few tenths of a millimetre. A share of the jaw by height alone
+  // gives the edge of each lip part of the other's motion, stretching it over the opening (and
+  // the inner lip landmarks on it with it). So between the corners a vertex goes with the sheet
+  // it belongs to: the lower lip's sheet, found by walking the mesh from the lower lip's middle
+  // without leaving the mouth, turns with the jaw entirely, the upper lip's not at all.
+  const V3 upper = rest_landmark(62), lower = rest_landmark(66), chin = rest_landmark(8);
+  const V3 corner_right = rest_landmark(60), corner_left = rest_landmark(64);
+  const float mouth_y = 0.5f * (upper.y() + lower.y());
+  const float corner_y = 0.5f * (corner_right.y() + corner_left.y());
+  const float corner_x = 0.5f * (std::abs(corner_right.x()) + std::abs(corner_left.x()));
+  // The seam, by height: level in the middle, up to the corners, then down towards the cheeks.
+  auto lip_line = [&](float x) {
+    const float ax = std::abs(x);
+    const float middle = 0.5f * corner_x;
+    if (ax < middle) return mouth_y;
+    if (ax < corner_x) return mouth_y + (corner_y - mouth_y) * (ax - middle) / (corner_x - middle);
+    return corner_y + 0.35f * (ax - corner_x);
+  };
+  std::vector<float> w(rest_.positions.size(), 0.f);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const V3& p = rest_.positions[i];
+    float v = smoothstep((p.y() - lip_line(p.x())) / 0.0015f + 0.5f);
+    v *= smoothstep((0.095f - p.z()) / 0.02f);
+    v *= 1.f - 0.7f * smoothstep((p.y() - chin.y()) / 0.02f);
+    v *= smoothstep((0.075f - std::abs(p.x())) / 0.02f);
+    w[i] = v;
+  }
+  // The two sheets, within 0.8 of the corners' half-width (where they do not yet join).
+  const float half_width = 0.8f * corner_x;
+  auto in_mouth = [&](int v) {
+    const V3& p = rest_.positions[v];
+    return std::abs(p.x()) < half_width && std::abs(p.y() - mouth_y) < 0.013f && p.z() < 0.05f;
+  };
+  std::vector<std::vector<int>> neighbours(rest_.positions.size());
+  for (const auto& t : rest_.triangles)
+    for (int k = 0; k < 3; ++k) {
+      neighbours[t[k]].push_back(t[(k + 1) % 3]);
+      neighbours[t[(k + 1) % 3]].push_back(t[k]);
+    }
+  std::vector<int> sheet(rest_.positions.size(), 0);  // 1 upper lip, 2 lower lip
+  auto flood = [&](int from, int label) {
+    if (sheet[from] != 0 || !in_mouth(from)) return false;
+    std::vector<int> stack{from};
+    sheet[from] = label;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int u : neighbours[v])
+        if (sheet[u] == 0 && in_mouth(u)) sheet[u] = label, stack.push_back(u);
+    }
+    return true;
+  };
+  const bool apart = flood(rest_.triangles[landmarks_[62].triangle][0], 1) &&
+                     flood(rest_.triangles[landmarks_[66].triangle][0], 2);
+  if (!apart) throw Error(ErrorKind::internal, "sim subject", "the head scan's lips are not two sheets");
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (sheet[i] == 0) continue;
+    // Full sheet membership in the middle, the height rule again towards the corners, where the
+    // lips join and the corners stretch.
+    const float share = smoothstep((half_width - std::abs(rest_.positions[i].x())) / 0.006f);
+    w[i] += share * ((sheet[i] == 2 ? 1.f : 0.f) - w[i]);
+  }
+  return w;
 }
 
 std::vector<std::string> Subject::expressions() {
@@ -414,20 +543,31 @@ FaceState Subject::face(const std::string& expression, double strength) const {
     const Eigen::Vector2f t = uv(s);
     return cv::Point2f(t.x() * tw - 0.5f, t.y() * th - 0.5f);
   };
-  // Densely sampled, cast polyline in texels (points that miss the head are dropped).
+  // A polyline cast densely onto the skin, in texels (points that miss the head are dropped), as
+  // runs: it is cut where it crosses a seam of the texture atlas (one reference pixel is ~1
+  // texel on the face, so a jump of many texels is a seam), or the drawing would join texels of
+  // two islands with a line across unrelated skin.
   auto cast_line = [&](const std::vector<cv::Point2d>& px, std::vector<SurfacePoint>* anchors) {
-    std::vector<cv::Point> texels;
+    std::vector<std::vector<cv::Point>> runs(1);
+    cv::Point2f previous(-1e9f, -1e9f);
     for (std::size_t i = 0; i + 1 < px.size(); ++i) {
       const int n = std::max(1, int(cv::norm(px[i + 1] - px[i])));
       for (int k = 0; k < n || (i + 2 == px.size() && k == n); ++k) {
         const SurfacePoint s = cast(px[i] + (px[i + 1] - px[i]) * (double(k) / n));
         if (s.triangle < 0) continue;
-        if (anchors && k == 0) anchors->push_back(s);
+        // A polyline's points are its segments' starts and, on the last segment, its end: the
+        // line drawn below runs through all of them, so the truth ends where the groove does.
+        if (anchors && (k == 0 || k == n)) anchors->push_back(s);
         const cv::Point2f t = to_texel(s);
-        texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::polylines
+        if (cv::norm(t - previous) > 6 && !runs.back().empty()) runs.emplace_back();
+        previous = t;
+        runs.back().emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::polylines
       }
     }
-    return texels;
+    std::vector<std::vector<cv::Point>> out;
+    for (auto& run : runs)
+      if (run.size() >= 2) out.push_back(std::move(run));
+    return out;
   };
 
   // Wrinkles: grooves drawn in texture space, darkening the albedo and pressing the skin in.
@@ -437,9 +577,9 @@ FaceState Subject::face(const std::string& expression, double strength) const {
     std::vector<std::vector<cv::Point>> lines;
     for (const auto& [region, px] : wrinkle_lines(group.name, landmark_pixels_)) {
       WrinklePolyline line{region, {}};
-      auto texels = cast_line(px, &line.points);
-      if (texels.size() < 2) continue;
-      lines.push_back(std::move(texels));
+      auto runs = cast_line(px, &line.points);
+      if (runs.empty()) continue;
+      for (auto& run : runs) lines.push_back(std::move(run));
       f.wrinkles.push_back(std::move(line));
     }
     if (lines.empty()) continue;
@@ -471,20 +611,14 @@ FaceState Subject::face(const std::string& expression, double strength) const {
     }
   }
 
-  // Mouth interior: the lip seam stretches when the jaw opens; dark where it opens.
-  if (def.jaw_deg * strength > 1.0) {
-    std::vector<cv::Point2d> seam = {landmark_pixels_[60], landmark_pixels_[61], landmark_pixels_[62],
-                                     landmark_pixels_[63], landmark_pixels_[64]};
-    const auto texels = cast_line(seam, nullptr);
-    cv::Mat dark(th, tw, CV_8U, cv::Scalar(0));
-    const int width = std::clamp(int(def.jaw_deg * strength / 3), 1, 6);
-    cv::polylines(dark, std::vector<std::vector<cv::Point>>{texels}, false, cv::Scalar(255), width, cv::LINE_AA, 4);
-    cv::GaussianBlur(dark, dark, cv::Size(), 1.0);
-    for (int y = 0; y < th; ++y)
-      for (int x = 0; x < tw; ++x) {
-        const float a = dark.at<std::uint8_t>(y, x) / 255.f;
-        if (a > 0) f.albedo.at<cv::Vec3f>(y, x) = f.albedo.at<cv::Vec3f>(y, x) * (1 - a) + cv::Vec3f(0.01f, 0.01f, 0.04f) * a;
-      }
+  // The mouth's inside: the cavity behind the lips, its floor turning with the jaw.
+  f.mouth_positions = mouth_.positions;
+  if (def.jaw_deg != 0) {
+    const V3 pivot(0, 0, 0.085f);
+    for (std::size_t i = 0; i < f.mouth_positions.size(); ++i) {
+      const float a = static_cast<float>(def.jaw_deg * strength * M_PI / 180.0) * mouth_jaw_weight_[i];
+      f.mouth_positions[i] = pivot + Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix() * (f.mouth_positions[i] - pivot);
+    }
   }
 
   // Eyes. The scan's lids are closed: its surface there is the closed lids over the eyeballs. An
@@ -593,6 +727,18 @@ Surface Subject::surface(const FaceState& f, const Rigid3d& rig_from_head) const
   }
   s.uvs = rest_.uvs;
   s.triangles = rest_.triangles;
+  // The mouth's inside after the skin: skin triangle and vertex indices stay those of the rest
+  // mesh (landmarks and wrinkles address them).
+  TriMesh mouth = mouth_;
+  mouth.positions = f.mouth_positions;
+  mouth.compute_normals();
+  const int base = static_cast<int>(s.positions.size());
+  for (std::size_t i = 0; i < mouth.positions.size(); ++i) {
+    s.positions.push_back(r * mouth.positions[i] + t);
+    s.normals.push_back(r * mouth.normals[i]);
+    s.uvs.push_back(mouth.uvs[i]);
+  }
+  for (const auto& tri : mouth.triangles) s.triangles.push_back(tri + Eigen::Vector3i::Constant(base));
   s.albedo = f.albedo;
   s.skin = true;
   return s;

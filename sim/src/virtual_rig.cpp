@@ -395,6 +395,8 @@ RecordingSummary VirtualRig::record_session(const fs::path& dir) {
   const auto& coarse = s.coarse_triangles();
   int coarse_vertices = 0;
   for (const auto& t : coarse) coarse_vertices = std::max(coarse_vertices, t.maxCoeff() + 1);
+  std::vector<Eigen::Vector3i> truth_triangles = coarse;
+  for (const auto& t : s.mouth_mesh().triangles) truth_triangles.push_back(t + Eigen::Vector3i::Constant(coarse_vertices));
   Progress progress("session takes", plan.size());
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const std::string& name = plan[i];
@@ -414,12 +416,15 @@ RecordingSummary VirtualRig::record_session(const fs::path& dir) {
 
     // Ground truth: the surface at both instants, landmarks and wrinkles.
     const fs::path gt = truth / "takes" / name;
-    const std::vector<Eigen::Vector3f> photo_pts(photo_surface.positions.begin(),
-                                                 photo_surface.positions.begin() + coarse_vertices);
-    const std::vector<Eigen::Vector3f> scan_pts(scan_surface.positions.begin(),
-                                                scan_surface.positions.begin() + coarse_vertices);
-    write_surface_ply(gt / "surface.ply", photo_pts, coarse);
-    write_surface_ply(gt / "surface_scan.ply", scan_pts, coarse);
+    // The skin one subdivision level up, and the mouth's inside (the Surface's last vertices).
+    const std::size_t skin_vertices = s.rest_mesh().positions.size();
+    auto truth_points = [&](const Surface& surface) {
+      std::vector<Eigen::Vector3f> pts(surface.positions.begin(), surface.positions.begin() + coarse_vertices);
+      pts.insert(pts.end(), surface.positions.begin() + long(skin_vertices), surface.positions.end());
+      return pts;
+    };
+    write_surface_ply(gt / "surface.ply", truth_points(photo_surface), truth_triangles);
+    write_surface_ply(gt / "surface_scan.ply", truth_points(scan_surface), truth_triangles);
     json lm = {{"format", "facecap-landmarks"}, {"version", 1}, {"scheme", "ibug68"}, {"frame", "rig"},
                {"photo", {{"points", json::array()}, {"pixels", json::array()}, {"visible", json::array()}}},
                {"scan", {{"points", json::array()}, {"range_pixels", json::array()}, {"visible", json::array()}}}};

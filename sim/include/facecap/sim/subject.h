@@ -50,6 +50,9 @@ struct FaceState {
   // 43, 44, 46, 47), which sit on the lid margins of this face's eye opening (on the seam of the
   // closed lids when eye_openness is 0).
   std::vector<SurfacePoint> landmarks;
+  // The mouth's inside (a closed bag behind the lips, not part of the scan's mesh): its vertices
+  // in the head frame, for Subject::mouth_mesh()'s triangles. Surface() appends it to the skin.
+  std::vector<Eigen::Vector3f> mouth_positions;
 };
 
 struct SubjectOptions {
@@ -83,6 +86,9 @@ class Subject {
   // mesh (subdivision appends midpoints), so a face's positions index them directly. Ground-truth
   // surfaces are written at this level (~1.5 mm edges), a quarter of the fine mesh's size.
   const std::vector<Eigen::Vector3i>& coarse_triangles() const { return coarse_triangles_; }
+  // The mouth's inside at rest (FaceState::mouth_positions move it). In a Surface its vertices
+  // and triangles follow the skin's (rest_mesh() sizes).
+  const TriMesh& mouth_mesh() const { return mouth_; }
 
   // A smooth displacement centred on landmarks (defined in subject.cpp).
   struct Move;
@@ -91,10 +97,15 @@ class Subject {
   std::vector<Eigen::Vector3f> displaced(const std::vector<Move>& moves, double jaw_deg, double strength) const;
   SurfacePoint cast(const cv::Point2d& reference_pixel) const;
   Eigen::Vector3f rest_landmark(int i) const;
+  std::vector<float> jaw_weights() const;  // each rest vertex's share of the jaw's turn
+  void build_mouth();
 
   TriMesh rest_;         // identity-morphed, subdivided, head frame
   std::vector<Eigen::Vector3i> coarse_triangles_;
   cv::Mat albedo_;       // CV_32FC3 linear, identity tint applied
+  std::vector<float> jaw_weight_;  // per rest vertex: 0 stays with the skull, 1 turns with the jaw
+  TriMesh mouth_;                  // the mouth's inside at rest (no normals)
+  std::vector<float> mouth_jaw_weight_;
   std::vector<SurfacePoint> landmarks_;
   std::vector<cv::Point2d> landmark_pixels_;  // in the reference view
   cv::Mat reference_triangle_, reference_bary_;  // the reference view's G-buffer (for casting)
