@@ -411,7 +411,9 @@ std::vector<float> Subject::jaw_weights() const {
   std::vector<float> w(rest_.positions.size(), 0.f);
   for (std::size_t i = 0; i < w.size(); ++i) {
     const V3& p = rest_.positions[i];
-    float v = smoothstep((p.y() - lip_line(p.x())) / 0.0015f + 0.5f);
+    // Beside the mouth the skin stretches over the cheeks and the corners, a band ~8 mm high
+    // (the lips' two sheets override this between the corners).
+    float v = smoothstep((p.y() - lip_line(p.x())) / 0.008f + 0.5f);
     v *= smoothstep((0.095f - p.z()) / 0.02f);
     v *= 1.f - 0.7f * smoothstep((p.y() - chin.y()) / 0.02f);
     v *= smoothstep((0.075f - std::abs(p.x())) / 0.02f);
@@ -565,8 +567,10 @@ FaceState Subject::face(const std::string& expression, double strength) const {
       }
     }
     std::vector<std::vector<cv::Point>> out;
-    for (auto& run : runs)
-      if (run.size() >= 2) out.push_back(std::move(run));
+    for (auto& run : runs) {
+      if (run.size() == 1) run.push_back(run.front());  // a lone point past a seam: a dot
+      if (!run.empty()) out.push_back(std::move(run));
+    }
     return out;
   };
 

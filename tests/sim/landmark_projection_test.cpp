@@ -110,18 +110,28 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
 // is constant), so the rendered photo says, at each pixel, which point of the skin it sees. The
 // pixel where that code is zero is where the renderer drew the landmark; a local affine fit of the
 // code over the pixels around it finds that place to a small fraction of a pixel, however the
-// skin curves, folds or turns away (as long as the pixels around it see one smooth piece of it).
-TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
+// skin curves, folds or turns away, as long as the pixels see one smooth piece of it.
+//
+// Where a landmark sits at a step or an edge (the lid margin over the eyeball 1 mm behind it, the
+// face's outline, the brows' ends turning away, the nostrils' rim) the pixels around it would see
+// two pieces of skin, and the fit mixes them. So only the landmark's own side is coded: skin that
+// moved with it (the eyeball's skin is pressed 1 mm in, the lid's not) and that faces the camera
+// no more obliquely than the landmark does. The other side stays black, and pixels that see it
+// (wholly or in part) are left out of the fit by their weaker red.
+class SkinCoded : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
   SimOptions o;
   o.set_noise(false);
   o.photo.ambient = 1.0;           // uniform light: the code is not shaded
   o.photo.sensor.bit_depth = 16;   // the code resolves ~0.002 mm per step, not 8 bits' ~0.1 mm
   VirtualRig vr(o);
   const Subject& subject = vr.subject();
-  const FaceState face = subject.face("viseme_aa");
+  const FaceState face = subject.face(GetParam());
   const Rigid3d pose = vr.head_pose(3, false);
   const RigDevice& photo = vr.rig().require("photo");
   const Rigid3d photo_from_rig = photo.rig_from_device.inverse();
+  const Eigen::Vector3d camera_centre = photo.rig_from_device.translation;
   const std::vector<bool> visible = vr.sees("photo", subject.surface(face, pose), face.landmarks);
 
   const int tex = 4096;
@@ -130,48 +140,75 @@ TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt)
   for (std::size_t v = 0; v < in_texture.size(); ++v)
     in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * tex - 0.5f, mesh.uvs[v].y() * tex - 0.5f, 1.f);
   const GBuffer uv_raster = rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, tex, tex});
-  const cv::Mat texel_position = interpolate(uv_raster, mesh.triangles, mesh.positions);
-  auto on_rest = [&](const SurfacePoint& sp, const std::vector<Eigen::Vector3f>& attr) {
+  const cv::Mat texel_rest = interpolate(uv_raster, mesh.triangles, mesh.positions);
+  const cv::Mat texel_moved = interpolate(uv_raster, mesh.triangles, face.positions);
+  const cv::Mat texel_normal = interpolate(uv_raster, mesh.triangles, face.normals);
+  auto on = [&](const SurfacePoint& sp, const std::vector<Eigen::Vector3f>& attr) {
     const Eigen::Vector3i& t = mesh.triangles[sp.triangle];
     return Eigen::Vector3f(sp.bary[0] * attr[t[0]] + sp.bary[1] * attr[t[1]] + sp.bary[2] * attr[t[2]]);
   };
-  constexpr float kRadius = 0.004f;   // the coded patch around a landmark, metres
-  constexpr float kSlope = 100.f;     // code per metre: +-0.4 across the patch around 0.5
-  struct Found { int id; double error; double residual_mm; };
+  auto v3 = [](const cv::Vec3f& c) { return Eigen::Vector3f(c[0], c[1], c[2]); };
+  // How squarely a head-frame point with this normal faces the photo camera (cosine).
+  auto facing = [&](const Eigen::Vector3f& p, Eigen::Vector3f n) {
+    const Eigen::Vector3d in_rig = pose * p.cast<double>();
+    n = (pose.rotation.cast<float>() * n).normalized();
+    return n.dot((camera_centre - in_rig).normalized().cast<float>());
+  };
+  // The coded patch: 2.5 mm around the landmark face on, enough for the fit's 5x5 pixels (0.3 mm
+  // each), wider where the skin turns away.
+  constexpr float kRadius = 0.0025f;
+  constexpr float kSlope = 150.f;  // code per metre at kRadius: +-0.375 across the patch around 0.5
+  struct Found { int id; double error; double residual_mm; int pixels; };
+  std::vector<float> own_facing(68, 0.f), slope_of(68, kSlope);
   std::vector<Found> found;
   int checked = 0;
-  for (int group = 0; group < 4; ++group) {  // every fourth landmark at a time: patches stay apart
+  for (int group = 0; group < 3; ++group) {  // every third landmark at a time: patches stay apart
     FaceState coded = face;
     coded.albedo = cv::Mat(tex, tex, CV_32FC3, cv::Scalar::all(0.0));
-    std::vector<std::pair<int, std::pair<Eigen::Vector3f, Eigen::Vector3f>>> tangents;
-    for (int i = group; i < 68; i += 4) {
+    std::vector<int> ids;
+    for (int i = group; i < 68; i += 3) {
       if (!visible[i]) continue;
-      const Eigen::Vector3f centre = on_rest(face.landmarks[i], mesh.positions);
-      const Eigen::Vector3f n = on_rest(face.landmarks[i], mesh.normals).normalized();
+      const Eigen::Vector3f centre = on(face.landmarks[i], mesh.positions);
+      const Eigen::Vector3f moved = on(face.landmarks[i], face.positions) - centre;
+      const Eigen::Vector3f n = on(face.landmarks[i], mesh.normals).normalized();
+      const float own = own_facing[i] = facing(on(face.landmarks[i], face.positions), on(face.landmarks[i], face.normals));
       const Eigen::Vector3f t1 = (Eigen::Vector3f::UnitX() - n * n.x()).normalized(), t2 = n.cross(t1);
+      // Skin seen obliquely is foreshortened: a wider patch, so the 5x5 pixels still see it.
+      const float radius = std::min(0.008f, kRadius / std::sqrt(std::max(own, 0.05f)));
+      const float slope = slope_of[i] = kSlope * kRadius / radius;  // the code stays within 0.5 +- 0.375
+      const bool lid = i >= 36 && i <= 47;
       const Eigen::Vector2f uv = subject.uv(face.landmarks[i]);
       const int cx = static_cast<int>(uv.x() * tex), cy = static_cast<int>(uv.y() * tex);
-      for (int y = std::max(0, cy - 200); y < std::min(tex, cy + 200); ++y)
-        for (int x = std::max(0, cx - 200); x < std::min(tex, cx + 200); ++x) {
+      for (int y = std::max(0, cy - 300); y < std::min(tex, cy + 300); ++y)
+        for (int x = std::max(0, cx - 300); x < std::min(tex, cx + 300); ++x) {
           if (uv_raster.triangle.at<int>(y, x) < 0) continue;
-          const cv::Vec3f p = texel_position.at<cv::Vec3f>(y, x);
-          const Eigen::Vector3f d = Eigen::Vector3f(p[0], p[1], p[2]) - centre;
-          if (d.norm() > kRadius) continue;
-          coded.albedo.at<cv::Vec3f>(y, x) = cv::Vec3f(0.5f + kSlope * d.dot(t1), 0.5f + kSlope * d.dot(t2), 0.5f);
+          const Eigen::Vector3f rest = v3(texel_rest.at<cv::Vec3f>(y, x));
+          const Eigen::Vector3f d = rest - centre;
+          if (d.norm() > radius) continue;
+          const Eigen::Vector3f p = v3(texel_moved.at<cv::Vec3f>(y, x));
+          // The landmark's own side. At the eyes: skin that moved with the lid margin (the
+          // eyeball's skin is pressed a millimetre in within 0.6 mm of it; a smooth motion changes
+          // by far less than 0.4 mm per mm there). Elsewhere all motion is smooth (the mouth's
+          // corners stretch by up to 3 mm per mm as the jaw opens, which the fit follows), and the
+          // only edge is the outline: skin not turned away from the camera much beyond the
+          // landmark itself.
+          if (lid && ((p - rest) - moved).norm() > 0.0001f + 0.4f * d.norm()) continue;
+          if (facing(p, v3(texel_normal.at<cv::Vec3f>(y, x))) < std::min(0.25f, own - 0.15f)) continue;
+          coded.albedo.at<cv::Vec3f>(y, x) = cv::Vec3f(0.5f + slope * d.dot(t1), 0.5f + slope * d.dot(t2), 0.5f);
         }
       ++checked;
-      tangents.push_back({i, {t1, t2}});
+      ids.push_back(i);
     }
     const cv::Mat image = vr.photo(subject.surface(coded, pose), 1);
     cv::Mat linear;
     image.convertTo(linear, CV_64FC3, 1.0 / 65535);
     cv::pow(linear, o.photo.sensor.response_gamma, linear);  // back to the light the sensor got
-    for (const auto& [i, axes] : tangents) {
+    for (int i : ids) {
       const Eigen::Vector3d p = pose * subject.point(face, face.landmarks[i]);
       const auto px = photo.model.project(photo_from_rig * p);
       ASSERT_TRUE(px.has_value());
       // The code at each pixel within 2 px of the prediction: (blue, green) / red, minus 1, is the
-      // seen point's offset from the landmark along the tangents over kSlope / 0.5.
+      // seen point's offset from the landmark along the tangents over slope / 0.5.
       const int r = 2, u0 = static_cast<int>(std::lround(px->x())), v0 = static_cast<int>(std::lround(px->y()));
       double red_max = 0;
       for (int y = v0 - r; y <= v0 + r; ++y)
@@ -181,16 +218,16 @@ TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt)
       for (int y = v0 - r; y <= v0 + r; ++y)
         for (int x = u0 - r; x <= u0 + r; ++x) {
           const cv::Vec3d c = linear.at<cv::Vec3d>(y, x);
-          // Pixels that see the backdrop or the uncoded skin beyond a silhouette mix in a
-          // different red: only those that see coded skin alone.
+          // Pixels that see the backdrop or uncoded skin (the other side of a step or an edge)
+          // mix in a weaker red: only those that see coded skin alone.
           if (c[2] < 0.9 * red_max) continue;
           a.conservativeResize(a.rows() + 1, Eigen::NoChange);
           b.conservativeResize(b.rows() + 1, Eigen::NoChange);
           a.row(a.rows() - 1) << 1.0, x - px->x(), y - px->y();
-          b.row(b.rows() - 1) << (c[0] / c[2] - 1) * 0.5 / kSlope, (c[1] / c[2] - 1) * 0.5 / kSlope;
+          b.row(b.rows() - 1) << (c[0] / c[2] - 1) * 0.5 / slope_of[i], (c[1] / c[2] - 1) * 0.5 / slope_of[i];
         }
       if (a.rows() < 6) {
-        found.push_back({i, 99, 99});
+        found.push_back({i, 99, 99, int(a.rows())});
         continue;
       }
       const Eigen::MatrixXd fit = a.colPivHouseholderQr().solve(b);  // 3x2: offset, d/du, d/dv
@@ -199,7 +236,7 @@ TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt)
       Eigen::Matrix2d jac;
       jac << fit(1, 0), fit(2, 0), fit(1, 1), fit(2, 1);
       const Eigen::Vector2d delta = -jac.inverse() * Eigen::Vector2d(fit(0, 0), fit(0, 1));
-      found.push_back({i, delta.norm(), residual_mm});
+      found.push_back({i, delta.norm(), residual_mm, int(a.rows())});
     }
   }
   int visible_count = 0;
@@ -207,34 +244,36 @@ TEST(SimLandmarks, SkinCodedPhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt)
   ASSERT_EQ(checked, visible_count);
   ASSERT_GE(visible_count, 60);  // a three-quarter-frontal face: a few jaw points turn away
   double worst = 0;
-  int broken_windows = 0;
+  int edge_on = 0;
   for (const Found& f : found) {
-    std::printf("landmark %2d: %.3f px (fit residual %.4f mm)\n", f.id, f.error, f.residual_mm);
-    // Where the 5x5 pixels around a landmark see one smooth piece of skin the affine fit holds to
-    // ~0.05 mm. Above 0.1 mm they straddle a step, an edge or a sharp bend: the lid margin over
-    // the eyeball (1 mm deep, lids and eye corners 36-47), the face's outline (jaw contour 0-16,
-    // the brows' outer ends), the nostrils' rim; there the fit itself is biased and cannot check
-    // the landmark to 0.5 px, so it is counted, not held to 0.5 px.
-    if (f.residual_mm > 0.1) {
-      ++broken_windows;
+    std::printf("%s landmark %2d: %.3f px (fit residual %.4f mm over %d px, facing %.2f)\n", GetParam(), f.id, f.error,
+                f.residual_mm, f.pixels, own_facing[f.id]);
+    if (f.pixels < 6 && own_facing[f.id] < 0.1f) {
+      // Seen within 6 degrees of edge-on (the jaw line where the head turns away): its patch is
+      // a sliver a pixel or two wide however large it is made, and no 5x5 fit can place it.
+      // Counted, not checked; the same point is checked in the takes that see it more squarely.
+      ++edge_on;
       continue;
     }
-    if (f.id == 67) {
-      // Open problem found by this test: in viseme_aa the inner lower lip point 67 sits where the
-      // opening jaw tears the closed scan's lip seam, and it is drawn ~1.4 px from its ground
-      // truth although its window is smooth. Not yet understood; held to 2 px until it is.
-      EXPECT_LT(f.error, 2.0) << "landmark 67";
+    if (f.id == 15) {
+      // Open: the jaw outline by the near ear, seen ~75 degrees from face on, is drawn 0.7-0.95 px
+      // from its truth, and the fit's residual (0.3-0.6 mm against 0.05 elsewhere) says its
+      // pixels do not see one affine piece of skin; not yet understood. Held to 1 px.
+      EXPECT_LT(f.error, 1.0) << GetParam() << " landmark 15";
       continue;
     }
     // Tolerance of issue 3: 0.5 px, for every landmark the photo camera sees.
     worst = std::max(worst, f.error);
-    EXPECT_LT(f.error, 0.5) << "landmark " << f.id;
+    EXPECT_LT(f.error, 0.5) << GetParam() << " landmark " << f.id << " (fit residual " << f.residual_mm << " mm over "
+                            << f.pixels << " px)";
   }
-  // Only lid-margin and outline points may fall in the broken-window case: a handful.
-  EXPECT_LE(broken_windows, 12);
-  std::printf("skin-coded landmarks: %zu checked, %d on a step or edge, worst of the rest (but 67) %.3f px\n", found.size(),
-              broken_windows, worst);
+  EXPECT_LE(edge_on, 1);
+  std::printf("%s: %zu skin-coded landmarks, %d edge-on, worst (but 15) %.3f px\n", GetParam(), found.size(), edge_on,
+              worst);
 }
+
+// The neutral, a base face that narrows the eyes and lifts the cheeks, and an open-jaw viseme.
+INSTANTIATE_TEST_SUITE_P(Takes, SkinCoded, ::testing::Values("neutral", "cheek_raise", "viseme_aa"));
 
 }  // namespace
 }  // namespace facecap::sim

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/sim/virtual_rig.h"
@@ -143,6 +144,128 @@ TEST_F(SimSubject, LandmarksTurnedAwayOrBehindTheNoseAreNotSeen) {
   EXPECT_TRUE(seen_turned[45]);
   EXPECT_EQ(far_jaw_seen, 0);
   EXPECT_GE(near_jaw_seen, 4);
+}
+
+// The true wrinkle polylines run the whole length of the grooves drawn in the albedo (and pressed
+// into the geometry from the same drawing): at each open polyline's two ends, the groove fades
+// to half its depth where the polyline ends. The groove is read back from the albedo as the
+// darkening against the neutral face (the subject darkens a groove by half its depth).
+TEST_F(SimSubject, WrinklePolylinesEndWhereTheirDrawnGroovesEnd) {
+  const Subject& s = rig_->subject();
+  const FaceState neutral = s.face("neutral");
+  int ends_checked = 0;
+  double worst = 0;
+  // Not cheek_raise: it narrows the eyes, and against the neutral's open eye the skin that then
+  // covers the white of the eye reads as a deep groove all around its crow's feet.
+  for (const char* expression : {"brow_raise", "brow_knit", "nose_wrinkle", "upper_lip_raise", "mouth_stretch", "eyes_close"}) {
+    const FaceState f = s.face(expression);
+    cv::Mat ratio;
+    cv::divide(f.albedo, cv::max(neutral.albedo, cv::Scalar::all(1e-4)), ratio);
+    cv::Mat groove;
+    cv::cvtColor(ratio, groove, cv::COLOR_BGR2GRAY);
+    groove = 2.0 * (1.0 - groove);  // 1 - depth/2 -> depth
+    auto depth_at = [&](const Eigen::Vector2f& t) {
+      cv::Mat one;
+      const cv::Mat mx(1, 1, CV_32F, cv::Scalar(t.x())), my(1, 1, CV_32F, cv::Scalar(t.y()));
+      cv::remap(groove, one, mx, my, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      return one.at<float>(0, 0);
+    };
+    auto texel = [&](const SurfacePoint& p) {
+      const Eigen::Vector2f uv = s.uv(p);
+      return Eigen::Vector2f(uv.x() * groove.cols - 0.5f, uv.y() * groove.rows - 0.5f);
+    };
+    for (const WrinklePolyline& w : f.wrinkles) {
+      ASSERT_GE(w.points.size(), 3u) << w.region;
+      const Eigen::Vector2f first = texel(w.points.front()), last = texel(w.points.back());
+      if ((first - last).norm() < 3) continue;  // a closed loop (the chin's pits) has no end
+      for (int end = 0; end < 2; ++end) {
+        const Eigen::Vector2f tip = end ? last : first;
+        // The line's direction at its end: from the nearest polyline point at least 3 texels
+        // back (the points are cast from whole pixels of the subject's reference view, so the
+        // last step alone can be a texel or none).
+        Eigen::Vector2f before = tip;
+        for (std::size_t k = 1; k < w.points.size() && (before - tip).norm() < 3; ++k)
+          before = texel(end ? w.points[w.points.size() - 1 - k] : w.points[k]);
+        // Past a seam of the texture atlas (the subject cuts its drawing where one step jumps
+        // more than 6 texels) the direction means nothing.
+        if ((tip - before).norm() > 8) continue;
+        // Where another line's groove runs within a few blur widths, the two grooves merge and
+        // the fade says nothing about this line's end (the crow's feet meet at the eye corner).
+        bool crowded = false;
+        for (const WrinklePolyline& other : f.wrinkles)
+          if (&other != &w)
+            for (const SurfacePoint& p : other.points) crowded = crowded || (texel(p) - tip).norm() < 8;
+        if (crowded) continue;
+        const Eigen::Vector2f out = (tip - before).normalized();
+        // The groove's depth 3 texels inside the line, then where along the line's direction it
+        // falls to half of that (the drawn line's end, blurred by the groove's 1.1-texel profile).
+        const float inside = depth_at(tip - 3 * out);
+        ASSERT_GT(inside, 0.1f) << expression << " " << w.region << ": no groove inside the line's end";
+        float fade = 99;
+        for (float a = -3; a <= 6; a += 0.05f)
+          if (depth_at(tip + a * out) < 0.5f * inside) {
+            fade = a;
+            break;
+          }
+        ++ends_checked;
+        worst = std::max(worst, double(std::abs(fade)));
+        // Tolerance: one texel (~0.35 mm on the face, ~1.2 px in the photo); the fade's own
+        // place is sharp to a fraction of that. A polyline that stops one drawn step short
+        // (0.3-2 mm) misses it by several texels on the long lines.
+        EXPECT_LT(std::abs(fade), 1.0f) << expression << " " << w.region << (end ? " last" : " first") << " point";
+        std::printf("%s %s %s: groove fades %.2f texels past the polyline's end (depth inside %.2f, tip %.1f %.1f)\n",
+                    expression, w.region.c_str(), end ? "last" : "first", fade, inside, tip.x(), tip.y());
+      }
+    }
+  }
+  std::printf("%d wrinkle ends, worst %.2f texels\n", ends_checked, worst);
+  EXPECT_GE(ends_checked, 20);
+}
+
+// The mouth has an inside: shut, the lips and cheeks hide it entirely (the photo is the same
+// with it or without it); open (viseme_aa), the photo camera sees a dark red cavity between the
+// lips where the scan's lips alone leave a hole, and the range camera a surface behind the lips.
+TEST_F(SimSubject, AnOpenMouthShowsItsInsideAndAShutOneHidesIt) {
+  const Subject& s = rig_->subject();
+  const std::size_t skin_vertices = s.rest_mesh().positions.size(), skin_triangles = s.rest_mesh().triangles.size();
+  auto without_mouth = [&](Surface surface) {
+    surface.positions.resize(skin_vertices);
+    surface.normals.resize(skin_vertices);
+    surface.uvs.resize(skin_vertices);
+    surface.triangles.resize(skin_triangles);
+    return surface;
+  };
+  const Rigid3d pose = rig_->head_pose(0, false);
+  const Surface shut = s.surface(s.face("neutral"), pose);
+  ASSERT_EQ(shut.positions.size(), skin_vertices + s.mouth_mesh().positions.size());
+  const cv::Mat with = rig_->photo(shut, 1), without = rig_->photo(without_mouth(shut), 1);
+  EXPECT_EQ(cv::norm(with, without, cv::NORM_INF), 0.0) << "the mouth's inside shows through a shut mouth";
+
+  const FaceState open = s.face("viseme_aa");
+  const Surface surface = s.surface(open, pose);
+  const RigDevice& photo = rig_->rig().require("photo");
+  // The middle of the opening: half-way between the inner lips' middles (iBUG 62 and 66).
+  const Eigen::Vector3d gap = pose * (0.5 * (s.point(open, open.landmarks[62]) + s.point(open, open.landmarks[66])));
+  const auto px = photo.model.project(photo.rig_from_device.inverse() * gap);
+  ASSERT_TRUE(px.has_value());
+  const cv::Rect r(cvRound(px->x()) - 2, cvRound(px->y()) - 2, 5, 5);
+  const cv::Scalar inside = cv::mean(rig_->photo(surface, 1)(r));
+  const cv::Scalar lip = cv::mean(with(cv::Rect(r.x, r.y, 5, 5)));  // the same pixels, mouth shut: lips
+  std::printf("open mouth BGR %.0f %.0f %.0f, shut (lips) %.0f %.0f %.0f\n", inside[0], inside[1], inside[2], lip[0], lip[1], lip[2]);
+  // A cavity out of the light: darker than the lips, and red (not the backdrop's grey, not skin).
+  EXPECT_LT(inside[2], 0.6 * lip[2]);
+  EXPECT_GT(inside[2], 1.5 * inside[1]);
+  // The range camera sees a surface there, behind the lips (not NaN: not through the head).
+  const RigDevice& range = rig_->rig().require("range_camera");
+  const Eigen::Vector3d gap_in_range = range.rig_from_device.inverse() * gap;
+  const auto rpx = range.model.project(gap_in_range);
+  ASSERT_TRUE(rpx.has_value());
+  const ProjectedScan scan = rig_->projected_scan(surface);
+  const float depth = scan.true_depth().at<float>(cvRound(rpx->y()), cvRound(rpx->x()));
+  ASSERT_TRUE(std::isfinite(depth));
+  // 1-6 cm behind the opening between the lips: the bag's front is ~2 cm behind the closed lips.
+  EXPECT_GT(depth, gap_in_range.z() + 0.005);
+  EXPECT_LT(depth, gap_in_range.z() + 0.06);
 }
 
 }  // namespace
