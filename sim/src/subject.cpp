@@ -279,29 +279,33 @@ void Subject::build_mouth() {
   const V3 centre(0.5f * (corner_right.x() + corner_left.x()), mouth_y, seam_z + 0.040f);
   const V3 axes(0.5f * (corner_left.x() - corner_right.x()), 0.020f, 0.020f);
   constexpr int kRings = 16, kSegments = 32;
-  // Its colour: two texels of the albedo that no skin triangle uses, the throat's dark red (deep
-  // in the bag) and the tongue's lighter red on its floor at the front.
-  const int tw = albedo_.cols, th = albedo_.rows;
+  // Its colour: a spot of the albedo that no skin triangle uses, the throat's dark red (deep in
+  // the bag) on one half and the tongue's lighter red (its floor at the front) on the other. The
+  // spot is the centre of the widest unused disc of the atlas, found at 1024 texels so that it
+  // is the same place at every texture size (the model command writes textures down to 64).
+  constexpr int kAtlas = 1024;
   std::vector<Eigen::Vector3f> in_texture(rest_.positions.size());
   for (std::size_t v = 0; v < in_texture.size(); ++v)
-    in_texture[v] = V3(rest_.uvs[v].x() * tw - 0.5f, rest_.uvs[v].y() * th - 0.5f, 1.f);
-  const GBuffer used = rasterize(in_texture, rest_.triangles, {1, 1, 0, 0, tw, th});
-  cv::Mat free_texel = used.triangle < 0;
-  cv::erode(free_texel, free_texel, cv::Mat(), cv::Point(-1, -1), 4);  // clear of bilinear reach
-  cv::Point spot(-1, -1);
-  for (int y = 0; y < th && spot.x < 0; ++y)
-    for (int x = 0; x + 8 < tw; ++x)
-      if (free_texel.at<std::uint8_t>(y, x) && free_texel.at<std::uint8_t>(y, x + 8)) {
-        spot = {x, y};
-        break;
-      }
-  if (spot.x < 0) throw Error(ErrorKind::internal, "sim subject", "no free texels for the mouth's inside");
-  const cv::Rect paint(spot.x - 3, spot.y - 3, 15, 7);
-  // BGR, linear; the cavity is dark also because little of the studio light reaches into it.
-  albedo_(paint & cv::Rect(0, 0, tw, th)).setTo(cv::Scalar(0.010, 0.008, 0.045));
-  albedo_(cv::Rect(spot.x + 5, spot.y - 3, 7, 7) & cv::Rect(0, 0, tw, th)).setTo(cv::Scalar(0.035, 0.03, 0.15));
-  const Eigen::Vector2f deep((spot.x + 0.5f) / tw, (spot.y + 0.5f) / th);
-  const Eigen::Vector2f front((spot.x + 8.5f) / tw, (spot.y + 0.5f) / th);
+    in_texture[v] = V3(rest_.uvs[v].x() * kAtlas - 0.5f, rest_.uvs[v].y() * kAtlas - 0.5f, 1.f);
+  const GBuffer used = rasterize(in_texture, rest_.triangles, {1, 1, 0, 0, kAtlas, kAtlas});
+  cv::Mat free_texel = used.triangle < 0, clearance;
+  cv::distanceTransform(free_texel, clearance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double widest = 0;
+  cv::Point spot;
+  cv::minMaxLoc(clearance, nullptr, &widest, nullptr, &spot);
+  if (widest < 8) throw Error(ErrorKind::internal, "sim subject", "no free texels for the mouth's inside");
+  const int tw = albedo_.cols, th = albedo_.rows;
+  const float scale = float(tw) / kAtlas, reach = float(widest) * 0.8f;  // atlas texels
+  const cv::Point2f centre_texel((spot.x + 0.5f) * scale - 0.5f, (spot.y + 0.5f) * scale - 0.5f);
+  for (int y = 0; y < th; ++y)
+    for (int x = 0; x < tw; ++x) {
+      const cv::Point2f d = cv::Point2f(float(x), float(y)) - centre_texel;
+      if (cv::norm(d) > reach * scale) continue;
+      // BGR, linear; the cavity is dark also because little of the studio light reaches into it.
+      albedo_.at<cv::Vec3f>(y, x) = d.x < 0 ? cv::Vec3f(0.010f, 0.008f, 0.045f) : cv::Vec3f(0.035f, 0.03f, 0.15f);
+    }
+  const Eigen::Vector2f deep((spot.x + 0.5f - 0.5f * reach) / kAtlas, (spot.y + 0.5f) / kAtlas);
+  const Eigen::Vector2f front((spot.x + 0.5f + 0.5f * reach) / kAtlas, (spot.y + 0.5f) / kAtlas);
 
   mouth_ = TriMesh{};
   // Rings from the front pole (towards the face, -z) to the back pole.
