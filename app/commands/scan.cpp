@@ -26,6 +26,10 @@ struct ScanArgs {
   int timeout_ms = 3000, settle_ms = 0;
   structured_light::DecodeOptions decode;
   structured_light::TriangulationOptions triangulation;
+  // A camera pixel spanning more than a quarter of the phase period sees the fringe washed out
+  // (triangulate.h); on the virtual face 0.70 -> 0.47 mm RMS for 0.17 % of coverage.
+  double max_fringe_span_periods = 0.25;
+  ScanArgs() { triangulation.min_support_fraction = 0.5; }  // triangulate.h: 0.47 -> 0.34 mm on the face
 };
 
 }  // namespace
@@ -76,6 +80,16 @@ void add_scan_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--max-neighbour-jump", a->decode.max_neighbour_jump_periods,
                   "decoding: neighbours further apart than this fraction of the phase period are both rejected (0: off)")
       ->capture_default_str();
+  cmd->add_option("--max-fringe-span", a->max_fringe_span_periods,
+                  "triangulation: reject points where one camera px spans more than this fraction of the phase period (0: off)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--min-support", a->triangulation.min_support_fraction,
+                  "triangulation: fraction of the 7x7 neighbourhood that must be surface within 5 mm (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--support-depth-gap", a->triangulation.max_support_depth_gap_m,
+                  "triangulation: metres per camera px of separation within which a neighbour supports a point")
+      ->capture_default_str();
   cmd->callback([&ctx, a] {
     ctx.action = [&ctx, a] {
       namespace sl = structured_light;
@@ -84,7 +98,7 @@ void add_scan_command(CLI::App& root, Context& ctx) {
       a->triangulation.method = a->method == "ray-plane" ? sl::TriangulationMethod::ray_plane
                                 : a->method == "ray-ray" ? sl::TriangulationMethod::ray_ray
                                                          : sl::TriangulationMethod::automatic;
-      if (!a->triangulation.IsValid(&why)) throw Error(ErrorKind::usage, "--max-row-disagreement", why);
+      if (!a->triangulation.IsValid(&why)) throw Error(ErrorKind::usage, "--max-row-disagreement / --min-support", why);
       sl::AcquisitionOptions acq;
       acq.frame_timeout = std::chrono::milliseconds(a->timeout_ms);
       acq.extra_settle = std::chrono::milliseconds(a->settle_ms);
@@ -144,6 +158,9 @@ void add_scan_command(CLI::App& root, Context& ctx) {
       } catch (const Error& e) {
         throw Error(e.kind(), source, e.problem());
       }
+      // The fringe-compression limit is a fraction of the phase period, which only the sequence knows.
+      a->triangulation.max_column_span_px = a->max_fringe_span_periods * frames.sequence.phase_column_period();
+      a->triangulation.max_row_span_px = a->max_fringe_span_periods * frames.sequence.phase_row_period();
       const sl::RangeScan scan = sl::triangulate(decoded, geometry, a->triangulation);
       sl::write_depth(scan, out / "depth.tiff");
       const long points = sl::write_ply(scan, out / "points.ply");
@@ -161,6 +178,8 @@ void add_scan_command(CLI::App& root, Context& ctx) {
                   {"triangulated_points", ts.triangulated},
                   {"ply_points", points},
                   {"rejected_disagreement", ts.rejected_disagreement},
+                  {"rejected_fringe_span", ts.rejected_fringe_span},
+                  {"rejected_unsupported", ts.rejected_unsupported},
                   {"rms_row_disagreement_px", ts.rms_row_disagreement_px},
                   {"method", ts.method == sl::TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane"}},
                  [&](std::ostream& o) {

@@ -236,3 +236,53 @@ TEST(Triangulate, PlyReadsBackWithPcl) {
   }
   EXPECT_EQ(k, cloud.size());
 }
+
+// The two tests after triangulation (triangulate.h). A 3x3 block of pixels decoded 100 projector
+// columns off (a carried code beside an occlusion: centimetres off the plane) is all rejected by
+// the surface-support test (9 of 49 neighbours agree with each). The fringe-compression test takes
+// the pixels whose +-4 px baseline ends in the block (the code jumps by 100 px over 8 camera px:
+// 12.5 px per px, past a limit of 8 -- this coarse 320-px test camera sees ~3 projector px per
+// camera px on the plane itself) and nothing further away.
+TEST(Triangulate, FringeAndSupportTestsRejectAFragment) {
+  const sl::RangeGeometry g = test_geometry();
+  cv::Mat truth;
+  sl::Decoded d = correspondences(g, rig_plane(g, 0.7), &truth);
+  d.row.setTo(cv::Scalar(kNaN));  // columns only: the column/row check would catch the block first
+  const int bx = 150, by = 120;
+  for (int y = by; y < by + 3; ++y)
+    for (int x = bx; x < bx + 3; ++x) {
+      ASSERT_FALSE(std::isnan(d.column.at<float>(y, x)));
+      d.column.at<float>(y, x) += 100.0f;
+    }
+  auto block_rejected = [&](const sl::RangeScan& scan) {
+    for (int y = by; y < by + 3; ++y)
+      for (int x = bx; x < bx + 3; ++x)
+        if (!std::isnan(scan.depth.at<float>(y, x))) return false;
+    return true;
+  };
+  sl::TriangulationOptions support;
+  support.method = sl::TriangulationMethod::ray_plane;
+  support.min_support_fraction = 0.5;
+  const sl::RangeScan s = sl::triangulate(d, g, support);
+  EXPECT_TRUE(block_rejected(s));
+  EXPECT_GE(s.summary.rejected_unsupported, 9);
+  EXPECT_LT(s.summary.rejected_unsupported, 9 + 20) << "only the block (and a few image corners) may go";
+
+  sl::TriangulationOptions fringe;
+  fringe.method = sl::TriangulationMethod::ray_plane;
+  fringe.max_column_span_px = 8;
+  const sl::RangeScan f = sl::triangulate(d, g, fringe);
+  EXPECT_TRUE(std::isnan(f.depth.at<float>(by + 1, bx - 4)));
+  EXPECT_TRUE(std::isnan(f.depth.at<float>(by + 1, bx + 6)));
+  EXPECT_GT(f.summary.rejected_fringe_span, 9);
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const bool far = x < bx - 5 || x > bx + 7 || y < by - 5 || y > by + 7;
+      if (far && !std::isnan(truth.at<float>(y, x))) {
+        ASSERT_FALSE(std::isnan(f.depth.at<float>(y, x))) << x << "," << y;
+      }
+    }
+  std::string why;
+  support.min_support_fraction = 1.5;
+  EXPECT_FALSE(support.IsValid(&why));
+}

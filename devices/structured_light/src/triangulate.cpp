@@ -6,6 +6,8 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -85,6 +87,11 @@ bool TriangulationOptions::IsValid(std::string* error) const {
   if (!(max_row_disagreement_px > 0)) return fail("max_row_disagreement_px must be positive");
   if (!(min_depth_m > 0 && max_depth_m > min_depth_m)) return fail("need 0 < min_depth_m < max_depth_m");
   if (!(max_neighbour_gap > 0)) return fail("max_neighbour_gap must be positive");
+  if (!(max_column_span_px >= 0 && max_row_span_px >= 0)) return fail("fringe span limits must be >= 0 (0: off)");
+  if (!(min_support_fraction >= 0 && min_support_fraction <= 1)) return fail("min_support_fraction must be in [0, 1]");
+  if (support_radius_px < 1) return fail("support_radius_px must be at least 1");
+  if (!(max_support_depth_gap_m > 0)) return fail("max_support_depth_gap_m must be positive");
+  if (fringe_span_baseline_px < 1) return fail("fringe_span_baseline_px must be at least 1");
   return true;
 }
 
@@ -93,7 +100,9 @@ std::string TriangulationSummary::FullReport() const {
   o << "triangulated " << triangulated << " of " << decoded << " decoded pixels ("
     << (method == TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane") << ")\n"
     << "  rejected: column/row disagree " << rejected_disagreement << ", depth out of range " << rejected_depth
-    << ", no solution " << no_solution << "\n";
+    << ", no solution " << no_solution
+    << ", fringe too compressed " << rejected_fringe_span
+    << ", unsupported " << rejected_unsupported << "\n";
   o.precision(3);
   o << std::fixed << "  row disagreement " << rms_row_disagreement_px << " px RMS, " << seconds * 1000 << " ms\n";
   return o.str();
@@ -206,6 +215,90 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
     sum_row2 += l_row2;
   });
 
+  // Fringe compression: where the decoded position moves by more than max_*_span_px projector px per
+  // camera px, a camera pixel spans too much of a phase period for the phase to mean anything (a
+  // grazing surface washes the fringe out; a pixel mixing both sides of an occlusion carries a
+  // neighbour's code). The slope is measured over +-baseline camera px, not between adjacent pixels:
+  // the wrong bands are self-consistent a few pixels wide, so only a longer baseline sees them
+  // against the surface around. Decisions are taken on the decoded maps, so they do not spread.
+  std::atomic<long> n_span{0};
+  if (options.max_column_span_px > 0 || options.max_row_span_px > 0) {
+    const int k = options.fringe_span_baseline_px;
+    // The largest slope of `map` at (x, y) along the camera's rows or columns over +-k px; 0 where
+    // either end of a baseline is not decoded (nothing to measure there).
+    auto slope = [&](const cv::Mat& map, int x, int y) {
+      float worst = 0;
+      if (x - k >= 0 && x + k < size.width) {
+        const float d = std::abs(map.at<float>(y, x + k) - map.at<float>(y, x - k));
+        if (d > worst) worst = d;  // NaN compares false
+      }
+      if (y - k >= 0 && y + k < size.height) {
+        const float d = std::abs(map.at<float>(y + k, x) - map.at<float>(y - k, x));
+        if (d > worst) worst = d;
+      }
+      return worst / float(2 * k);
+    };
+    cv::Mat compressed(size, CV_8UC1, cv::Scalar(0));
+    cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
+      for (int y = range.start; y < range.end; ++y)
+        for (int x = 0; x < size.width; ++x) {
+          if (std::isnan(scan.depth.at<float>(y, x))) continue;
+          const bool too_steep =
+              (options.max_column_span_px > 0 && slope(decoded.column, x, y) > options.max_column_span_px) ||
+              (options.max_row_span_px > 0 && slope(decoded.row, x, y) > options.max_row_span_px);
+          compressed.at<std::uint8_t>(y, x) = too_steep;
+        }
+    });
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x)
+        if (compressed.at<std::uint8_t>(y, x)) {
+          scan.xyz.at<cv::Vec3f>(y, x) = cv::Vec3f(kNaN, kNaN, kNaN);
+          scan.depth.at<float>(y, x) = kNaN;
+          scan.confidence.at<float>(y, x) = 0;
+          ++n_span;
+        }
+  }
+
+  // Surface support: a point needs at least min_support_fraction of its (2r+1)^2 camera neighbourhood
+  // (the part inside the image) to be points within max_support_depth_gap_m of its depth. What is
+  // left after the per-pixel checks and the fringe test are small fragments -- a few pixels decoded
+  // with a carried code beside an occlusion, flyers mixing two surfaces -- that sit apart from the
+  // surface they seem to belong to; a point on a surface, even at its silhouette (about 4/7 of the
+  // window at a straight edge), has the neighbours. Decided on the maps as they are, no spreading.
+  std::atomic<long> n_support{0};
+  if (options.min_support_fraction > 0) {
+    const int r = options.support_radius_px;
+    const float max_gap = static_cast<float>(options.max_support_depth_gap_m);
+    cv::Mat unsupported(size, CV_8UC1, cv::Scalar(0));
+    cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
+      for (int y = range.start; y < range.end; ++y)
+        for (int x = 0; x < size.width; ++x) {
+          const float z = scan.depth.at<float>(y, x);
+          if (std::isnan(z)) continue;
+          const int y0 = std::max(0, y - r), y1 = std::min(size.height - 1, y + r);
+          const int x0 = std::max(0, x - r), x1 = std::min(size.width - 1, x + r);
+          int near = 0;
+          for (int yy = y0; yy <= y1; ++yy) {
+            const float* d = scan.depth.ptr<float>(yy);
+            for (int xx = x0; xx <= x1; ++xx) {
+              const int steps = std::max({std::abs(xx - x), std::abs(yy - y), 1});
+              near += std::abs(d[xx] - z) < max_gap * float(steps);  // NaN: false
+            }
+          }
+          const int window = (y1 - y0 + 1) * (x1 - x0 + 1);
+          unsupported.at<std::uint8_t>(y, x) = near < options.min_support_fraction * window;
+        }
+    });
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x)
+        if (unsupported.at<std::uint8_t>(y, x)) {
+          scan.xyz.at<cv::Vec3f>(y, x) = cv::Vec3f(kNaN, kNaN, kNaN);
+          scan.depth.at<float>(y, x) = kNaN;
+          scan.confidence.at<float>(y, x) = 0;
+          ++n_support;
+        }
+  }
+
   // Normals from the organised neighbours, in the rig frame, facing the camera.
   const Eigen::Vector3f camera_centre = rig_t.cast<float>();
   const float gap = static_cast<float>(options.max_neighbour_gap);
@@ -246,7 +339,9 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
   TriangulationSummary& s = scan.summary;
   s.method = method;
   s.decoded = n_decoded;
-  s.triangulated = n_ok;
+  s.triangulated = n_ok - n_span - n_support;
+  s.rejected_unsupported = n_support;
+  s.rejected_fringe_span = n_span;
   s.rejected_disagreement = n_disagree;
   s.rejected_depth = n_depth;
   s.no_solution = n_none;

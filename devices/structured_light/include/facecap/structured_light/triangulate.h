@@ -45,12 +45,34 @@ struct TriangulationOptions {
   double max_depth_m = 20.0;
   // Neighbours further apart than this fraction of the depth are a surface break: no normal across.
   double max_neighbour_gap = 0.02;
+  // Fringe compression (phase only): a point is rejected where the decoded column (row) moves by more
+  // than this many projector px per camera px, measured over +-fringe_span_baseline_px camera px.
+  // Past a quarter of the phase period per camera pixel the phase is washed out (and pixels mixing
+  // both sides of an occlusion carry a neighbour's code); facecap scan sets period / 4. 0: off (the
+  // default here, since triangulation does not know the period; Gray code alone has no fringe).
+  double max_column_span_px = 0;
+  double max_row_span_px = 0;
+  // 4 px: the wrong bands beside occlusions are self-consistent over 1..3 px (on the virtual face,
+  // +-1 px removes a tenth of what +-4 does; +-5 costs more coverage for little).
+  int fringe_span_baseline_px = 4;
+  // Surface support (after the fringe test): a point is rejected unless this fraction of its
+  // (2 support_radius_px + 1)^2 neighbourhood (inside the image) holds points whose depth differs by
+  // less than max_support_depth_gap_m per camera px of separation. facecap scan uses 7x7, half,
+  // 2 mm/px: on the virtual face this removes the carried-code fragments and flyers beside
+  // occlusions (0.47 -> 0.34 mm RMS) for 0.3 % of coverage; a straight silhouette keeps ~4/7 of its
+  // window. Stricter (0.55) reaches ~0.30 mm but leaves coverage at the 97 % goal's edge. 0 (the
+  // library default): off, so triangulation alone stays exact on steep, coarsely sampled surfaces.
+  double min_support_fraction = 0;
+  int support_radius_px = 3;
+  double max_support_depth_gap_m = 0.002;  // per camera px of separation: steep surfaces keep their support
   bool IsValid(std::string* error) const;
 };
 
 struct TriangulationSummary {
   long decoded = 0, triangulated = 0;
   long rejected_disagreement = 0, rejected_depth = 0, no_solution = 0;
+  long rejected_fringe_span = 0;  // triangulated, then rejected by the fringe-compression test
+  long rejected_unsupported = 0;  // triangulated, then rejected by the surface-support test
   TriangulationMethod method = TriangulationMethod::ray_plane;
   double rms_row_disagreement_px = 0;  // over triangulated points (0 for ray_plane without rows)
   double seconds = 0;
