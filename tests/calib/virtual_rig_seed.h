@@ -31,6 +31,7 @@ struct SeedResult {
   bool ok = false;
   double fx_rel = 0, cx_px = 0, cy_px = 0;
   double rot_deg[2] = {}, trans_mm[2] = {};  // range camera, projector
+  double cx_sigma_px = 0, cy_sigma_px = 0, tz_sigma_mm[2] = {};  // reported 1-sigma, for the log
   int within_3_sigma = 0, cases = 0;
   double seconds = 0;
 };
@@ -78,6 +79,8 @@ inline SeedResult run_seed(int seed, const std::string& size, int poses) {
       out.fx_rel = (g.model.fx() - t.model.fx()) / t.model.fx();
       out.cx_px = g.model.cx() - t.model.cx();
       out.cy_px = g.model.cy() - t.model.cy();
+      out.cx_sigma_px = (*g.params_stddev)[2];
+      out.cy_sigma_px = (*g.params_stddev)[3];
       continue;
     }
     EXPECT_TRUE(g.pose_stddev.has_value()) << name << " seed " << seed;
@@ -85,6 +88,7 @@ inline SeedResult run_seed(int seed, const std::string& size, int poses) {
     const int k = std::string(name) == "range_camera" ? 0 : 1;
     out.rot_deg[k] = rotation_error(g.rig_from_device, t.rig_from_device) / kDeg;
     out.trans_mm[k] = translation_error(g.rig_from_device, t.rig_from_device) * 1000;
+    out.tz_sigma_mm[k] = (*g.pose_stddev)[5] * 1000;
     // The pose's parameters are angle-axis then translation (rig_from_device), as in the solver.
     const Eigen::Vector3d dr = angle_axis(g.rig_from_device.rotation) - angle_axis(t.rig_from_device.rotation);
     const Eigen::Vector3d dt = g.rig_from_device.translation - t.rig_from_device.translation;
@@ -96,8 +100,10 @@ inline SeedResult run_seed(int seed, const std::string& size, int poses) {
   out.ok = true;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << "seed " << seed << " (" << size << "): photo fx " << out.fx_rel * 100 << " %, cx " << out.cx_px
-            << " px, cy " << out.cy_px << " px; range camera " << out.rot_deg[0] << " deg " << out.trans_mm[0]
-            << " mm; projector " << out.rot_deg[1] << " deg " << out.trans_mm[1] << " mm; "
+            << " px, cy " << out.cy_px << " px (sigma " << out.cx_sigma_px << ", " << out.cy_sigma_px
+            << "); range camera " << out.rot_deg[0] << " deg " << out.trans_mm[0] << " mm (z sigma "
+            << out.tz_sigma_mm[0] << "); projector " << out.rot_deg[1] << " deg " << out.trans_mm[1] << " mm (z sigma "
+            << out.tz_sigma_mm[1] << "); "
             << out.within_3_sigma << "/" << out.cases << " within 3 sigma; " << out.seconds << " s\n";
   return out;
 }

@@ -18,10 +18,13 @@ using virtual_rig_check::SeedResult;
 //   of a pixel (one seed at 1280x1024: 0.011 and 0.019 deg; here worst 0.081 deg);
 // - the principal point and the translations to regression bounds (1.2 px, 0.7 mm), not the
 //   issue's targets. The principal point's formal sigma is ~0.5 px at both sizes with these 12
-//   poses, so its 0.5 px target is one sigma and needs a richer pose set (here worst 0.88 px; one
-//   seed at 1280x1024: 0.29 px); the extrinsic z translation's sigma is ~0.17 mm at 640 (0.09 mm
-//   at 1280x1024, where one seed gives 0.04 and 0.10 mm), so the scaled 0.4 mm is three sigma
-//   and the projector's reaches 0.58 mm in the worst seed.
+//   poses, so its 0.5 px target is one sigma (here worst 0.88 px; one seed at 1280x1024:
+//   0.29 px); the extrinsic z translation's sigma is ~0.17 mm at 640 (0.09 mm at 1280x1024, where
+//   one seed gives 0.04 and 0.10 mm), so the scaled 0.4 mm is three sigma and the projector's
+//   reaches 0.58 mm in the worst seed. A richer pose set alone does not lower these sigmas
+//   (sim/src/virtual_rig.cpp's board_poses() says what was tried): they follow the solve's
+//   0.04 px residual, which is the same without sensor noise, i.e. comes from the render or the
+//   corner detector. Each seed's log line prints the sigmas.
 TEST(VirtualRigCalibration, TwentySeedsFocalLengthAndRotationsToTargetAndHonest) {
   int within = 0, cases = 0, fx_ok = 0, solved = 0;
   double worst_pp = 0, worst_rot = 0, worst_trans = 0;
