@@ -173,14 +173,28 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
       const Eigen::Vector3f n = on(face.landmarks[i], mesh.normals).normalized();
       const float own = own_facing[i] = facing(on(face.landmarks[i], face.positions), on(face.landmarks[i], face.normals));
       const Eigen::Vector3f t1 = (Eigen::Vector3f::UnitX() - n * n.x()).normalized(), t2 = n.cross(t1);
+      // The renderer draws flat triangles: how squarely the camera sees one of them.
+      auto facet_facing = [&](int triangle) {
+        const Eigen::Vector3i& t = mesh.triangles[triangle];
+        Eigen::Vector3f fn = (face.positions[t[1]] - face.positions[t[0]]).cross(face.positions[t[2]] - face.positions[t[0]]);
+        const Eigen::Vector3f mid = (face.positions[t[0]] + face.positions[t[1]] + face.positions[t[2]]) / 3.f;
+        return std::abs(facing(mid, fn.normalized()));
+      };
+      const float own_facet = facet_facing(face.landmarks[i].triangle);
       // Skin seen obliquely is foreshortened: a wider patch, so the 5x5 pixels still see it.
       const float radius = std::min(0.008f, kRadius / std::sqrt(std::max(own, 0.05f)));
       const float slope = slope_of[i] = kSlope * kRadius / radius;  // the code stays within 0.5 +- 0.375
       const bool lid = i >= 36 && i <= 47;
       const Eigen::Vector2f uv = subject.uv(face.landmarks[i]);
       const int cx = static_cast<int>(uv.x() * tex), cy = static_cast<int>(uv.y() * tex);
-      for (int y = std::max(0, cy - 300); y < std::min(tex, cy + 300); ++y)
-        for (int x = std::max(0, cx - 300); x < std::min(tex, cx + 300); ++x) {
+      // The texels of the landmark's side, in a window of the atlas around it.
+      const int x_lo = std::max(0, cx - 300), y_lo = std::max(0, cy - 300);
+      const int x_hi = std::min(tex, cx + 300), y_hi = std::min(tex, cy + 300);
+      cv::Mat1b own_side(y_hi - y_lo, x_hi - x_lo, uchar(0));
+      float seed_distance = 1e9f;  // the own-side texel nearest the landmark
+      cv::Point seed(-1, -1);
+      for (int y = y_lo; y < y_hi; ++y)
+        for (int x = x_lo; x < x_hi; ++x) {
           if (uv_raster.triangle.at<int>(y, x) < 0) continue;
           const Eigen::Vector3f rest = v3(texel_rest.at<cv::Vec3f>(y, x));
           const Eigen::Vector3f d = rest - centre;
@@ -194,6 +208,24 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
           // landmark itself.
           if (lid && ((p - rest) - moved).norm() > 0.0001f + 0.4f * d.norm()) continue;
           if (facing(p, v3(texel_normal.at<cv::Vec3f>(y, x))) < std::min(0.25f, own - 0.15f)) continue;
+          // The smooth normal hides a coarse facet of the scan seen nearly edge-on: a step in the
+          // picture (iBUG 15 lies on the edge of a facet seen at 0.44 whose neighbour, seen at
+          // 0.06, runs 3.5 mm away from the camera within half a pixel).
+          if (facet_facing(uv_raster.triangle.at<int>(y, x)) < own_facet / 3) continue;
+          own_side(y - y_lo, x - x_lo) = 1;
+          if (d.norm() < seed_distance) seed_distance = d.norm(), seed = cv::Point(x - x_lo, y - y_lo);
+        }
+      // ... and only the piece of it that reaches the landmark over such skin. Beyond a step the
+      // skin can face the camera again within the patch (past iBUG 15's edge-on facet): coded, it
+      // would sit in the fit's pixels right beside the landmark with a code from 3.5 mm away.
+      cv::Mat1b reached = cv::Mat1b::zeros(own_side.rows + 2, own_side.cols + 2);
+      if (seed.x >= 0)
+        cv::floodFill(own_side, reached, seed, cv::Scalar(2), nullptr, cv::Scalar(0),
+                      cv::Scalar(0), 8 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
+      for (int y = y_lo; y < y_hi; ++y)
+        for (int x = x_lo; x < x_hi; ++x) {
+          if (!reached(y - y_lo + 1, x - x_lo + 1)) continue;
+          const Eigen::Vector3f d = v3(texel_rest.at<cv::Vec3f>(y, x)) - centre;
           coded.albedo.at<cv::Vec3f>(y, x) = cv::Vec3f(0.5f + slope * d.dot(t1), 0.5f + slope * d.dot(t2), 0.5f);
         }
       ++checked;
@@ -226,6 +258,7 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
           a.row(a.rows() - 1) << 1.0, x - px->x(), y - px->y();
           b.row(b.rows() - 1) << (c[0] / c[2] - 1) * 0.5 / slope_of[i], (c[1] / c[2] - 1) * 0.5 / slope_of[i];
         }
+      if (red_max <= 0) a.resize(0, 3);  // nothing coded is seen here
       if (a.rows() < 6) {
         found.push_back({i, 99, 99, int(a.rows())});
         continue;
@@ -256,9 +289,14 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
       continue;
     }
     if (f.id == 15) {
-      // Open: the jaw outline by the near ear, seen ~75 degrees from face on, is drawn 0.7-0.95 px
-      // from its truth, and the fit's residual (0.3-0.6 mm against 0.05 elsewhere) says its
-      // pixels do not see one affine piece of skin; not yet understood. Held to 1 px.
+      // A measurement limit, not a ground-truth error: the jaw outline by the near ear lies on the
+      // mesh, on the very triangle the renderer draws (1% of the way from an edge), but that edge
+      // is a step in the picture: the next facet of the scan, seen at 0.06 (86 degrees), runs
+      // 3.5 mm away from the camera within half a pixel, and skin beyond it faces the camera
+      // again. Coded one-sided (above) the step side is black, so the landmark sits at the
+      // corner of its coded patch; the few pixels left (7-18) span facets seen at 0.27-0.44,
+      // whose different foreshortening the affine fit cannot follow (residual 0.4-0.6 mm
+      // against 0.05 elsewhere), and it extrapolates to the corner: 0.64-0.92 px. Held to 1 px.
       EXPECT_LT(f.error, 1.0) << GetParam() << " landmark 15";
       continue;
     }
