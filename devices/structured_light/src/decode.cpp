@@ -179,29 +179,8 @@ FACECAP_INLINE void positions(const Acc* __restrict hi, const Acc* __restrict lo
   }
 }
 
-// The row's outputs: mask, confidence (weakest bit over the direct light), white in 8-bit levels,
-// and NaN in both maps where either direction failed.
-template <typename Acc>
-FACECAP_INLINE void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
-                               const Acc* __restrict amb, const Acc* __restrict wh, float to8,
-                               std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
-                               float* __restrict col, float* __restrict row, int w) {
-  const float nan = kNaN;
-  for (int x = 0; x < w; ++x) {
-    const bool good = ok[x] != 0;
-    mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
-    float direct = static_cast<float>(d[x] - amb[x]);
-    direct = direct > 1.0f ? direct : 1.0f;
-    float c = static_cast<float>(margin[x]) / direct;
-    c = c < 1.0f ? c : 1.0f;
-    conf[x] = good ? c : 0.0f;
-    white[x] = static_cast<float>(wh[x]) * to8;
-    col[x] = good ? col[x] : nan;
-    row[x] = good ? row[x] : nan;
-  }
-}
-
-// finish_row without the maps, for when they were written from ok_all already (no phase).
+// The row's outputs but the maps: mask, confidence (weakest bit over the direct light), white in
+// 8-bit levels.
 template <typename Acc>
 FACECAP_INLINE void finish_common(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
                                   const Acc* __restrict amb, const Acc* __restrict wh, float to8,
@@ -216,6 +195,21 @@ FACECAP_INLINE void finish_common(const Acc* __restrict ok, const Acc* __restric
     c = c < 1.0f ? c : 1.0f;
     conf[x] = good ? c : 0.0f;
     white[x] = static_cast<float>(wh[x]) * to8;
+  }
+}
+
+// finish_common, and NaN in both maps where either direction failed (with phase, where the maps were
+// written per direction before refinement).
+template <typename Acc>
+FACECAP_INLINE void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
+                               const Acc* __restrict amb, const Acc* __restrict wh, float to8,
+                               std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
+                               float* __restrict col, float* __restrict row, int w) {
+  finish_common(ok, margin, d, amb, wh, to8, mask, conf, white, w);
+  const float nan = kNaN;
+  for (int x = 0; x < w; ++x) {  // a second short pass over a row that is still in L1
+    col[x] = ok[x] != 0 ? col[x] : nan;
+    row[x] = ok[x] != 0 ? row[x] : nan;
   }
 }
 
