@@ -85,7 +85,7 @@ void add_scan_command(CLI::App& root, Context& ctx) {
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--min-support", a->triangulation.min_support_fraction,
-                  "triangulation: fraction of the 7x7 neighbourhood that must be surface within 5 mm (0: off)")
+                  "triangulation: fraction of the 7x7 neighbourhood that must be surface within --support-depth-gap per px (0: off)")
       ->capture_default_str();
   cmd->add_option("--support-depth-gap", a->triangulation.max_support_depth_gap_m,
                   "triangulation: metres per camera px of separation within which a neighbour supports a point")
