@@ -110,6 +110,25 @@ std::string TriangulationSummary::FullReport() const {
 
 long RangeScan::point_count() const { return summary.triangulated; }
 
+namespace {
+
+// Takes the points marked non-zero in `drop` out of the scan (after the marks were all decided, so
+// that one test's decisions never see its own rejections); returns how many.
+long drop_points(const cv::Mat& drop, RangeScan& scan) {
+  long n = 0;
+  for (int y = 0; y < drop.rows; ++y)
+    for (int x = 0; x < drop.cols; ++x)
+      if (drop.at<std::uint8_t>(y, x)) {
+        scan.xyz.at<cv::Vec3f>(y, x) = cv::Vec3f(kNaN, kNaN, kNaN);
+        scan.depth.at<float>(y, x) = kNaN;
+        scan.confidence.at<float>(y, x) = 0;
+        ++n;
+      }
+  return n;
+}
+
+}  // namespace
+
 RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const TriangulationOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "triangulation options", why);
@@ -221,7 +240,7 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
   // neighbour's code). The slope is measured over +-baseline camera px, not between adjacent pixels:
   // the wrong bands are self-consistent a few pixels wide, so only a longer baseline sees them
   // against the surface around. Decisions are taken on the decoded maps, so they do not spread.
-  std::atomic<long> n_span{0};
+  long n_span = 0;
   if (options.max_column_span_px > 0 || options.max_row_span_px > 0) {
     const int k = options.fringe_span_baseline_px;
     // The largest slope of `map` at (x, y) along the camera's rows or columns over +-k px; 0 where
@@ -249,14 +268,7 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
           compressed.at<std::uint8_t>(y, x) = too_steep;
         }
     });
-    for (int y = 0; y < size.height; ++y)
-      for (int x = 0; x < size.width; ++x)
-        if (compressed.at<std::uint8_t>(y, x)) {
-          scan.xyz.at<cv::Vec3f>(y, x) = cv::Vec3f(kNaN, kNaN, kNaN);
-          scan.depth.at<float>(y, x) = kNaN;
-          scan.confidence.at<float>(y, x) = 0;
-          ++n_span;
-        }
+    n_span = drop_points(compressed, scan);
   }
 
   // Surface support: a point needs at least min_support_fraction of its (2r+1)^2 camera neighbourhood
@@ -265,7 +277,7 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
   // with a carried code beside an occlusion, flyers mixing two surfaces -- that sit apart from the
   // surface they seem to belong to; a point on a surface, even at its silhouette (about 4/7 of the
   // window at a straight edge), has the neighbours. Decided on the maps as they are, no spreading.
-  std::atomic<long> n_support{0};
+  long n_support = 0;
   if (options.min_support_fraction > 0) {
     const int r = options.support_radius_px;
     const float max_gap = static_cast<float>(options.max_support_depth_gap_m);
@@ -289,14 +301,7 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
           unsupported.at<std::uint8_t>(y, x) = near < options.min_support_fraction * window;
         }
     });
-    for (int y = 0; y < size.height; ++y)
-      for (int x = 0; x < size.width; ++x)
-        if (unsupported.at<std::uint8_t>(y, x)) {
-          scan.xyz.at<cv::Vec3f>(y, x) = cv::Vec3f(kNaN, kNaN, kNaN);
-          scan.depth.at<float>(y, x) = kNaN;
-          scan.confidence.at<float>(y, x) = 0;
-          ++n_support;
-        }
+    n_support = drop_points(unsupported, scan);
   }
 
   // Normals from the organised neighbours, in the rig frame, facing the camera.
