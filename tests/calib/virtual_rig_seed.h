@@ -79,8 +79,8 @@ inline SeedResult run_seed(int seed, const std::string& size, int poses) {
       out.fx_rel = (g.model.fx() - t.model.fx()) / t.model.fx();
       out.cx_px = g.model.cx() - t.model.cx();
       out.cy_px = g.model.cy() - t.model.cy();
-      out.cx_sigma_px = (*g.params_stddev)[2];
-      out.cy_sigma_px = (*g.params_stddev)[3];
+      out.cx_sigma_px = (*g.params_stddev)[CameraModel::kCx];
+      out.cy_sigma_px = (*g.params_stddev)[CameraModel::kCy];
       continue;
     }
     EXPECT_TRUE(g.pose_stddev.has_value()) << name << " seed " << seed;
