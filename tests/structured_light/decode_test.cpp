@@ -254,20 +254,38 @@ long differing(const cv::Mat& a, const cv::Mat& b) {
   return n;
 }
 
+// Every version of the decoder's kernels this CPU runs (through dispatch only the widest would be
+// checked: AVX2 and SSE2 here, AVX-512 on a machine that has it).
+std::vector<sl::DecodeKernels> kernels_here() {
+  std::vector<sl::DecodeKernels> here;
+  for (auto k : {sl::DecodeKernels::avx512, sl::DecodeKernels::avx2, sl::DecodeKernels::sse2})
+    if (sl::kernels_supported(k)) here.push_back(k);
+  return here;
+}
+
+std::string name_of(sl::DecodeKernels k) {
+  return k == sl::DecodeKernels::avx512 ? "AVX-512" : k == sl::DecodeKernels::avx2 ? "AVX2" : "SSE2";
+}
+
 void expect_same_as_plain(const sl::PatternSequence& seq, const std::vector<cv::Mat>& frames,
-                          const sl::DecodeOptions& o, const std::string& what) {
-  const sl::Decoded dec = sl::decode(seq, frames, o);
-  const Reference ref = frames.front().depth() == CV_8U ? decode_plainly<std::uint8_t>(seq, frames, o)
-                                                        : decode_plainly<std::uint16_t>(seq, frames, o);
-  EXPECT_EQ(differing(dec.mask, ref.mask), 0) << what;
-  EXPECT_EQ(differing(dec.column, ref.column), 0) << what;
-  EXPECT_EQ(differing(dec.row, ref.row), 0) << what;
-  EXPECT_EQ(differing(dec.confidence, ref.confidence), 0) << what;
-  EXPECT_EQ(differing(dec.white, ref.white), 0) << what;
-  EXPECT_EQ(dec.summary.decoded, cv::countNonZero(ref.mask)) << what;
-  // Not vacuous: part decodes and part does not.
-  EXPECT_GT(dec.summary.decoded, 0) << what;
-  EXPECT_LT(dec.summary.decoded, static_cast<long>(ref.mask.total())) << what;
+                          const sl::DecodeOptions& options, const std::string& what) {
+  const Reference ref = frames.front().depth() == CV_8U ? decode_plainly<std::uint8_t>(seq, frames, options)
+                                                        : decode_plainly<std::uint16_t>(seq, frames, options);
+  for (sl::DecodeKernels k : kernels_here()) {
+    sl::DecodeOptions o = options;
+    o.kernels = k;
+    const sl::Decoded dec = sl::decode(seq, frames, o);
+    const std::string where = what + ", " + name_of(k);
+    EXPECT_EQ(differing(dec.mask, ref.mask), 0) << where;
+    EXPECT_EQ(differing(dec.column, ref.column), 0) << where;
+    EXPECT_EQ(differing(dec.row, ref.row), 0) << where;
+    EXPECT_EQ(differing(dec.confidence, ref.confidence), 0) << where;
+    EXPECT_EQ(differing(dec.white, ref.white), 0) << where;
+    EXPECT_EQ(dec.summary.decoded, cv::countNonZero(ref.mask)) << where;
+    // Not vacuous: part decodes and part does not.
+    EXPECT_GT(dec.summary.decoded, 0) << where;
+    EXPECT_LT(dec.summary.decoded, static_cast<long>(ref.mask.total())) << where;
+  }
 }
 
 // Noisy frames with a veil of global light over the right third (where the slower branch of the rule
@@ -363,4 +381,86 @@ TEST(Decode, KernelsMatchThePlainRuleExactly) {
     expect_same_as_plain(bare, messy_frames(bare, depth), {}, "no white and black" + d);
     expect_same_as_plain(columns, messy_frames(columns, depth), {}, "columns only" + d);
   }
+}
+
+// Every version the CPU runs at least SSE2, the baseline; the widest one is what dispatch picks.
+TEST(Decode, KernelVersionsAreNamedAndChecked) {
+  EXPECT_TRUE(sl::kernels_supported(sl::DecodeKernels::sse2));
+  EXPECT_TRUE(sl::kernels_supported(sl::DecodeKernels::automatic));
+  EXPECT_FALSE(kernels_here().empty());
+  // A version the CPU lacks is refused rather than run (an illegal instruction would be a crash).
+  for (auto k : {sl::DecodeKernels::avx512, sl::DecodeKernels::avx2}) {
+    sl::DecodeOptions o;
+    o.kernels = k;
+    std::string why;
+    EXPECT_EQ(o.IsValid(&why), sl::kernels_supported(k)) << name_of(k);
+  }
+}
+
+// What the plain rule does not cover (phase, a projector black above 0: the float separation)
+// each version must still do identically, bit for bit.
+TEST(Decode, KernelVersionsAgreeWithPhaseAndProjectorBlack) {
+  sl::SequenceOptions with_phase;
+  with_phase.width = 400;
+  with_phase.height = 320;
+  with_phase.phase_steps = 8;
+  with_phase.phase_period = 16;
+  with_phase.phase_rows = true;
+  const sl::PatternSequence seq = sl::make_sequence(with_phase);
+  sl::DecodeOptions black;
+  black.projector_black = 0.1;
+  for (int depth : {CV_8U, CV_16U}) {
+    const std::vector<cv::Mat> frames = messy_frames(seq, depth);
+    for (const sl::DecodeOptions& options : {sl::DecodeOptions{}, black}) {
+      const std::string what = std::string(depth == CV_8U ? "8-bit" : "16-bit") +
+                               (options.projector_black > 0 ? ", projector black 0.1" : ", black 0");
+      sl::DecodeOptions o = options;
+      o.kernels = sl::DecodeKernels::sse2;
+      const sl::Decoded baseline = sl::decode(seq, frames, o);
+      EXPECT_GT(baseline.summary.decoded, 0) << what;
+      for (sl::DecodeKernels k : kernels_here()) {
+        o.kernels = k;
+        const sl::Decoded dec = sl::decode(seq, frames, o);
+        const std::string where = what + ", " + name_of(k);
+        EXPECT_EQ(differing(dec.mask, baseline.mask), 0) << where;
+        EXPECT_EQ(differing(dec.column, baseline.column), 0) << where;
+        EXPECT_EQ(differing(dec.row, baseline.row), 0) << where;
+        EXPECT_EQ(differing(dec.confidence, baseline.confidence), 0) << where;
+        EXPECT_EQ(differing(dec.white, baseline.white), 0) << where;
+        EXPECT_EQ(dec.summary.phase_rejected, baseline.summary.phase_rejected) << where;
+      }
+    }
+  }
+}
+
+// The summary's counts sort every camera pixel into one category. With phase in both directions, a
+// pixel whose phase is rejected in both used to count twice as phase-rejected, which drove
+// `uncertain` (the rest) below zero.
+TEST(Decode, SummaryCountsEachPixelOnceWithPhaseInBothDirections) {
+  sl::SequenceOptions with_phase;
+  with_phase.width = 400;
+  with_phase.height = 320;
+  with_phase.phase_steps = 8;
+  with_phase.phase_period = 16;
+  with_phase.phase_rows = true;
+  const sl::PatternSequence seq = sl::make_sequence(with_phase);
+  const AffineView view;
+  std::vector<cv::Mat> frames = render_seen(seq, view);
+  // A patch where the phase frames show no modulation at all (every step the same mid grey) while
+  // the Gray code is intact: the Gray code decodes there, the phase is too weak in both directions.
+  const cv::Rect patch(100, 80, 60, 50);
+  for (int i = 0; i < seq.size(); ++i)
+    if (seq.frame(i).kind == sl::PatternKind::phase_column || seq.frame(i).kind == sl::PatternKind::phase_row)
+      frames[static_cast<std::size_t>(i)](patch).setTo(128);
+  const sl::Decoded dec = sl::decode(seq, frames);
+  const sl::DecodeSummary& s = dec.summary;
+  EXPECT_EQ(cv::countNonZero(dec.mask(patch)), 0);
+  // The patch's pixels are phase-rejected once each (the rest of the view decodes cleanly, so only
+  // a few stripe-edge pixels outside it may add to the count).
+  EXPECT_GE(s.phase_rejected, patch.area());
+  EXPECT_LT(s.phase_rejected, patch.area() + patch.area() / 10);
+  EXPECT_GE(s.uncertain, 0);
+  EXPECT_GE(s.shadowed, 0);
+  EXPECT_EQ(s.decoded + s.shadowed + s.uncertain + s.out_of_range + s.phase_rejected + s.inconsistent,
+            static_cast<long>(view.camera.area()));
 }

@@ -51,30 +51,40 @@ Direction direction_of(const PatternSequence& s, bool columns) {
   return d;
 }
 
-// The kernels. Per camera row, one fused pass (k_fuse_row) reads each frame's row once, a register of
-// pixels at a time, and keeps the per-pixel state of the rule (code, certainty, faint-bit count,
-// weakest contrast) in registers across all the bit planes of both directions. It leaves a handful of
-// row buffers (Gray codes, flags, margin, direct light: one value per camera pixel in the frames' own
-// type `Acc`, a few KB that stay in L1) for the short passes that turn codes into positions and write
-// the float outputs. Writing the state of every plane back to memory instead, as a loop per plane
-// does, costs more than the classification itself.
+// The kernels. The frames are decoded a band of a few camera rows at a time (fuse_band): a handful
+// of passes over the band, each reading a few frames' rows of the band (one direction's next Gray
+// planes and inverses, say) and keeping the per-pixel state of the rule (code, certainty, faint-bit
+// count, weakest contrast) in the band's buffers, a few KB that stay in L1/L2, between passes. Short
+// row passes then turn codes into positions and write the float outputs.
+//
+// Why bands of few streams: the frames are separate allocations, and reading all 40-odd of them at
+// once, a register of pixels at a time, asks the hardware prefetchers to follow more streams than
+// they track; that reads the same bytes at about half the speed of reading them frame after frame.
+// A pass over 8 frames' rows of a band of 4 rows reads at the speed of a plain sequential read.
 
-// One camera row's frame rows and row buffers, for k_fuse_row. Frame rows are named by their index
-// in `streams` (k_fuse_row reads them through a staging copy).
+// Frames one pass reads together: few enough for the hardware prefetchers, which follow a dozen or
+// so sequential streams (and they share the L1's ways: frames are page-aligned allocations, so their
+// rows lie at the same offsets modulo 4 KB).
+constexpr int kGroupStreams = 8;
+// Pixels per band: the band's state (about 16 buffers of one value per pixel) then fits in L2, and a
+// pass reads a few KB of each frame in a row.
+constexpr int kBandPixels = 4096;
+
+// One band's frame rows and buffers, for fuse_band. Frame rows are named by their index in
+// `streams`. Buffers hold one value per band pixel (row-major, rows * w) in the frames' type `Acc`.
 template <typename Acc>
-struct RowPlan {
+struct BandPlan {
   static constexpr int kMaxBits = 16;  // projectors up to 65536 px (sequences allow 16384)
   static constexpr int kMaxStreams = 4 * kMaxBits + 2;
   const Acc* streams[kMaxStreams] = {};  // white, black, then each direction's planes and inverses
+  std::ptrdiff_t steps[kMaxStreams] = {};  // elements from one row of a stream to the next
   int n_streams = 0;
   static constexpr int kWhite = 0, kBlack = 1;
   int hf[4 * kMaxBits] = {};  // the planes that estimate direct and global light
   int n_hf = 0;
-  // Set when the separation ran apart (projector black b > 0 needs float); else k_fuse_row does it
-  // in integers, which is exact for b = 0 (Ld = L+ - L-, Lg = 2 L-).
-  const Acc* given_d = nullptr;
-  const Acc* given_g = nullptr;
-  const Acc* given_strong = nullptr;
+  // Set when the caller filled d, g, strong and lit (projector black b > 0 needs the float
+  // separation); else fuse_band does it in integers, which is exact for b = 0.
+  bool light_given = false;
   Acc min_direct = 0, min_white_black = 0, min_contrast = 1;
   struct Dir {
     int p[kMaxBits] = {};  // [k]: plane bits-1-k and its inverse
@@ -85,24 +95,37 @@ struct RowPlan {
     Acc extent_hi = 0, extent_lo = 0;  // the projector's extent as a position: hi * 256 + lo (8-bit), lo
     Acc* pos_hi = nullptr;  // out: the binary position, in two parts for 8-bit lanes as code_hi, code_lo
     Acc* pos_lo = nullptr;
-    Acc* ok = nullptr;  // out: 0/1, lit, every strict bit certain, at most one faint, within the projector
+    Acc* ok = nullptr;     // out: 0/1, lit, every strict bit certain, at most one faint, within the projector
+    Acc* faint = nullptr;  // scratch: faint bits so far
   } dir[2];
   Acc* ok_all = nullptr;  // out: 0/1, lit and ok in every direction present
   Acc* beyond = nullptr;  // out: 0/1, decodes in some direction to a code beyond the projector
   Acc* margin = nullptr;  // out: weakest |p - q| over the strict planes of both directions
-  Acc* d = nullptr;       // out: direct light + ambient (the separation's d, clamped)
-  Acc* lit = nullptr;     // in/out: 0/1 enough direct light and white-black (in when given_d)
+  Acc* d = nullptr;       // out (in when light_given): direct light + ambient (the separation's d, clamped)
+  Acc* g = nullptr;       // likewise global light + ambient
+  Acc* strong = nullptr;  // likewise 0/1, more direct than global light
+  Acc* lit = nullptr;     // likewise 0/1, enough direct light and white-black
+  Acc* hi = nullptr;      // scratch: brightest and darkest of the direct-light planes
+  Acc* lo = nullptr;
+};
+
+// One instruction set's versions of the kernels.
+template <typename Acc>
+struct Kernels {
+  void (*fuse_band)(const BandPlan<Acc>& r, int w, int rows);
+  void (*max_min)(const Acc* p, Acc* hi, Acc* lo, int w);
+  void (*separate)(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b, Acc md, Acc mwb, Acc* d,
+                   Acc* g, Acc* strong, Acc* lit, int w);
+  void (*positions)(const Acc* hi, const Acc* lo, const Acc* ok, float* dst, int w);
+  void (*finish_common)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
+                        std::uint8_t* mask, float* conf, float* white, int w);
+  void (*finish_row)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
+                     std::uint8_t* mask, float* conf, float* white, float* col, float* row, int w);
+  void (*bit_and)(Acc* a, const Acc* b, int w);
+  void (*count)(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc);
 };
 
 #define FACECAP_INLINE [[gnu::always_inline]] inline
-// k_fuse_row copies the frames' rows a tile at a time into one small block (10 KB for 42 frames)
-// before it reads them register by register. Read in place, the 40-odd frames' lines for the same
-// pixels would all fall in one L1 set (frames are separate page-aligned allocations, so their rows
-// lie at the same offsets modulo 4 KB) and evict each other before use. Each tile's lines are
-// prefetched into L2 a few tiles ahead: that many streams are more than the hardware prefetchers
-// follow.
-constexpr int kTileBytes = 256;
-constexpr int kPrefetchAheadBytes = 1024;
 // Vectors pass by value only between the inlined helpers of one instruction set, so GCC's note that
 // vector arguments wider than the baseline's registers change the ABI does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -127,154 +150,40 @@ namespace sse2 {
 #include "decode_kernels.inc"
 }  // namespace sse2
 #undef FACECAP_LANES_BYTES
-// The float separation for b > 0 (a pass of its own; b = 0, the default, is done in fuse_row).
-// Light that is there in the black frame too (ambient) is neither direct nor global: it is taken
-// off before the separation and the thresholds sit on top of it.
+
+// The widest instruction set the CPU has (x86-64-v4: AVX-512 F, BW, CD, DQ and VL, which the AVX-512
+// version is compiled for).
+DecodeKernels widest_kernels() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v4")) return DecodeKernels::avx512;
+  if (__builtin_cpu_supports("avx2")) return DecodeKernels::avx2;
+  return DecodeKernels::sse2;
+}
+
 template <typename Acc>
-FACECAP_INLINE void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict wh,
-                             const Acc* __restrict amb, float b, Acc min_direct, Acc min_white_black,
-                             Acc* __restrict d, Acc* __restrict g, Acc* __restrict strong, Acc* __restrict lit,
-                             int w) {
-  const float fd = 1.0f / (1.0f - b);
-  const float fg = 2.0f / (1.0f - b * b);
-  const float top = static_cast<float>(std::numeric_limits<Acc>::max());
-  const float md = static_cast<float>(min_direct);
-  for (int x = 0; x < w; ++x) {
-    const float a = static_cast<float>(amb[x]);
-    const float h = std::max(0.0f, static_cast<float>(hi[x]) - a);
-    const float l = std::max(0.0f, static_cast<float>(lo[x]) - a);
-    const float ld = (h - l) * fd;
-    const float lg = std::max(0.0f, (l - b * h) * fg);
-    strong[x] = static_cast<Acc>(ld > lg);
-    d[x] = static_cast<Acc>(std::min(ld + a, top));
-    g[x] = static_cast<Acc>(std::min(lg + a, top));
-    lit[x] = static_cast<Acc>((ld >= md) & ((wh[x] - amb[x]) >= min_white_black));
+const Kernels<Acc>& kernels_of(DecodeKernels k) {
+  if (k == DecodeKernels::automatic) k = widest_kernels();
+  switch (k) {
+    case DecodeKernels::avx512:
+      return avx512::kernels<Acc>;
+    case DecodeKernels::avx2:
+      return avx2::kernels<Acc>;
+    default:
+      return sse2::kernels<Acc>;
   }
 }
 
+// Decodes bands of rows; one per thread, its band buffers reused from band to band.
 template <typename Acc>
-FACECAP_INLINE void max_min(const Acc* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int w) {
-  for (int x = 0; x < w; ++x) {
-    hi[x] = std::max(hi[x], p[x]);
-    lo[x] = std::min(lo[x], p[x]);
-  }
-}
-
-// A binary position from its parts (8-bit lanes: hi * 256 + lo; 16-bit: lo).
-template <typename Acc>
-FACECAP_INLINE float position(Acc hi, Acc lo) {
-  constexpr int kHiShift = sizeof(Acc) == 1 ? 8 : 0;
-  constexpr int kHiMask = sizeof(Acc) == 1 ? 0xff : 0;
-  return static_cast<float>(((hi & kHiMask) << kHiShift) | lo);
-}
-
-// The float map of one direction, NaN where it did not decode (phase refines it afterwards).
-template <typename Acc>
-FACECAP_INLINE void positions(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict ok,
-                              float* __restrict dst, int w) {
-  const float nan = kNaN;
-  for (int x = 0; x < w; ++x) {
-    const float v = position(hi[x], lo[x]);
-    dst[x] = ok[x] ? v : nan;
-  }
-}
-
-// The row's outputs but the maps: mask, confidence (weakest bit over the direct light), white in
-// 8-bit levels.
-template <typename Acc>
-FACECAP_INLINE void finish_common(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
-                                  const Acc* __restrict amb, const Acc* __restrict wh, float to8,
-                                  std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
-                                  int w) {
-  for (int x = 0; x < w; ++x) {
-    const bool good = ok[x] != 0;
-    mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
-    float direct = static_cast<float>(d[x] - amb[x]);
-    direct = direct > 1.0f ? direct : 1.0f;
-    float c = static_cast<float>(margin[x]) / direct;
-    c = c < 1.0f ? c : 1.0f;
-    conf[x] = good ? c : 0.0f;
-    white[x] = static_cast<float>(wh[x]) * to8;
-  }
-}
-
-// finish_common, and NaN in both maps where either direction failed (with phase, where the maps were
-// written per direction before refinement).
-template <typename Acc>
-FACECAP_INLINE void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
-                               const Acc* __restrict amb, const Acc* __restrict wh, float to8,
-                               std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white,
-                               float* __restrict col, float* __restrict row, int w) {
-  finish_common(ok, margin, d, amb, wh, to8, mask, conf, white, w);
-  const float nan = kNaN;
-  for (int x = 0; x < w; ++x) {  // a second short pass over a row that is still in L1
-    col[x] = ok[x] != 0 ? col[x] : nan;
-    row[x] = ok[x] != 0 ? row[x] : nan;
-  }
-}
-
-template <typename Acc>
-FACECAP_INLINE void count(const Acc* __restrict a, const Acc* __restrict b, const Acc* __restrict c, int w, int* na,
-                          int* nb, int* nc) {
-  int sa = 0, sb = 0, sc = 0;
-  for (int x = 0; x < w; ++x) {
-    sa += a[x];
-    sb += b[x];
-    sc += c[x];
-  }
-  *na = sa;
-  *nb = sb;
-  *nc = sc;
-}
-
-template <typename Acc>
-FACECAP_INLINE void bit_and(Acc* __restrict a, const Acc* __restrict b, int w) {
-  for (int x = 0; x < w; ++x) a[x] = static_cast<Acc>(a[x] & b[x]);
-}
-
-// Each kernel is compiled three times, for AVX-512 (x86-64-v4), AVX2 and the SSE2 baseline, and the
-// loader picks one for the CPU at hand (GCC target_clones or function versions, glibc ifunc); one call
-// covers a row. The fused kernel's versions are the three inclusions of decode_kernels.inc above.
-#define FACECAP_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#define FACECAP_KERNELS(Acc)                                                                                    \
-  [[gnu::target("arch=x86-64-v4")]] void k_fuse_row(const RowPlan<Acc>& r, int w) { avx512::fuse_row(r, w); } \
-  [[gnu::target("avx2")]] void k_fuse_row(const RowPlan<Acc>& r, int w) { avx2::fuse_row(r, w); }              \
-  [[gnu::target("default")]] void k_fuse_row(const RowPlan<Acc>& r, int w) { sse2::fuse_row(r, w); }           \
-  FACECAP_SIMD_CLONES void k_max_min(const Acc* p, Acc* hi, Acc* lo, int w) { max_min<Acc>(p, hi, lo, w); }     \
-  FACECAP_SIMD_CLONES void k_separate(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b,     \
-                                      Acc md, Acc mwb, Acc* d, Acc* g, Acc* strong, Acc* lit, int w) {          \
-    separate<Acc>(hi, lo, wh, amb, b, md, mwb, d, g, strong, lit, w);                                           \
-  }                                                                                                             \
-  FACECAP_SIMD_CLONES void k_positions(const Acc* hi, const Acc* lo, const Acc* ok, float* dst, int w) {        \
-    positions<Acc>(hi, lo, ok, dst, w);                                                                         \
-  }                                                                                                             \
-  FACECAP_SIMD_CLONES void k_finish_common(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb,      \
-                                           const Acc* wh, float to8, std::uint8_t* mask, float* conf, float* white, \
-                                           int w) {                                                             \
-    finish_common<Acc>(ok, margin, d, amb, wh, to8, mask, conf, white, w);                                      \
-  }                                                                                                             \
-  FACECAP_SIMD_CLONES void k_finish_row(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb,         \
-                                        const Acc* wh, float to8, std::uint8_t* mask, float* conf,              \
-                                        float* white, float* col, float* row, int w) {                          \
-    finish_row<Acc>(ok, margin, d, amb, wh, to8, mask, conf, white, col, row, w);                               \
-  }                                                                                                             \
-  FACECAP_SIMD_CLONES void k_and(Acc* a, const Acc* b, int w) { bit_and<Acc>(a, b, w); }                        \
-  FACECAP_SIMD_CLONES void k_count(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc) { \
-    count<Acc>(a, b, c, w, na, nb, nc);                                                                         \
-  }
-FACECAP_KERNELS(std::uint8_t)
-FACECAP_KERNELS(std::uint16_t)
-#undef FACECAP_KERNELS
-
-// Decodes rows; one per thread, its row buffers reused from row to row.
-template <typename Acc>
-class RowDecoder {
+class BandDecoder {
  public:
-  RowDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
-      : frames_(frames), out_(out), w_(frames.front().cols) {
+  BandDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
+      : frames_(frames), out_(out), k_(kernels_of<Acc>(o.kernels)), w_(frames.front().cols) {
+    band_rows_ = std::max(1, kBandPixels / w_);
+    const auto n = static_cast<std::size_t>(band_rows_) * static_cast<std::size_t>(w_);
     for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &margin_, &beyond_, &ok_all_, &pos_hi_[0],
-                    &pos_hi_[1], &pos_lo_[0], &pos_lo_[1], &ok_[0], &ok_[1]})
-      v->assign(static_cast<std::size_t>(w_), Acc(0));
+                    &pos_hi_[1], &pos_lo_[0], &pos_lo_[1], &ok_[0], &ok_[1], &faint_[0], &faint_[1]})
+      v->assign(n, Acc(0));
     scale_ = sizeof(Acc) == 1 ? 1.0 : 65535.0 / 255.0;
     b_ = static_cast<float>(o.projector_black);
     min_modulation_ = o.min_phase_modulation * scale_;
@@ -295,15 +204,15 @@ class RowDecoder {
     for (int i = 0; i < 2; ++i) {
       auto& P = plan_.dir[i];
       const Direction& D = dirs_[i];
-      if (D.bits > RowPlan<Acc>::kMaxBits)
+      if (D.bits > BandPlan<Acc>::kMaxBits)
         throw Error(ErrorKind::internal, "decode", "more Gray planes than the kernel holds");
       for (int k = 0; k < D.bits; ++k) {
         P.p[k] = stream++;
         P.q[k] = stream++;
       }
       const int strict = D.bits - D.lenient;
-      const int n = std::min(strict, o.direct_light_planes);
-      for (int k = strict - n; k < strict; ++k) {
+      const int n_hf = std::min(strict, o.direct_light_planes);
+      for (int k = strict - n_hf; k < strict; ++k) {
         hf_.push_back(D.pattern[static_cast<std::size_t>(k)]);
         hf_.push_back(D.inverse[static_cast<std::size_t>(k)]);
         plan_.hf[plan_.n_hf++] = P.p[k];
@@ -323,18 +232,19 @@ class RowDecoder {
       P.pos_hi = pos_hi_[i].data();
       P.pos_lo = pos_lo_[i].data();
       P.ok = ok_[i].data();
+      P.faint = faint_[i].data();
     }
     plan_.n_streams = stream;
     plan_.ok_all = ok_all_.data();
     plan_.beyond = beyond_.data();
     plan_.margin = margin_.data();
     plan_.d = d_.data();
+    plan_.g = g_.data();
+    plan_.strong = strong_.data();
     plan_.lit = lit_.data();
-    if (b_ != 0.0f) {
-      plan_.given_d = d_.data();
-      plan_.given_g = g_.data();
-      plan_.given_strong = strong_.data();
-    }
+    plan_.hi = hi_.data();
+    plan_.lo = lo_.data();
+    plan_.light_given = b_ != 0.0f;
     for (const Direction& D : dirs_)
       if (!D.phase.empty()) {
         sin_.assign(static_cast<std::size_t>(w_), 0.0f);
@@ -343,82 +253,118 @@ class RowDecoder {
   }
 
   DecodeSummary counts;  // this decoder's rows only
+  int band_rows() const { return band_rows_; }
 
-  void run_row(int y) {
+  // Rows [y0, y0 + rows), rows <= band_rows().
+  void run_band(int y0, int rows) {
     const int w = w_;
-    auto row_of = [&](int index) { return frames_[static_cast<std::size_t>(index)].template ptr<Acc>(y); };
+    auto row_of = [&](int index, int y) { return frames_[static_cast<std::size_t>(index)].template ptr<Acc>(y); };
+    auto step_of = [&](int index) {
+      return static_cast<std::ptrdiff_t>(frames_[static_cast<std::size_t>(index)].step1());
+    };
     const Direction& first = dirs_[0].present() ? dirs_[0] : dirs_[1];
     // White and black straight from their frames (Acc is the frames' type), else built.
-    const Acc* wh = wh_.data();
-    const Acc* amb = amb_.data();
     if (white_index_ >= 0 && black_index_ >= 0) {
-      wh = row_of(white_index_);
-      amb = row_of(black_index_);
+      plan_.streams[BandPlan<Acc>::kWhite] = row_of(white_index_, y0);
+      plan_.streams[BandPlan<Acc>::kBlack] = row_of(black_index_, y0);
+      plan_.steps[BandPlan<Acc>::kWhite] = step_of(white_index_);
+      plan_.steps[BandPlan<Acc>::kBlack] = step_of(black_index_);
     } else {
       // No white and black frames: the brighter of the coarsest pair is white, and nothing is known
       // of the ambient light.
-      const Acc* pp = row_of(first.pattern[0]);
-      const Acc* qp = row_of(first.inverse[0]);
-      for (int x = 0; x < w; ++x) {
-        wh_[static_cast<std::size_t>(x)] = std::max<Acc>(pp[x], qp[x]);
-        amb_[static_cast<std::size_t>(x)] = 0;
+      for (int r = 0; r < rows; ++r) {
+        const Acc* pp = row_of(first.pattern[0], y0 + r);
+        const Acc* qp = row_of(first.inverse[0], y0 + r);
+        Acc* wh = wh_.data() + r * w;
+        Acc* amb = amb_.data() + r * w;
+        for (int x = 0; x < w; ++x) {
+          wh[x] = std::max<Acc>(pp[x], qp[x]);
+          amb[x] = 0;
+        }
       }
+      plan_.streams[BandPlan<Acc>::kWhite] = wh_.data();
+      plan_.streams[BandPlan<Acc>::kBlack] = amb_.data();
+      plan_.steps[BandPlan<Acc>::kWhite] = plan_.steps[BandPlan<Acc>::kBlack] = w;
     }
-    plan_.streams[RowPlan<Acc>::kWhite] = wh;
-    plan_.streams[RowPlan<Acc>::kBlack] = amb;
     for (int i = 0; i < 2; ++i)
       for (int k = 0; k < dirs_[i].bits; ++k) {
-        plan_.streams[plan_.dir[i].p[k]] = row_of(dirs_[i].pattern[static_cast<std::size_t>(k)]);
-        plan_.streams[plan_.dir[i].q[k]] = row_of(dirs_[i].inverse[static_cast<std::size_t>(k)]);
+        const int p = dirs_[i].pattern[static_cast<std::size_t>(k)], q = dirs_[i].inverse[static_cast<std::size_t>(k)];
+        plan_.streams[plan_.dir[i].p[k]] = row_of(p, y0);
+        plan_.streams[plan_.dir[i].q[k]] = row_of(q, y0);
+        plan_.steps[plan_.dir[i].p[k]] = step_of(p);
+        plan_.steps[plan_.dir[i].q[k]] = step_of(q);
       }
-    if (plan_.given_d) {
-      std::fill(hi_.begin(), hi_.end(), Acc(0));
-      std::fill(lo_.begin(), lo_.end(), std::numeric_limits<Acc>::max());
-      for (int index : hf_) k_max_min(row_of(index), hi_.data(), lo_.data(), w);
-      k_separate(hi_.data(), lo_.data(), wh, amb, b_, plan_.min_direct, plan_.min_white_black, d_.data(), g_.data(),
-                 strong_.data(), lit_.data(), w);
+    const Acc* wh_rows = plan_.streams[BandPlan<Acc>::kWhite];
+    const Acc* amb_rows = plan_.streams[BandPlan<Acc>::kBlack];
+    const std::ptrdiff_t wh_step = plan_.steps[BandPlan<Acc>::kWhite], amb_step = plan_.steps[BandPlan<Acc>::kBlack];
+    if (plan_.light_given) {
+      for (int r = 0; r < rows; ++r) {
+        Acc* hi = hi_.data() + r * w;
+        Acc* lo = lo_.data() + r * w;
+        std::fill(hi, hi + w, Acc(0));
+        std::fill(lo, lo + w, std::numeric_limits<Acc>::max());
+        for (int index : hf_) k_.max_min(row_of(index, y0 + r), hi, lo, w);
+        k_.separate(hi, lo, wh_rows + r * wh_step, amb_rows + r * amb_step, b_, plan_.min_direct,
+                    plan_.min_white_black, d_.data() + r * w, g_.data() + r * w, strong_.data() + r * w,
+                    lit_.data() + r * w, w);
+      }
     }
-    k_fuse_row(plan_, w);
+    k_.fuse_band(plan_, w, rows);
 
-    float* col_out = out_.column.template ptr<float>(y);
-    float* row_out = out_.row.template ptr<float>(y);
     const float to8 = static_cast<float>(1.0 / scale_);
-    if (!has_phase_) {
-      k_positions(pos_hi_[0].data(), pos_lo_[0].data(), ok_all_.data(), col_out, w);
-      k_positions(pos_hi_[1].data(), pos_lo_[1].data(), ok_all_.data(), row_out, w);
-      k_finish_common(ok_all_.data(), margin_.data(), d_.data(), amb, wh, to8, out_.mask.template ptr<std::uint8_t>(y),
-                      out_.confidence.template ptr<float>(y), out_.white.template ptr<float>(y), w);
-      for (int i = 0; i < 2; ++i)
-        if (!dirs_[i].present()) std::fill(i == 0 ? col_out : row_out, (i == 0 ? col_out : row_out) + w, kNaN);
-    } else {
-      for (int i = 0; i < 2; ++i) {
-        const Direction& D = dirs_[i];
-        float* dst = i == 0 ? col_out : row_out;
-        if (!D.present()) {
-          std::fill(dst, dst + w, kNaN);
-          continue;
+    for (int r = 0; r < rows; ++r) {
+      const int y = y0 + r;
+      const std::size_t o = static_cast<std::size_t>(r) * static_cast<std::size_t>(w);
+      const Acc* wh = wh_rows + r * wh_step;
+      const Acc* amb = amb_rows + r * amb_step;
+      float* col_out = out_.column.template ptr<float>(y);
+      float* row_out = out_.row.template ptr<float>(y);
+      if (!has_phase_) {
+        k_.positions(pos_hi_[0].data() + o, pos_lo_[0].data() + o, ok_all_.data() + o, col_out, w);
+        k_.positions(pos_hi_[1].data() + o, pos_lo_[1].data() + o, ok_all_.data() + o, row_out, w);
+        k_.finish_common(ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
+                         out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
+                         out_.white.template ptr<float>(y), w);
+        for (int i = 0; i < 2; ++i)
+          if (!dirs_[i].present()) std::fill(i == 0 ? col_out : row_out, (i == 0 ? col_out : row_out) + w, kNaN);
+      } else {
+        // Phase rejects pixels that pass the Gray code in every direction: those that are ok_all
+        // before refinement and not after (a pixel rejected in both directions counts once).
+        int gray_decoded = 0, unused_lit = 0, unused_beyond = 0;
+        k_.count(ok_all_.data() + o, lit_.data() + o, beyond_.data() + o, w, &gray_decoded, &unused_lit,
+                 &unused_beyond);
+        for (int i = 0; i < 2; ++i) {
+          const Direction& D = dirs_[i];
+          float* dst = i == 0 ? col_out : row_out;
+          if (!D.present()) {
+            std::fill(dst, dst + w, kNaN);
+            continue;
+          }
+          k_.positions(pos_hi_[i].data() + o, pos_lo_[i].data() + o, ok_[i].data() + o, dst, w);
+          if (!D.phase.empty()) {
+            refine_phase(D, ok_[i].data() + o, y, dst);
+            k_.bit_and(ok_all_.data() + o, ok_[i].data() + o, w);
+          }
         }
-        k_positions(pos_hi_[i].data(), pos_lo_[i].data(), ok_[i].data(), dst, w);
-        if (!D.phase.empty()) {
-          refine_phase(D, ok_[i].data(), row_of, dst);
-          k_and(ok_all_.data(), ok_[i].data(), w);
-        }
+        int decoded = 0, unused = 0;
+        k_.count(ok_all_.data() + o, lit_.data() + o, beyond_.data() + o, w, &decoded, &unused, &unused_beyond);
+        counts.phase_rejected += gray_decoded - decoded;
+        k_.finish_row(ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
+                      out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
+                      out_.white.template ptr<float>(y), col_out, row_out, w);
       }
-      k_finish_row(ok_all_.data(), margin_.data(), d_.data(), amb, wh, to8, out_.mask.template ptr<std::uint8_t>(y),
-                   out_.confidence.template ptr<float>(y), out_.white.template ptr<float>(y), col_out, row_out, w);
     }
     int decoded = 0, lit = 0, beyond = 0;
-    k_count(ok_all_.data(), lit_.data(), beyond_.data(), w, &decoded, &lit, &beyond);
+    k_.count(ok_all_.data(), lit_.data(), beyond_.data(), rows * w, &decoded, &lit, &beyond);
     counts.decoded += decoded;
-    counts.shadowed += w - lit;
+    counts.shadowed += rows * w - lit;
     counts.out_of_range += beyond;
   }
 
  private:
   // N-step phase: phi = atan2(sum I_n sin t_n, sum I_n cos t_n), t_n = 2 pi n / N, is 2 pi x / P at
   // projector position x; the Gray integer picks the period.
-  template <typename RowOf>
-  void refine_phase(const Direction& D, Acc* ok, RowOf& row_of, float* dst) {
+  void refine_phase(const Direction& D, Acc* ok, int y, float* dst) {
     const int w = w_;
     const int n_steps = static_cast<int>(D.phase.size());
     float* s = sin_.data();
@@ -428,7 +374,7 @@ class RowDecoder {
     for (int n = 0; n < n_steps; ++n) {
       const float sn = static_cast<float>(std::sin(2.0 * M_PI * n / n_steps));
       const float cn = static_cast<float>(std::cos(2.0 * M_PI * n / n_steps));
-      const Acc* p = row_of(D.phase[static_cast<std::size_t>(n)]);
+      const Acc* p = frames_[static_cast<std::size_t>(D.phase[static_cast<std::size_t>(n)])].template ptr<Acc>(y);
       for (int x = 0; x < w; ++x) {
         s[x] += sn * static_cast<float>(p[x]);
         c[x] += cn * static_cast<float>(p[x]);
@@ -438,14 +384,12 @@ class RowDecoder {
     const double min_amp = min_modulation_ * n_steps / 2.0;
     // Automatic gap: what the lenient planes can be off by, plus a pixel for the phase itself.
     const double max_gap = max_gap_ > 0 ? max_gap_ : double(1 << D.lenient) + 1.0;
-    long rejected = 0;
     for (int x = 0; x < w; ++x) {
       if (!ok[x]) continue;
       const double sx = s[x], cx = c[x];
       if (std::hypot(sx, cx) < min_amp) {
         ok[x] = 0;
         dst[x] = kNaN;
-        ++rejected;
         continue;
       }
       double phi = std::atan2(sx, cx);
@@ -457,24 +401,23 @@ class RowDecoder {
       if (std::abs(refined - gray) > max_gap || refined < -0.5 || refined > D.extent - 0.5) {
         ok[x] = 0;
         dst[x] = kNaN;
-        ++rejected;
         continue;
       }
       dst[x] = static_cast<float>(refined);
     }
-    counts.phase_rejected += rejected;
   }
 
   const std::vector<cv::Mat>& frames_;
   Decoded& out_;
-  int w_;
+  const Kernels<Acc>& k_;
+  int w_, band_rows_ = 1;
   std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, margin_, beyond_;
   std::vector<Acc> ok_all_;
-  std::vector<Acc> pos_hi_[2], pos_lo_[2], ok_[2];  // per direction: columns, rows
-  std::vector<float> sin_, cos_;                       // phase sums
-  Direction dirs_[2];                                  // columns, rows
+  std::vector<Acc> pos_hi_[2], pos_lo_[2], ok_[2], faint_[2];  // per direction: columns, rows
+  std::vector<float> sin_, cos_;                                // phase sums, one row
+  Direction dirs_[2];                                           // columns, rows
   std::vector<int> hf_;
-  RowPlan<Acc> plan_;
+  BandPlan<Acc> plan_;
   int white_index_ = -1, black_index_ = -1;
   double scale_ = 1, min_modulation_ = 0, max_gap_ = 1;
   float b_ = 0;
@@ -483,26 +426,38 @@ class RowDecoder {
 
 template <typename Acc>
 void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out) {
-  // Rows are independent: OpenCV's thread pool takes bands of rows (cv::setNumThreads sets how many
-  // threads; 1 keeps it on the calling thread), each band with its own row buffers and counts.
+  // Rows are independent: OpenCV's thread pool takes stripes of rows (cv::setNumThreads sets how
+  // many threads; 1 keeps it on the calling thread), each stripe with its own band buffers and counts.
   std::mutex merge;
   const int rows = frames.front().rows;
   cv::parallel_for_(
       cv::Range(0, rows),
-      [&](const cv::Range& band) {
-        RowDecoder<Acc> decoder(s, frames, o, out);
-        for (int y = band.start; y < band.end; ++y) decoder.run_row(y);
+      [&](const cv::Range& stripe) {
+        BandDecoder<Acc> decoder(s, frames, o, out);
+        for (int y = stripe.start; y < stripe.end; y += decoder.band_rows())
+          decoder.run_band(y, std::min(decoder.band_rows(), stripe.end - y));
         const std::lock_guard<std::mutex> lock(merge);
         out.summary.decoded += decoder.counts.decoded;
         out.summary.shadowed += decoder.counts.shadowed;
         out.summary.out_of_range += decoder.counts.out_of_range;
         out.summary.phase_rejected += decoder.counts.phase_rejected;
       },
-      // A band of ~64 rows amortises the decoder's set-up and keeps the pool's hand-offs rare.
+      // A stripe of ~64 rows amortises the decoder's set-up and keeps the pool's hand-offs rare.
       std::max(1.0, rows / 64.0));
 }
 
 }  // namespace
+
+bool kernels_supported(DecodeKernels kernels) {
+  switch (kernels) {
+    case DecodeKernels::avx512:
+      return widest_kernels() == DecodeKernels::avx512;
+    case DecodeKernels::avx2:
+      return widest_kernels() != DecodeKernels::sse2;
+    default:
+      return true;
+  }
+}
 
 bool DecodeOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
@@ -519,6 +474,7 @@ bool DecodeOptions::IsValid(std::string* error) const {
     return fail("max_phase_gray_gap must be in 0 (automatic) .. 64");
   if (!(max_neighbour_jump_periods >= 0 && max_neighbour_jump_periods <= 64))
     return fail("max_neighbour_jump_periods must be in 0 (off) .. 64");
+  if (!kernels_supported(kernels)) return fail("this CPU lacks the instruction set of the decoder kernels asked for");
   return true;
 }
 

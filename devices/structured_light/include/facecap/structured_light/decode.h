@@ -14,16 +14,16 @@
 // not decoded. Gray code goes to binary by prefix xor; where phase frames are present the Gray
 // integer is refined to sub-pixel by the N-step phase and checked against it.
 //
-// Speed: one pass over the frames, a camera row at a time: a tile of every frame's row is copied into
-// a small L1-resident block, then one fused kernel classifies every bit plane of both directions,
-// converts Gray to binary and checks the range a register of pixels at a time, keeping the per-pixel
-// state in registers (integer arithmetic, exact for projector black 0; a float pass separates the
-// light first otherwise). Branch-free per pixel, in 8- or 16-bit lanes, compiled for AVX-512, AVX2
-// and SSE2 and picked for the CPU at run time (src/decode_kernels.inc). Short passes over L1 row
-// buffers then write the float maps. Threads: bands of rows run on OpenCV's thread pool
-// (cv::setNumThreads; with 1, on the calling thread only); decode() of different outputs may run
-// concurrently.
-//
+// Speed: a band of a few camera rows at a time, in a handful of passes that each read a few frames'
+// rows of the band (the hardware prefetchers follow a few streams, not 40-odd) and keep the
+// per-pixel state (code, certainty, faint-bit count, weakest contrast) in small buffers that stay in
+// L1/L2: the classification of every bit plane of both directions, Gray to binary and the range
+// check, a register of pixels at a time (integer arithmetic, exact for projector black 0; a float
+// pass separates the light first otherwise). Branch-free per pixel, in 8- or 16-bit lanes, compiled
+// for AVX-512, AVX2 and SSE2 and picked for the CPU at run time (src/decode_kernels.inc;
+// DecodeOptions::kernels names one, for tests). Short passes over L1 row buffers then write the
+// float maps. Threads: stripes of rows run on OpenCV's thread pool (cv::setNumThreads; with 1, on
+// the calling thread only); decode() of different outputs may run concurrently.
 // Phase: the phase of the N steps, phi = atan2(sum I_n sin t_n, sum I_n cos t_n), gives the position
 // within a period; the Gray integer only picks the period (round((gray - within) / P)). So the Gray
 // planes finer than a quarter period may be uncertain without losing the pixel (blur or a coarse
@@ -43,6 +43,12 @@
 #include "facecap/structured_light/sequence.h"
 
 namespace facecap::structured_light {
+
+// The instruction set of the decoder's kernels: automatic is the widest the CPU has; the others
+// name one version, so that tests check each on a machine that has it.
+enum class DecodeKernels { automatic, avx512, avx2, sse2 };
+// Whether this CPU runs that version (automatic: always).
+bool kernels_supported(DecodeKernels kernels);
 
 struct DecodeOptions {
   // Thresholds are in 8-bit grey levels; 16-bit frames scale them by 65535 / 255.
@@ -66,6 +72,7 @@ struct DecodeOptions {
   // period: a surface moves a few projector px per camera px even at grazing angles, a wrong
   // period moves a whole one. 0 turns it off; directions without phase are never checked.
   double max_neighbour_jump_periods = 0.5;
+  DecodeKernels kernels = DecodeKernels::automatic;  // decoding throws usage where the CPU lacks them
 
   bool IsValid(std::string* error) const;
 };
@@ -77,7 +84,7 @@ struct DecodeSummary {
   long shadowed = 0;        // too little white-black contrast or direct light
   long uncertain = 0;       // lit, but some bit could not be classified
   long out_of_range = 0;    // a code beyond the projector
-  long phase_rejected = 0;  // phase too weak or disagreeing with the Gray code
+  long phase_rejected = 0;  // Gray code decodes, phase (in either direction) too weak or disagreeing
   long inconsistent = 0;    // decoded, then rejected by the spatial-consistency pass
   bool phase_columns = false, phase_rows = false;
   double seconds = 0;
