@@ -117,8 +117,9 @@ struct Kernels {
   void (*separate)(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b, Acc md, Acc mwb, Acc* d,
                    Acc* g, Acc* strong, Acc* lit, int w);
   void (*positions)(const Acc* hi, const Acc* lo, const Acc* ok, float* dst, int w);
-  void (*finish_common)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
-                        std::uint8_t* mask, float* conf, float* white, int w);
+  void (*finish_plain)(const Acc* col_hi, const Acc* col_lo, const Acc* row_hi, const Acc* row_lo, const Acc* ok,
+                       const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8, std::uint8_t* mask,
+                       float* conf, float* white, float* col, float* row, int w);
   void (*finish_row)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
                      std::uint8_t* mask, float* conf, float* white, float* col, float* row, int w);
   void (*bit_and)(Acc* a, const Acc* b, int w);
@@ -320,11 +321,10 @@ class BandDecoder {
       float* col_out = out_.column.template ptr<float>(y);
       float* row_out = out_.row.template ptr<float>(y);
       if (!has_phase_) {
-        k_.positions(pos_hi_[0].data() + o, pos_lo_[0].data() + o, ok_all_.data() + o, col_out, w);
-        k_.positions(pos_hi_[1].data() + o, pos_lo_[1].data() + o, ok_all_.data() + o, row_out, w);
-        k_.finish_common(ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
-                         out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
-                         out_.white.template ptr<float>(y), w);
+        k_.finish_plain(pos_hi_[0].data() + o, pos_lo_[0].data() + o, pos_hi_[1].data() + o, pos_lo_[1].data() + o,
+                        ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
+                        out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
+                        out_.white.template ptr<float>(y), col_out, row_out, w);
         for (int i = 0; i < 2; ++i)
           if (!dirs_[i].present()) std::fill(i == 0 ? col_out : row_out, (i == 0 ? col_out : row_out) + w, kNaN);
       } else {

@@ -35,23 +35,23 @@ FACECAP_INLINE V sat_add(V a, V b) {  // min(a + b, the type's top)
 // `n` lanes from p (n < all: the rest zero; only a row's last, partial
 // register).
 template <typename V, typename Acc>
-FACECAP_INLINE V load(const Acc *p, int n) {
+FACECAP_INLINE V load(const Acc* p, int n) {
   V v{};
   std::memcpy(&v, p, static_cast<std::size_t>(n) * sizeof(Acc));
   return v;
 }
 template <typename V, typename Acc>
-FACECAP_INLINE void store(Acc *p, V v, int n) {
+FACECAP_INLINE void store(Acc* p, V v, int n) {
   std::memcpy(p, &v, static_cast<std::size_t>(n) * sizeof(Acc));
 }
 // A 0/1 flag buffer as a mask, and back.
 template <typename Acc>
-FACECAP_INLINE typename Lanes<Acc>::Mask load_flag(const Acc *p, int n) {
+FACECAP_INLINE typename Lanes<Acc>::Mask load_flag(const Acc* p, int n) {
   using V = typename Lanes<Acc>::V;
   return load<V>(p, n) != V{};
 }
 template <typename Acc, typename Mask>
-FACECAP_INLINE void store_flag(Acc *p, Mask m, int n) {
+FACECAP_INLINE void store_flag(Acc* p, Mask m, int n) {
   using V = typename Lanes<Acc>::V;
   store(p, std::bit_cast<V>(m) & static_cast<Acc>(1), n);
 }
@@ -76,8 +76,8 @@ FACECAP_INLINE bool all_lanes(Mask m) {
 // The band's rows of up to kGroupStreams frames, for one pass.
 template <typename Acc>
 struct Sources {
-  const Acc *row[kGroupStreams];
-  FACECAP_INLINE Sources(const BandPlan<Acc> &r, const int *streams, int count, int band_row) {
+  const Acc* row[kGroupStreams];
+  FACECAP_INLINE Sources(const BandPlan<Acc>& r, const int* streams, int count, int band_row) {
     for (int i = 0; i < count; ++i) row[i] = r.streams[streams[i]] + band_row * r.steps[streams[i]];
   }
 };
@@ -85,7 +85,7 @@ struct Sources {
 // Pass 1: the brightest and darkest of hf[first, first + count) (count <=
 // kGroupStreams), into hi, lo.
 template <typename Acc>
-FACECAP_INLINE void extremes_register(const Sources<Acc> &src, int count, bool first, Acc *hi_row, Acc *lo_row, int x,
+FACECAP_INLINE void extremes_register(const Sources<Acc>& src, int count, bool first, Acc* hi_row, Acc* lo_row, int x,
                                       int n) {
   using V = typename Lanes<Acc>::V;
   V hi = first ? V{} : load<V>(hi_row + x, n);
@@ -99,12 +99,12 @@ FACECAP_INLINE void extremes_register(const Sources<Acc> &src, int count, bool f
   store(lo_row + x, lo, n);
 }
 template <typename Acc>
-FACECAP_INLINE void extremes_pass(const BandPlan<Acc> &r, int w, int rows, int first, int count) {
+FACECAP_INLINE void extremes_pass(const BandPlan<Acc>& r, int w, int rows, int first, int count) {
   constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
   for (int row = 0; row < rows; ++row) {
     const Sources<Acc> src(r, r.hf + first, count, row);
-    Acc *hi_row = r.hi + row * w;
-    Acc *lo_row = r.lo + row * w;
+    Acc* hi_row = r.hi + row * w;
+    Acc* lo_row = r.lo + row * w;
     int x = 0;
     for (; x + kLanes <= w; x += kLanes) extremes_register(src, count, first == 0, hi_row, lo_row, x, kLanes);
     if (x < w) extremes_register(src, count, first == 0, hi_row, lo_row, x, w - x);
@@ -115,7 +115,7 @@ FACECAP_INLINE void extremes_pass(const BandPlan<Acc> &r, int w, int rows, int f
 // = L+ - L-, Lg = 2 L-), each plus the ambient light of the black frame, and
 // the gate `lit`.
 template <typename Acc>
-FACECAP_INLINE void light_register(const BandPlan<Acc> &r, const Acc *wh_row, const Acc *amb_row, int j, int x, int n) {
+FACECAP_INLINE void light_register(const BandPlan<Acc>& r, const Acc* wh_row, const Acc* amb_row, int j, int x, int n) {
   using V = typename Lanes<Acc>::V;
   using Mask = typename Lanes<Acc>::Mask;
   const V amb = load<V>(amb_row + x, n), wh = load<V>(wh_row + x, n);
@@ -130,12 +130,12 @@ FACECAP_INLINE void light_register(const BandPlan<Acc> &r, const Acc *wh_row, co
   store_flag(r.lit + j, lit, n);
 }
 template <typename Acc>
-FACECAP_INLINE void light_pass(const BandPlan<Acc> &r, int w, int rows) {
+FACECAP_INLINE void light_pass(const BandPlan<Acc>& r, int w, int rows) {
   constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
   for (int row = 0; row < rows; ++row) {
     const int o = row * w;
-    const Acc *wh_row = r.streams[r.kWhite] + row * r.steps[r.kWhite];
-    const Acc *amb_row = r.streams[r.kBlack] + row * r.steps[r.kBlack];
+    const Acc* wh_row = r.streams[r.kWhite] + row * r.steps[r.kWhite];
+    const Acc* amb_row = r.streams[r.kBlack] + row * r.steps[r.kBlack];
     int x = 0;
     for (; x + kLanes <= w; x += kLanes) light_register(r, wh_row, amb_row, o + x, x, kLanes);
     if (x < w) light_register(r, wh_row, amb_row, o + x, x, w - x);
@@ -147,8 +147,8 @@ FACECAP_INLINE void light_pass(const BandPlan<Acc> &r, int w, int rows) {
 // faint-bit count, weakest contrast) waits in the band's buffers; the pass with
 // the last plane leaves the binary position, ok, ok_all and beyond.
 template <typename Acc, int kPlanes, bool kHigh, bool kStrict>
-FACECAP_INLINE void planes_register(const BandPlan<Acc> &r, const typename BandPlan<Acc>::Dir &D,
-                                    const Sources<Acc> &src, bool first, bool last, bool first_direction,
+FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D,
+                                    const Sources<Acc>& src, bool first, bool last, bool first_direction,
                                     bool first_pass, int j, int x, int n) {
   using V = typename Lanes<Acc>::V;
   using Mask = typename Lanes<Acc>::Mask;
@@ -242,7 +242,7 @@ FACECAP_INLINE void planes_register(const BandPlan<Acc> &r, const typename BandP
 }
 
 template <typename Acc, int kPlanes, bool kHigh, bool kStrict>
-FACECAP_INLINE void planes_pass(const BandPlan<Acc> &r, const typename BandPlan<Acc>::Dir &D, int w, int rows, int k0,
+FACECAP_INLINE void planes_pass(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D, int w, int rows, int k0,
                                 bool first_direction, bool first_pass) {
   constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
   const bool first = k0 == 0, last = k0 + kPlanes == D.bits;
@@ -268,7 +268,7 @@ FACECAP_INLINE void planes_pass(const BandPlan<Acc> &r, const typename BandPlan<
 // or all lenient: the pass compiled for that many planes, unrolled, with no
 // per-plane tests.
 template <typename Acc, bool kHigh, bool kStrict>
-FACECAP_INLINE void planes_pass_of(const BandPlan<Acc> &r, const typename BandPlan<Acc>::Dir &D, int w, int rows,
+FACECAP_INLINE void planes_pass_of(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D, int w, int rows,
                                    int k0, int planes, bool first_direction, bool first_pass) {
   static_assert(kGroupStreams == 8, "one case per number of planes up to kGroupStreams / 2");
   switch (planes) {
@@ -288,14 +288,14 @@ FACECAP_INLINE void planes_pass_of(const BandPlan<Acc> &r, const typename BandPl
 // the 40-odd of a pass that reads all frames at once), with the per-pixel state
 // in the band's buffers between passes.
 template <typename Acc>
-void fuse_band(const BandPlan<Acc> &r, int w, int rows) {
+void fuse_band(const BandPlan<Acc>& r, int w, int rows) {
   if (!r.light_given) {
     for (int first = 0; first < r.n_hf; first += kGroupStreams)
       extremes_pass(r, w, rows, first, std::min(kGroupStreams, r.n_hf - first));
     light_pass(r, w, rows);
   }
   bool first_direction = true, first_pass = true;
-  for (const auto &D : r.dir) {
+  for (const auto& D : r.dir) {
     if (D.bits == 0) continue;
     // Segments of planes that are alike: high or low code part, strict or
     // lenient.
@@ -323,9 +323,9 @@ void fuse_band(const BandPlan<Acc> &r, int w, int rows) {
 // neither direct nor global: it is taken off before the separation and the
 // thresholds sit on top of it.
 template <typename Acc>
-void separate(const Acc *__restrict hi, const Acc *__restrict lo, const Acc *__restrict wh, const Acc *__restrict amb,
-              float b, Acc min_direct, Acc min_white_black, Acc *__restrict d, Acc *__restrict g,
-              Acc *__restrict strong, Acc *__restrict lit, int w) {
+void separate(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict wh, const Acc* __restrict amb,
+              float b, Acc min_direct, Acc min_white_black, Acc* __restrict d, Acc* __restrict g,
+              Acc* __restrict strong, Acc* __restrict lit, int w) {
   const float fd = 1.0f / (1.0f - b);
   const float fg = 2.0f / (1.0f - b * b);
   const float top = static_cast<float>(std::numeric_limits<Acc>::max());
@@ -344,7 +344,7 @@ void separate(const Acc *__restrict hi, const Acc *__restrict lo, const Acc *__r
 }
 
 template <typename Acc>
-void max_min(const Acc *__restrict p, Acc *__restrict hi, Acc *__restrict lo, int w) {
+void max_min(const Acc* __restrict p, Acc* __restrict hi, Acc* __restrict lo, int w) {
   for (int x = 0; x < w; ++x) {
     hi[x] = std::max(hi[x], p[x]);
     lo[x] = std::min(lo[x], p[x]);
@@ -362,7 +362,7 @@ FACECAP_INLINE float position(Acc hi, Acc lo) {
 // The float map of one direction, NaN where it did not decode (phase refines it
 // afterwards).
 template <typename Acc>
-void positions(const Acc *__restrict hi, const Acc *__restrict lo, const Acc *__restrict ok, float *__restrict dst,
+void positions(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict ok, float* __restrict dst,
                int w) {
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {
@@ -374,10 +374,10 @@ void positions(const Acc *__restrict hi, const Acc *__restrict lo, const Acc *__
 // The row's outputs but the maps: mask, confidence (weakest bit over the direct
 // light), white in 8-bit levels.
 template <typename Acc>
-FACECAP_INLINE void finish_common_inline(const Acc *__restrict ok, const Acc *__restrict margin,
-                                         const Acc *__restrict d, const Acc *__restrict amb, const Acc *__restrict wh,
-                                         float to8, std::uint8_t *__restrict mask, float *__restrict conf,
-                                         float *__restrict white, int w) {
+FACECAP_INLINE void finish_common_inline(const Acc* __restrict ok, const Acc* __restrict margin,
+                                         const Acc* __restrict d, const Acc* __restrict amb, const Acc* __restrict wh,
+                                         float to8, std::uint8_t* __restrict mask, float* __restrict conf,
+                                         float* __restrict white, int w) {
   for (int x = 0; x < w; ++x) {
     const bool good = ok[x] != 0;
     mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
@@ -389,18 +389,37 @@ FACECAP_INLINE void finish_common_inline(const Acc *__restrict ok, const Acc *__
     white[x] = static_cast<float>(wh[x]) * to8;
   }
 }
+// Without phase, every output of the row in one pass: both maps (NaN where the pixel did not decode
+// in every direction), mask, confidence and white. One pass instead of three: each flag is read once
+// and every output row is written while the row's buffers are in L1.
 template <typename Acc>
-void finish_common(const Acc *ok, const Acc *margin, const Acc *d, const Acc *amb, const Acc *wh, float to8,
-                   std::uint8_t *mask, float *conf, float *white, int w) {
-  finish_common_inline(ok, margin, d, amb, wh, to8, mask, conf, white, w);
+void finish_plain(const Acc* __restrict col_hi, const Acc* __restrict col_lo, const Acc* __restrict row_hi,
+                  const Acc* __restrict row_lo, const Acc* __restrict ok, const Acc* __restrict margin,
+                  const Acc* __restrict d, const Acc* __restrict amb, const Acc* __restrict wh, float to8,
+                  std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white, float* __restrict col,
+                  float* __restrict row, int w) {
+  const float nan = kNaN;
+  for (int x = 0; x < w; ++x) {
+    const bool good = ok[x] != 0;
+    const float c = position(col_hi[x], col_lo[x]), r = position(row_hi[x], row_lo[x]);
+    col[x] = good ? c : nan;
+    row[x] = good ? r : nan;
+    mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
+    float direct = static_cast<float>(d[x] - amb[x]);
+    direct = direct > 1.0f ? direct : 1.0f;
+    float contrast = static_cast<float>(margin[x]) / direct;
+    contrast = contrast < 1.0f ? contrast : 1.0f;
+    conf[x] = good ? contrast : 0.0f;
+    white[x] = static_cast<float>(wh[x]) * to8;
+  }
 }
 
 // finish_common, and NaN in both maps where either direction failed (with
 // phase, where the maps were written per direction before refinement).
 template <typename Acc>
-void finish_row(const Acc *__restrict ok, const Acc *__restrict margin, const Acc *__restrict d,
-                const Acc *__restrict amb, const Acc *__restrict wh, float to8, std::uint8_t *__restrict mask,
-                float *__restrict conf, float *__restrict white, float *__restrict col, float *__restrict row, int w) {
+void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
+                const Acc* __restrict amb, const Acc* __restrict wh, float to8, std::uint8_t* __restrict mask,
+                float* __restrict conf, float* __restrict white, float* __restrict col, float* __restrict row, int w) {
   finish_common_inline(ok, margin, d, amb, wh, to8, mask, conf, white, w);
   const float nan = kNaN;
   for (int x = 0; x < w; ++x) {  // a second short pass over a row that is still in L1
@@ -410,8 +429,8 @@ void finish_row(const Acc *__restrict ok, const Acc *__restrict margin, const Ac
 }
 
 template <typename Acc>
-void count(const Acc *__restrict a, const Acc *__restrict b, const Acc *__restrict c, int w, int *na, int *nb,
-           int *nc) {
+void count(const Acc* __restrict a, const Acc* __restrict b, const Acc* __restrict c, int w, int* na, int* nb,
+           int* nc) {
   int sa = 0, sb = 0, sc = 0;
   for (int x = 0; x < w; ++x) {
     sa += a[x];
@@ -424,10 +443,10 @@ void count(const Acc *__restrict a, const Acc *__restrict b, const Acc *__restri
 }
 
 template <typename Acc>
-void bit_and(Acc *__restrict a, const Acc *__restrict b, int w) {
+void bit_and(Acc* __restrict a, const Acc* __restrict b, int w) {
   for (int x = 0; x < w; ++x) a[x] = static_cast<Acc>(a[x] & b[x]);
 }
 
 template <typename Acc>
-constexpr Kernels<Acc> kernels{&fuse_band<Acc>,     &max_min<Acc>,    &separate<Acc>, &positions<Acc>,
-                               &finish_common<Acc>, &finish_row<Acc>, &bit_and<Acc>,  &count<Acc>};
+constexpr Kernels<Acc> kernels{&fuse_band<Acc>,    &max_min<Acc>,    &separate<Acc>, &positions<Acc>,
+                               &finish_plain<Acc>, &finish_row<Acc>, &bit_and<Acc>,  &count<Acc>};
