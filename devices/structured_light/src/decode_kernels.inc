@@ -146,10 +146,10 @@ FACECAP_INLINE void light_pass(const BandPlan<Acc>& r, int w, int rows) {
 // rule of decode.h. The per-pixel state between passes (code, certainty,
 // faint-bit count, weakest contrast) waits in the band's buffers; the pass with
 // the last plane leaves the binary position, ok, ok_all and beyond.
-template <typename Acc, int kPlanes, bool kHigh, bool kStrict>
+template <typename Acc>
 FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D,
-                                    const Sources<Acc>& src, bool first, bool last, bool first_direction,
-                                    bool first_pass, int j, int x, int n) {
+                                    const Sources<Acc>& src, int k0, int k1, bool first, bool last,
+                                    bool first_direction, bool first_pass, int j, int x, int n) {
   using V = typename Lanes<Acc>::V;
   using Mask = typename Lanes<Acc>::Mask;
   const V zero{};
@@ -169,15 +169,15 @@ FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandP
   // (the common case), the rule is p vs q alone. Unlit pixels are never
   // decoded, so what their bits come to does not matter.
   if (all_lanes(strong | ~lit)) {
-    for (int i = 0; i < kPlanes; ++i) {
-      const V p = load<V>(src.row[2 * i] + x, n), q = load<V>(src.row[2 * i + 1] + x, n);
+    for (int k = k0; k < k1; ++k) {
+      const V p = load<V>(src.row[2 * (k - k0)] + x, n), q = load<V>(src.row[2 * (k - k0) + 1] + x, n);
       // code << 1 | bit, with bit all ones: 2 code - (-1).
       const V bit = std::bit_cast<V>(p > q);
-      if constexpr (kHigh)
+      if (k < D.hi_planes)
         code_hi = code_hi + code_hi - bit;
       else
         code_lo = code_lo + code_lo - bit;
-      if constexpr (kStrict) {
+      if (k < D.strict) {
         const V diff = vmax(p, q) - vmin(p, q);
         faint -= std::bit_cast<V>(diff < static_cast<Acc>(r.min_contrast));
         margin = vmin(margin, diff);
@@ -186,16 +186,16 @@ FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandP
   } else {
     const Mask weak_light = ~strong;
     const V d = load<V>(r.d + j, n), g = load<V>(r.g + j, n);
-    for (int i = 0; i < kPlanes; ++i) {
-      const V p = load<V>(src.row[2 * i] + x, n), q = load<V>(src.row[2 * i + 1] + x, n);
+    for (int k = k0; k < k1; ++k) {
+      const V p = load<V>(src.row[2 * (k - k0)] + x, n), q = load<V>(src.row[2 * (k - k0) + 1] + x, n);
       const Mask is0 = (p <= d) & (q >= g);
       const Mask is1 = (p >= g) & (q <= d);
       const Mask bit = (strong & (p > q)) | (weak_light & ~is0 & is1);
-      if constexpr (kHigh)
+      if (k < D.hi_planes)
         code_hi = code_hi + code_hi - std::bit_cast<V>(bit);
       else
         code_lo = code_lo + code_lo - std::bit_cast<V>(bit);
-      if constexpr (kStrict) {
+      if (k < D.strict) {
         const V diff = vmax(p, q) - vmin(p, q);
         // Where the direct light dominates, p vs q decides; p ~ q there is a
         // faint bit (a stripe edge, harmless once: either answer is a
@@ -241,45 +241,23 @@ FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandP
   store_flag(r.beyond + j, beyond, n);
 }
 
-template <typename Acc, int kPlanes, bool kHigh, bool kStrict>
+template <typename Acc>
 FACECAP_INLINE void planes_pass(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D, int w, int rows, int k0,
-                                bool first_direction, bool first_pass) {
+                                int k1, bool first_direction, bool first_pass) {
   constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
-  const bool first = k0 == 0, last = k0 + kPlanes == D.bits;
-  int streams[2 * kPlanes];
-  for (int i = 0; i < kPlanes; ++i) {
-    streams[2 * i] = D.p[k0 + i];
-    streams[2 * i + 1] = D.q[k0 + i];
+  const bool first = k0 == 0, last = k1 == D.bits;
+  int streams[kGroupStreams];
+  for (int k = k0; k < k1; ++k) {
+    streams[2 * (k - k0)] = D.p[k];
+    streams[2 * (k - k0) + 1] = D.q[k];
   }
   for (int row = 0; row < rows; ++row) {
-    const Sources<Acc> src(r, streams, 2 * kPlanes, row);
+    const Sources<Acc> src(r, streams, 2 * (k1 - k0), row);
     const int o = row * w;
     int x = 0;
     for (; x + kLanes <= w; x += kLanes)
-      planes_register<Acc, kPlanes, kHigh, kStrict>(r, D, src, first, last, first_direction, first_pass, o + x, x,
-                                                    kLanes);
-    if (x < w)
-      planes_register<Acc, kPlanes, kHigh, kStrict>(r, D, src, first, last, first_direction, first_pass, o + x, x,
-                                                    w - x);
-  }
-}
-
-// Planes [k0, k0 + planes) of D, all high or all low code part and all strict
-// or all lenient: the pass compiled for that many planes, unrolled, with no
-// per-plane tests.
-template <typename Acc, bool kHigh, bool kStrict>
-FACECAP_INLINE void planes_pass_of(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D, int w, int rows,
-                                   int k0, int planes, bool first_direction, bool first_pass) {
-  static_assert(kGroupStreams == 8, "one case per number of planes up to kGroupStreams / 2");
-  switch (planes) {
-    case 1:
-      return planes_pass<Acc, 1, kHigh, kStrict>(r, D, w, rows, k0, first_direction, first_pass);
-    case 2:
-      return planes_pass<Acc, 2, kHigh, kStrict>(r, D, w, rows, k0, first_direction, first_pass);
-    case 3:
-      return planes_pass<Acc, 3, kHigh, kStrict>(r, D, w, rows, k0, first_direction, first_pass);
-    default:
-      return planes_pass<Acc, 4, kHigh, kStrict>(r, D, w, rows, k0, first_direction, first_pass);
+      planes_register(r, D, src, k0, k1, first, last, first_direction, first_pass, o + x, x, kLanes);
+    if (x < w) planes_register(r, D, src, k0, k1, first, last, first_direction, first_pass, o + x, x, w - x);
   }
 }
 
@@ -297,23 +275,10 @@ void fuse_band(const BandPlan<Acc>& r, int w, int rows) {
   bool first_direction = true, first_pass = true;
   for (const auto& D : r.dir) {
     if (D.bits == 0) continue;
-    // Segments of planes that are alike: high or low code part, strict or
-    // lenient.
-    int cuts[4] = {0, std::min(D.hi_planes, D.strict), std::max(D.hi_planes, D.strict), D.bits};
-    for (int c = 0; c < 3; ++c)
-      for (int k0 = cuts[c]; k0 < cuts[c + 1]; k0 += kGroupStreams / 2) {
-        const int planes = std::min(kGroupStreams / 2, cuts[c + 1] - k0);
-        const bool high = k0 < D.hi_planes, strict = k0 < D.strict;
-        if (high && strict)
-          planes_pass_of<Acc, true, true>(r, D, w, rows, k0, planes, first_direction, first_pass);
-        else if (high)
-          planes_pass_of<Acc, true, false>(r, D, w, rows, k0, planes, first_direction, first_pass);
-        else if (strict)
-          planes_pass_of<Acc, false, true>(r, D, w, rows, k0, planes, first_direction, first_pass);
-        else
-          planes_pass_of<Acc, false, false>(r, D, w, rows, k0, planes, first_direction, first_pass);
-        first_pass = false;
-      }
+    for (int k0 = 0; k0 < D.bits; k0 += kGroupStreams / 2) {
+      planes_pass(r, D, w, rows, k0, std::min(D.bits, k0 + kGroupStreams / 2), first_direction, first_pass);
+      first_pass = false;
+    }
     first_direction = false;
   }
 }

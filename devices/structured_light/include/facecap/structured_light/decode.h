@@ -24,6 +24,7 @@
 // DecodeOptions::kernels names one, for tests). Short passes over L1 row buffers then write the
 // float maps. Threads: stripes of rows run on OpenCV's thread pool (cv::setNumThreads; with 1, on
 // the calling thread only); decode() of different outputs may run concurrently.
+//
 // Phase: the phase of the N steps, phi = atan2(sum I_n sin t_n, sum I_n cos t_n), gives the position
 // within a period; the Gray integer only picks the period (round((gray - within) / P)). So the Gray
 // planes finer than a quarter period may be uncertain without losing the pixel (blur or a coarse
