@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -101,14 +103,22 @@ Blur blur_from_depth(const cv::Mat& depth, const LensView& view, const OpticsOpt
   Blur b;
   b.weight.create(depth.size(), CV_32F);
   double lo = 1e9, hi = 0;
+  std::mutex extremes;
   cv::Mat s(depth.size(), CV_32F);
-  for (int y = 0; y < depth.rows; ++y)
-    for (int x = 0; x < depth.cols; ++x) {
-      const float z = depth.at<float>(y, x);
-      const double v = sigma(std::isfinite(z) ? z : o.backdrop_m);
-      s.at<float>(y, x) = static_cast<float>(v);
-      lo = std::min(lo, v), hi = std::max(hi, v);
+  cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& r) {
+    double stripe_lo = 1e9, stripe_hi = 0;  // min and max do not depend on the order: same lo, hi
+    for (int y = r.start; y < r.end; ++y) {
+      const float* z = depth.ptr<float>(y);
+      float* out = s.ptr<float>(y);
+      for (int x = 0; x < depth.cols; ++x) {
+        const double v = sigma(std::isfinite(z[x]) ? z[x] : o.backdrop_m);
+        out[x] = static_cast<float>(v);
+        stripe_lo = std::min(stripe_lo, v), stripe_hi = std::max(stripe_hi, v);
+      }
     }
+    const std::lock_guard<std::mutex> lock(extremes);
+    lo = std::min(lo, stripe_lo), hi = std::max(hi, stripe_hi);
+  });
   b.sigma_a = lo, b.sigma_b = hi;
   const double span = hi - lo > 1e-9 ? hi - lo : 1.0;
   s.convertTo(b.weight, CV_32F, 1.0 / span, -lo / span);
@@ -200,8 +210,12 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   cv::Mat albedo3 = sample_albedo(g, surface, options.optics.background);
   cv::Mat grey;
   cv::cvtColor(albedo3, albedo_, cv::COLOR_BGR2GRAY);
-  const cv::Mat position = interpolate(g, surface.triangles, surface.positions);
-  const cv::Mat normal = interpolate(g, surface.triangles, surface.normals);
+  // Position and normal are interpolated per pixel in the loop below (the arithmetic of
+  // interpolate(), without two full-size 3-channel images to allocate, fill and read back).
+  auto at_pixel = [&](const std::vector<Eigen::Vector3f>& attr, const Eigen::Vector3i& t, const cv::Vec3f& b) {
+    const Eigen::Vector3f v = b[0] * attr[t[0]] + b[1] * attr[t[1]] + b[2] * attr[t[2]];
+    return v;
+  };
   proj_x_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel));
   proj_y_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel));
   gain_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0));
@@ -215,12 +229,12 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   cv::parallel_for_(cv::Range(0, g.depth.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const int* tri = g.triangle.ptr<int>(y);
-      const cv::Vec3f* p = position.ptr<cv::Vec3f>(y);
-      const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
+      const cv::Vec3f* bary = g.bary.ptr<cv::Vec3f>(y);
       for (int x = 0; x < g.depth.cols; ++x) {
         if (tri[x] < 0) continue;
         if (skin) skin_.at<float>(y, x) = 1.f;
-        const Eigen::Vector3d pr(p[x][0], p[x][1], p[x][2]);
+        const Eigen::Vector3i& corners = surface.triangles[tri[x]];
+        const Eigen::Vector3d pr = at_pixel(surface.positions, corners, bary[x]).cast<double>();
         const Eigen::Vector3d pj = r * pr + t;
         Eigen::Vector2d pix;
         if (!CameraModel::project(projector.params().data(), pj.data(), pix.data())) continue;
@@ -231,7 +245,7 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
         if (sx < 0 || sy < 0 || sx >= pp.width || sy >= pp.height) continue;
         const float first = shadow.depth.at<float>(sy, sx);
         if (pj.z() > first + 0.0015 + 0.004 * first) continue;  // tolerance for the map's sampling
-        Eigen::Vector3d nn = Eigen::Vector3d(n[x][0], n[x][1], n[x][2]).normalized();
+        Eigen::Vector3d nn = at_pixel(surface.normals, corners, bary[x]).cast<double>().normalized();
         if (nn.dot(camera_centre - pr) < 0) nn = -nn;
         const Eigen::Vector3d to_projector = projector_centre - pr;
         const double dist = to_projector.norm();
@@ -246,7 +260,14 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   const Blur blur = blur_from_depth(g.depth, camera, options.optics);
   blur_weight_ = blur.weight;
   sigma_near_ = blur.sigma_a, sigma_far_ = blur.sigma_b;
-  subsurface_px_ = options.subsurface_mm * 1e-3 * camera.pinhole.fx / focus;
+  // Only skin spreads light: on a surface without any (a board) the spread would be multiplied
+  // by a zero skin mask everywhere, so it is not computed at all.
+  subsurface_px_ = skin ? options.subsurface_mm * 1e-3 * camera.pinhole.fx / focus : 0.0;
+  lut_.create(1, 256, CV_32F);
+  for (int i = 0; i < 256; ++i) lut_.at<float>(i) = static_cast<float>(std::pow(i / 255.0, options.projector_gamma));
+  cv::convertMaps(proj_x_, proj_y_, proj_map_xy_, proj_map_frac_, CV_16SC2);
+  cv::convertMaps(camera.map_x, camera.map_y, lens_map_xy_, lens_map_frac_, CV_16SC2);
+  scratch_pool_ = std::make_unique<ScratchPool>();
 
   // True depth at each sensor pixel centre, through the lens; NaN where the four pinhole pixels
   // around it do not all see the surface (silhouette edges have no single depth).
@@ -269,25 +290,67 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   });
 }
 
+struct ProjectedScan::ScratchPool {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Scratch>> idle;
+
+  std::unique_ptr<Scratch> take() {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (idle.empty()) return std::make_unique<Scratch>();
+    std::unique_ptr<Scratch> s = std::move(idle.back());
+    idle.pop_back();
+    return s;
+  }
+  void give_back(std::unique_ptr<Scratch> s) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    idle.push_back(std::move(s));
+  }
+};
+
+ProjectedScan::~ProjectedScan() = default;
+ProjectedScan::ProjectedScan(ProjectedScan&&) noexcept = default;
+ProjectedScan& ProjectedScan::operator=(ProjectedScan&&) noexcept = default;
+
 cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
+  std::unique_ptr<Scratch> s = scratch_pool_->take();
+  cv::Mat out = frame(pattern, seed, *s);
+  scratch_pool_->give_back(std::move(s));
+  return out;
+}
+
+std::vector<cv::Mat> ProjectedScan::frames(const std::vector<cv::Mat>& patterns, std::uint64_t seed) const {
+  std::vector<cv::Mat> out(patterns.size());
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  // One stripe per frame: the pool balances them over its threads. Errors are carried out by
+  // hand, since parallel_for_ would turn them into cv::Exceptions and lose their kind.
+  cv::parallel_for_(
+      cv::Range(0, static_cast<int>(patterns.size())),
+      [&](const cv::Range& r) {
+        std::unique_ptr<Scratch> s = scratch_pool_->take();
+        try {
+          for (int i = r.start; i < r.end; ++i) out[i] = frame(patterns[i], mix_seed(seed, std::uint64_t(i)), *s);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+        scratch_pool_->give_back(std::move(s));
+      },
+      static_cast<double>(patterns.size()));
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed, Scratch& s) const {
   if (pattern.type() != CV_8UC1 || pattern.cols != projector_width_ || pattern.rows != projector_height_)
     throw Error(ErrorKind::usage, "sim projector",
                 "pattern must be 8-bit grey " + std::to_string(projector_width_) + "x" + std::to_string(projector_height_));
   // Projector response and optics: the DMD's value -> light curve, then its lens blur.
-  cv::Mat lut(1, 256, CV_32F);
-  for (int i = 0; i < 256; ++i) lut.at<float>(i) = static_cast<float>(std::pow(i / 255.0, options_.projector_gamma));
-  cv::Mat light;
-  cv::Mat pattern_f;
-  pattern.convertTo(pattern_f, CV_32F);
-  light.create(pattern.size(), CV_32F);
-  for (int y = 0; y < pattern.rows; ++y)
-    for (int x = 0; x < pattern.cols; ++x) light.at<float>(y, x) = lut.at<float>(pattern.at<std::uint8_t>(y, x));
+  cv::LUT(pattern, lut_, s.light);
   if (options_.projector_blur_px > 0)
-    cv::GaussianBlur(light, light, cv::Size(), options_.projector_blur_px, options_.projector_blur_px, cv::BORDER_CONSTANT);
-  // Scratch images are kept between frames: the frames of a scan are all the same size, and
-  // reusing the memory keeps the per-frame cost in the pixel passes rather than in page faults.
-  Scratch& s = scratch_;
-  cv::remap(light, s.lit, proj_x_, proj_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::GaussianBlur(s.light, s.light, cv::Size(), options_.projector_blur_px, options_.projector_blur_px,
+                     cv::BORDER_CONSTANT);
+  cv::remap(s.light, s.lit, proj_map_xy_, proj_map_frac_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   const float ambient = static_cast<float>(options_.ambient), gain = static_cast<float>(options_.projector_gain);
   cv::parallel_for_(cv::Range(0, s.lit.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
@@ -331,7 +394,7 @@ cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
     }
   });
   defocus_into(s.lit, blur_weight_, sigma_near_, sigma_far_, s.a, s.b, s.radiance);
-  cv::remap(s.radiance, s.fine, camera_.map_x, camera_.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::remap(s.radiance, s.fine, lens_map_xy_, lens_map_frac_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   if (camera_.supersample > 1)
     cv::resize(s.fine, s.sensor, cv::Size(camera_.model.width(), camera_.model.height()), 0, 0, cv::INTER_AREA);
   else

@@ -1,5 +1,6 @@
 #include "facecap/sim/sensor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/core/utility.hpp>
 
@@ -29,7 +30,13 @@ cv::Mat expose(const cv::Mat& linear, const SensorOptions& o, std::uint64_t seed
   if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "sensor options", why);
   CV_Assert(linear.depth() == CV_32F);
   const int channels = linear.channels();
-  cv::Mat normal(linear.size(), linear.type());
+  // The noise image is working memory: kept per thread between frames (a fresh one page-faults
+  // its megabytes in on every frame). The draws are the same for the same seed either way.
+  // (A local header on the buffer: the row loop below runs on other threads, where the name of a
+  // thread_local would mean their own.)
+  thread_local cv::Mat kept_noise;
+  kept_noise.create(linear.size(), linear.type());
+  cv::Mat normal = kept_noise;
   if (o.noise) {
     cv::RNG rng(seed ? seed : 1);
     rng.fill(normal, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(1));
@@ -37,17 +44,23 @@ cv::Mat expose(const cv::Mat& linear, const SensorOptions& o, std::uint64_t seed
   const double max_value = o.bit_depth == 8 ? 255.0 : 65535.0;
   cv::Mat out(linear.size(), CV_MAKETYPE(o.bit_depth == 8 ? CV_8U : CV_16U, channels));
   const double inv_gamma = 1.0 / o.response_gamma;
+  // pow(s, 1) is s exactly, so a linear camera (the range camera) skips the costly call.
+  const bool linear_response = inv_gamma == 1.0;
+  const double read_variance = o.read_noise_e * o.read_noise_e;
+  const int n = linear.cols * channels;
   cv::parallel_for_(cv::Range(0, linear.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const float* in = linear.ptr<float>(y);
       const float* nz = normal.ptr<float>(y);
-      for (int i = 0; i < linear.cols * channels; ++i) {
+      std::uint8_t* out8 = o.bit_depth == 8 ? out.ptr<std::uint8_t>(y) : nullptr;
+      std::uint16_t* out16 = o.bit_depth == 8 ? nullptr : out.ptr<std::uint16_t>(y);
+      for (int i = 0; i < n; ++i) {
         double e = std::max(0.0, static_cast<double>(in[i])) * o.full_well_e;
-        if (o.noise) e += nz[i] * std::sqrt(e + o.read_noise_e * o.read_noise_e);
+        if (o.noise) e += nz[i] * std::sqrt(e + read_variance);
         const double signal = std::clamp(e / o.full_well_e, 0.0, 1.0);
-        const double v = std::round(std::pow(signal, inv_gamma) * max_value);
-        if (o.bit_depth == 8) out.ptr<std::uint8_t>(y)[i] = static_cast<std::uint8_t>(v);
-        else out.ptr<std::uint16_t>(y)[i] = static_cast<std::uint16_t>(v);
+        const double v = std::round((linear_response ? signal : std::pow(signal, inv_gamma)) * max_value);
+        if (out8) out8[i] = static_cast<std::uint8_t>(v);
+        else out16[i] = static_cast<std::uint16_t>(v);
       }
     }
   });

@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -164,8 +167,7 @@ ProjectedScan VirtualRig::projected_scan(const Surface& surface, double exposure
 
 std::vector<cv::Mat> VirtualRig::scan(const Surface& surface, std::uint64_t seed, cv::Mat* true_depth, double exposure) {
   const ProjectedScan scan = projected_scan(surface, exposure);
-  std::vector<cv::Mat> frames;
-  for (std::size_t i = 0; i < patterns_.size(); ++i) frames.push_back(scan.frame(patterns_[i], mix_seed(seed, i)));
+  std::vector<cv::Mat> frames = scan.frames(patterns_, seed);
   if (true_depth) *true_depth = scan.true_depth().clone();
   return frames;
 }
@@ -373,8 +375,9 @@ void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path
   ensure_directory(dir);
   write_file_atomic(dir / "board.yaml", calib::format_board(vr.options().board));
   Progress progress("calibration poses", poses.size());
-  json names = json::array();
-  for (std::size_t i = 0; i < poses.size(); ++i) {
+  std::vector<std::string> names(poses.size());
+  std::vector<int> frame_counts(poses.size(), 0);
+  auto record_pose = [&](std::size_t i) {
     char name[24];
     std::snprintf(name, sizeof name, "%03zu", i);
     // A real board bends a little when held by its edge: up to a millimetre at the centre.
@@ -384,13 +387,41 @@ void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path
     const auto frames = vr.scan(board, seed_for(seed, kBoardScan, i), nullptr, kBoardScanExposure);
     structured_light::write_scan_frames(dir / "poses" / name / "range", vr.sequence(), frames);
     write_file_atomic(truth / "poses" / name / "board_pose.yaml", yaml_pose(poses[i]));
-    names.push_back(name);
-    sum.photos += 1;
-    sum.scan_frames += int(frames.size());
+    names[i] = name;
+    frame_counts[i] = int(frames.size());
     progress.step();
+  };
+  if (poses.size() < 2) {
+    for (std::size_t i = 0; i < poses.size(); ++i) record_pose(i);  // each frame's passes in parallel
+  } else {
+    // Poses are independent (each has its own seeds), so two or more are rendered and written side
+    // by side, each on one thread: that also overlaps one pose's PNG encoding and file syncs with
+    // another's rendering, which parallelism inside a frame cannot. The nested parallel_for_ calls
+    // run serially. The board's texture is made first: board_surface() caches it.
+    vr.board_surface(poses.front(), 0.0);
+    ensure_directory(dir / "poses");
+    ensure_directory(truth / "poses");
+    std::mutex failure_mutex;
+    std::exception_ptr failure;
+    cv::parallel_for_(
+        cv::Range(0, int(poses.size())),
+        [&](const cv::Range& r) {
+          try {
+            for (int i = r.start; i < r.end; ++i) record_pose(std::size_t(i));
+          } catch (...) {  // parallel_for_ would turn it into a cv::Exception and lose its kind
+            const std::lock_guard<std::mutex> lock(failure_mutex);
+            if (!failure) failure = std::current_exception();
+          }
+        },
+        double(poses.size()));
+    if (failure) std::rethrow_exception(failure);
+  }
+  for (const int n : frame_counts) {
+    sum.photos += 1;
+    sum.scan_frames += n;
   }
   progress.done();
-  const json manifest = {{"format", "facecap-calib-captures"}, {"version", 1}, {"board", "board.yaml"}, {"poses", names}};
+  const json manifest = {{"format", "facecap-calib-captures"}, {"version", 1}, {"board", "board.yaml"}, {"poses", json(names)}};
   write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
   write_rig_file(vr.rig(), truth / "rig.yaml");
 }

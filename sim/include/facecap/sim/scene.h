@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -71,9 +72,16 @@ class ProjectedScan {
   // Keeps no reference to its arguments.
   ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
                 const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options);
-  // The camera frame while the projector shows `pattern` (CV_8UC1, projector size). Not
-  // thread-safe: frames of one scan are rendered one after another (each frame is threaded).
+  ~ProjectedScan();
+  ProjectedScan(ProjectedScan&&) noexcept;
+  ProjectedScan& operator=(ProjectedScan&&) noexcept;
+  // The camera frame while the projector shows `pattern` (CV_8UC1, projector size). Thread-safe:
+  // concurrent calls each take their own working images.
   cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed) const;
+  // frame(patterns[i], mix_seed(seed, i)) for every i, the frames rendered side by side on OpenCV's
+  // thread pool (each frame's own passes then run serially: one level of parallelism). The same
+  // bytes as calling frame() one after another.
+  std::vector<cv::Mat> frames(const std::vector<cv::Mat>& patterns, std::uint64_t seed) const;
   // The true z-depth of every sensor pixel (CV_32F, metres, NaN where no surface): the depth.tiff
   // a perfect scanner would give, sampled at pixel centres through the real lens.
   const cv::Mat& true_depth() const { return true_depth_; }
@@ -90,10 +98,19 @@ class ProjectedScan {
   double sigma_near_ = 0, sigma_far_ = 0;  // pinhole px
   double subsurface_px_ = 0;
   cv::Mat true_depth_;
+  cv::Mat lut_;  // CV_32F 1x256: the projector's pattern value -> light
+  // The remaps' maps in OpenCV's fixed-point form (what remap() converts float maps to on every
+  // call, the same numbers), converted once per scan instead of once per frame.
+  cv::Mat proj_map_xy_, proj_map_frac_;  // from proj_x_, proj_y_
+  cv::Mat lens_map_xy_, lens_map_frac_;  // from camera_.map_x, camera_.map_y
+  // One frame's working images. Frames of a scan are all the same size, and reusing the memory
+  // keeps the per-frame cost in the pixel passes rather than in page faults.
   struct Scratch {
-    cv::Mat lit, half, quarter, quarter_blur, spread, a, b, radiance, fine, sensor;
+    cv::Mat light, lit, half, quarter, quarter_blur, spread, a, b, radiance, fine, sensor;
   };
-  mutable Scratch scratch_;
+  struct ScratchPool;  // the Scratch of each thread rendering frames now, kept for the next
+  std::unique_ptr<ScratchPool> scratch_pool_;
+  cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed, Scratch& scratch) const;
 };
 
 }  // namespace facecap::sim
