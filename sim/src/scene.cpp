@@ -30,22 +30,41 @@ void check_surface(const Surface& s) {
     throw Error(ErrorKind::internal, "sim surface", "positions, normals, uvs and albedo disagree");
 }
 
+// Working images that are needed only while one image is rendered, kept per thread between
+// renders: at 1280x1024 they are tens of megabytes each, and fresh ones cost more in page faults
+// than the passes that fill them. (Reached through references taken on the calling thread: inside
+// parallel_for_ bodies the name of a thread_local would mean the worker's own.)
+struct RenderScratch {
+  cv::Mat albedo_map, albedo, defocus_a, defocus_b;
+};
+RenderScratch& render_scratch() {
+  thread_local RenderScratch scratch;
+  return scratch;
+}
+
 // Albedo (CV_32FC3) at every seen pinhole pixel, bilinear in the texture; `background` elsewhere.
-cv::Mat sample_albedo(const GBuffer& g, const Surface& s, double background) {
-  cv::Mat uv = interpolate(g, s.triangles, s.uvs);
-  cv::Mat map(uv.size(), CV_32FC2);
+// Written into `albedo`, using `map` as working memory.
+void sample_albedo(const GBuffer& g, const Surface& s, double background, cv::Mat& map, cv::Mat& albedo) {
+  map.create(g.triangle.size(), CV_32FC2);
   const float w = static_cast<float>(s.albedo.cols), h = static_cast<float>(s.albedo.rows);
-  for (int y = 0; y < uv.rows; ++y) {
-    const cv::Vec2f* in = uv.ptr<cv::Vec2f>(y);
-    cv::Vec2f* out = map.ptr<cv::Vec2f>(y);
-    const int* tri = g.triangle.ptr<int>(y);
-    for (int x = 0; x < uv.cols; ++x)
-      out[x] = tri[x] < 0 ? cv::Vec2f(kNoPixel, kNoPixel) : cv::Vec2f(in[x][0] * w - 0.5f, in[x][1] * h - 0.5f);
-  }
-  cv::Mat albedo;
-  cv::remap(s.albedo, albedo, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-            cv::Scalar::all(background));
-  return albedo;
+  cv::parallel_for_(cv::Range(0, map.rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      cv::Vec2f* out = map.ptr<cv::Vec2f>(y);
+      const int* tri = g.triangle.ptr<int>(y);
+      const cv::Vec3f* b = g.bary.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < map.cols; ++x) {
+        if (tri[x] < 0) {
+          out[x] = cv::Vec2f(kNoPixel, kNoPixel);
+          continue;
+        }
+        // The uv of interpolate(), computed in place rather than into a full-size image first.
+        const Eigen::Vector3i& t = s.triangles[tri[x]];
+        const Eigen::Vector2f uv = b[x][0] * s.uvs[t[0]] + b[x][1] * s.uvs[t[1]] + b[x][2] * s.uvs[t[2]];
+        out[x] = cv::Vec2f(uv[0] * w - 0.5f, uv[1] * h - 0.5f);
+      }
+    }
+  });
+  cv::remap(s.albedo, albedo, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(background));
 }
 
 // Bilinear texture lookup at glTF uv (clamped at the border).
@@ -77,16 +96,14 @@ void defocus_into(const cv::Mat& image, const cv::Mat& weight, double sigma_a, d
       const float* pb = b.ptr<float>(y);
       const float* w = weight.ptr<float>(y);
       float* o = out.ptr<float>(y);
+      if (ch == 1) {  // the range camera: a loop the compiler vectorises (the same arithmetic)
+        for (int x = 0; x < image.cols; ++x) o[x] = pa[x] + w[x] * (pb[x] - pa[x]);
+        continue;
+      }
       for (int x = 0; x < image.cols; ++x)
         for (int c = 0; c < ch; ++c) o[x * ch + c] = pa[x * ch + c] + w[x] * (pb[x * ch + c] - pa[x * ch + c]);
     }
   });
-}
-
-cv::Mat defocus(const cv::Mat& image, const cv::Mat& weight, double sigma_a, double sigma_b) {
-  cv::Mat a, b, out;
-  defocus_into(image, weight, sigma_a, sigma_b, a, b, out);
-  return out;
 }
 
 struct Blur {
@@ -181,7 +198,9 @@ cv::Mat render_photo(const LensView& camera, const Rigid3d& rig_from_camera, con
   cv::Mat depth;
   cv::Mat radiance = shade_photo_pinhole(camera, rig_from_camera, surface, o, &depth);
   const Blur blur = blur_from_depth(depth, camera, o.optics);
-  radiance = defocus(radiance, blur.weight, blur.sigma_a, blur.sigma_b);
+  RenderScratch& scratch = render_scratch();
+  // In place: the mix reads only the two blurred copies.
+  defocus_into(radiance, blur.weight, blur.sigma_a, blur.sigma_b, scratch.defocus_a, scratch.defocus_b, radiance);
   cv::Mat sensor = through_lens(camera, radiance);
   if (!o.colour) cv::cvtColor(sensor, sensor, cv::COLOR_BGR2GRAY);
   return expose(sensor, o.sensor, seed);
@@ -207,9 +226,9 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   const std::vector<Eigen::Vector3f> in_projector = to_frame(projector_from_rig, surface.positions);
   const GBuffer shadow = rasterize(in_projector, surface.triangles, pp);
 
-  cv::Mat albedo3 = sample_albedo(g, surface, options.optics.background);
-  cv::Mat grey;
-  cv::cvtColor(albedo3, albedo_, cv::COLOR_BGR2GRAY);
+  RenderScratch& scratch = render_scratch();
+  sample_albedo(g, surface, options.optics.background, scratch.albedo_map, scratch.albedo);
+  cv::cvtColor(scratch.albedo, albedo_, cv::COLOR_BGR2GRAY);
   // Position and normal are interpolated per pixel in the loop below (the arithmetic of
   // interpolate(), without two full-size 3-channel images to allocate, fill and read back).
   auto at_pixel = [&](const std::vector<Eigen::Vector3f>& attr, const Eigen::Vector3i& t, const cv::Vec3f& b) {
@@ -267,7 +286,6 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   for (int i = 0; i < 256; ++i) lut_.at<float>(i) = static_cast<float>(std::pow(i / 255.0, options.projector_gamma));
   cv::convertMaps(proj_x_, proj_y_, proj_map_xy_, proj_map_frac_, CV_16SC2);
   cv::convertMaps(camera.map_x, camera.map_y, lens_map_xy_, lens_map_frac_, CV_16SC2);
-  scratch_pool_ = std::make_unique<ScratchPool>();
 
   // True depth at each sensor pixel centre, through the lens; NaN where the four pinhole pixels
   // around it do not all see the surface (silhouette edges have no single depth).
@@ -307,14 +325,19 @@ struct ProjectedScan::ScratchPool {
   }
 };
 
-ProjectedScan::~ProjectedScan() = default;
-ProjectedScan::ProjectedScan(ProjectedScan&&) noexcept = default;
-ProjectedScan& ProjectedScan::operator=(ProjectedScan&&) noexcept = default;
+// One pool for all scans: the scans of a recording are one after another and of one size, so a
+// new scan's frames reuse the previous scan's working images (a fresh set is hundreds of
+// megabytes at 1280x1024, paged in again for every scan).
+ProjectedScan::ScratchPool& ProjectedScan::scratch_pool() {
+  static ScratchPool pool;
+  return pool;
+}
+
 
 cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
-  std::unique_ptr<Scratch> s = scratch_pool_->take();
+  std::unique_ptr<Scratch> s = scratch_pool().take();
   cv::Mat out = frame(pattern, seed, *s);
-  scratch_pool_->give_back(std::move(s));
+  scratch_pool().give_back(std::move(s));
   return out;
 }
 
@@ -327,14 +350,14 @@ std::vector<cv::Mat> ProjectedScan::frames(const std::vector<cv::Mat>& patterns,
   cv::parallel_for_(
       cv::Range(0, static_cast<int>(patterns.size())),
       [&](const cv::Range& r) {
-        std::unique_ptr<Scratch> s = scratch_pool_->take();
+        std::unique_ptr<Scratch> s = scratch_pool().take();
         try {
           for (int i = r.start; i < r.end; ++i) out[i] = frame(patterns[i], mix_seed(seed, std::uint64_t(i)), *s);
         } catch (...) {
           const std::lock_guard<std::mutex> lock(failure_mutex);
           if (!failure) failure = std::current_exception();
         }
-        scratch_pool_->give_back(std::move(s));
+        scratch_pool().give_back(std::move(s));
       },
       static_cast<double>(patterns.size()));
   if (failure) std::rethrow_exception(failure);

@@ -58,9 +58,13 @@ cv::Mat expose(const cv::Mat& linear, const SensorOptions& o, std::uint64_t seed
         double e = std::max(0.0, static_cast<double>(in[i])) * o.full_well_e;
         if (o.noise) e += nz[i] * std::sqrt(e + read_variance);
         const double signal = std::clamp(e / o.full_well_e, 0.0, 1.0);
-        const double v = std::round((linear_response ? signal : std::pow(signal, inv_gamma)) * max_value);
-        if (out8) out8[i] = static_cast<std::uint8_t>(v);
-        else out16[i] = static_cast<std::uint16_t>(v);
+        const double v = (linear_response ? signal : std::pow(signal, inv_gamma)) * max_value;
+        // std::round for 0 <= v <= 65535 (half away from zero), without the library call:
+        // truncation is floor here and v - floor(v) is exact.
+        const int whole = static_cast<int>(v);
+        const int q = whole + (v - whole >= 0.5 ? 1 : 0);
+        if (out8) out8[i] = static_cast<std::uint8_t>(q);
+        else out16[i] = static_cast<std::uint16_t>(q);
       }
     }
   });

@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -72,9 +71,6 @@ class ProjectedScan {
   // Keeps no reference to its arguments.
   ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
                 const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options);
-  ~ProjectedScan();
-  ProjectedScan(ProjectedScan&&) noexcept;
-  ProjectedScan& operator=(ProjectedScan&&) noexcept;
   // The camera frame while the projector shows `pattern` (CV_8UC1, projector size). Thread-safe:
   // concurrent calls each take their own working images.
   cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed) const;
@@ -103,13 +99,13 @@ class ProjectedScan {
   // call, the same numbers), converted once per scan instead of once per frame.
   cv::Mat proj_map_xy_, proj_map_frac_;  // from proj_x_, proj_y_
   cv::Mat lens_map_xy_, lens_map_frac_;  // from camera_.map_x, camera_.map_y
-  // One frame's working images. Frames of a scan are all the same size, and reusing the memory
+  // One frame's working images. Frames (and scans) are all the same size, and reusing the memory
   // keeps the per-frame cost in the pixel passes rather than in page faults.
   struct Scratch {
     cv::Mat light, lit, half, quarter, quarter_blur, spread, a, b, radiance, fine, sensor;
   };
-  struct ScratchPool;  // the Scratch of each thread rendering frames now, kept for the next
-  std::unique_ptr<ScratchPool> scratch_pool_;
+  struct ScratchPool;  // Scratches not in use, kept for the next frame (of this or a later scan)
+  static ScratchPool& scratch_pool();
   cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed, Scratch& scratch) const;
 };
 
