@@ -24,6 +24,7 @@ facecap_layer(sim
     facecap::structured_light
     opencv_imgproc
   PRIVATE_DEPENDS
+    opencv_ximgproc
     TinyGLTF::TinyGLTF
     nlohmann_json::nlohmann_json
 )

@@ -1,10 +1,12 @@
 #include "facecap/sim/scene.h"
 
 #include <Eigen/Geometry>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/edge_filter.hpp>
 
 #include "facecap/core/error.h"
 #include "facecap/sim/raster.h"
@@ -124,6 +126,218 @@ bool check_options(const OpticsOptions& o, std::string* why) {
 
 }  // namespace
 
+// Light entering skin leaves it a little way off along the surface (a ~subsurface_mm sigma), so
+// fine stripes lose contrast on a face; but it never jumps to another surface seen just beside this
+// one in the image (the neck below the jaw's silhouette, the cheek behind the nose), which lies
+// centimetres away, and on a slanted surface a millimetre of skin is less than a millimetre across
+// the image. OpenCV's domain-transform filter (Gastal and Oliveira 2011, recursive form) does both:
+// it smooths along image rows and columns by the distance its guide image travels, and the guide
+// here is each pixel's position on the surface in millimetres, so a step across an occlusion is a
+// jump of centimetres that no light crosses, and the spread follows the surface's slant.
+//
+// The filter measures a step as the sum of its guide channels' changes (an L1 norm: with plain x,
+// y, z it would be up to 41 % long on a 45-degree slant). The four channels 2x+z, 2x-z, 2y+z, 2y-z
+// measure a row step (dx, dz) as 2 max(2|dx|, |dz|) + 2|dz|: four times its length within +12 and
+// -11 % at every slant (a column step alike), so the colour sigma is four times the skin's. The
+// spatial sigma is a hundred times the spread in pixels, which makes the filter's own per-pixel
+// term 1 % of a step on a surface facing the camera: the spread is in millimetres, not pixels.
+//
+// Where the spread is several pixels wide it runs down a pyramid (level l+1 pixel i sits on level l
+// pixel 2i), where it costs a quarter per level. The pyramid must not carry light across
+// occlusions either, so going down and up it only mixes samples of one surface: samples more than
+// three spread sigmas apart in space, whose surface path is at least as long, exchange no light
+// worth counting, and are kept apart. Only the bounding box of the skin is filtered.
+class SkinSpread {
+ public:
+  SkinSpread(const GBuffer& g, const cv::Mat& position_m, const Pinhole& pin, double sigma_mm, double sigma_px,
+             double backdrop_m) {
+    cv::Mat seen = g.triangle >= 0;
+    roi_ = cv::boundingRect(seen);
+    while (levels_ < 2 && sigma_px / (1 << levels_) > 3) ++levels_;
+    const int margin = 4 << levels_;
+    roi_ = cv::Rect(roi_.x - margin, roi_.y - margin, roi_.width + 2 * margin, roi_.height + 2 * margin) &
+           cv::Rect(0, 0, g.triangle.cols, g.triangle.rows);
+    same_surface_mm_ = static_cast<float>(3 * sigma_mm);
+    // Positions in millimetres, the backdrop along its rays where no surface is seen.
+    cv::Mat p0(roi_.size(), CV_32FC3);
+    const float backdrop_mm = static_cast<float>(backdrop_m * 1e3);
+    for (int y = 0; y < roi_.height; ++y)
+      for (int x = 0; x < roi_.width; ++x) {
+        const int fx = x + roi_.x, fy = y + roi_.y;
+        p0.at<cv::Vec3f>(y, x) =
+            g.triangle.at<int>(fy, fx) >= 0
+                ? position_m.at<cv::Vec3f>(fy, fx) * 1e3f
+                : cv::Vec3f(static_cast<float>((fx - pin.cx) / pin.fx), static_cast<float>((fy - pin.cy) / pin.fy), 1.f) *
+                      backdrop_mm;
+      }
+    position_.push_back(p0);
+    for (int l = 1; l <= levels_; ++l) {
+      const cv::Mat& fine = position_[l - 1];
+      cv::Mat coarse((fine.rows + 1) / 2, (fine.cols + 1) / 2, CV_32FC3);
+      for (int y = 0; y < coarse.rows; ++y)
+        for (int x = 0; x < coarse.cols; ++x) coarse.at<cv::Vec3f>(y, x) = fine.at<cv::Vec3f>(2 * y, 2 * x);
+      position_.push_back(coarse);
+    }
+    // Which neighbours share a surface, for the way down (3x3 taps of the finer level around a
+    // coarse pixel's own sample) and up (the up-to-4 coarser samples around a finer pixel).
+    down_taps_.resize(levels_ + 1);
+    up_taps_.resize(levels_ + 1);
+    up_fix_.resize(levels_ + 1);
+    for (int l = 0; l < levels_; ++l) {
+      const cv::Mat& fine = position_[l];
+      const cv::Mat& coarse = position_[l + 1];
+      cv::Mat& down = down_taps_[l + 1];
+      down.create(coarse.size(), CV_16U);
+      for (int y = 0; y < coarse.rows; ++y)
+        for (int x = 0; x < coarse.cols; ++x) {
+          int bits = 0;
+          for (int k = 0; k < 9; ++k) {
+            const int fy = 2 * y + k / 3 - 1, fx = 2 * x + k % 3 - 1;
+            if (fy >= 0 && fx >= 0 && fy < fine.rows && fx < fine.cols && near(fine.at<cv::Vec3f>(fy, fx), coarse.at<cv::Vec3f>(y, x)))
+              bits |= 1 << k;
+          }
+          down.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(bits);
+        }
+      cv::Mat& up = up_taps_[l];
+      up.create(fine.size(), CV_8U);
+      for (int y = 0; y < fine.rows; ++y)
+        for (int x = 0; x < fine.cols; ++x) {
+          int bits = 0;
+          for (int k = 0; k < 4; ++k) {
+            const int cy = y / 2 + (k >> 1), cx = x / 2 + (k & 1);
+            // Even rows and columns sit on a coarse sample: only that one counts.
+            if (((k >> 1) && y % 2 == 0) || ((k & 1) && x % 2 == 0) || cy >= coarse.rows || cx >= coarse.cols) continue;
+            if (near(fine.at<cv::Vec3f>(y, x), coarse.at<cv::Vec3f>(cy, cx))) bits |= 1 << k;
+          }
+          up.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(bits);
+          const int all = 1 | (x % 2 ? 2 : 0) | (y % 2 ? 4 : 0) | (x % 2 && y % 2 ? 8 : 0);
+          if (bits != all) up_fix_[l].push_back(y * fine.cols + x);
+        }
+    }
+    const cv::Mat& top = position_[levels_];
+    cv::Mat guide(top.size(), CV_32FC4);
+    const float z_ref = top.at<cv::Vec3f>(top.rows / 2, top.cols / 2)[2];  // keeps the floats small
+    for (int y = 0; y < top.rows; ++y)
+      for (int x = 0; x < top.cols; ++x) {
+        const cv::Vec3f p = top.at<cv::Vec3f>(y, x);
+        const float z = p[2] - z_ref;
+        guide.at<cv::Vec4f>(y, x) = cv::Vec4f(2 * p[0] + z, 2 * p[0] - z, 2 * p[1] + z, 2 * p[1] - z);
+      }
+    const double sigma_level_px = sigma_px / (1 << levels_);
+    filter_ = cv::ximgproc::createDTFilter(guide, 100 * sigma_level_px, 4 * sigma_mm, cv::ximgproc::DTF_RF, 2);
+    pyramid_.resize(levels_ + 1);
+    spread_.resize(levels_ + 1);
+  }
+
+  const cv::Rect& roi() const { return roi_; }
+
+  // The spread light of `lit` (pinhole pixels) over roi(); `out` is roi-sized. Not thread-safe.
+  void apply(const cv::Mat& lit, cv::Mat& out) {
+    if (levels_ == 0) {
+      filter_->filter(lit(roi_), out);
+      return;
+    }
+    pyramid_[0] = lit(roi_);
+    for (int l = 0; l < levels_; ++l) down(l);
+    filter_->filter(pyramid_[levels_], spread_[levels_]);
+    for (int l = levels_ - 1; l >= 0; --l) up(l, l == 0 ? out : spread_[l]);
+  }
+
+ private:
+  bool near(const cv::Vec3f& a, const cv::Vec3f& b) const { return cv::norm(a - b) < same_surface_mm_; }
+
+  // pyramid_[l + 1] from pyramid_[l]: a binomial 3x3 mean over the taps on the coarse sample's surface.
+  void down(int l) {
+    const cv::Mat& fine = pyramid_[l];
+    const cv::Mat& taps = down_taps_[l + 1];
+    cv::Mat& coarse = pyramid_[l + 1];
+    coarse.create(taps.size(), CV_32F);
+    static constexpr float kWeight[9] = {1, 2, 1, 2, 4, 2, 1, 2, 1};
+    cv::parallel_for_(cv::Range(0, coarse.rows), [&](const cv::Range& r) {
+      for (int y = r.start; y < r.end; ++y) {
+        const std::uint16_t* t = taps.ptr<std::uint16_t>(y);
+        // Rows outside the image are never read: their taps' bits are clear.
+        const float* rows[3] = {fine.ptr<float>(std::max(0, 2 * y - 1)), fine.ptr<float>(2 * y),
+                                fine.ptr<float>(std::min(fine.rows - 1, 2 * y + 1))};
+        float* out = coarse.ptr<float>(y);
+        for (int x = 0; x < coarse.cols; ++x) {
+          const int c = 2 * x;
+          if (t[x] == 0x1ff) {  // all on one surface: the plain binomial mean
+            out[x] = ((rows[0][c - 1] + 2 * rows[0][c] + rows[0][c + 1]) + 2 * (rows[1][c - 1] + 2 * rows[1][c] + rows[1][c + 1]) +
+                      (rows[2][c - 1] + 2 * rows[2][c] + rows[2][c + 1])) *
+                     (1.f / 16);
+            continue;
+          }
+          float sum = 0, weight = 0;
+          for (int k = 0; k < 9; ++k)
+            if (t[x] >> k & 1) {
+              sum += kWeight[k] * rows[k / 3][c + k % 3 - 1];
+              weight += kWeight[k];
+            }
+          out[x] = sum / weight;  // the centre tap is always there
+        }
+      }
+    });
+  }
+
+  // Level l from the spread at level l + 1: bilinear over the coarse samples on this pixel's
+  // surface; a pixel with none (a sliver narrower than the coarse grid) keeps its own light. Most
+  // pixels have all their samples on their surface: a plain bilinear pass does those, and the few
+  // near occlusions and borders are redone.
+  void up(int l, cv::Mat& out) {
+    const cv::Mat& coarse = spread_[l + 1];
+    const cv::Mat& own = pyramid_[l];
+    const cv::Mat& taps = up_taps_[l];
+    out.create(taps.size(), CV_32F);
+    cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& r) {
+      for (int y = r.start; y < r.end; ++y) {
+        const float* c0 = coarse.ptr<float>(y / 2);
+        const float* c1 = coarse.ptr<float>(std::min(coarse.rows - 1, y / 2 + 1));
+        float* dst = out.ptr<float>(y);
+        const int pairs = (out.cols - 1) / 2;  // (even, odd) column pairs with a right coarse neighbour
+        if (y % 2 == 0) {
+          for (int j = 0; j < pairs; ++j) dst[2 * j] = c0[j], dst[2 * j + 1] = 0.5f * (c0[j] + c0[j + 1]);
+        } else {
+          for (int j = 0; j < pairs; ++j) {
+            dst[2 * j] = 0.5f * (c0[j] + c1[j]);
+            dst[2 * j + 1] = 0.25f * (c0[j] + c0[j + 1] + c1[j] + c1[j + 1]);
+          }
+        }
+        for (int x = 2 * pairs; x < out.cols; ++x) {  // the last one or two, clamped (and redone if short)
+          const int j = x / 2, j1 = std::min(j + (x & 1), coarse.cols - 1);
+          const float top = 0.5f * (c0[j] + c0[j1]), bottom = 0.5f * (c1[j] + c1[j1]);
+          dst[x] = y % 2 ? 0.5f * (top + bottom) : top;
+        }
+      }
+    });
+    for (const int i : up_fix_[l]) {
+      const int y = i / out.cols, x = i % out.cols, cx = x / 2;
+      const int bits = taps.at<std::uint8_t>(y, x);
+      if (!bits) {
+        out.at<float>(y, x) = own.at<float>(y, x);
+        continue;
+      }
+      // The taps of one pixel have equal bilinear weights (1, 1/2 or 1/4 each).
+      const float* c0 = coarse.ptr<float>(y / 2);
+      float sum = 0;
+      if (bits & 1) sum += c0[cx];
+      if (bits & 2) sum += c0[cx + 1];
+      if (bits & 4) sum += coarse.ptr<float>(y / 2 + 1)[cx];
+      if (bits & 8) sum += coarse.ptr<float>(y / 2 + 1)[cx + 1];
+      out.at<float>(y, x) = sum / static_cast<float>(std::popcount(static_cast<unsigned>(bits)));
+    }
+  }
+
+  cv::Rect roi_;
+  int levels_ = 0;
+  float same_surface_mm_ = 0;
+  std::vector<cv::Mat> position_;             // per level: CV_32FC3, millimetres, camera frame
+  std::vector<cv::Mat> down_taps_, up_taps_;  // per level: bit masks of neighbours on one surface
+  std::vector<std::vector<int>> up_fix_;      // per level: pixels whose coarse samples are not all on their surface
+  cv::Ptr<cv::ximgproc::DTFilter> filter_;
+  std::vector<cv::Mat> pyramid_, spread_;     // scratch, kept between frames
+};
+
 cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_camera, const Surface& surface,
                             const PhotoOptions& o, cv::Mat* depth_out) {
   check_surface(surface);
@@ -186,7 +400,8 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   check_surface(surface);
   const Rigid3d camera_from_rig = rig_from_camera.inverse();
   const Rigid3d projector_from_rig = rig_from_projector.inverse();
-  const GBuffer g = rasterize(to_frame(camera_from_rig, surface.positions), surface.triangles, camera.pinhole);
+  const std::vector<Eigen::Vector3f> in_camera = to_frame(camera_from_rig, surface.positions);
+  const GBuffer g = rasterize(in_camera, surface.triangles, camera.pinhole);
   // The projector's shadow map: what it lights first along each of its rays, drawn through its
   // ideal pinhole with a margin for the distortion.
   Pinhole pp;
@@ -246,7 +461,12 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   const Blur blur = blur_from_depth(g.depth, camera, options.optics);
   blur_weight_ = blur.weight;
   sigma_near_ = blur.sigma_a, sigma_far_ = blur.sigma_b;
-  subsurface_px_ = options.subsurface_mm * 1e-3 * camera.pinhole.fx / focus;
+  // The spread in pinhole pixels on skin facing the camera at the focus distance: below a third
+  // of a pixel it is lost in the optics' blur.
+  const double subsurface_px = options.subsurface_mm * 1e-3 * camera.pinhole.fx / focus;
+  if (skin && subsurface_px > 0.3)
+    spread_ = std::make_shared<SkinSpread>(g, interpolate(g, surface.triangles, in_camera), camera.pinhole,
+                                           options.subsurface_mm, subsurface_px, options.optics.backdrop_m);
 
   // True depth at each sensor pixel centre, through the lens; NaN where the four pinhole pixels
   // around it do not all see the surface (silhouette edges have no single depth).
@@ -296,36 +516,22 @@ cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
       for (int x = 0; x < s.lit.cols; ++x) l[x] = ambient + gain * g[x] * l[x];
     }
   });
-  const bool spread = subsurface_px_ > 0.3;
-  if (spread) {
-    // Light entering skin leaves it a little way off: fine stripes lose contrast on a face. The
-    // spread is wide (several pixels), so it is computed down an image pyramid (whose levels stay
-    // pixel-registered: fine pixel 2i is coarse pixel i), where the same Gaussian costs far less,
-    // and brought back up. The pyramid's own smoothing (~1 fine pixel per level) is negligible
-    // next to the spread.
-    double sigma = subsurface_px_;
-    if (sigma > 6) {  // two levels down
-      cv::pyrDown(s.lit, s.half);
-      cv::pyrDown(s.half, s.quarter);
-      cv::GaussianBlur(s.quarter, s.quarter_blur, cv::Size(), sigma / 4, sigma / 4, cv::BORDER_REPLICATE);
-      cv::pyrUp(s.quarter_blur, s.half, s.half.size());
-      cv::pyrUp(s.half, s.spread, s.lit.size());
-    } else if (sigma > 3) {
-      cv::pyrDown(s.lit, s.half);
-      cv::GaussianBlur(s.half, s.quarter_blur, cv::Size(), sigma / 2, sigma / 2, cv::BORDER_REPLICATE);
-      cv::pyrUp(s.quarter_blur, s.spread, s.lit.size());
-    } else {
-      cv::GaussianBlur(s.lit, s.spread, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
-    }
+  // The skin's spread (SkinSpread above) of the light arriving, before its albedo.
+  cv::Rect roi;
+  if (spread_) {
+    spread_->apply(s.lit, s.spread);
+    roi = spread_->roi();
   }
   cv::parallel_for_(cv::Range(0, s.lit.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       float* l = s.lit.ptr<float>(y);
-      const float* sp = spread ? s.spread.ptr<float>(y) : nullptr;
       const float* k = skin_.ptr<float>(y);
       const float* a = albedo_.ptr<float>(y);
+      const bool spread_row = y >= roi.y && y < roi.y + roi.height;
+      const float* sp = spread_row ? s.spread.ptr<float>(y - roi.y) : nullptr;
       for (int x = 0; x < s.lit.cols; ++x) {
-        const float e = sp ? l[x] + k[x] * (sp[x] - l[x]) : l[x];
+        const bool spread_px = spread_row && x >= roi.x && x < roi.x + roi.width;
+        const float e = spread_px ? l[x] + k[x] * (sp[x - roi.x] - l[x]) : l[x];
         l[x] = a[x] * e;
       }
     }

@@ -23,3 +23,7 @@ facecap_test(sim_subject_test
   SOURCES subject_test.cpp
   DEPENDS facecap::sim
   LABELS slow)
+facecap_test(sim_skin_spread_test
+  SOURCES skin_spread_test.cpp
+  DEPENDS facecap::sim
+  LABELS quick)

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -17,6 +18,8 @@
 #include "facecap/sim/sensor.h"
 
 namespace facecap::sim {
+
+class SkinSpread;  // scene.cpp
 
 struct Surface {
   std::vector<Eigen::Vector3f> positions;  // rig frame, metres
@@ -51,7 +54,7 @@ struct ScanOptions {
   double projector_blur_px = 0.8;  // projector optics, sigma in projector pixels
   double projector_gain = 1.8;     // linear signal of white light on a white patch at the focus distance (skin ~0.45)
   double ambient = 0.04;           // room light, as a share of white
-  double subsurface_mm = 0.6;      // sigma of the light's spread under skin (white light, adult facial skin)
+  double subsurface_mm = 0.6;      // sigma of the light's spread under skin, along the surface (white light, adult facial skin)
 };
 
 // The still camera's frame of `surface`. Returns CV_8UC3/CV_16UC3 (or C1 when !colour).
@@ -88,10 +91,10 @@ class ProjectedScan {
   cv::Mat skin_;       // CV_32F 1 on skin, 0 elsewhere
   cv::Mat blur_weight_;  // CV_32F 0..1: how far from focus (mixes two blurred images)
   double sigma_near_ = 0, sigma_far_ = 0;  // pinhole px
-  double subsurface_px_ = 0;
+  std::shared_ptr<SkinSpread> spread_;  // null when the surface is not skin or the spread is sub-pixel
   cv::Mat true_depth_;
   struct Scratch {
-    cv::Mat lit, half, quarter, quarter_blur, spread, a, b, radiance, fine, sensor;
+    cv::Mat lit, spread, a, b, radiance, fine, sensor;
   };
   mutable Scratch scratch_;
 };
