@@ -63,9 +63,10 @@ void check(ScanTarget target, double min_decoded_share, double max_p95_px) {
 // Measured: 98 % decoded, 95 % within 0.48 px.
 TEST(SimDecode, PlaneDecodesToTheTrueProjectorPixels) { check(ScanTarget::plane, 0.9, 0.75); }
 // On skin the finest stripes (0.35 mm) drown in the subsurface spread, so the decoder rejects more
-// pixels (grazing cheeks, shadowed nose sides too) and errs more at stripe edges. Measured: 54 %
-// decoded, 95 % within 1.45 px.
-TEST(SimDecode, FaceDecodesToTheTrueProjectorPixels) { check(ScanTarget::face, 0.4, 2.0); }
+// pixels (grazing cheeks, shadowed nose sides too) and errs more at stripe edges. Measured: 86 %
+// decoded, 95 % within 0.89 px (54 % and 1.45 px while the simulator's spread was an image-space
+// blur that also carried light across silhouettes).
+TEST(SimDecode, FaceDecodesToTheTrueProjectorPixels) { check(ScanTarget::face, 0.75, 1.25); }
 
 }  // namespace
 }  // namespace facecap::sim

@@ -5,8 +5,7 @@
 // With --phase-steps it adds N-step phase along columns and rows, through the projector's gamma
 // (2.2, not compensated): the phase figures, with the range finder's own choice of 8 steps at a
 // 16-pixel period (8 steps cancel the gamma's harmonics up to the 6th; see decode.h).
-// The face (FacePhaseShifting) is checked against issue 5's coverage goal; its RMS goal is not
-// met yet (0.34 mm against 0.3) and is held by a regression bound (see that test).
+// The face (FacePhaseShifting) is checked against issue 5's coverage and RMS goals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -122,19 +121,17 @@ TEST(SimAccuracy, PlanePhaseShifting) {
 
 // The face at the issue's settings (noise on, 1280x1024, 8-step phase at a 16-px period): issue 5
 // asks for at least 97 % of the surface that camera and projector both see to be decoded, and at
-// most 0.3 mm depth RMS where both decode. Coverage is asserted at the goal itself: the recording
-// is deterministic (seed 1) and measures 97.4 %, so the 0.4 point of margin is all a change to the
-// subject or the decoder may lose. The RMS goal is NOT met: measured 0.34 mm (median ~0.06 mm).
-// The error left is ~0.5 % of pixels 2..10 mm off (and ~25 beyond) in self-consistent bands under
-// the jaw and along the nose and cheek silhouettes, where the skin's light spread carries a
-// brighter neighbour's code into a dim grazing strip. Stricter surface support (triangulate.h,
-// 0.55 of the window within 4 mm) measures 0.30 mm at 97.1 %: both goals at their very edge, so
-// the defaults keep coverage. The 0.40 mm bound guards the gains of the fringe-compression and
-// surface-support tests (0.70 mm without both, 0.47 mm with the fringe test alone).
+// most 0.3 mm depth RMS where both decode; both are asserted at the goals themselves. Measured
+// (seed 1): 0.10 mm at 98.3 %, so a change to the subject, the simulator or the decoder has ~1.3
+// points of coverage and 0.2 mm of RMS to lose before it fails. (The simulator's skin spread was
+// an image-space blur until it was made to stay on its surface (sim/src/scene.cpp): it carried the
+// lit jaw's code onto the neck below the jaw's silhouette and across the nose's, 0.34 mm then.)
+// Without the triangulation's fringe-compression and surface-support tests the face measures
+// 0.17 mm at 99.2 %; with the fringe test alone 0.12 mm at 99.0 %.
 TEST(SimAccuracy, FacePhaseShifting) {
   facecap::test::ScratchDir dir("sl_sim_face_phase");
   const Accuracy a = scan_and_compare("face", dir, 8);
   EXPECT_GT(a.truth, 200000);
   EXPECT_GE(a.both, 0.97 * a.truth);
-  EXPECT_LT(a.rms_m, 0.40e-3);
+  EXPECT_LT(a.rms_m, 0.3e-3);
 }
