@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -254,33 +255,63 @@ class SkinSpread {
     // is) whose second moment is the skin's sigma. A third costs half as much again per frame and
     // moves the face's depth RMS by 1 %.
     const double sigma_level_px = sigma_px / (1 << levels_);
-    filter_ = cv::ximgproc::createDTFilter(guide, 100 * sigma_level_px, 4 * sigma_mm, cv::ximgproc::DTF_RF, 2);
-    pyramid_.resize(levels_ + 1);
-    spread_.resize(levels_ + 1);
+    guide_ = guide;
+    filter_sigma_spatial_ = 100 * sigma_level_px;
+    filter_sigma_colour_ = 4 * sigma_mm;
   }
 
   const cv::Rect& roi() const { return roi_; }
 
-  // The spread light of `lit` (pinhole pixels) over roi(); `out` is roi-sized. Not thread-safe.
-  void apply(const cv::Mat& lit, cv::Mat& out) {
+  // The spread light of `lit` (pinhole pixels) over roi(); `out` is roi-sized. Safe to call from
+  // several threads at once (the frames of a scan are rendered in parallel): each call works in a
+  // Worker of its own, taken from a pool and given back.
+  void apply(const cv::Mat& lit, cv::Mat& out) const {
+    std::unique_ptr<Worker> w = take_worker();
     if (levels_ == 0) {
-      filter_->filter(lit(roi_), out);
-      return;
+      w->filter->filter(lit(roi_), out);
+    } else {
+      w->pyramid[0] = lit(roi_);
+      for (int l = 0; l < levels_; ++l) down(l, *w);
+      w->filter->filter(w->pyramid[levels_], w->spread[levels_]);
+      for (int l = levels_ - 1; l >= 0; --l) up(l, l == 0 ? out : w->spread[l], *w);
     }
-    pyramid_[0] = lit(roi_);
-    for (int l = 0; l < levels_; ++l) down(l);
-    filter_->filter(pyramid_[levels_], spread_[levels_]);
-    for (int l = levels_ - 1; l >= 0; --l) up(l, l == 0 ? out : spread_[l]);
+    const std::lock_guard<std::mutex> lock(pool_mutex_);
+    idle_.push_back(std::move(w));
   }
 
  private:
+  // One caller's filter and scratch. A filter of its own, because OpenCV does not promise that one
+  // DTFilter may filter from two threads at once; the scratch is kept between frames.
+  struct Worker {
+    cv::Ptr<cv::ximgproc::DTFilter> filter;
+    std::vector<cv::Mat> pyramid, spread;
+  };
+
+  std::unique_ptr<Worker> take_worker() const {
+    {
+      const std::lock_guard<std::mutex> lock(pool_mutex_);
+      if (!idle_.empty()) {
+        std::unique_ptr<Worker> w = std::move(idle_.back());
+        idle_.pop_back();
+        return w;
+      }
+    }
+    auto w = std::make_unique<Worker>();
+    // Two iterations of the recursive filter (see the constructor).
+    w->filter = cv::ximgproc::createDTFilter(guide_, filter_sigma_spatial_, filter_sigma_colour_,
+                                             cv::ximgproc::DTF_RF, 2);
+    w->pyramid.resize(levels_ + 1);
+    w->spread.resize(levels_ + 1);
+    return w;
+  }
+
   bool near(const cv::Vec3f& a, const cv::Vec3f& b) const { return cv::norm(a - b) < same_surface_mm_; }
 
-  // pyramid_[l + 1] from pyramid_[l]: a binomial 3x3 mean over the taps on the coarse sample's surface.
-  void down(int l) {
-    const cv::Mat& fine = pyramid_[l];
+  // w.pyramid[l + 1] from w.pyramid[l]: a binomial 3x3 mean over the taps on the coarse sample's surface.
+  void down(int l, Worker& w) const {
+    const cv::Mat& fine = w.pyramid[l];
     const cv::Mat& taps = down_taps_[l + 1];
-    cv::Mat& coarse = pyramid_[l + 1];
+    cv::Mat& coarse = w.pyramid[l + 1];
     coarse.create(taps.size(), CV_32F);
     static constexpr float kWeight[9] = {1, 2, 1, 2, 4, 2, 1, 2, 1};
     cv::parallel_for_(cv::Range(0, coarse.rows), [&](const cv::Range& r) {
@@ -314,9 +345,9 @@ class SkinSpread {
   // surface; a pixel with none (a sliver narrower than the coarse grid) keeps its own light. Most
   // pixels have all their samples on their surface: a plain bilinear pass does those, and the few
   // near occlusions and borders are redone.
-  void up(int l, cv::Mat& out) {
-    const cv::Mat& coarse = spread_[l + 1];
-    const cv::Mat& own = pyramid_[l];
+  void up(int l, cv::Mat& out, Worker& w) const {
+    const cv::Mat& coarse = w.spread[l + 1];
+    const cv::Mat& own = w.pyramid[l];
     const cv::Mat& taps = up_taps_[l];
     out.create(taps.size(), CV_32F);
     cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& r) {
@@ -364,8 +395,10 @@ class SkinSpread {
   std::vector<cv::Mat> position_;             // per level: CV_32FC3, millimetres, camera frame
   std::vector<cv::Mat> down_taps_, up_taps_;  // per level: bit masks of neighbours on one surface
   std::vector<std::vector<int>> up_fix_;      // per level: pixels whose coarse samples are not all on their surface
-  cv::Ptr<cv::ximgproc::DTFilter> filter_;
-  std::vector<cv::Mat> pyramid_, spread_;     // scratch, kept between frames
+  cv::Mat guide_;                             // the top level's surface positions, for each Worker's filter
+  double filter_sigma_spatial_ = 0, filter_sigma_colour_ = 0;
+  mutable std::mutex pool_mutex_;
+  mutable std::vector<std::unique_ptr<Worker>> idle_;
 };
 
 cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_camera, const Surface& surface,
