@@ -6,6 +6,7 @@ facecap_layer(calib
     src/board_render.cpp
     src/tag_detector.cpp
     src/board_detector.cpp
+    src/saddle_fit.cpp
     src/camera_calibration.cpp
     src/views.cpp
     src/projector_calibration.cpp

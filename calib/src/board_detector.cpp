@@ -9,6 +9,7 @@
 
 #include "facecap/core/error.h"
 #include "internal/aruco_dictionary.h"
+#include "internal/saddle_fit.h"
 
 namespace facecap::calib {
 namespace {
@@ -101,6 +102,7 @@ void BoardDetector::Impl::detect_charuco_apriltag(const cv::Mat& grey, BoardObse
   // Per inner corner: the sum of its predictions and the local scale (px per metre).
   struct Prediction {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Vector2d axis_x = Eigen::Vector2d::Zero(), axis_y = Eigen::Vector2d::Zero();  // image directions of the board's axes
     double scale = 0;
     int count = 0;
   };
@@ -128,9 +130,14 @@ void BoardDetector::Impl::detect_charuco_apriltag(const cv::Mat& grey, BoardObse
       for (int di = 0; di <= 1; ++di) {
         const int ci = si + di, cj = sj + dj;  // checker corner index on the full grid
         if (ci < 1 || cj < 1 || ci > nx || cj > spec.squares_y - 1) continue;
-        const cv::Vec3d p = h * cv::Vec3d(ci * spec.square_size, cj * spec.square_size, 1);
+        const double bx = ci * spec.square_size, by = cj * spec.square_size, step = 0.25 * spec.square_size;
+        const cv::Vec3d p = h * cv::Vec3d(bx, by, 1);
+        const cv::Vec3d px = h * cv::Vec3d(bx + step, by, 1), py = h * cv::Vec3d(bx, by + step, 1);
+        const Eigen::Vector2d at(p[0] / p[2], p[1] / p[2]);
         Prediction& pr = predicted[(cj - 1) * nx + (ci - 1)];
-        pr.sum += Eigen::Vector2d(p[0] / p[2], p[1] / p[2]);
+        pr.sum += at;
+        pr.axis_x += (Eigen::Vector2d(px[0] / px[2], px[1] / px[2]) - at).normalized();
+        pr.axis_y += (Eigen::Vector2d(py[0] / py[2], py[1] / py[2]) - at).normalized();
         pr.scale += scale;
         ++pr.count;
       }
@@ -149,8 +156,16 @@ void BoardDetector::Impl::detect_charuco_apriltag(const cv::Mat& grey, BoardObse
       continue;
     std::vector<cv::Point2f> corner{cv::Point2f(static_cast<float>(guess.x()), static_cast<float>(guess.y()))};
     cv::cornerSubPix(grey, corner, cv::Size(half, half), cv::Size(-1, -1), criteria);
-    const Eigen::Vector2d refined(corner[0].x, corner[0].y);
+    Eigen::Vector2d refined(corner[0].x, corner[0].y);
     if ((refined - guess).norm() > std::min(options.max_refine_shift_px, 0.75 * half)) continue;
+    if (options.saddle_fit) {
+      const detail::SaddleFit fit = detail::fit_saddle(grey, refined, std::atan2(pr.axis_x.y(), pr.axis_x.x()),
+                                                       std::atan2(pr.axis_y.y(), pr.axis_y.x()), half);
+      // A fit that fails (window at the image edge, a tag's edge in it) keeps cornerSubPix's
+      // answer, which the saddle test below still judges.
+      if (fit.ok && (fit.corner - refined).norm() < 0.5) refined = fit.corner;
+      corner[0] = cv::Point2f(static_cast<float>(refined.x()), static_cast<float>(refined.y()));
+    }
     if (!looks_like_saddle(grey, corner[0], std::max(1.5, 0.7 * half))) continue;
     obs->ids.push_back(id);
     obs->pixels.push_back(refined);

@@ -4,7 +4,8 @@
 //
 //   charuco_apriltag  libapriltag finds the tag36h11 tags; each tag's homography predicts the
 //                     checker corners of its square, refined to sub-pixel saddle points
-//                     (cv::cornerSubPix) and dropped if the refinement wanders (occlusion, blur).
+//                     (cv::cornerSubPix, then a fit of a blurred X-junction to the pixels) and
+//                     dropped if the refinement wanders (occlusion, blur).
 //   charuco           cv::aruco markers, then cv::aruco::interpolateCornersCharuco.
 //   chessboard        cv::findChessboardCornersSB (the whole board must be in view).
 //   aprilgrid         the tag corners from libapriltag.
@@ -38,6 +39,10 @@ struct BoardDetectorOptions {
   // Half-size (px) of the cornerSubPix window; 0 picks it from the local scale of the board so
   // that the window stays clear of the tags in the neighbouring white squares.
   int subpix_half_window_px = 0;
+  // charuco_apriltag: after cornerSubPix, fit a blurred X-junction model to the window's pixels
+  // (calib/src/internal/saddle_fit.h): cornerSubPix alone has a sub-pixel-phase error of
+  // 0.03-0.05 px that does not average out over a pose set. Off: cornerSubPix only.
+  bool saddle_fit = true;
 
   bool IsValid(std::string* error) const;
 };
