@@ -29,6 +29,9 @@ namespace {
 // Seed streams, so that no two images share their noise.
 enum Stream : std::uint64_t { kPhoto = 1, kScan = 2, kPose = 3, kBoardPhoto = 4, kBoardScan = 5, kPlane = 6 };
 
+// The board print's softness, in texels (board_surface() says why).
+constexpr double kBoardPrintBlurTexels = 1.0;
+
 std::uint64_t seed_for(std::uint64_t seed, Stream stream, std::uint64_t index) {
   return mix_seed(mix_seed(seed, stream), index);
 }
@@ -198,6 +201,15 @@ Surface VirtualRig::board_surface(const Rigid3d& rig_from_board, double flex_m) 
     cv::Mat reflectance;
     print.convertTo(reflectance, CV_32F, (0.85 - 0.04) / 255.0, 0.04);  // matte black ink on white paper
     cv::cvtColor(reflectance, board_texture_, cv::COLOR_GRAY2BGR);
+    // The renderer point-samples this texture (bilinear lookups at the pinhole's pixel centres),
+    // so its edges must be band-limited first: a box-filtered edge under bilinear lookups is a
+    // ramp a texel or two wide whose samples alias with the sub-pixel grid, and on boards square
+    // to the image (edges along the pixel rows and columns, where the phase is the same all
+    // along the edge) that moved the corners by 0.02-0.04 px (tests/sim/board_corner_truth_test.cpp).
+    // A Gaussian of one texel (about 0.6 sensor px at the subject distance: a slightly soft
+    // print, well inside a real lens's blur at f/8) brings those corners to ~0.005 px.
+    cv::GaussianBlur(board_texture_, board_texture_, cv::Size(), kBoardPrintBlurTexels, kBoardPrintBlurTexels,
+                     cv::BORDER_REPLICATE);
   }
   const double w = board_texture_.cols, h = board_texture_.rows;
   const int nx = 24, ny = 20;
