@@ -23,3 +23,7 @@ facecap_test(sim_subject_test
   SOURCES subject_test.cpp
   DEPENDS facecap::sim
   LABELS slow)
+facecap_test(sim_board_corner_test
+  SOURCES board_corner_truth_test.cpp
+  DEPENDS facecap::sim facecap::calib facecap::structured_light
+  LABELS slow)
