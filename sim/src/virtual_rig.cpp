@@ -241,15 +241,14 @@ std::vector<Rigid3d> VirtualRig::board_poses() const {
   // (x, y, z of the board centre in metres; pitch, yaw, roll in degrees): centre, the four
   // quadrants tilted towards the middle, near and far with strong tilt, turned left and right,
   // rolled. Far enough apart that every parameter is observed.
-  // Stronger sets were tried at 640x512 (seeds 101-103): 30-40 deg tilts about both axes with
-  // boards reaching the photo's image corners, and nearer (0.58-0.66 m) boards filling the corners.
-  // Neither moved the photo principal point's sigma (0.42-0.62 px; 0.5 here) or the extrinsic z
-  // sigma (0.15 mm): both are set by the solve's 0.04 px residual (the same without noise, so it is
-  // the render and detector, not the sensor) through the narrow lenses' near-degeneracies
-  // (principal point with tangential distortion and board rotation; z with focal length), not by
-  // this table. On three seeds the nearer set took the principal point's y offset from the sweep's
-  // mean +0.55 px to +0.05 px and the worst rotation to 0.05 deg, but the range camera's
-  // translation error from the sweep's worst 0.24 mm to 0.41-0.46 mm, so this table stays.
+  // Stronger sets were tried at 640x512 (seeds 101-103, before the corner detector's saddle fit):
+  // 30-40 deg tilts about both axes with boards reaching the photo's image corners, and nearer
+  // (0.58-0.66 m) boards filling the corners. Neither moved the photo principal point's sigma
+  // (0.5 px then) or the extrinsic z sigma (0.15 mm): both follow the solve's residual through
+  // the narrow lenses' near-degeneracies (cx with p2 and cy with p1 correlate at 0.96 and 0.88;
+  // z with focal length), not this table. The residual was 0.04 px, a fixed pattern of the
+  // detector and render; with it down to 0.007 px the same 12 poses give sigmas of 0.15-0.2 px and
+  // 0.06 mm, inside the targets, so this table stays.
   struct P { double x, y, z, pitch, yaw, roll; };
   static const P table[] = {{0, 0, 0.70, 0, 0, 0},           {-0.05, -0.04, 0.68, 15, -20, 5},
                             {0.05, -0.04, 0.68, 15, 20, -5}, {-0.05, 0.04, 0.72, -15, -20, -5},

@@ -3,10 +3,15 @@
 // shot and read noise), `facecap calib rig` solves them, and the solution is compared with the
 // simulator's true rig (ground_truth/rig.yaml).
 //
-// The targets (photo focal length within 0.1 %, principal point within 0.5 px, the range
+// The targets: photo focal length within 0.1 %, principal point within 0.5 px, the range
 // camera's and projector's rig_from_device within 0.05 deg and 0.2 mm, the true error within 3
-// sigma in 95 % of 20 seeds) are what this test is to grow into; see the test's comment for what
-// it holds today.
+// sigma in 95 % of 20 seeds. The sweep holds them at 640x512 (its comment gives the figures).
+//
+// Every seed renders the same poses of the same rig; only the sensor noise differs. So an error
+// of the render or of the corner detector is the same in every seed and shows as a one-sided bias
+// across the sweep rather than as spread: that is how cornerSubPix's sub-pixel-phase error and an
+// aliased board print showed (principal point (-0.35, +0.55) px on average), and why
+// tests/sim/board_corner_truth_test.cpp holds the corners themselves against the truth.
 //
 // run_seed() renders and solves one seed; virtual_rig_test.cpp (one seed) and
 // virtual_rig_sweep_test.cpp (20 seeds) hold its figures to their bounds.

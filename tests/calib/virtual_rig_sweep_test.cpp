@@ -7,25 +7,22 @@ namespace {
 using virtual_rig_check::run_seed;
 using virtual_rig_check::SeedResult;
 
-// The issue's 20-seed check (label `sweep`: ~5 minutes on two cores, so CI runs it outside the
-// sanitizer pass), at the size and poses of the single-seed test (virtual_rig_test.cpp), for its
-// reasons. What it holds, and why at 640x512:
+// The issue's 20-seed check (label `sweep`, so CI runs it outside the sanitizer pass: 20 x ~26 s
+// on two idle cores, ~9 minutes; 32 minutes on a machine shared four ways), at the size and poses
+// of the single-seed test (virtual_rig_test.cpp). It holds the issue's targets at 640x512:
 // - honesty, the issue's own figure: over all seeds and all 24 parameters with a sigma, the true
-//   error is within 3 reported sigmas in at least 95 % of the cases (measured: 471 of 480);
-// - the focal length within the issue's 0.1 % in every seed (measured: worst 0.047 %);
-// - the extrinsic rotations within 0.1 deg: the issue's 0.05 deg at 1280x1024, doubled because a
-//   640 px pixel subtends twice the angle while the corners are found to about the same fraction
-//   of a pixel (one seed at 1280x1024: 0.011 and 0.019 deg; here worst 0.081 deg);
-// - the principal point and the translations to regression bounds (1.2 px, 0.7 mm), not the
-//   issue's targets. The principal point's formal sigma is ~0.5 px at both sizes with these 12
-//   poses, so its 0.5 px target is one sigma (here worst 0.88 px; one seed at 1280x1024:
-//   0.29 px); the extrinsic z translation's sigma is ~0.17 mm at 640 (0.09 mm at 1280x1024, where
-//   one seed gives 0.04 and 0.10 mm), so the scaled 0.4 mm is three sigma and the projector's
-//   reaches 0.58 mm in the worst seed. A richer pose set alone does not lower these sigmas
-//   (sim/src/virtual_rig.cpp's board_poses() says what was tried): they follow the solve's
-//   0.04 px residual, which is the same without sensor noise, i.e. comes from the render or the
-//   corner detector. Each seed's log line prints the sigmas.
-TEST(VirtualRigCalibration, TwentySeedsFocalLengthAndRotationsToTargetAndHonest) {
+//   error is within 3 reported sigmas in at least 95 % of the cases (measured: 476 of 480);
+// - the focal length within 0.1 % in every seed (measured: worst 0.020 %);
+// - the principal point within 0.5 px (measured: worst 0.29 px; cx -0.18 +- 0.07, cy -0.06 +-
+//   0.10 over the seeds, formal sigma 0.19 and 0.15 px);
+// - the extrinsic rotations within 0.05 deg and translations within 0.2 mm (measured: worst
+//   0.025 deg and 0.090 mm; z sigma 0.06 mm).
+// The seeds share their poses and rig, so what spreads them is only the sensor noise; the
+// principal point's remaining one-sided offset (cx about -0.18 px) is what is left of the
+// render's and detector's fixed errors (tests/sim/board_corner_truth_test.cpp: 0.007 px RMS).
+// Before the saddle fit and the band-limited print these were 0.04 px and the worst principal
+// point 0.88 px, translation 0.58 mm. Each seed's log line prints the sigmas.
+TEST(VirtualRigCalibration, TwentySeedsMeetTheIssuesTargetsAndAreHonest) {
   int within = 0, cases = 0, fx_ok = 0, solved = 0;
   double worst_pp = 0, worst_rot = 0, worst_trans = 0;
   for (int seed = 1; seed <= 20; ++seed) {
@@ -47,9 +44,9 @@ TEST(VirtualRigCalibration, TwentySeedsFocalLengthAndRotationsToTargetAndHonest)
   EXPECT_EQ(solved, 20);
   EXPECT_GE(within, 0.95 * cases) << within << "/" << cases;
   EXPECT_EQ(fx_ok, 20);
-  EXPECT_LT(worst_rot, 0.1);
-  EXPECT_LT(worst_pp, 1.2);
-  EXPECT_LT(worst_trans, 0.7);
+  EXPECT_LT(worst_rot, 0.05);
+  EXPECT_LT(worst_pp, 0.5);
+  EXPECT_LT(worst_trans, 0.2);
 }
 
 }  // namespace
