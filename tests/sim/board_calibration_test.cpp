@@ -29,7 +29,7 @@ TEST(SimBoards, PhotoCameraCalibratesBackToTheTrueIntrinsics) {
               summary.rms_px, summary.model.fx(), truth.fx(), summary.model.cx(), truth.cx(),
               summary.model.params()[CameraModel::kK1], truth.params()[CameraModel::kK1]);
   // Noise-level residuals (a sharp, noisy 8-bit render gives corners to ~0.1 px), and the true
-  // focal length to 0.1 % and principal point to 2 px (measured: 0.035 px, 0.03 %, 0.6 px): a renderer with a lens or pixel-centre
+  // focal length to 0.1 % and principal point to 2 px (measured: 0.005 px, 0.003 %, 0.04 px; 0.035 px and 0.6 px with cornerSubPix alone): a renderer with a lens or pixel-centre
   // error of a pixel would miss these by far.
   EXPECT_LT(summary.rms_px, 0.15);
   EXPECT_NEAR(summary.model.fx(), truth.fx(), 0.001 * truth.fx());
