@@ -27,3 +27,7 @@ facecap_test(sim_skin_spread_test
   SOURCES skin_spread_test.cpp
   DEPENDS facecap::sim
   LABELS quick)
+facecap_test(sim_board_corner_test
+  SOURCES board_corner_truth_test.cpp
+  DEPENDS facecap::sim facecap::calib facecap::structured_light
+  LABELS slow)
