@@ -27,9 +27,11 @@ struct ScanArgs {
   structured_light::DecodeOptions decode;
   structured_light::TriangulationOptions triangulation;
   // A camera pixel spanning more than a quarter of the phase period sees the fringe washed out
-  // (triangulate.h); on the virtual face 0.70 -> 0.47 mm RMS for 0.17 % of coverage.
+  // (triangulate.h); on the virtual face (surface-bound skin spread) it takes the depth RMS from
+  // 0.169 to 0.120 mm for 0.2 % of coverage.
   double max_fringe_span_periods = 0.25;
-  ScanArgs() { triangulation.min_support_fraction = 0.5; }  // triangulate.h: 0.47 -> 0.34 mm on the face
+  // triangulate.h; on the virtual face, with the fringe test, 0.120 -> 0.102 mm for 0.7 % of coverage.
+  ScanArgs() { triangulation.min_support_fraction = 0.5; }
 };
 
 }  // namespace
