@@ -267,6 +267,16 @@ std::string name_of(sl::DecodeKernels k) {
   return k == sl::DecodeKernels::avx512 ? "AVX-512" : k == sl::DecodeKernels::avx2 ? "AVX2" : "SSE2";
 }
 
+// Every output map of `got` equals `want`'s, bit for bit (Decoded, or the plain rule's Reference).
+template <typename Want>
+void expect_same_maps(const sl::Decoded& got, const Want& want, const std::string& where) {
+  EXPECT_EQ(differing(got.mask, want.mask), 0) << where;
+  EXPECT_EQ(differing(got.column, want.column), 0) << where;
+  EXPECT_EQ(differing(got.row, want.row), 0) << where;
+  EXPECT_EQ(differing(got.confidence, want.confidence), 0) << where;
+  EXPECT_EQ(differing(got.white, want.white), 0) << where;
+}
+
 void expect_same_as_plain(const sl::PatternSequence& seq, const std::vector<cv::Mat>& frames,
                           const sl::DecodeOptions& options, const std::string& what) {
   const Reference ref = frames.front().depth() == CV_8U ? decode_plainly<std::uint8_t>(seq, frames, options)
@@ -276,11 +286,7 @@ void expect_same_as_plain(const sl::PatternSequence& seq, const std::vector<cv::
     o.kernels = k;
     const sl::Decoded dec = sl::decode(seq, frames, o);
     const std::string where = what + ", " + name_of(k);
-    EXPECT_EQ(differing(dec.mask, ref.mask), 0) << where;
-    EXPECT_EQ(differing(dec.column, ref.column), 0) << where;
-    EXPECT_EQ(differing(dec.row, ref.row), 0) << where;
-    EXPECT_EQ(differing(dec.confidence, ref.confidence), 0) << where;
-    EXPECT_EQ(differing(dec.white, ref.white), 0) << where;
+    expect_same_maps(dec, ref, where);
     EXPECT_EQ(dec.summary.decoded, cv::countNonZero(ref.mask)) << where;
     // Not vacuous: part decodes and part does not.
     EXPECT_GT(dec.summary.decoded, 0) << where;
@@ -422,11 +428,7 @@ TEST(Decode, KernelVersionsAgreeWithPhaseAndProjectorBlack) {
         o.kernels = k;
         const sl::Decoded dec = sl::decode(seq, frames, o);
         const std::string where = what + ", " + name_of(k);
-        EXPECT_EQ(differing(dec.mask, baseline.mask), 0) << where;
-        EXPECT_EQ(differing(dec.column, baseline.column), 0) << where;
-        EXPECT_EQ(differing(dec.row, baseline.row), 0) << where;
-        EXPECT_EQ(differing(dec.confidence, baseline.confidence), 0) << where;
-        EXPECT_EQ(differing(dec.white, baseline.white), 0) << where;
+        expect_same_maps(dec, baseline, where);
         EXPECT_EQ(dec.summary.phase_rejected, baseline.summary.phase_rejected) << where;
       }
     }
