@@ -403,16 +403,21 @@ TEST(Decode, KernelVersionsAreNamedAndChecked) {
   }
 }
 
+// A 400x320 projector's Gray code with 8-step phase (period 16) on columns and rows.
+sl::PatternSequence phase_both_ways() {
+  sl::SequenceOptions o;
+  o.width = 400;
+  o.height = 320;
+  o.phase_steps = 8;
+  o.phase_period = 16;
+  o.phase_rows = true;
+  return sl::make_sequence(o);
+}
+
 // What the plain rule does not cover (phase, a projector black above 0: the float separation)
 // each version must still do identically, bit for bit.
 TEST(Decode, KernelVersionsAgreeWithPhaseAndProjectorBlack) {
-  sl::SequenceOptions with_phase;
-  with_phase.width = 400;
-  with_phase.height = 320;
-  with_phase.phase_steps = 8;
-  with_phase.phase_period = 16;
-  with_phase.phase_rows = true;
-  const sl::PatternSequence seq = sl::make_sequence(with_phase);
+  const sl::PatternSequence seq = phase_both_ways();
   sl::DecodeOptions black;
   black.projector_black = 0.1;
   for (int depth : {CV_8U, CV_16U}) {
@@ -439,13 +444,7 @@ TEST(Decode, KernelVersionsAgreeWithPhaseAndProjectorBlack) {
 // pixel whose phase is rejected in both used to count twice as phase-rejected, which drove
 // `uncertain` (the rest) below zero.
 TEST(Decode, SummaryCountsEachPixelOnceWithPhaseInBothDirections) {
-  sl::SequenceOptions with_phase;
-  with_phase.width = 400;
-  with_phase.height = 320;
-  with_phase.phase_steps = 8;
-  with_phase.phase_period = 16;
-  with_phase.phase_rows = true;
-  const sl::PatternSequence seq = sl::make_sequence(with_phase);
+  const sl::PatternSequence seq = phase_both_ways();
   const AffineView view;
   std::vector<cv::Mat> frames = render_seen(seq, view);
   // A patch where the phase frames show no modulation at all (every step the same mid grey) while

@@ -221,7 +221,7 @@ class BandDecoder {
       }
       constexpr int kLaneBits = 8 * sizeof(Acc);
       P.bits = D.bits;
-      P.strict = D.bits - D.lenient;
+      P.strict = strict;
       P.hi_planes = D.bits - std::min(D.bits, kLaneBits);
       // Sequences are at most 16384 px wide: the high part fits 8 bits, the whole 16.
       if constexpr (sizeof(Acc) == 1) {
@@ -246,11 +246,10 @@ class BandDecoder {
     plan_.hi = hi_.data();
     plan_.lo = lo_.data();
     plan_.light_given = b_ != 0.0f;
-    for (const Direction& D : dirs_)
-      if (!D.phase.empty()) {
-        sin_.assign(static_cast<std::size_t>(w_), 0.0f);
-        cos_.assign(static_cast<std::size_t>(w_), 0.0f);
-      }
+    if (has_phase_) {
+      sin_.assign(static_cast<std::size_t>(w_), 0.0f);
+      cos_.assign(static_cast<std::size_t>(w_), 0.0f);
+    }
   }
 
   DecodeSummary counts;  // this decoder's rows only
@@ -330,9 +329,12 @@ class BandDecoder {
       } else {
         // Phase rejects pixels that pass the Gray code in every direction: those that are ok_all
         // before refinement and not after (a pixel rejected in both directions counts once).
-        int gray_decoded = 0, unused_lit = 0, unused_beyond = 0;
-        k_.count(ok_all_.data() + o, lit_.data() + o, beyond_.data() + o, w, &gray_decoded, &unused_lit,
-                 &unused_beyond);
+        auto decoded_in_row = [&] {
+          int decoded = 0, lit = 0, beyond = 0;
+          k_.count(ok_all_.data() + o, lit_.data() + o, beyond_.data() + o, w, &decoded, &lit, &beyond);
+          return decoded;
+        };
+        const int gray_decoded = decoded_in_row();
         for (int i = 0; i < 2; ++i) {
           const Direction& D = dirs_[i];
           float* dst = i == 0 ? col_out : row_out;
@@ -346,9 +348,7 @@ class BandDecoder {
             k_.bit_and(ok_all_.data() + o, ok_[i].data() + o, w);
           }
         }
-        int decoded = 0, unused = 0;
-        k_.count(ok_all_.data() + o, lit_.data() + o, beyond_.data() + o, w, &decoded, &unused, &unused_beyond);
-        counts.phase_rejected += gray_decoded - decoded;
+        counts.phase_rejected += gray_decoded - decoded_in_row();
         k_.finish_row(ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
                       out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
                       out_.white.template ptr<float>(y), col_out, row_out, w);
