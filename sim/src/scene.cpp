@@ -562,37 +562,17 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   });
 }
 
-struct ProjectedScan::ScratchPool {
-  std::mutex mutex;
-  std::vector<std::unique_ptr<Scratch>> idle;
-
-  std::unique_ptr<Scratch> take() {
-    const std::lock_guard<std::mutex> lock(mutex);
-    if (idle.empty()) return std::make_unique<Scratch>();
-    std::unique_ptr<Scratch> s = std::move(idle.back());
-    idle.pop_back();
-    return s;
-  }
-  void give_back(std::unique_ptr<Scratch> s) {
-    const std::lock_guard<std::mutex> lock(mutex);
-    idle.push_back(std::move(s));
-  }
-};
-
-// One pool for all scans: the scans of a recording are one after another and of one size, so a
-// new scan's frames reuse the previous scan's working images (a fresh set is hundreds of
-// megabytes at 1280x1024, paged in again for every scan).
-ProjectedScan::ScratchPool& ProjectedScan::scratch_pool() {
-  static ScratchPool pool;
-  return pool;
+// One set of working images per thread, for all scans: the scans of a recording are one after
+// another and of one size, so a new scan's frames reuse the previous scan's working images (a fresh
+// set is hundreds of megabytes at 1280x1024, paged in again for every scan). Taken on the thread
+// that renders the frame and passed down by reference, as render_scratch() is.
+ProjectedScan::Scratch& ProjectedScan::thread_scratch() {
+  thread_local Scratch scratch;
+  return scratch;
 }
 
-
 cv::Mat ProjectedScan::frame(const cv::Mat& pattern, std::uint64_t seed) const {
-  std::unique_ptr<Scratch> s = scratch_pool().take();
-  cv::Mat out = frame(pattern, seed, *s);
-  scratch_pool().give_back(std::move(s));
-  return out;
+  return frame(pattern, seed, thread_scratch());
 }
 
 std::vector<cv::Mat> ProjectedScan::frames(const std::vector<cv::Mat>& patterns, std::uint64_t seed) const {
@@ -604,14 +584,13 @@ std::vector<cv::Mat> ProjectedScan::frames(const std::vector<cv::Mat>& patterns,
   cv::parallel_for_(
       cv::Range(0, static_cast<int>(patterns.size())),
       [&](const cv::Range& r) {
-        std::unique_ptr<Scratch> s = scratch_pool().take();
+        Scratch& s = thread_scratch();
         try {
-          for (int i = r.start; i < r.end; ++i) out[i] = frame(patterns[i], mix_seed(seed, std::uint64_t(i)), *s);
+          for (int i = r.start; i < r.end; ++i) out[i] = frame(patterns[i], mix_seed(seed, std::uint64_t(i)), s);
         } catch (...) {
           const std::lock_guard<std::mutex> lock(failure_mutex);
           if (!failure) failure = std::current_exception();
         }
-        scratch_pool().give_back(std::move(s));
       },
       static_cast<double>(patterns.size()));
   if (failure) std::rethrow_exception(failure);

@@ -107,8 +107,7 @@ class ProjectedScan {
   struct Scratch {
     cv::Mat light, lit, spread, a, b, radiance, fine, sensor;
   };
-  struct ScratchPool;  // Scratches not in use, kept for the next frame (of this or a later scan)
-  static ScratchPool& scratch_pool();
+  static Scratch& thread_scratch();  // this thread's, kept for its next frame (of this or a later scan)
   cv::Mat frame(const cv::Mat& pattern, std::uint64_t seed, Scratch& scratch) const;
 };
 
