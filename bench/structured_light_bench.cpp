@@ -61,6 +61,21 @@ void BM_FacecapDecode(benchmark::State& state) {
 }
 BENCHMARK(BM_FacecapDecode)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
+// Diagnostic: the same on a 1280x64 crop whose 42 frames (3.4 MB) stay in the cache, scaled to the
+// whole frame's rows: what the decoder costs without waiting for memory.
+void BM_FacecapDecodeCached(benchmark::State& state) {
+  const auto& scan = capture();
+  std::vector<cv::Mat> crop;
+  for (const cv::Mat& f : scan.images) crop.push_back(f.rowRange(480, 544).clone());
+  sl::Decoded d;
+  for (auto _ : state)
+    for (int i = 0; i < 16; ++i) {
+      sl::decode_into(scan.sequence, crop, {}, d);
+      benchmark::DoNotOptimize(d.column.data);
+    }
+}
+BENCHMARK(BM_FacecapDecodeCached)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
 // The same on two threads (OpenCV's pool, bands of rows), timed by the wall clock.
 void BM_FacecapDecodeTwoThreads(benchmark::State& state) {
   const auto& scan = capture();
