@@ -92,10 +92,8 @@ PoseObservations observe_pose(const BoardSpec& board, const CapturePose& pose, i
   const structured_light::Decoded decoded = structured_light::decode(scan.sequence, scan.images);
   out.projector_width = scan.sequence.width();
   out.projector_height = scan.sequence.height();
-  const int white = scan.sequence.find(structured_light::PatternKind::white);
-  cv::Mat white_frame;
-  if (white >= 0) white_frame = to_grey8(scan.images[static_cast<size_t>(white)]);
-  else decoded.white.convertTo(white_frame, CV_8U);  // a sequence without white: max of a Gray pair
+  // The white frame, or in a sequence without one the brighter of the coarsest Gray pair.
+  const cv::Mat white_frame = to_grey8(decoded.white);
   out.range_camera = detector.detect(white_frame);
   out.range_projector = projector_corners(out.range_camera, {decoded.column, decoded.row}, out.projector_width,
                                           out.projector_height);

@@ -192,7 +192,7 @@ Reference decode_plainly(const sl::PatternSequence& seq, const std::vector<cv::M
   const int white_index = seq.find(sl::PatternKind::white), black_index = seq.find(sl::PatternKind::black);
   const cv::Size size = frames.front().size();
   Reference r{cv::Mat(size, CV_32F), cv::Mat(size, CV_32F), cv::Mat(size, CV_8U), cv::Mat(size, CV_32F),
-              cv::Mat(size, CV_32F)};
+              cv::Mat(size, frames.front().type())};
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
@@ -241,7 +241,7 @@ Reference decode_plainly(const sl::PatternSequence& seq, const std::vector<cv::M
       r.row.at<float>(y, x) = good && dirs[1].bits > 0 ? position[1] : nan;
       r.confidence.at<float>(y, x) =
           good ? std::min(1.0f, static_cast<float>(margin) / std::max(1.0f, static_cast<float>(d - amb))) : 0.0f;
-      r.white.at<float>(y, x) = static_cast<float>(wh) * static_cast<float>(1.0 / scale);
+      r.white.at<T>(y, x) = static_cast<T>(wh);
     }
   return r;
 }

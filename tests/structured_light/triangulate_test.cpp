@@ -49,7 +49,7 @@ sl::Decoded correspondences(const sl::RangeGeometry& g, const Surface& surface, 
   d.column.create(size, CV_32FC1);
   d.row.create(size, CV_32FC1);
   d.confidence = cv::Mat(size, CV_32FC1, cv::Scalar(1));
-  d.white = cv::Mat(size, CV_32FC1, cv::Scalar(200));
+  d.white = cv::Mat(size, CV_8UC1, cv::Scalar(200));
   d.mask = cv::Mat(size, CV_8UC1, cv::Scalar(0));
   *true_depth = cv::Mat(size, CV_32FC1, cv::Scalar(kNaN));
   d.summary.projector_width = g.projector.width();

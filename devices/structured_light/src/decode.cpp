@@ -7,10 +7,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <immintrin.h>
+#include <initializer_list>
 #include <limits>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
 #include <sstream>
+#include <utility>
 
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
@@ -55,17 +58,20 @@ Direction direction_of(const PatternSequence& s, bool columns) {
 // of passes over the band, each reading a few frames' rows of the band (one direction's next Gray
 // planes and inverses, say) and keeping the per-pixel state of the rule (code, certainty, faint-bit
 // count, weakest contrast) in the band's buffers, a few KB that stay in L1/L2, between passes. Short
-// row passes then turn codes into positions and write the float outputs.
+// row passes then turn codes into positions and write the float outputs (with phase).
 //
 // Why bands of few streams: the frames are separate allocations, and reading all 40-odd of them at
 // once, a register of pixels at a time, asks the hardware prefetchers to follow more streams than
 // they track; that reads the same bytes at about half the speed of reading them frame after frame.
-// A pass over 8 frames' rows of a band of 4 rows reads at the speed of a plain sequential read.
+// So each pass reads a dozen frames' rows of the band, and prefetches the same rows of the next
+// band as it goes: by the time a pass reaches a band, its rows wait in L2. Without phase, the last
+// pass also writes the outputs (non-temporal stores: no read of the lines they overwrite).
 
-// Frames one pass reads together: few enough for the hardware prefetchers, which follow a dozen or
-// so sequential streams (and they share the L1's ways: frames are page-aligned allocations, so their
-// rows lie at the same offsets modulo 4 KB).
-constexpr int kGroupStreams = 8;
+// Frames one pass reads together. Each pass prefetches its frames' rows of the next band, so the
+// band's frame rows come from L2; more frames a pass means less per-pixel state loaded and stored
+// between passes, but they share the L1's ways (frames are page-aligned allocations, so their rows
+// lie at the same offsets modulo 4 KB), and more than a dozen or so thrash it.
+constexpr int kGroupStreams = 12;
 // Pixels per band: the band's state (about 16 buffers of one value per pixel) then fits in L2, and a
 // pass reads a few KB of each frame in a row.
 constexpr int kBandPixels = 4096;
@@ -85,6 +91,8 @@ struct BandPlan {
   // Set when the caller filled d, g, strong and lit (projector black b > 0 needs the float
   // separation); else fuse_band does it in integers, which is exact for b = 0.
   bool light_given = false;
+  int next_rows = 0;  // rows of the next band (0: none), whose frame rows the passes prefetch
+  bool white_black_built = false;  // white and black are band buffers (no such frames), not frame rows
   Acc min_direct = 0, min_white_black = 0, min_contrast = 1;
   struct Dir {
     int p[kMaxBits] = {};  // [k]: plane bits-1-k and its inverse
@@ -105,6 +113,17 @@ struct BandPlan {
   Acc* g = nullptr;       // likewise global light + ambient
   Acc* strong = nullptr;  // likewise 0/1, more direct than global light
   Acc* lit = nullptr;     // likewise 0/1, enough direct light and white-black
+  // Out (from the light, in fuse_band): the bounds the plane passes test (decode_kernels.inc).
+  Acc* lo_bound = nullptr;
+  Acc* hi_bound = nullptr;
+  Acc* faint_below = nullptr;
+  // Without phase, the last plane pass writes the band's outputs itself (no row pass after it):
+  // row r of each map at out_* + r * out_*_step elements. Null: the caller finishes the rows.
+  float* out_col = nullptr;
+  float* out_row = nullptr;
+  float* out_conf = nullptr;
+  std::uint8_t* out_mask = nullptr;
+  std::ptrdiff_t out_col_step = 0, out_row_step = 0, out_conf_step = 0, out_mask_step = 0;
   Acc* hi = nullptr;      // scratch: brightest and darkest of the direct-light planes
   Acc* lo = nullptr;
 };
@@ -117,11 +136,8 @@ struct Kernels {
   void (*separate)(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b, Acc md, Acc mwb, Acc* d,
                    Acc* g, Acc* strong, Acc* lit, int w);
   void (*positions)(const Acc* hi, const Acc* lo, const Acc* ok, float* dst, int w);
-  void (*finish_plain)(const Acc* col_hi, const Acc* col_lo, const Acc* row_hi, const Acc* row_lo, const Acc* ok,
-                       const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8, std::uint8_t* mask,
-                       float* conf, float* white, float* col, float* row, int w);
-  void (*finish_row)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, const Acc* wh, float to8,
-                     std::uint8_t* mask, float* conf, float* white, float* col, float* row, int w);
+  void (*finish_row)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, std::uint8_t* mask, float* conf,
+                     float* col, float* row, int w);
   void (*bit_and)(Acc* a, const Acc* b, int w);
   void (*count)(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc);
 };
@@ -182,7 +198,8 @@ class BandDecoder {
       : frames_(frames), out_(out), k_(kernels_of<Acc>(o.kernels)), w_(frames.front().cols) {
     band_rows_ = std::max(1, kBandPixels / w_);
     const auto n = static_cast<std::size_t>(band_rows_) * static_cast<std::size_t>(w_);
-    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &margin_, &beyond_, &ok_all_, &pos_hi_[0],
+    for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &lo_bound_, &hi_bound_, &faint_below_,
+                    &margin_, &beyond_, &ok_all_, &pos_hi_[0],
                     &pos_hi_[1], &pos_lo_[0], &pos_lo_[1], &ok_[0], &ok_[1], &faint_[0], &faint_[1]})
       v->assign(n, Acc(0));
     scale_ = sizeof(Acc) == 1 ? 1.0 : 65535.0 / 255.0;
@@ -243,6 +260,9 @@ class BandDecoder {
     plan_.g = g_.data();
     plan_.strong = strong_.data();
     plan_.lit = lit_.data();
+    plan_.lo_bound = lo_bound_.data();
+    plan_.hi_bound = hi_bound_.data();
+    plan_.faint_below = faint_below_.data();
     plan_.hi = hi_.data();
     plan_.lo = lo_.data();
     plan_.light_given = b_ != 0.0f;
@@ -256,7 +276,7 @@ class BandDecoder {
   int band_rows() const { return band_rows_; }
 
   // Rows [y0, y0 + rows), rows <= band_rows().
-  void run_band(int y0, int rows) {
+  void run_band(int y0, int rows, int next_rows) {
     const int w = w_;
     auto row_of = [&](int index, int y) { return frames_[static_cast<std::size_t>(index)].template ptr<Acc>(y); };
     auto step_of = [&](int index) {
@@ -282,6 +302,7 @@ class BandDecoder {
           amb[x] = 0;
         }
       }
+      plan_.white_black_built = true;
       plan_.streams[BandPlan<Acc>::kWhite] = wh_.data();
       plan_.streams[BandPlan<Acc>::kBlack] = amb_.data();
       plan_.steps[BandPlan<Acc>::kWhite] = plan_.steps[BandPlan<Acc>::kBlack] = w;
@@ -309,21 +330,28 @@ class BandDecoder {
                     lit_.data() + r * w, w);
       }
     }
+    plan_.next_rows = next_rows;
+    if (!has_phase_) {
+      plan_.out_col = out_.column.template ptr<float>(y0);
+      plan_.out_row = out_.row.template ptr<float>(y0);
+      plan_.out_conf = out_.confidence.template ptr<float>(y0);
+      plan_.out_mask = out_.mask.template ptr<std::uint8_t>(y0);
+      plan_.out_col_step = static_cast<std::ptrdiff_t>(out_.column.step1());
+      plan_.out_row_step = static_cast<std::ptrdiff_t>(out_.row.step1());
+      plan_.out_conf_step = static_cast<std::ptrdiff_t>(out_.confidence.step1());
+      plan_.out_mask_step = static_cast<std::ptrdiff_t>(out_.mask.step1());
+    }
     k_.fuse_band(plan_, w, rows);
 
-    const float to8 = static_cast<float>(1.0 / scale_);
     for (int r = 0; r < rows; ++r) {
       const int y = y0 + r;
       const std::size_t o = static_cast<std::size_t>(r) * static_cast<std::size_t>(w);
-      const Acc* wh = wh_rows + r * wh_step;
       const Acc* amb = amb_rows + r * amb_step;
+      std::memcpy(out_.white.template ptr<Acc>(y), wh_rows + r * wh_step, static_cast<std::size_t>(w) * sizeof(Acc));
       float* col_out = out_.column.template ptr<float>(y);
       float* row_out = out_.row.template ptr<float>(y);
       if (!has_phase_) {
-        k_.finish_plain(pos_hi_[0].data() + o, pos_lo_[0].data() + o, pos_hi_[1].data() + o, pos_lo_[1].data() + o,
-                        ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
-                        out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
-                        out_.white.template ptr<float>(y), col_out, row_out, w);
+        // fuse_band wrote the outputs; a direction the sequence lacks has none.
         for (int i = 0; i < 2; ++i)
           if (!dirs_[i].present()) std::fill(i == 0 ? col_out : row_out, (i == 0 ? col_out : row_out) + w, kNaN);
       } else {
@@ -349,9 +377,9 @@ class BandDecoder {
           }
         }
         counts.phase_rejected += gray_decoded - decoded_in_row();
-        k_.finish_row(ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb, wh, to8,
-                      out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y),
-                      out_.white.template ptr<float>(y), col_out, row_out, w);
+        k_.finish_row(ok_all_.data() + o, margin_.data() + o, d_.data() + o, amb,
+                      out_.mask.template ptr<std::uint8_t>(y), out_.confidence.template ptr<float>(y), col_out,
+                      row_out, w);
       }
     }
     int decoded = 0, lit = 0, beyond = 0;
@@ -411,7 +439,7 @@ class BandDecoder {
   Decoded& out_;
   const Kernels<Acc>& k_;
   int w_, band_rows_ = 1;
-  std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, margin_, beyond_;
+  std::vector<Acc> hi_, lo_, wh_, amb_, d_, g_, strong_, lit_, lo_bound_, hi_bound_, faint_below_, margin_, beyond_;
   std::vector<Acc> ok_all_;
   std::vector<Acc> pos_hi_[2], pos_lo_[2], ok_[2], faint_[2];  // per direction: columns, rows
   std::vector<float> sin_, cos_;                                // phase sums, one row
@@ -435,7 +463,9 @@ void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, co
       [&](const cv::Range& stripe) {
         BandDecoder<Acc> decoder(s, frames, o, out);
         for (int y = stripe.start; y < stripe.end; y += decoder.band_rows())
-          decoder.run_band(y, std::min(decoder.band_rows(), stripe.end - y));
+          decoder.run_band(y, std::min(decoder.band_rows(), stripe.end - y),
+                           std::max(0, std::min(decoder.band_rows(), stripe.end - y - decoder.band_rows())));
+        _mm_sfence();  // the kernels' non-temporal stores are weakly ordered: out is complete past here
         const std::lock_guard<std::mutex> lock(merge);
         out.summary.decoded += decoder.counts.decoded;
         out.summary.shadowed += decoder.counts.shadowed;
@@ -517,7 +547,7 @@ void decode_into(const PatternSequence& sequence, const std::vector<cv::Mat>& fr
   out.row.create(size, CV_32FC1);
   out.mask.create(size, CV_8UC1);
   out.confidence.create(size, CV_32FC1);
-  out.white.create(size, CV_32FC1);
+  out.white.create(size, frames.front().type());
   out.summary = DecodeSummary{};
   if (frames.front().depth() == CV_8U) decode_all<std::uint8_t>(sequence, frames, options, out);
   else decode_all<std::uint16_t>(sequence, frames, options, out);

@@ -63,14 +63,17 @@ FACECAP_INLINE V prefix_xor(V v) {
   return v;
 }
 
-// True when every lane is set.
+// True when every lane is set: one movemask of the bytes (the generic form, word by word out of
+// the register, costs a dozen instructions).
 template <typename Mask>
 FACECAP_INLINE bool all_lanes(Mask m) {
-  typedef unsigned long long Words __attribute__((vector_size(FACECAP_LANES_BYTES)));
-  const Words words = std::bit_cast<Words>(m);
-  unsigned long long all = ~0ull;
-  for (int i = 0; i < FACECAP_LANES_BYTES / 8; ++i) all &= words[i];
-  return all == ~0ull;
+#if FACECAP_LANES_BYTES == 64
+  return _mm512_movepi8_mask(reinterpret_cast<__m512i>(m)) == ~0ull;
+#elif FACECAP_LANES_BYTES == 32
+  return _mm256_movemask_epi8(reinterpret_cast<__m256i>(m)) == -1;
+#else
+  return _mm_movemask_epi8(reinterpret_cast<__m128i>(m)) == 0xffff;
+#endif
 }
 
 // The band's rows of up to kGroupStreams frames, for one pass.
@@ -111,23 +114,67 @@ FACECAP_INLINE void extremes_pass(const BandPlan<Acc>& r, int w, int rows, int f
   }
 }
 
+// The per-pixel bounds of the rule of decode.h that the plane passes test, from the light:
+//   a bit is certain where min(p, q) <= lo_bound and max(p, q) >= hi_bound, and
+//   faint where |p - q| < faint_below.
+// Where the direct light dominates (or the pixel is unlit, and fails anyway), every bit is certain
+// (lo_bound = top, hi_bound = 0) and p vs q decides; below min_bit_contrast it is faint. Elsewhere a
+// bit is certain when it is 0 (p <= d and q >= g) or 1 (p >= g and q <= d); since d <= g there, that
+// is min(p, q) <= d and max(p, q) >= g, and the bit of a certain pair is p > q again. Faint bits are
+// counted where the direct light dominates only.
+template <typename Acc>
+FACECAP_INLINE void store_bounds(const BandPlan<Acc>& r, int j, int n, typename Lanes<Acc>::V d,
+                                 typename Lanes<Acc>::V g, typename Lanes<Acc>::Mask strong,
+                                 typename Lanes<Acc>::Mask lit) {
+  using V = typename Lanes<Acc>::V;
+  const V zero{};
+  const auto sure = strong | ~lit;
+  store(r.lo_bound + j, sure ? ~zero : d, n);
+  store(r.hi_bound + j, sure ? zero : g, n);
+  store(r.faint_below + j, strong ? zero + static_cast<Acc>(r.min_contrast) : zero, n);
+}
+// The same from the buffers, where the caller separated the light (projector black b > 0).
+template <typename Acc>
+FACECAP_INLINE void bounds_pass(const BandPlan<Acc>& r, int w, int rows) {
+  constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
+  const int all = w * rows;
+  for (int j = 0; j < all; j += kLanes) {
+    const int n = std::min(kLanes, all - j);
+    store_bounds(r, j, n, load<typename Lanes<Acc>::V>(r.d + j, n), load<typename Lanes<Acc>::V>(r.g + j, n),
+                 load_flag(r.strong + j, n), load_flag(r.lit + j, n));
+  }
+}
+
+// Rows from a band's row `row` to the same row of the next band, whose frame rows the passes
+// prefetch as they read this band's (0 where the next band has no such row: prefetch this one).
+template <typename Acc>
+FACECAP_INLINE int rows_ahead(const BandPlan<Acc>& r, int rows, int row) {
+  return row < r.next_rows ? rows : 0;
+}
+
 // Pass 2: direct and global light in integers (exact for projector black 0: Ld
 // = L+ - L-, Lg = 2 L-), each plus the ambient light of the black frame, and
 // the gate `lit`.
 template <typename Acc>
-FACECAP_INLINE void light_register(const BandPlan<Acc>& r, const Acc* wh_row, const Acc* amb_row, int j, int x, int n) {
+FACECAP_INLINE void light_register(const BandPlan<Acc>& r, const Acc* wh_row, const Acc* amb_row, int ahead, int j,
+                                   int x, int n) {
   using V = typename Lanes<Acc>::V;
   using Mask = typename Lanes<Acc>::Mask;
+  __builtin_prefetch(amb_row + x + ahead * r.steps[r.kBlack], 0, 3);
+  __builtin_prefetch(wh_row + x + ahead * r.steps[r.kWhite], 0, 3);
   const V amb = load<V>(amb_row + x, n), wh = load<V>(wh_row + x, n);
   const V h = sat_sub(load<V>(r.hi + j, n), amb), l = sat_sub(load<V>(r.lo + j, n), amb);
   const V ld = h - l;          // h >= l: hi >= lo
   const V lg = sat_add(l, l);  // 2 l, clamped where Ld > Lg is false anyway
   const Mask lit =
       (ld >= static_cast<Acc>(r.min_direct)) & (wh >= amb) & (sat_sub(wh, amb) >= static_cast<Acc>(r.min_white_black));
-  store(r.d + j, sat_add(ld, amb), n);
-  store(r.g + j, sat_add(lg, amb), n);
-  store_flag(r.strong + j, ld > lg, n);
+  const V d = sat_add(ld, amb), g = sat_add(lg, amb);
+  const Mask strong = ld > lg;
+  store(r.d + j, d, n);
+  store(r.g + j, g, n);
+  store_flag(r.strong + j, strong, n);
   store_flag(r.lit + j, lit, n);
+  store_bounds(r, j, n, d, g, strong, lit);
 }
 template <typename Acc>
 FACECAP_INLINE void light_pass(const BandPlan<Acc>& r, int w, int rows) {
@@ -136,86 +183,243 @@ FACECAP_INLINE void light_pass(const BandPlan<Acc>& r, int w, int rows) {
     const int o = row * w;
     const Acc* wh_row = r.streams[r.kWhite] + row * r.steps[r.kWhite];
     const Acc* amb_row = r.streams[r.kBlack] + row * r.steps[r.kBlack];
+    const int ahead = r.white_black_built ? 0 : rows_ahead(r, rows, row);
     int x = 0;
-    for (; x + kLanes <= w; x += kLanes) light_register(r, wh_row, amb_row, o + x, x, kLanes);
-    if (x < w) light_register(r, wh_row, amb_row, o + x, x, w - x);
+    for (; x + kLanes <= w; x += kLanes) light_register(r, wh_row, amb_row, ahead, o + x, x, kLanes);
+    if (x < w) light_register(r, wh_row, amb_row, ahead, o + x, x, w - x);
   }
 }
 
-// Pass 3: planes [k0, k1) of direction D (k1 - k0 <= kGroupStreams / 2), by the
-// rule of decode.h. The per-pixel state between passes (code, certainty,
-// faint-bit count, weakest contrast) waits in the band's buffers; the pass with
-// the last plane leaves the binary position, ok, ok_all and beyond.
+// The float outputs, a register of floats at a time: the band's values that fill one (widened to
+// 32-bit lanes), and the stores. The maps and the confidence are 12 bytes a pixel, written
+// once and not read again here: where a row's outputs are aligned to the register they go out as
+// non-temporal stores, which skip reading each line into the cache before overwriting it (what a
+// regular store costs: as much memory traffic again). decode_all fences them.
 template <typename Acc>
-FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D,
-                                    const Sources<Acc>& src, int k0, int k1, bool first, bool last,
-                                    bool first_direction, bool first_pass, int j, int x, int n) {
-  using V = typename Lanes<Acc>::V;
-  using Mask = typename Lanes<Acc>::Mask;
-  const V zero{};
-  const V top = ~zero;
-  const Mask lit = load_flag(r.lit + j, n);
-  const Mask strong = load_flag(r.strong + j, n);
-  V code_hi = zero, code_lo = zero, faint = zero;
-  Mask ok = lit;
-  if (!first) {
-    code_hi = load<V>(D.pos_hi + j, n);
-    code_lo = load<V>(D.pos_lo + j, n);
-    faint = load<V>(D.faint + j, n);
-    ok = load_flag(D.ok + j, n);
-  }
-  V margin = first_pass ? top : load<V>(r.margin + j, n);
-  // Where every lit pixel of the register has more direct than global light
-  // (the common case), the rule is p vs q alone. Unlit pixels are never
-  // decoded, so what their bits come to does not matter.
-  if (all_lanes(strong | ~lit)) {
-    for (int k = k0; k < k1; ++k) {
-      const V p = load<V>(src.row[2 * (k - k0)] + x, n), q = load<V>(src.row[2 * (k - k0) + 1] + x, n);
-      // code << 1 | bit, with bit all ones: 2 code - (-1).
-      const V bit = std::bit_cast<V>(p > q);
-      if (k < D.hi_planes)
-        code_hi = code_hi + code_hi - bit;
-      else
-        code_lo = code_lo + code_lo - bit;
-      if (k < D.strict) {
-        const V diff = vmax(p, q) - vmin(p, q);
-        faint -= std::bit_cast<V>(diff < static_cast<Acc>(r.min_contrast));
-        margin = vmin(margin, diff);
-      }
-    }
+struct FloatLanes {
+  static constexpr int kCount = FACECAP_LANES_BYTES / 4;
+  typedef float F __attribute__((vector_size(FACECAP_LANES_BYTES)));
+  typedef std::int32_t I __attribute__((vector_size(FACECAP_LANES_BYTES)));
+};
+// kCount values from p, zero-extended to 32 bits. Intrinsics, because GCC lowers the generic
+// __builtin_convertvector of narrow lanes to scalar code. (AVX-512: the zero-masked forms, whose
+// plain ones start from an undefined register that GCC 12 warns of.)
+template <typename Acc>
+FACECAP_INLINE typename FloatLanes<Acc>::I widen(const Acc* p) {
+  using I = typename FloatLanes<Acc>::I;
+#if FACECAP_LANES_BYTES == 64
+  if constexpr (sizeof(Acc) == 1)
+    return reinterpret_cast<I>(
+        _mm512_maskz_cvtepu8_epi32(0xffff, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+  else
+    return reinterpret_cast<I>(
+        _mm512_maskz_cvtepu16_epi32(0xffff, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
+#elif FACECAP_LANES_BYTES == 32
+  if constexpr (sizeof(Acc) == 1)
+    return reinterpret_cast<I>(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+  else
+    return reinterpret_cast<I>(_mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+#else
+  const __m128i zero = _mm_setzero_si128();
+  if constexpr (sizeof(Acc) == 1) {
+    std::int32_t four;
+    std::memcpy(&four, p, sizeof four);
+    const __m128i bytes = _mm_cvtsi32_si128(four);
+    return reinterpret_cast<I>(_mm_unpacklo_epi16(_mm_unpacklo_epi8(bytes, zero), zero));
   } else {
-    const Mask weak_light = ~strong;
-    const V d = load<V>(r.d + j, n), g = load<V>(r.g + j, n);
-    for (int k = k0; k < k1; ++k) {
-      const V p = load<V>(src.row[2 * (k - k0)] + x, n), q = load<V>(src.row[2 * (k - k0) + 1] + x, n);
-      const Mask is0 = (p <= d) & (q >= g);
-      const Mask is1 = (p >= g) & (q <= d);
-      const Mask bit = (strong & (p > q)) | (weak_light & ~is0 & is1);
-      if (k < D.hi_planes)
-        code_hi = code_hi + code_hi - std::bit_cast<V>(bit);
-      else
-        code_lo = code_lo + code_lo - std::bit_cast<V>(bit);
-      if (k < D.strict) {
-        const V diff = vmax(p, q) - vmin(p, q);
-        // Where the direct light dominates, p vs q decides; p ~ q there is a
-        // faint bit (a stripe edge, harmless once: either answer is a
-        // neighbouring column; twice: washed out). p == q exactly, frequent on
-        // a stripe edge in 8-bit frames, is such a faint bit too.
-        faint -= std::bit_cast<V>(strong & (diff < static_cast<Acc>(r.min_contrast)));
-        ok &= strong | (weak_light & (is0 | is1));
-        margin = vmin(margin, diff);
-      }
-    }
+    return reinterpret_cast<I>(_mm_unpacklo_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero));
   }
-  store(r.margin + j, margin, n);
-  if (!last) {
-    store(D.pos_hi + j, code_hi, n);
-    store(D.pos_lo + j, code_lo, n);
-    store(D.faint + j, faint, n);
-    store_flag(D.ok + j, ok, n);
+#endif
+}
+template <typename F>
+FACECAP_INLINE void put(float* p, F v, bool streaming) {
+  static_assert(sizeof(F) == FACECAP_LANES_BYTES);
+  if (!streaming) {
+    std::memcpy(p, &v, sizeof v);
     return;
   }
-  ok &= faint <= static_cast<Acc>(1);
+#if FACECAP_LANES_BYTES == 64
+  _mm512_stream_ps(p, reinterpret_cast<__m512>(v));
+#elif FACECAP_LANES_BYTES == 32
+  _mm256_stream_ps(p, reinterpret_cast<__m256>(v));
+#else
+  _mm_stream_ps(p, reinterpret_cast<__m128>(v));
+#endif
+}
+// Whether every one of these rows starts on a register boundary (then so does each register).
+FACECAP_INLINE bool aligned(std::initializer_list<const float*> rows) {
+  bool all = true;
+  for (const float* p : rows) all = all && reinterpret_cast<std::uintptr_t>(p) % FACECAP_LANES_BYTES == 0;
+  return all;
+}
+
+// A binary position from its parts (8-bit lanes: hi * 256 + lo; 16-bit: lo).
+template <typename Acc>
+FACECAP_INLINE float position(Acc hi, Acc lo) {
+  constexpr int kHiShift = sizeof(Acc) == 1 ? 8 : 0;
+  constexpr int kHiMask = sizeof(Acc) == 1 ? 0xff : 0;
+  return static_cast<float>(((hi & kHiMask) << kHiShift) | lo);
+}
+template <typename Acc>
+FACECAP_INLINE typename FloatLanes<Acc>::F position_lanes(const Acc* hi, const Acc* lo) {
+  constexpr int kHiShift = sizeof(Acc) == 1 ? 8 : 0;
+  constexpr int kHiMask = sizeof(Acc) == 1 ? 0xff : 0;
+  return __builtin_convertvector(((widen(hi) & kHiMask) << kHiShift) | widen(lo), typename FloatLanes<Acc>::F);
+}
+
+// The float map of one direction, NaN where it did not decode (phase refines it
+// afterwards).
+template <typename Acc>
+void positions(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict ok, float* __restrict dst,
+               int w) {
+  const float nan = kNaN;
+  for (int x = 0; x < w; ++x) {
+    const float v = position(hi[x], lo[x]);
+    dst[x] = ok[x] ? v : nan;
+  }
+}
+
+// The row's mask, 255 where the pixel decoded (a loop of its own, which GCC vectorises: bytes
+// out of 32-bit lanes it would not).
+template <typename Acc>
+FACECAP_INLINE void mask_row(const Acc* __restrict ok, std::uint8_t* __restrict mask, int w) {
+  for (int x = 0; x < w; ++x) mask[x] = static_cast<std::uint8_t>(ok[x] != 0 ? 255 : 0);
+}
+// One pixel's confidence: the weakest bit over the direct light. finish_register
+// computes the same for a register of pixels, operation for operation.
+template <typename Acc>
+FACECAP_INLINE void finish_pixel(bool good, Acc margin, Acc d, Acc amb, float& conf) {
+  float direct = static_cast<float>(d - amb);
+  direct = direct > 1.0f ? direct : 1.0f;
+  float c = static_cast<float>(margin) / direct;
+  c = c < 1.0f ? c : 1.0f;
+  conf = good ? c : 0.0f;
+}
+template <typename Acc>
+FACECAP_INLINE void finish_register(typename FloatLanes<Acc>::I good, const Acc* margin, const Acc* d,
+                                    const Acc* amb, float* conf, bool streaming) {
+  using F = typename FloatLanes<Acc>::F;
+  F direct = __builtin_convertvector(widen(d) - widen(amb), F);
+  direct = direct > 1.0f ? direct : F{} + 1.0f;
+  F c = __builtin_convertvector(widen(margin), F) / direct;
+  c = c < 1.0f ? c : F{} + 1.0f;
+  put(conf, good != 0 ? c : F{}, streaming);
+}
+
+// Without phase, the row's outputs in one pass: both maps (NaN where the pixel did not decode in
+// every direction), mask and confidence. One pass instead of three: each flag is read once and
+// every output row is written while the row's buffers are in L1.
+template <typename Acc>
+FACECAP_INLINE void finish_plain(const Acc* __restrict col_hi, const Acc* __restrict col_lo,
+                                 const Acc* __restrict row_hi, const Acc* __restrict row_lo,
+                                 const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
+                                 const Acc* __restrict amb, std::uint8_t* __restrict mask, float* __restrict conf,
+                                 float* __restrict col, float* __restrict row, int w) {
+  using L = FloatLanes<Acc>;
+  using F = typename L::F;
+  const float nan = kNaN;
+  const bool streaming = aligned({conf, col, row});
+  mask_row(ok, mask, w);
+  int x = 0;
+  for (; x + L::kCount <= w; x += L::kCount) {
+    const typename L::I good = widen(ok + x) != 0;
+    put(col + x, good ? position_lanes(col_hi + x, col_lo + x) : F{} + nan, streaming);
+    put(row + x, good ? position_lanes(row_hi + x, row_lo + x) : F{} + nan, streaming);
+    finish_register(good, margin + x, d + x, amb + x, conf + x, streaming);
+  }
+  for (; x < w; ++x) {
+    const bool good = ok[x] != 0;
+    const float c = position(col_hi[x], col_lo[x]), r = position(row_hi[x], row_lo[x]);
+    col[x] = good ? c : nan;
+    row[x] = good ? r : nan;
+    finish_pixel(good, margin[x], d[x], amb[x], conf[x]);
+  }
+}
+
+// Pass 3: planes [k0, k0 + NP) of direction D (NP <= kGroupStreams / 2), by the
+// rule of decode.h with the bounds above. The per-pixel state between passes
+// (code, faint-bit count, weakest contrast) waits in the band's buffers; a
+// pixel that fails (unlit, or an uncertain bit) gets kFailed in its faint
+// count, which then never passes. The pass with the last plane leaves the
+// binary position, ok, ok_all and beyond.
+//
+// What one row of a pass reads, copied out of the plan: a local the stores
+// cannot reach. Stores of 8-bit lanes may alias any memory, so fields read
+// through a pointer to the plan would be reloaded after each of them.
+template <typename Acc>
+struct PlanesRow {
+  const Acc* row[kGroupStreams];    // planes' rows, pattern and inverse in turn
+  const Acc* ahead[kGroupStreams];  // the same rows of the next band, to prefetch
+  const Acc *lit, *faint_below, *lo_bound, *hi_bound, *strong, *d, *g;
+  Acc *margin, *pos_hi, *pos_lo, *faint, *ok, *ok_all, *beyond;
+  int k0, strict, hi_planes;
+  Acc extent_hi, extent_lo;
+  bool first, last, first_direction, first_pass;
+  // emit: this pass writes the outputs (BandPlan::out_col); then this row's, and both directions'
+  // positions and the black frame's row.
+  bool emit;
+  float *col_out, *row_out, *conf_out;
+  std::uint8_t* mask_out;
+  const Acc *col_hi, *col_lo, *row_hi, *row_lo, *amb_row;
+};
+
+template <typename Acc, int NP>
+FACECAP_INLINE void planes_register(const PlanesRow<Acc>& P, int j, int x, int n) {
+  using V = typename Lanes<Acc>::V;
+  using Mask = typename Lanes<Acc>::Mask;
+  constexpr Acc kFailed = static_cast<Acc>(Acc(1) << (8 * sizeof(Acc) - 1));  // above any count of faint bits
+  const V zero{};
+  V code_hi = zero, code_lo = zero, faint;
+  if (P.first) {
+    faint = std::bit_cast<V>(~load_flag(P.lit + j, n)) & kFailed;
+  } else {
+    code_hi = load<V>(P.pos_hi + j, n);
+    code_lo = load<V>(P.pos_lo + j, n);
+    faint = load<V>(P.faint + j, n);
+  }
+  V margin = P.first_pass ? ~zero : load<V>(P.margin + j, n);
+  const V faint_below = load<V>(P.faint_below + j, n);
+  const V lo_bound = load<V>(P.lo_bound + j, n), hi_bound = load<V>(P.hi_bound + j, n);
+  // Where every bit of the register is certain (the common case: the direct light dominates or the
+  // pixel is unlit), the bounds need no test.
+  const bool all_certain = all_lanes((lo_bound == ~zero) & (hi_bound == zero));
+#pragma GCC unroll 16
+  for (int i = 0; i < NP; ++i) {
+    const int k = P.k0 + i;
+    __builtin_prefetch(P.ahead[2 * i] + x, 0, 3);
+    __builtin_prefetch(P.ahead[2 * i + 1] + x, 0, 3);
+    const V p = load<V>(P.row[2 * i] + x, n), q = load<V>(P.row[2 * i + 1] + x, n);
+    Mask bit = p > q;
+    if (k < P.strict) {
+      const V hi = vmax(p, q), lo = vmin(p, q), diff = hi - lo;
+      // A faint bit is a stripe edge, harmless once (either answer is a neighbouring column) and
+      // washed out twice. p == q exactly, frequent on a stripe edge in 8-bit frames, is one too.
+      faint -= std::bit_cast<V>(diff < faint_below);
+      margin = vmin(margin, diff);
+      if (!all_certain) faint |= std::bit_cast<V>(~((lo <= lo_bound) & (hi >= hi_bound))) & kFailed;
+    } else {
+      // A lenient plane gives only its bit, certain or not: where global light dominates, 1 only
+      // when it is certainly 1.
+      const Mask strong = load_flag(P.strong + j, n);
+      const V d = load<V>(P.d + j, n), g = load<V>(P.g + j, n);
+      const Mask is0 = (p <= d) & (q >= g);
+      const Mask is1 = (p >= g) & (q <= d);
+      bit = (strong & bit) | (~strong & ~is0 & is1);
+    }
+    // code << 1 | bit, with bit all ones: 2 code - (-1).
+    if (k < P.hi_planes)
+      code_hi = code_hi + code_hi - std::bit_cast<V>(bit);
+    else
+      code_lo = code_lo + code_lo - std::bit_cast<V>(bit);
+  }
+  store(P.margin + j, margin, n);
+  if (!P.last) {
+    store(P.pos_hi + j, code_hi, n);
+    store(P.pos_lo + j, code_lo, n);
+    store(P.faint + j, faint, n);
+    return;
+  }
+  Mask ok = faint <= static_cast<Acc>(1);
   // Gray to binary by prefix xor. 8-bit lanes hold the code in two parts, value
   // hi * 256 + lo: the high part converts on its own, and its parity (its
   // binary's lowest bit) flips every low bit.
@@ -223,60 +427,111 @@ FACECAP_INLINE void planes_register(const BandPlan<Acc>& r, const typename BandP
   Mask within;
   if constexpr (sizeof(Acc) == 1) {
     bin_lo ^= zero - (bin_hi & static_cast<Acc>(1));
-    within = (bin_hi < D.extent_hi) | ((bin_hi == D.extent_hi) & (bin_lo < D.extent_lo));
+    within = (bin_hi < P.extent_hi) | ((bin_hi == P.extent_hi) & (bin_lo < P.extent_lo));
   } else {
-    within = bin_lo < D.extent_lo;
+    within = bin_lo < P.extent_lo;
   }
   Mask beyond = ok & ~within;
   ok &= within;
   Mask ok_all = ok;
-  if (!first_direction) {
-    beyond |= load_flag(r.beyond + j, n);
-    ok_all &= load_flag(r.ok_all + j, n);
+  if (!P.first_direction) {
+    beyond |= load_flag(P.beyond + j, n);
+    ok_all &= load_flag(P.ok_all + j, n);
   }
-  store(D.pos_hi + j, bin_hi, n);
-  store(D.pos_lo + j, bin_lo, n);
-  store_flag(D.ok + j, ok, n);
-  store_flag(r.ok_all + j, ok_all, n);
-  store_flag(r.beyond + j, beyond, n);
+  store(P.pos_hi + j, bin_hi, n);
+  store(P.pos_lo + j, bin_lo, n);
+  store_flag(P.ok + j, ok, n);
+  store_flag(P.ok_all + j, ok_all, n);
+  store_flag(P.beyond + j, beyond, n);
+  // The register's outputs now, rather than in a pass of their own: their stores (most of the
+  // decoder's memory traffic) then overlap this pass's arithmetic, and what they read is in L1.
+  if (P.emit)
+    finish_plain(P.col_hi + j, P.col_lo + j, P.row_hi + j, P.row_lo + j, P.ok_all + j, P.margin + j, P.d + j,
+                 P.amb_row + x, P.mask_out + x, P.conf_out + x, P.col_out + x, P.row_out + x, n);
 }
 
-template <typename Acc>
+template <typename Acc, int NP>
 FACECAP_INLINE void planes_pass(const BandPlan<Acc>& r, const typename BandPlan<Acc>::Dir& D, int w, int rows, int k0,
-                                int k1, bool first_direction, bool first_pass) {
+                                bool first_direction, bool first_pass, bool emit) {
   constexpr int kLanes = FACECAP_LANES_BYTES / sizeof(Acc);
-  const bool first = k0 == 0, last = k1 == D.bits;
-  int streams[kGroupStreams];
-  for (int k = k0; k < k1; ++k) {
-    streams[2 * (k - k0)] = D.p[k];
-    streams[2 * (k - k0) + 1] = D.q[k];
-  }
+  PlanesRow<Acc> P{};
+  P.lit = r.lit;
+  P.faint_below = r.faint_below;
+  P.lo_bound = r.lo_bound;
+  P.hi_bound = r.hi_bound;
+  P.strong = r.strong;
+  P.d = r.d;
+  P.g = r.g;
+  P.margin = r.margin;
+  P.pos_hi = D.pos_hi;
+  P.pos_lo = D.pos_lo;
+  P.faint = D.faint;
+  P.ok = D.ok;
+  P.ok_all = r.ok_all;
+  P.beyond = r.beyond;
+  P.k0 = k0;
+  P.strict = D.strict;
+  P.hi_planes = D.hi_planes;
+  P.extent_hi = D.extent_hi;
+  P.extent_lo = D.extent_lo;
+  P.first = k0 == 0;
+  P.last = k0 + NP == D.bits;
+  P.first_direction = first_direction;
+  P.first_pass = first_pass;
+  P.emit = emit && P.last;
+  P.col_hi = r.dir[0].pos_hi;
+  P.col_lo = r.dir[0].pos_lo;
+  P.row_hi = r.dir[1].pos_hi;
+  P.row_lo = r.dir[1].pos_lo;
   for (int row = 0; row < rows; ++row) {
-    const Sources<Acc> src(r, streams, 2 * (k1 - k0), row);
+    if (P.emit) {
+      P.col_out = r.out_col + row * r.out_col_step;
+      P.row_out = r.out_row + row * r.out_row_step;
+      P.conf_out = r.out_conf + row * r.out_conf_step;
+      P.mask_out = r.out_mask + row * r.out_mask_step;
+      P.amb_row = r.streams[r.kBlack] + row * r.steps[r.kBlack];
+    }
+    for (int i = 0; i < 2 * NP; ++i) {
+      const int s = i % 2 == 0 ? D.p[k0 + i / 2] : D.q[k0 + i / 2];
+      P.row[i] = r.streams[s] + row * r.steps[s];
+      P.ahead[i] = P.row[i] + rows_ahead(r, rows, row) * r.steps[s];
+    }
     const int o = row * w;
     int x = 0;
-    for (; x + kLanes <= w; x += kLanes)
-      planes_register(r, D, src, k0, k1, first, last, first_direction, first_pass, o + x, x, kLanes);
-    if (x < w) planes_register(r, D, src, k0, k1, first, last, first_direction, first_pass, o + x, x, w - x);
+    for (; x + kLanes <= w; x += kLanes) planes_register<Acc, NP>(P, o + x, x, kLanes);
+    if (x < w) planes_register<Acc, NP>(P, o + x, x, w - x);
   }
 }
+// planes_pass for a count of planes known only at run time (1 .. kGroupStreams / 2).
+template <typename Acc, int... N>
+FACECAP_INLINE void planes_pass_of(std::integer_sequence<int, N...>, int count, const BandPlan<Acc>& r,
+                                   const typename BandPlan<Acc>::Dir& D, int w, int rows, int k0,
+                                   bool first_direction, bool first_pass, bool emit) {
+  ((count == N + 1 ? planes_pass<Acc, N + 1>(r, D, w, rows, k0, first_direction, first_pass, emit) : void()), ...);
+}
 
-// A band of `rows` camera rows, in passes that each read a few frames over the
-// whole band (the hardware prefetchers follow that many streams, as they do not
-// the 40-odd of a pass that reads all frames at once), with the per-pixel state
-// in the band's buffers between passes.
+// A band of `rows` camera rows, in passes that each read a dozen frames' rows
+// over the whole band (and prefetch the same rows of the next band), with the
+// per-pixel state in the band's buffers between passes. Without phase the last
+// pass also writes the band's outputs (BandPlan::out_col).
 template <typename Acc>
 void fuse_band(const BandPlan<Acc>& r, int w, int rows) {
   if (!r.light_given) {
     for (int first = 0; first < r.n_hf; first += kGroupStreams)
       extremes_pass(r, w, rows, first, std::min(kGroupStreams, r.n_hf - first));
     light_pass(r, w, rows);
+  } else {
+    bounds_pass(r, w, rows);
   }
   bool first_direction = true, first_pass = true;
-  for (const auto& D : r.dir) {
+  const int last_direction = r.dir[1].bits > 0 ? 1 : 0;
+  for (int i = 0; i < 2; ++i) {
+    const auto& D = r.dir[i];
     if (D.bits == 0) continue;
+    const bool emit = r.out_col != nullptr && i == last_direction;
     for (int k0 = 0; k0 < D.bits; k0 += kGroupStreams / 2) {
-      planes_pass(r, D, w, rows, k0, std::min(D.bits, k0 + kGroupStreams / 2), first_direction, first_pass);
+      planes_pass_of(std::make_integer_sequence<int, kGroupStreams / 2>(), std::min(D.bits - k0, kGroupStreams / 2), r,
+                     D, w, rows, k0, first_direction, first_pass, emit);
       first_pass = false;
     }
     first_direction = false;
@@ -316,80 +571,35 @@ void max_min(const Acc* __restrict p, Acc* __restrict hi, Acc* __restrict lo, in
   }
 }
 
-// A binary position from its parts (8-bit lanes: hi * 256 + lo; 16-bit: lo).
-template <typename Acc>
-FACECAP_INLINE float position(Acc hi, Acc lo) {
-  constexpr int kHiShift = sizeof(Acc) == 1 ? 8 : 0;
-  constexpr int kHiMask = sizeof(Acc) == 1 ? 0xff : 0;
-  return static_cast<float>(((hi & kHiMask) << kHiShift) | lo);
-}
-
-// The float map of one direction, NaN where it did not decode (phase refines it
-// afterwards).
-template <typename Acc>
-void positions(const Acc* __restrict hi, const Acc* __restrict lo, const Acc* __restrict ok, float* __restrict dst,
-               int w) {
-  const float nan = kNaN;
-  for (int x = 0; x < w; ++x) {
-    const float v = position(hi[x], lo[x]);
-    dst[x] = ok[x] ? v : nan;
-  }
-}
-
-// The row's outputs but the maps: mask, confidence (weakest bit over the direct
-// light), white in 8-bit levels.
-template <typename Acc>
-FACECAP_INLINE void finish_common_inline(const Acc* __restrict ok, const Acc* __restrict margin,
-                                         const Acc* __restrict d, const Acc* __restrict amb, const Acc* __restrict wh,
-                                         float to8, std::uint8_t* __restrict mask, float* __restrict conf,
-                                         float* __restrict white, int w) {
-  for (int x = 0; x < w; ++x) {
-    const bool good = ok[x] != 0;
-    mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
-    float direct = static_cast<float>(d[x] - amb[x]);
-    direct = direct > 1.0f ? direct : 1.0f;
-    float c = static_cast<float>(margin[x]) / direct;
-    c = c < 1.0f ? c : 1.0f;
-    conf[x] = good ? c : 0.0f;
-    white[x] = static_cast<float>(wh[x]) * to8;
-  }
-}
-// Without phase, every output of the row in one pass: both maps (NaN where the pixel did not decode
-// in every direction), mask, confidence and white. One pass instead of three: each flag is read once
-// and every output row is written while the row's buffers are in L1.
-template <typename Acc>
-void finish_plain(const Acc* __restrict col_hi, const Acc* __restrict col_lo, const Acc* __restrict row_hi,
-                  const Acc* __restrict row_lo, const Acc* __restrict ok, const Acc* __restrict margin,
-                  const Acc* __restrict d, const Acc* __restrict amb, const Acc* __restrict wh, float to8,
-                  std::uint8_t* __restrict mask, float* __restrict conf, float* __restrict white, float* __restrict col,
-                  float* __restrict row, int w) {
-  const float nan = kNaN;
-  for (int x = 0; x < w; ++x) {
-    const bool good = ok[x] != 0;
-    const float c = position(col_hi[x], col_lo[x]), r = position(row_hi[x], row_lo[x]);
-    col[x] = good ? c : nan;
-    row[x] = good ? r : nan;
-    mask[x] = static_cast<std::uint8_t>(good ? 255 : 0);
-    float direct = static_cast<float>(d[x] - amb[x]);
-    direct = direct > 1.0f ? direct : 1.0f;
-    float contrast = static_cast<float>(margin[x]) / direct;
-    contrast = contrast < 1.0f ? contrast : 1.0f;
-    conf[x] = good ? contrast : 0.0f;
-    white[x] = static_cast<float>(wh[x]) * to8;
-  }
-}
-
-// finish_common, and NaN in both maps where either direction failed (with
-// phase, where the maps were written per direction before refinement).
+// With phase: the maps were written per direction before refinement and are
+// still in the cache; here they get NaN where either direction failed, beside
+// the other outputs.
 template <typename Acc>
 void finish_row(const Acc* __restrict ok, const Acc* __restrict margin, const Acc* __restrict d,
-                const Acc* __restrict amb, const Acc* __restrict wh, float to8, std::uint8_t* __restrict mask,
-                float* __restrict conf, float* __restrict white, float* __restrict col, float* __restrict row, int w) {
-  finish_common_inline(ok, margin, d, amb, wh, to8, mask, conf, white, w);
+                const Acc* __restrict amb, std::uint8_t* __restrict mask, float* __restrict conf,
+                float* __restrict col, float* __restrict row, int w) {
+  using L = FloatLanes<Acc>;
+  using F = typename L::F;
   const float nan = kNaN;
-  for (int x = 0; x < w; ++x) {  // a second short pass over a row that is still in L1
-    col[x] = ok[x] != 0 ? col[x] : nan;
-    row[x] = ok[x] != 0 ? row[x] : nan;
+  const bool streaming = aligned({conf});
+  mask_row(ok, mask, w);
+  int x = 0;
+  for (; x + L::kCount <= w; x += L::kCount) {
+    const typename L::I good = widen(ok + x) != 0;
+    finish_register(good, margin + x, d + x, amb + x, conf + x, streaming);
+    F c, r;
+    std::memcpy(&c, col + x, sizeof c);
+    std::memcpy(&r, row + x, sizeof r);
+    c = good ? c : F{} + nan;
+    r = good ? r : F{} + nan;
+    std::memcpy(col + x, &c, sizeof c);
+    std::memcpy(row + x, &r, sizeof r);
+  }
+  for (; x < w; ++x) {
+    const bool good = ok[x] != 0;
+    finish_pixel(good, margin[x], d[x], amb[x], conf[x]);
+    col[x] = good ? col[x] : nan;
+    row[x] = good ? row[x] : nan;
   }
 }
 
@@ -413,5 +623,5 @@ void bit_and(Acc* __restrict a, const Acc* __restrict b, int w) {
 }
 
 template <typename Acc>
-constexpr Kernels<Acc> kernels{&fuse_band<Acc>,    &max_min<Acc>,    &separate<Acc>, &positions<Acc>,
-                               &finish_plain<Acc>, &finish_row<Acc>, &bit_and<Acc>,  &count<Acc>};
+constexpr Kernels<Acc> kernels{&fuse_band<Acc>,   &max_min<Acc>, &separate<Acc>, &positions<Acc>,
+                               &finish_row<Acc>, &bit_and<Acc>, &count<Acc>};

@@ -166,7 +166,8 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
   scan.depth.create(size, CV_32FC1);
   scan.normal.create(size, CV_32FC3);
   scan.confidence.create(size, CV_32FC1);
-  decoded.white.copyTo(scan.intensity);
+  // Intensity in 8-bit grey levels, whatever the frames' depth.
+  decoded.white.convertTo(scan.intensity, CV_32F, decoded.white.depth() == CV_16U ? 255.0 / 65535.0 : 1.0);
   std::atomic<long> n_decoded{0}, n_ok{0}, n_disagree{0}, n_depth{0}, n_none{0};
   std::mutex sum_mutex;
   double sum_row2 = 0;

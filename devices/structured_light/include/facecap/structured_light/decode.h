@@ -14,16 +14,18 @@
 // not decoded. Gray code goes to binary by prefix xor; where phase frames are present the Gray
 // integer is refined to sub-pixel by the N-step phase and checked against it.
 //
-// Speed: a band of a few camera rows at a time, in a handful of passes that each read a few frames'
-// rows of the band (the hardware prefetchers follow a few streams, not 40-odd) and keep the
-// per-pixel state (code, certainty, faint-bit count, weakest contrast) in small buffers that stay in
-// L1/L2: the classification of every bit plane of both directions, Gray to binary and the range
-// check, a register of pixels at a time (integer arithmetic, exact for projector black 0; a float
-// pass separates the light first otherwise). Branch-free per pixel, in 8- or 16-bit lanes, compiled
-// for AVX-512, AVX2 and SSE2 and picked for the CPU at run time (src/decode_kernels.inc;
-// DecodeOptions::kernels names one, for tests). Short passes over L1 row buffers then write the
-// float maps. Threads: stripes of rows run on OpenCV's thread pool (cv::setNumThreads; with 1, on
-// the calling thread only); decode() of different outputs may run concurrently.
+// Speed: a band of a few camera rows at a time, in a handful of passes that each read a dozen
+// frames' rows of the band (the hardware prefetchers follow a few streams, not 40-odd; each pass
+// prefetches its frames' rows of the next band) and keep the per-pixel state (code, faint-bit
+// count and failure, weakest contrast) in small buffers that stay in L1/L2: the classification of
+// every bit plane of both directions, Gray to binary and the range check, a register of pixels at a
+// time (integer arithmetic, exact for projector black 0; a float pass separates the light first
+// otherwise). Branch-free per pixel, in 8- or 16-bit lanes, compiled for AVX-512, AVX2 and SSE2 and
+// picked for the CPU at run time (src/decode_kernels.inc; DecodeOptions::kernels names one, for
+// tests). The float maps go out as non-temporal stores (they are most of the memory traffic), from
+// the last pass without phase, from short row passes with it. Threads: stripes of rows run on
+// OpenCV's thread pool (cv::setNumThreads; with 1, on the calling thread only); decode() of
+// different outputs may run concurrently.
 //
 // Phase: the phase of the N steps, phi = atan2(sum I_n sin t_n, sum I_n cos t_n), gives the position
 // within a period; the Gray integer only picks the period (round((gray - within) / P)). So the Gray
@@ -98,7 +100,10 @@ struct Decoded {
   cv::Mat row;         // CV_32F, projector row, NaN where not decoded (all NaN without row code)
   cv::Mat mask;        // CV_8U, 255 where decoded
   cv::Mat confidence;  // CV_32F in [0, 1]: the weakest bit's |p - q| over Ld; 0 where not decoded
-  cv::Mat white;       // CV_32F, the white frame in 8-bit grey levels (max of a Gray pair without one)
+  // The white frame, a copy in the frames' own type (CV_8U or CV_16U; the brighter of the coarsest
+  // Gray pair in a sequence without white). Not float: a decoder writes 12 bytes a pixel instead of
+  // 16, and the memory traffic of its writes is much of its time.
+  cv::Mat white;
   DecodeSummary summary;
 };
 
