@@ -104,7 +104,7 @@ struct BandPlan {
     Acc* pos_hi = nullptr;  // out: the binary position, in two parts for 8-bit lanes as code_hi, code_lo
     Acc* pos_lo = nullptr;
     Acc* ok = nullptr;     // out: 0/1, lit, every strict bit certain, at most one faint, within the projector
-    Acc* faint = nullptr;  // scratch: faint bits so far
+    Acc* faint = nullptr;  // scratch: faint bits so far, plus a flag once the pixel failed (unlit, uncertain)
   } dir[2];
   Acc* ok_all = nullptr;  // out: 0/1, lit and ok in every direction present
   Acc* beyond = nullptr;  // out: 0/1, decodes in some direction to a code beyond the projector
@@ -211,6 +211,7 @@ class BandDecoder {
     dirs_[1] = direction_of(s, false);
     white_index_ = s.find(PatternKind::white);
     black_index_ = s.find(PatternKind::black);
+    plan_.white_black_built = white_index_ < 0 || black_index_ < 0;
     plan_.min_white_black = static_cast<Acc>(std::ceil(o.min_white_black * scale_));
     plan_.min_direct = static_cast<Acc>(std::ceil(o.min_direct * scale_));
     plan_.min_contrast = static_cast<Acc>(std::max(1.0, std::ceil(o.min_bit_contrast * scale_)));
@@ -284,7 +285,7 @@ class BandDecoder {
     };
     const Direction& first = dirs_[0].present() ? dirs_[0] : dirs_[1];
     // White and black straight from their frames (Acc is the frames' type), else built.
-    if (white_index_ >= 0 && black_index_ >= 0) {
+    if (!plan_.white_black_built) {
       plan_.streams[BandPlan<Acc>::kWhite] = row_of(white_index_, y0);
       plan_.streams[BandPlan<Acc>::kBlack] = row_of(black_index_, y0);
       plan_.steps[BandPlan<Acc>::kWhite] = step_of(white_index_);
@@ -302,7 +303,6 @@ class BandDecoder {
           amb[x] = 0;
         }
       }
-      plan_.white_black_built = true;
       plan_.streams[BandPlan<Acc>::kWhite] = wh_.data();
       plan_.streams[BandPlan<Acc>::kBlack] = amb_.data();
       plan_.steps[BandPlan<Acc>::kWhite] = plan_.steps[BandPlan<Acc>::kBlack] = w;
