@@ -1,13 +1,14 @@
 # capture: capture plans, sessions on disk, takes, QA, the operator's flow.
 facecap_layer(capture
   SOURCES
+    src/plan.cpp
     src/session.cpp
+    src/take_recorder.cpp
   DEPENDS
     facecap::core
     facecap::devices
-    facecap::calib
+    facecap::structured_light
     facecap::blend
-    facecap::fusion
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
     OpenSSL::Crypto

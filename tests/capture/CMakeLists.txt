@@ -2,3 +2,7 @@ facecap_test(capture_session_test
   SOURCES session_test.cpp
   DEPENDS facecap::capture
   LABELS quick)
+facecap_test(capture_take_recorder_test
+  SOURCES take_recorder_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS quick)
