@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "facecap/sim/recordings.h"
 #include "facecap/sim/virtual_rig.h"
 
 namespace {
@@ -53,7 +54,7 @@ void BM_Session320(benchmark::State& state) {
     std::filesystem::remove_all(dir);
     VirtualRig rig(options(320, 256));
     state.ResumeTiming();
-    benchmark::DoNotOptimize(rig.record_session(dir));
+    benchmark::DoNotOptimize(record_session(rig, dir));
   }
   std::filesystem::remove_all(dir);
 }

@@ -4,16 +4,21 @@
 facecap_layer(sim
   SOURCES
     src/backend.cpp
+    src/contact_sheet.cpp
     src/gige_source.cpp
+    src/ground_truth.cpp
     src/lens.cpp
     src/mesh.cpp
     src/raster.cpp
+    src/recordings.cpp
     src/rig_model.cpp
     src/scene.cpp
     src/sensor.cpp
+    src/sim_devices.cpp
     src/subject.cpp
     src/truth_model.cpp
     src/virtual_rig.cpp
+    src/world.cpp
   DEPENDS
     facecap::core
     facecap::devices

@@ -6,6 +6,8 @@
 #include "facecap/calib/board.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
+#include "facecap/sim/contact_sheet.h"
+#include "facecap/sim/recordings.h"
 #include "facecap/sim/truth_model.h"
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/blend/model.h"
@@ -102,7 +104,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
   calib->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
-      return report(ctx, flags->out, rig.record_calibration(flags->out));
+      return report(ctx, flags->out, sim::record_calibration(rig, flags->out));
     };
   });
 
@@ -113,7 +115,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
       const auto target = flags->target == "plane" ? sim::ScanTarget::plane : sim::ScanTarget::face;
-      return report(ctx, flags->out, rig.record_scan(flags->out, target));
+      return report(ctx, flags->out, sim::record_scan(rig, flags->out, target));
     };
   });
 
@@ -126,7 +128,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
     ctx.action = [&ctx, flags, tile] {
       if (*tile < 32 || *tile > 1024) throw Error(ErrorKind::usage, "--tile", "must be 32..1024");
       sim::VirtualRig rig(options_from(*flags));
-      write_image(flags->out, rig.contact_sheet(*tile));
+      write_image(flags->out, sim::contact_sheet(rig, *tile));
       ctx.report({{"out", flags->out}}, [&](std::ostream& o) { o << "contact sheet -> " << flags->out << "\n"; });
       return 0;
     };
@@ -141,7 +143,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
   session->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
-      return report(ctx, flags->out, rig.record_session(flags->out));
+      return report(ctx, flags->out, sim::record_session(rig, flags->out));
     };
   });
   // The ground-truth base-face model: what a perfect fusion of a session would build.

@@ -1,24 +1,12 @@
 #include "facecap/sim/virtual_rig.h"
 
 #include <Eigen/Geometry>
-#include <chrono>
 #include <cstdlib>
-#include <cstring>
-#include <exception>
-#include <mutex>
-#include <nlohmann/json.hpp>
-#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
-#include "facecap/blend/expressions.h"
 #include "facecap/calib/board_render.h"
-#include "facecap/capture/session.h"
 #include "facecap/core/error.h"
-#include "facecap/core/file_io.h"
-#include "facecap/core/image_io.h"
-#include "facecap/core/progress.h"
-#include "facecap/structured_light/scan_frames.h"
+#include "seeds.h"
 
 #ifndef FACECAP_SIM_SHARED_DATA
 #define FACECAP_SIM_SHARED_DATA "../shared/data"
@@ -26,43 +14,16 @@
 
 namespace facecap::sim {
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 namespace {
-// Seed streams, so that no two images share their noise.
-enum Stream : std::uint64_t { kPhoto = 1, kScan = 2, kPose = 3, kBoardPhoto = 4, kBoardScan = 5, kPlane = 6 };
 
 // The board print's softness, in texels (board_surface() says why).
 constexpr double kBoardPrintBlurTexels = 1.0;
-
-std::uint64_t seed_for(std::uint64_t seed, Stream stream, std::uint64_t index) {
-  return mix_seed(mix_seed(seed, stream), index);
-}
 
 Eigen::Quaterniond euler_deg(double pitch, double yaw, double roll) {
   const double d = M_PI / 180;
   return Eigen::AngleAxisd(roll * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(yaw * d, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(pitch * d, Eigen::Vector3d::UnitX());
-}
-
-std::string yaml_pose(const Rigid3d& rig_from_board) {
-  cv::FileStorage fs_out(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs_out << "format" << "facecap-board-pose";
-  fs_out << "version" << 1;
-  cv::Mat m(4, 4, CV_64F);
-  const Eigen::Matrix4d e = rig_from_board.matrix();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m.at<double>(r, c) = e(r, c);
-  fs_out << "rig_from_board" << m;
-  return fs_out.releaseAndGetString();
-}
-
-json point_json(const Eigen::Vector3d& p) { return json::array({p.x(), p.y(), p.z()}); }
-
-json pixel_json(const CameraModel& model, const Rigid3d& device_from_rig, const Eigen::Vector3d& p) {
-  const auto px = model.project(device_from_rig * p);
-  if (!px || !model.in_image(*px)) return nullptr;
-  return json::array({px->x(), px->y()});
 }
 
 }  // namespace
@@ -106,13 +67,6 @@ bool SimOptions::IsValid(std::string* error) const {
 }
 
 void SimOptions::set_noise(bool on) { photo.sensor.noise = scan.sensor.noise = on; }
-
-std::string RecordingSummary::to_string() const {
-  std::ostringstream out;
-  out << kind << ": " << takes << " take(s), " << photos << " photo(s), " << scan_frames << " scan frame(s) in "
-      << seconds << " s";
-  return out.str();
-}
 
 VirtualRig::VirtualRig(const SimOptions& options) : options_(options) {
   std::string why;
@@ -290,47 +244,6 @@ Rigid3d VirtualRig::head_pose(int take, bool at_scan) const {
   return pose;
 }
 
-void write_surface_ply(const fs::path& path, const std::vector<Eigen::Vector3f>& pts,
-                       const std::vector<Eigen::Vector3i>& tris) {
-  std::ostringstream header;
-  header << "ply\nformat binary_little_endian 1.0\ncomment facecap virtual rig ground truth, rig frame, metres\n"
-         << "element vertex " << pts.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-         << "element face " << tris.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-  std::string bytes = header.str();
-  const std::size_t start = bytes.size();
-  bytes.resize(start + pts.size() * 12 + tris.size() * 13);
-  char* p = bytes.data() + start;
-  for (const auto& v : pts) {
-    std::memcpy(p, v.data(), 12);  // x86-64 and aarch64 are little-endian
-    p += 12;
-  }
-  for (const auto& t : tris) {
-    *p++ = 3;
-    std::memcpy(p, t.data(), 12);
-    p += 12;
-  }
-  write_file_atomic(path, bytes);
-}
-
-RecordingSummary VirtualRig::record_scan(const fs::path& dir, ScanTarget target) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Surface surface;
-  if (target == ScanTarget::plane) {
-    surface = plane_surface();
-  } else {
-    const Subject& s = subject();
-    surface = s.surface(s.face("neutral"), head_pose(0, true));
-  }
-  cv::Mat depth;
-  const auto frames = scan(surface, seed_for(options_.seed, kPlane, 0), &depth);
-  structured_light::write_scan_frames(dir, sequence_, frames);
-  write_rig_file(rig_, dir / "ground_truth" / "rig.yaml");
-  write_image(dir / "ground_truth" / "depth.tiff", depth);
-  RecordingSummary sum{"scan", 0, int(frames.size()), 0, 0};
-  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return sum;
-}
-
 std::vector<bool> VirtualRig::sees(const std::string& device, const Surface& surface,
                                    const std::vector<SurfacePoint>& points) const {
   const RigDevice& dev = rig_.require(device);
@@ -369,203 +282,6 @@ std::vector<bool> VirtualRig::sees(const std::string& device, const Surface& sur
     out.push_back(seen);
   }
   return out;
-}
-
-namespace {
-
-// The range camera's exposure for the board, relative to the face's: the projector's white on
-// white paper (0.85) would clip where skin (~0.45) does not, and clipped white squares moved the
-// range camera's corners by ~0.1 px on the near poses, which tilted the solved range camera by
-// 0.1 deg. An operator lowers the exposure for the board until its white frame does not clip;
-// this keeps the nearest pose's white paper at ~0.9 of full scale.
-constexpr double kBoardScanExposure = 0.45;
-
-void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path& truth, std::uint64_t seed,
-                             RecordingSummary& sum) {
-  const auto poses = vr.board_poses();
-  ensure_directory(dir);
-  write_file_atomic(dir / "board.yaml", calib::format_board(vr.options().board));
-  Progress progress("calibration poses", poses.size());
-  std::vector<std::string> names(poses.size());
-  std::vector<int> frame_counts(poses.size(), 0);
-  auto record_pose = [&](std::size_t i) {
-    char name[24];
-    std::snprintf(name, sizeof name, "%03zu", i);
-    // A real board bends a little when held by its edge: up to a millimetre at the centre.
-    const double flex = 0.0005 * double((i * 37) % 3);
-    const Surface board = vr.board_surface(poses[i], flex);
-    write_image(dir / "poses" / name / "photo.png", vr.photo(board, seed_for(seed, kBoardPhoto, i)));
-    const auto frames = vr.scan(board, seed_for(seed, kBoardScan, i), nullptr, kBoardScanExposure);
-    structured_light::write_scan_frames(dir / "poses" / name / "range", vr.sequence(), frames);
-    write_file_atomic(truth / "poses" / name / "board_pose.yaml", yaml_pose(poses[i]));
-    names[i] = name;
-    frame_counts[i] = int(frames.size());
-    progress.step();
-  };
-  if (poses.size() < 2) {
-    for (std::size_t i = 0; i < poses.size(); ++i) record_pose(i);  // each frame's passes in parallel
-  } else {
-    // Poses are independent (each has its own seeds), so two or more are rendered and written side
-    // by side, each on one thread: that also overlaps one pose's PNG encoding and file syncs with
-    // another's rendering, which parallelism inside a frame cannot. The nested parallel_for_ calls
-    // run serially. The board's texture is made first: board_surface() caches it.
-    vr.board_surface(poses.front(), 0.0);
-    ensure_directory(dir / "poses");
-    ensure_directory(truth / "poses");
-    std::mutex failure_mutex;
-    std::exception_ptr failure;
-    cv::parallel_for_(
-        cv::Range(0, int(poses.size())),
-        [&](const cv::Range& r) {
-          try {
-            for (int i = r.start; i < r.end; ++i) record_pose(std::size_t(i));
-          } catch (...) {  // parallel_for_ would turn it into a cv::Exception and lose its kind
-            const std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure) failure = std::current_exception();
-          }
-        },
-        double(poses.size()));
-    if (failure) std::rethrow_exception(failure);
-  }
-  for (const int n : frame_counts) {
-    sum.photos += 1;
-    sum.scan_frames += n;
-  }
-  progress.done();
-  const json manifest = {{"format", "facecap-calib-captures"}, {"version", 1}, {"board", "board.yaml"}, {"poses", json(names)}};
-  write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
-  write_rig_file(vr.rig(), truth / "rig.yaml");
-}
-
-}  // namespace
-
-RecordingSummary VirtualRig::record_calibration(const fs::path& dir) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RecordingSummary sum{"calibration", 0, 0, 0, 0};
-  record_calibration_into(*this, dir, dir / "ground_truth", options_.seed, sum);
-  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return sum;
-}
-
-RecordingSummary VirtualRig::record_session(const fs::path& dir) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RecordingSummary sum{"session", 0, 0, 0, 0};
-  const Subject& s = subject();
-  const std::vector<std::string> plan = Subject::expressions();
-  capture::SessionWriter writer(dir, "sim-subject-seed-" + std::to_string(options_.seed), plan);
-  const fs::path truth = dir / "ground_truth";
-  write_rig_file(rig_, truth / "rig.yaml");
-  const RigDevice& photo_dev = rig_.require("photo");
-  const RigDevice& range_dev = rig_.require("range_camera");
-  const Rigid3d photo_from_rig = photo_dev.rig_from_device.inverse(), range_from_rig = range_dev.rig_from_device.inverse();
-  const auto& coarse = s.coarse_triangles();
-  int coarse_vertices = 0;
-  for (const auto& t : coarse) coarse_vertices = std::max(coarse_vertices, t.maxCoeff() + 1);
-  std::vector<Eigen::Vector3i> truth_triangles = coarse;
-  for (const auto& t : s.mouth_mesh().triangles) truth_triangles.push_back(t + Eigen::Vector3i::Constant(coarse_vertices));
-  Progress progress("session takes", plan.size());
-  for (std::size_t i = 0; i < plan.size(); ++i) {
-    const std::string& name = plan[i];
-    if (writer.manifest().find(name)) {  // resuming: this take is already committed
-      progress.step();
-      continue;
-    }
-    const FaceState face = s.face(name);
-    const Rigid3d at_photo = head_pose(int(i), false), at_scan = head_pose(int(i), true);
-    const fs::path take = writer.take_dir(name);
-    const Surface photo_surface = s.surface(face, at_photo);
-    write_image(take / "photo.png", photo(photo_surface, seed_for(options_.seed, kPhoto, i)));
-    const Surface scan_surface = s.surface(face, at_scan);
-    const auto frames = scan(scan_surface, seed_for(options_.seed, kScan, i), nullptr);
-    structured_light::write_scan_frames(take / "scan", sequence_, frames);
-    writer.commit_take(name);
-
-    // Ground truth: the surface at both instants, landmarks and wrinkles.
-    const fs::path gt = truth / "takes" / name;
-    // The skin one subdivision level up, and the mouth's inside (the Surface's last vertices).
-    const std::size_t skin_vertices = s.rest_mesh().positions.size();
-    auto truth_points = [&](const Surface& surface) {
-      std::vector<Eigen::Vector3f> pts(surface.positions.begin(), surface.positions.begin() + coarse_vertices);
-      pts.insert(pts.end(), surface.positions.begin() + long(skin_vertices), surface.positions.end());
-      return pts;
-    };
-    write_surface_ply(gt / "surface.ply", truth_points(photo_surface), truth_triangles);
-    write_surface_ply(gt / "surface_scan.ply", truth_points(scan_surface), truth_triangles);
-    json lm = {{"format", "facecap-landmarks"}, {"version", 1}, {"scheme", "ibug68"}, {"frame", "rig"},
-               {"photo", {{"points", json::array()}, {"pixels", json::array()}, {"visible", json::array()}}},
-               {"scan", {{"points", json::array()}, {"range_pixels", json::array()}, {"visible", json::array()}}}};
-    const std::vector<bool> photo_sees = sees("photo", photo_surface, face.landmarks);
-    const std::vector<bool> range_sees = sees("range_camera", scan_surface, face.landmarks);
-    for (std::size_t k = 0; k < face.landmarks.size(); ++k) {
-      const Eigen::Vector3d head = s.point(face, face.landmarks[k]);
-      const Eigen::Vector3d rp = at_photo * head, rs = at_scan * head;
-      lm["photo"]["points"].push_back(point_json(rp));
-      lm["photo"]["pixels"].push_back(pixel_json(photo_dev.model, photo_from_rig, rp));
-      lm["photo"]["visible"].push_back(bool(photo_sees[k]));
-      lm["scan"]["points"].push_back(point_json(rs));
-      lm["scan"]["range_pixels"].push_back(pixel_json(range_dev.model, range_from_rig, rs));
-      lm["scan"]["visible"].push_back(bool(range_sees[k]));
-    }
-    write_file_atomic(gt / "landmarks.json", lm.dump(1) + "\n");
-    json wr = {{"format", "facecap-wrinkles"}, {"version", 1}, {"frame", "rig"}, {"expression", name},
-               {"polylines", json::array()}};
-    for (const WrinklePolyline& w : face.wrinkles) {
-      json line = {{"region", w.region}, {"points", json::array()}, {"pixels", json::array()}};
-      for (const SurfacePoint& p : w.points) {
-        const Eigen::Vector3d rp = at_photo * s.point(face, p);
-        line["points"].push_back(point_json(rp));
-        line["pixels"].push_back(pixel_json(photo_dev.model, photo_from_rig, rp));
-      }
-      wr["polylines"].push_back(line);
-    }
-    write_file_atomic(gt / "wrinkles.json", wr.dump(1) + "\n");
-    sum.takes += 1;
-    sum.photos += 1;
-    sum.scan_frames += int(frames.size());
-    progress.step();
-  }
-  progress.done();
-  if (!writer.manifest().calibration) {
-    record_calibration_into(*this, dir / "calibration", truth / "calibration", mix_seed(options_.seed, 99), sum);
-    writer.commit_calibration();
-  }
-  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return sum;
-}
-
-cv::Mat VirtualRig::contact_sheet(int tile_width) {
-  const Subject& s = subject();
-  const int tile_height = tile_width * 6 / 5;
-  std::vector<cv::Mat> tiles;
-  // The face fills the middle of the frame: a crop 0.23 x 0.28 of the image width around it.
-  auto crop = [&](const cv::Mat& image, const std::string& label) {
-    const int w = image.cols;
-    const cv::Rect r(w / 2 - int(0.23 * w), image.rows / 2 - int(0.33 * w), int(0.46 * w), int(0.55 * w));
-    cv::Mat tile;
-    cv::Mat src = image(r & cv::Rect(0, 0, image.cols, image.rows));
-    if (src.channels() == 1) cv::cvtColor(src, src, cv::COLOR_GRAY2BGR);
-    cv::resize(src, tile, cv::Size(tile_width, tile_height), 0, 0, cv::INTER_AREA);
-    cv::putText(tile, label, cv::Point(3, tile_height - 5), cv::FONT_HERSHEY_SIMPLEX, 0.32, cv::Scalar(255, 255, 255), 1,
-                cv::LINE_AA);
-    tiles.push_back(tile);
-  };
-  const auto names = Subject::expressions();
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const Surface surface = s.surface(s.face(names[i]), head_pose(int(i), false));
-    crop(photo(surface, seed_for(options_.seed, kPhoto, i)), names[i]);
-  }
-  {
-    const Surface surface = s.surface(s.face("neutral"), head_pose(0, true));
-    const ProjectedScan scan = projected_scan(surface);
-    const int frame = sequence_.find(structured_light::PatternKind::gray_column, 4, false);
-    crop(scan.frame(patterns_[frame >= 0 ? frame : 0], 1), "gray column bit 4 (range cam)");
-  }
-  const int cols = 7;
-  const int rows = (int(tiles.size()) + cols - 1) / cols;
-  cv::Mat sheet(rows * tile_height, cols * tile_width, CV_8UC3, cv::Scalar(0, 0, 0));
-  for (std::size_t i = 0; i < tiles.size(); ++i)
-    tiles[i].copyTo(sheet(cv::Rect(int(i % cols) * tile_width, int(i / cols) * tile_height, tile_width, tile_height)));
-  return sheet;
 }
 
 }  // namespace facecap::sim

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "facecap/sim/recordings.h"
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/structured_light/decode.h"
 

@@ -176,6 +176,13 @@ TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
   EXPECT_EQ(m.takes.size(), 27u);
   ASSERT_TRUE(m.calibration.has_value());
   EXPECT_TRUE(capture::verify_session(dir.path()).empty());
+  // Every take's scan holds what the scanner projects on a live range finder (Gray code, white and
+  // black, then 8-step phase shifting on columns and rows), as a lab's range finder records it.
+  const auto scan = structured_light::read_scan_frames(dir / "takes/viseme_ou/scan");
+  EXPECT_EQ(scan.sequence.phase_column_steps(), 8);
+  EXPECT_EQ(scan.sequence.phase_row_steps(), 8);
+  EXPECT_EQ(scan.images.size(), 42u + 8 + 8);
+  EXPECT_EQ(scan.images.front().size(), cv::Size(160, 128));
   const auto lm = nlohmann::json::parse(all_files(dir / "ground_truth/takes/neutral").at("landmarks.json"));
   ASSERT_EQ(lm["photo"]["points"].size(), 68u);
   // Per camera, which landmarks it can see: face on, the nose tip and eye corners are seen.

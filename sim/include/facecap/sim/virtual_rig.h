@@ -1,10 +1,10 @@
 #pragma once
 // The virtual rig as a whole: the true rig, its lenses, the projector's pattern sequence, the
-// subject and the boards, and the recordings it writes (docs/formats.md): raw scans, calibration
-// captures and capture sessions, each with DIR/ground_truth/ beside what a real rig would write.
+// subject and the boards, and how its cameras render them. What it records is in recordings.h, its
+// ground truth in ground_truth.h, its devices in world.h.
 //
 // Everything is a pure function of SimOptions (seed included): the same options give
-// byte-identical files. Threads: one VirtualRig is used from one thread; rendering inside it runs
+// byte-identical images. Threads: one VirtualRig is used from one thread; rendering inside it runs
 // on OpenCV's thread pool.
 
 #include <cstdint>
@@ -48,17 +48,6 @@ struct SimOptions {
 // The path FACECAP_SHARED_DATA was configured with, or $FACECAP_SHARED_DATA when set.
 std::filesystem::path default_shared_data();
 
-struct RecordingSummary {
-  std::string kind;  // "scan", "calibration", "session"
-  int photos = 0;
-  int scan_frames = 0;
-  int takes = 0;
-  double seconds = 0;
-  std::string to_string() const;
-};
-
-enum class ScanTarget { plane, face };
-
 class VirtualRig {
  public:
   explicit VirtualRig(const SimOptions& options);
@@ -93,16 +82,6 @@ class VirtualRig {
   // The subject's head pose for take `index` (photo instant) and the small sway by the scan.
   Rigid3d head_pose(int take_index, bool at_scan) const;
 
-  // Recordings (docs/formats.md). Each writes into `dir` (created) and DIR/ground_truth/.
-  RecordingSummary record_scan(const std::filesystem::path& dir, ScanTarget target);
-  RecordingSummary record_calibration(const std::filesystem::path& dir);
-  RecordingSummary record_session(const std::filesystem::path& dir);
-
-  // A picture to judge the subject by: the neutral, the base faces and the visemes as the photo
-  // camera sees them (face crops, labelled), and one Gray-code frame on the face as the range
-  // camera sees it. `tile_width` px per face (8-bit BGR).
-  cv::Mat contact_sheet(int tile_width);
-
  private:
   SimOptions options_;
   Rig rig_;
@@ -114,9 +93,5 @@ class VirtualRig {
   double board_ppm_ = 0;
   int board_margin_px_ = 0;
 };
-
-// Ground-truth files shared by the recordings and tests.
-void write_surface_ply(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& rig_positions,
-                       const std::vector<Eigen::Vector3i>& triangles);
 
 }  // namespace facecap::sim

@@ -1,0 +1,30 @@
+#pragma once
+// The ground truth the virtual rig writes beside its recordings, in DIR/ground_truth/
+// (docs/formats.md): the true rig, board poses, and per take the true surfaces, landmarks and
+// wrinkles. No production code reads these files; tests grade the pipeline against them.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "facecap/core/rigid3.h"
+#include "facecap/sim/subject.h"
+#include "facecap/sim/virtual_rig.h"
+
+namespace facecap::sim {
+
+// A triangle mesh in rig coordinates as binary PLY (metres).
+void write_surface_ply(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& rig_positions,
+                       const std::vector<Eigen::Vector3i>& triangles);
+
+// A board pose file (facecap-board-pose, OpenCV YAML holding rig_from_board).
+std::string format_board_pose(const Rigid3d& rig_from_board);
+
+// One take of the subject in `face`, its head at `at_photo` when the photo was taken and at
+// `at_scan` during the scan: writes DIR/surface.ply, surface_scan.ply, landmarks.json and
+// wrinkles.json.
+void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_photo, const Rigid3d& at_scan,
+                      const std::filesystem::path& dir);
+
+}  // namespace facecap::sim

@@ -1,0 +1,42 @@
+#pragma once
+// What the virtual rig records (docs/formats.md): raw scans, calibration captures and capture
+// sessions, each written into DIR (created) with DIR/ground_truth/ beside what a real rig writes.
+//
+// A session's takes are recorded by capture's take recorder through the virtual rig's devices
+// (world.h), as a lab's rig records them; the ground truth is written by the recorder's hooks, after
+// each take is committed. Everything is a pure function of the rig's SimOptions (seed included):
+// the same options give byte-identical files. Threads: the calling thread drives the recording;
+// rendering runs on OpenCV's thread pool. None of these takes ownership of the rig.
+
+#include <filesystem>
+#include <string>
+
+#include "facecap/sim/virtual_rig.h"
+#include "facecap/structured_light/sequence.h"
+
+namespace facecap::sim {
+
+struct RecordingSummary {
+  std::string kind;  // "scan", "calibration", "session"
+  int photos = 0;
+  int scan_frames = 0;
+  int takes = 0;
+  double seconds = 0;
+  std::string to_string() const;
+};
+
+enum class ScanTarget { plane, face };
+
+// One raw scan folder of the rig's own sequence (SimOptions), and ground_truth/depth.tiff.
+RecordingSummary record_scan(VirtualRig& rig, const std::filesystem::path& dir, ScanTarget target);
+// Calibration captures (facecap-calib-captures): the board at rig.board_poses().
+RecordingSummary record_calibration(VirtualRig& rig, const std::filesystem::path& dir);
+// A whole capture session of the virtual subject, through the devices; resumes a session folder
+// that holds some of its takes already.
+RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir);
+
+// The range finder's sequence in a session's takes: the scanner's own (what `facecap scan` projects
+// on a live range finder), for a projector of the rig's size.
+structured_light::PatternSequence session_scan_sequence(const VirtualRig& rig);
+
+}  // namespace facecap::sim

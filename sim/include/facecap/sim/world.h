@@ -1,0 +1,64 @@
+#pragma once
+// The virtual rig's devices and the scene in front of them. The still camera, the range finder's
+// camera and its projector share one world: the range camera sees the pattern the projector lights,
+// on whatever surface is staged. sim://rig (backend.h) opens such a world per URI; a recording of the
+// virtual rig (recordings.h) opens one over its own VirtualRig and stages every take's subject, so
+// that its takes go through the same device interfaces, acquisition and session code as hardware.
+//
+// Threads: a world and its devices are used from one thread at a time (as every Camera is).
+
+#include <memory>
+#include <string>
+
+#include "facecap/devices/backend.h"
+#include "facecap/sim/scene.h"
+#include "facecap/sim/virtual_rig.h"
+
+namespace facecap::sim {
+
+class SimWorld {
+ public:
+  // Does not take ownership of `rig`: it must outlive the world and every device opened on it.
+  SimWorld(VirtualRig& rig, std::string uri);
+  // Takes ownership of `rig`.
+  SimWorld(std::unique_ptr<VirtualRig> rig, std::string uri);
+  ~SimWorld();
+
+  const std::string& uri() const { return uri_; }
+  VirtualRig& rig() { return *rig_; }
+
+  // What the cameras see from the next frame on. The range camera works out the projector's light
+  // on it once, at its first frame after staging.
+  void stage(Surface surface);
+  bool staged() const { return !surface_.positions.empty(); }
+
+  // The still camera's frame of the staged surface (`exposure_scale` 1: the rig's exposure).
+  cv::Mat photo(std::uint64_t seed, bool colour, double exposure_scale);
+  // The range camera's frame of the staged surface under the lit pattern.
+  cv::Mat range(std::uint64_t seed);
+
+  // The projector. Throws facecap::Error (unsupported_setting) for a pattern not of its size/type.
+  void show(const cv::Mat& pattern, int index);
+  void blank();
+  int pattern_index() const { return pattern_index_; }
+
+ private:
+  const Surface& staged_surface() const;
+
+  std::unique_ptr<VirtualRig> owned_;
+  VirtualRig* rig_;
+  std::string uri_;
+  Surface surface_;
+  std::unique_ptr<ProjectedScan> scan_;  // of surface_, made on the first range frame
+  cv::Mat pattern_;
+  int pattern_index_ = -1;
+};
+
+// The still camera of the world. The world is shared with every other device opened on it.
+std::unique_ptr<devices::Camera> open_sim_photo_camera(std::shared_ptr<SimWorld> world);
+// The range finder (its camera and projector) of the world.
+devices::RangeFinderDevices open_sim_range_finder(std::shared_ptr<SimWorld> world);
+// The projector alone.
+std::unique_ptr<devices::Projector> open_sim_projector(std::shared_ptr<SimWorld> world);
+
+}  // namespace facecap::sim

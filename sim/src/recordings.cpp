@@ -1,0 +1,202 @@
+#include "facecap/sim/recordings.h"
+
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <sstream>
+
+#include "facecap/calib/board.h"
+#include "facecap/capture/plan.h"
+#include "facecap/capture/session.h"
+#include "facecap/capture/take_recorder.h"
+#include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
+#include "facecap/core/image_io.h"
+#include "facecap/core/progress.h"
+#include "facecap/sim/ground_truth.h"
+#include "facecap/sim/world.h"
+#include "facecap/structured_light/scan_frames.h"
+#include "seeds.h"
+
+namespace facecap::sim {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string RecordingSummary::to_string() const {
+  std::ostringstream out;
+  out << kind << ": " << takes << " take(s), " << photos << " photo(s), " << scan_frames << " scan frame(s) in "
+      << seconds << " s";
+  return out.str();
+}
+
+RecordingSummary record_scan(VirtualRig& rig, const fs::path& dir, ScanTarget target) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Surface surface;
+  if (target == ScanTarget::plane) {
+    surface = rig.plane_surface();
+  } else {
+    const Subject& s = rig.subject();
+    surface = s.surface(s.face("neutral"), rig.head_pose(0, true));
+  }
+  cv::Mat depth;
+  const auto frames = rig.scan(surface, seed_for(rig.options().seed, kPlane, 0), &depth);
+  structured_light::write_scan_frames(dir, rig.sequence(), frames);
+  write_rig_file(rig.rig(), dir / "ground_truth" / "rig.yaml");
+  write_image(dir / "ground_truth" / "depth.tiff", depth);
+  RecordingSummary sum{"scan", 0, int(frames.size()), 0, 0};
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+namespace {
+
+// The range camera's exposure for the board, relative to the face's: the projector's white on
+// white paper (0.85) would clip where skin (~0.45) does not, and clipped white squares moved the
+// range camera's corners by ~0.1 px on the near poses, which tilted the solved range camera by
+// 0.1 deg. An operator lowers the exposure for the board until its white frame does not clip;
+// this keeps the nearest pose's white paper at ~0.9 of full scale.
+constexpr double kBoardScanExposure = 0.45;
+
+void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path& truth, std::uint64_t seed,
+                             RecordingSummary& sum) {
+  const auto poses = vr.board_poses();
+  ensure_directory(dir);
+  write_file_atomic(dir / "board.yaml", calib::format_board(vr.options().board));
+  Progress progress("calibration poses", poses.size());
+  std::vector<std::string> names(poses.size());
+  std::vector<int> frame_counts(poses.size(), 0);
+  auto record_pose = [&](std::size_t i) {
+    char name[24];
+    std::snprintf(name, sizeof name, "%03zu", i);
+    // A real board bends a little when held by its edge: up to a millimetre at the centre.
+    const double flex = 0.0005 * double((i * 37) % 3);
+    const Surface board = vr.board_surface(poses[i], flex);
+    write_image(dir / "poses" / name / "photo.png", vr.photo(board, seed_for(seed, kBoardPhoto, i)));
+    const auto frames = vr.scan(board, seed_for(seed, kBoardScan, i), nullptr, kBoardScanExposure);
+    structured_light::write_scan_frames(dir / "poses" / name / "range", vr.sequence(), frames);
+    write_file_atomic(truth / "poses" / name / "board_pose.yaml", format_board_pose(poses[i]));
+    names[i] = name;
+    frame_counts[i] = int(frames.size());
+    progress.step();
+  };
+  if (poses.size() < 2) {
+    for (std::size_t i = 0; i < poses.size(); ++i) record_pose(i);  // each frame's passes in parallel
+  } else {
+    // Poses are independent (each has its own seeds), so two or more are rendered and written side
+    // by side, each on one thread: that also overlaps one pose's PNG encoding and file syncs with
+    // another's rendering, which parallelism inside a frame cannot. The nested parallel_for_ calls
+    // run serially. The board's texture is made first: board_surface() caches it.
+    vr.board_surface(poses.front(), 0.0);
+    ensure_directory(dir / "poses");
+    ensure_directory(truth / "poses");
+    std::mutex failure_mutex;
+    std::exception_ptr failure;
+    cv::parallel_for_(
+        cv::Range(0, int(poses.size())),
+        [&](const cv::Range& r) {
+          try {
+            for (int i = r.start; i < r.end; ++i) record_pose(std::size_t(i));
+          } catch (...) {  // parallel_for_ would turn it into a cv::Exception and lose its kind
+            const std::lock_guard<std::mutex> lock(failure_mutex);
+            if (!failure) failure = std::current_exception();
+          }
+        },
+        double(poses.size()));
+    if (failure) std::rethrow_exception(failure);
+  }
+  for (const int n : frame_counts) {
+    sum.photos += 1;
+    sum.scan_frames += n;
+  }
+  progress.done();
+  const json manifest = {{"format", "facecap-calib-captures"}, {"version", 1}, {"board", "board.yaml"}, {"poses", json(names)}};
+  write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
+  write_rig_file(vr.rig(), truth / "rig.yaml");
+}
+
+}  // namespace
+
+RecordingSummary record_calibration(VirtualRig& rig, const fs::path& dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RecordingSummary sum{"calibration", 0, 0, 0, 0};
+  record_calibration_into(rig, dir, dir / "ground_truth", rig.options().seed, sum);
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+structured_light::PatternSequence session_scan_sequence(const VirtualRig& rig) {
+  const CameraModel& projector = rig.rig().require("range_projector").model;
+  structured_light::SequenceOptions so;
+  so.width = projector.width();
+  so.height = projector.height();
+  so.phase_steps = 8;
+  so.phase_period = 16;
+  so.phase_rows = projector.height() % so.phase_period == 0;
+  return structured_light::make_sequence(so);
+}
+
+namespace {
+
+// The recorder's hooks in a session of the virtual subject: each take's face is staged in front of
+// the devices at the photo's and the scan's instants (the head sways in between, as a person's
+// does), and once the take is committed its ground truth is written beside the session.
+class SessionStaging final : public capture::TakeHooks {
+ public:
+  SessionStaging(VirtualRig& rig, SimWorld& world, fs::path truth) : rig_(rig), world_(world), truth_(std::move(truth)) {}
+
+  void before_photo(const std::string& take, int index) override {
+    const Subject& s = rig_.subject();
+    face_ = s.face(take);
+    at_photo_ = rig_.head_pose(index, false);
+    at_scan_ = rig_.head_pose(index, true);
+    world_.stage(s.surface(face_, at_photo_));
+  }
+  void before_scan(const std::string&, int) override { world_.stage(rig_.subject().surface(face_, at_scan_)); }
+  void after_commit(const std::string& take, int, const fs::path&) override {
+    write_take_truth(rig_, face_, at_photo_, at_scan_, truth_ / "takes" / take);
+  }
+
+ private:
+  VirtualRig& rig_;
+  SimWorld& world_;
+  fs::path truth_;
+  FaceState face_;
+  Rigid3d at_photo_, at_scan_;
+};
+
+}  // namespace
+
+RecordingSummary record_session(VirtualRig& rig, const fs::path& dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RecordingSummary sum{"session", 0, 0, 0, 0};
+  const std::vector<std::string> plan = capture::default_take_names();
+  capture::SessionWriter writer(dir, "sim-subject-seed-" + std::to_string(rig.options().seed), plan);
+  const fs::path truth = dir / "ground_truth";
+  write_rig_file(rig.rig(), truth / "rig.yaml");
+
+  auto world = std::make_shared<SimWorld>(rig, "sim://rig");
+  const auto photo = open_sim_photo_camera(world);
+  const auto range = open_sim_range_finder(world);
+  SessionStaging staging(rig, *world, truth);
+  capture::TakeRecorder recorder(writer, {photo.get(), range.camera.get(), range.projector.get()},
+                                 session_scan_sequence(rig), {}, &staging);
+  const std::vector<std::string> remaining = recorder.remaining();
+  Progress progress("session takes", remaining.size());
+  for (const std::string& name : remaining) {
+    const capture::TakeSummary take = recorder.record(name);
+    sum.takes += 1;
+    sum.photos += 1;
+    sum.scan_frames += take.scan_frames;
+    progress.step();
+  }
+  progress.done();
+  if (!writer.manifest().calibration) {
+    record_calibration_into(rig, dir / "calibration", truth / "calibration", mix_seed(rig.options().seed, 99), sum);
+    writer.commit_calibration();
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+}  // namespace facecap::sim
