@@ -3,9 +3,11 @@
 # shared by the hardware backends in convert/.
 facecap_layer(devices
   SOURCES
-    src/backend.cpp
+    src/camera.cpp
+    src/frame.cpp
     src/hardware.cpp
     src/paired_range_finder.cpp
+    src/registry.cpp
     src/uri.cpp
     convert/pixel_convert.cpp
     aravis/aravis_backend.cpp

@@ -1,6 +1,7 @@
+// The backend registry (backend.h): one backend per URI scheme, registered at start-up, and the
+// open_* calls that find the backend of a URI.
 #include "facecap/devices/backend.h"
 
-#include <ctime>
 #include <map>
 
 #include "facecap/core/error.h"
@@ -79,63 +80,6 @@ std::vector<DeviceListing> list_devices() {
     all.insert(all.end(), std::make_move_iterator(found.begin()), std::make_move_iterator(found.end()));
   }
   return all;
-}
-
-Frame Camera::capture(std::chrono::milliseconds timeout) {
-  start(1);
-  try {
-    trigger_software();
-    Frame frame = next_frame(timeout);
-    stop();
-    return frame;
-  } catch (...) {
-    try {
-      stop();
-    } catch (...) {
-      // The first error is the one worth reporting.
-    }
-    throw;
-  }
-}
-
-std::int64_t monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-std::string_view to_string(PixelFormat format) noexcept {
-  switch (format) {
-    case PixelFormat::mono8: return "mono8";
-    case PixelFormat::mono16: return "mono16";
-    case PixelFormat::bgr8: return "bgr8";
-    case PixelFormat::yuyv: return "yuyv";
-    case PixelFormat::mjpeg: return "mjpeg";
-    case PixelFormat::rgb8: return "rgb8";
-    case PixelFormat::bayer_rg8: return "bayer_rg8";
-    case PixelFormat::bayer_gr8: return "bayer_gr8";
-    case PixelFormat::bayer_gb8: return "bayer_gb8";
-    case PixelFormat::bayer_bg8: return "bayer_bg8";
-  }
-  return "mono8";
-}
-
-PixelFormat pixel_format_from_string(std::string_view name) {
-  for (PixelFormat f : {PixelFormat::mono8, PixelFormat::mono16, PixelFormat::bgr8, PixelFormat::yuyv,
-                        PixelFormat::mjpeg, PixelFormat::rgb8, PixelFormat::bayer_rg8, PixelFormat::bayer_gr8,
-                        PixelFormat::bayer_gb8, PixelFormat::bayer_bg8}) {
-    if (to_string(f) == name) return f;
-  }
-  throw Error(ErrorKind::usage, std::string(name), "unknown pixel format");
-}
-
-std::string_view to_string(TriggerSource trigger) noexcept {
-  switch (trigger) {
-    case TriggerSource::free_run: return "free_run";
-    case TriggerSource::software: return "software";
-    case TriggerSource::hardware: return "hardware";
-  }
-  return "free_run";
 }
 
 }  // namespace facecap::devices
