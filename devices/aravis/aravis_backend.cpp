@@ -139,7 +139,22 @@ class AravisCamera final : public Camera {
 
   CameraInfo info() const override { return info_; }
 
-  void set_exposure_us(double exposure_us) override {
+  StreamStats stream_stats() const override {
+    StreamStats s = stats_;
+    if (stream_ != nullptr) {
+      s.packets_missing = arv_stream_get_info_uint64_by_name(stream_, "n_missing_packets") + closed_.packets_missing;
+      s.packets_resent = arv_stream_get_info_uint64_by_name(stream_, "n_resent_packets") + closed_.packets_resent;
+      s.resend_requests = arv_stream_get_info_uint64_by_name(stream_, "n_resend_requests") + closed_.resend_requests;
+    } else {
+      s.packets_missing = closed_.packets_missing;
+      s.packets_resent = closed_.packets_resent;
+      s.resend_requests = closed_.resend_requests;
+    }
+    return s;
+  }
+
+ private:
+  void set_exposure_us_device(double exposure_us) override {
     GError* error = nullptr;
     double lo = 0, hi = 0;
     arv_camera_get_exposure_time_bounds(camera_, &lo, &hi, &error);
@@ -155,7 +170,7 @@ class AravisCamera final : public Camera {
     g_clear_error(&error);
   }
 
-  void set_gain_db(double gain_db) override {
+  void set_gain_db_device(double gain_db) override {
     GError* error = nullptr;
     double lo = 0, hi = 0;
     arv_camera_get_gain_bounds(camera_, &lo, &hi, &error);
@@ -171,7 +186,7 @@ class AravisCamera final : public Camera {
     g_clear_error(&error);
   }
 
-  void set_pixel_format(PixelFormat format) override {
+  void set_pixel_format_device(PixelFormat format) override {
     if (std::find(info_.pixel_formats.begin(), info_.pixel_formats.end(), format) == info_.pixel_formats.end()) {
       throw Error(ErrorKind::unsupported_setting, subject_,
                   "the camera does not offer pixel format " + std::string(to_string(format)));
@@ -181,7 +196,7 @@ class AravisCamera final : public Camera {
     check(error, subject_, "cannot set pixel format", ErrorKind::unsupported_setting);
   }
 
-  void set_trigger(TriggerSource trigger) override {
+  void set_trigger_device(TriggerSource trigger) override {
     GError* error = nullptr;
     switch (trigger) {
       case TriggerSource::free_run: arv_camera_clear_triggers(camera_, &error); break;
@@ -192,8 +207,7 @@ class AravisCamera final : public Camera {
     trigger_ = trigger;
   }
 
-  void start(int buffer_count) override {
-    if (stream_ != nullptr) stop();
+  void start_device(int buffer_count) override {
     if (control_lost_) throw Error(ErrorKind::disconnected, subject_, "control of the camera was lost");
     GError* error = nullptr;
     arv_camera_set_acquisition_mode(camera_, ARV_ACQUISITION_MODE_CONTINUOUS, &error);
@@ -203,36 +217,20 @@ class AravisCamera final : public Camera {
     }
     stream_ = arv_camera_create_stream(camera_, nullptr, nullptr, &error);
     if (stream_ == nullptr) check(error, subject_, "cannot open a stream");
-    if (ARV_IS_GV_STREAM(stream_)) {
-      g_object_set(stream_, "packet-resend",
-                   resend_ ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER, nullptr);
-      if (packet_timeout_us_ > 0) g_object_set(stream_, "packet-timeout", static_cast<guint>(packet_timeout_us_), nullptr);
-      if (frame_retention_us_ > 0)
-        g_object_set(stream_, "frame-retention", static_cast<guint>(frame_retention_us_), nullptr);
-    }
-    const guint payload = arv_camera_get_payload(camera_, &error);
-    check(error, subject_, "cannot read the payload size");
-    if (ARV_IS_GV_STREAM(stream_)) {
-      // A camera sends a frame's packets in one burst; the kernel's default UDP receive buffer
-      // (about 200 KB) overflows on one 512x512 frame when the receiving thread is not scheduled
-      // at once. Ask for several frames' worth (the kernel caps it at net.core.rmem_max).
-      const auto wanted = socket_buffer_bytes_ > 0 ? socket_buffer_bytes_
-                                                   : std::max<std::int64_t>(4 * std::int64_t{payload}, 1 << 20);
-      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
-                   static_cast<gint>(std::min<std::int64_t>(wanted, 1 << 30)), nullptr);
-    }
-    // The buffer pool: Aravis fills these in turn; each is pushed back as soon as it is copied.
-    for (int i = 0; i < std::max(buffer_count, 2); ++i) arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
-    last_frame_id_.reset();
-    arv_camera_start_acquisition(camera_, &error);
-    if (error != nullptr) {
-      g_clear_object(&stream_);
+    try {
+      const guint payload = configure_stream();
+      // The buffer pool: Aravis fills these in turn; each is pushed back as soon as it is copied.
+      for (int i = 0; i < std::max(buffer_count, 2); ++i) arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
+      last_frame_id_.reset();
+      arv_camera_start_acquisition(camera_, &error);
       check(error, subject_, "cannot start acquisition", ErrorKind::device_busy);
+    } catch (...) {
+      g_clear_object(&stream_);  // the base stays idle, so nothing of this start may remain
+      throw;
     }
   }
 
-  Frame next_frame(std::chrono::milliseconds timeout) override {
-    if (stream_ == nullptr) throw Error(ErrorKind::internal, subject_, "next_frame() before start()");
+  Frame next_frame_device(std::chrono::milliseconds timeout) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     auto next_probe = std::chrono::steady_clock::now() + kProbePeriod;
     for (;;) {
@@ -264,7 +262,21 @@ class AravisCamera final : public Camera {
     }
   }
 
-  void stop() override {
+  void stop_device() noexcept override { close_stream(); }
+
+  void trigger_software_device() override {
+    if (trigger_ != TriggerSource::software) return;
+    GError* error = nullptr;
+    arv_camera_software_trigger(camera_, &error);
+    check(error, subject_, "software trigger failed");
+  }
+
+  static void on_control_lost(ArvDevice*, gpointer self) {
+    static_cast<AravisCamera*>(self)->control_lost_ = true;
+  }
+
+  // Ends acquisition and releases the stream, if one is open.
+  void close_stream() noexcept {
     if (stream_ == nullptr) return;
     update_transport_stats();
     if (control_lost_) {
@@ -278,34 +290,32 @@ class AravisCamera final : public Camera {
     g_clear_object(&stream_);
   }
 
-  void trigger_software() override {
-    if (trigger_ != TriggerSource::software) return;
-    GError* error = nullptr;
-    arv_camera_software_trigger(camera_, &error);
-    check(error, subject_, "software trigger failed");
-  }
-
-  StreamStats stream_stats() const override {
-    StreamStats s = stats_;
-    if (stream_ != nullptr) {
-      s.packets_missing = arv_stream_get_info_uint64_by_name(stream_, "n_missing_packets") + closed_.packets_missing;
-      s.packets_resent = arv_stream_get_info_uint64_by_name(stream_, "n_resent_packets") + closed_.packets_resent;
-      s.resend_requests = arv_stream_get_info_uint64_by_name(stream_, "n_resend_requests") + closed_.resend_requests;
-    } else {
-      s.packets_missing = closed_.packets_missing;
-      s.packets_resent = closed_.packets_resent;
-      s.resend_requests = closed_.resend_requests;
+  // The stream's transport settings (resend, timeouts, receive buffer); returns the payload size.
+  guint configure_stream() {
+    if (ARV_IS_GV_STREAM(stream_)) {
+      g_object_set(stream_, "packet-resend",
+                   resend_ ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER, nullptr);
+      if (packet_timeout_us_ > 0) g_object_set(stream_, "packet-timeout", static_cast<guint>(packet_timeout_us_), nullptr);
+      if (frame_retention_us_ > 0)
+        g_object_set(stream_, "frame-retention", static_cast<guint>(frame_retention_us_), nullptr);
     }
-    return s;
-  }
-
- private:
-  static void on_control_lost(ArvDevice*, gpointer self) {
-    static_cast<AravisCamera*>(self)->control_lost_ = true;
+    GError* error = nullptr;
+    const guint payload = arv_camera_get_payload(camera_, &error);
+    check(error, subject_, "cannot read the payload size");
+    if (ARV_IS_GV_STREAM(stream_)) {
+      // A camera sends a frame's packets in one burst; the kernel's default UDP receive buffer
+      // (about 200 KB) overflows on one 512x512 frame when the receiving thread is not scheduled
+      // at once. Ask for several frames' worth (the kernel caps it at net.core.rmem_max).
+      const auto wanted = socket_buffer_bytes_ > 0 ? socket_buffer_bytes_
+                                                   : std::max<std::int64_t>(4 * std::int64_t{payload}, 1 << 20);
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                   static_cast<gint>(std::min<std::int64_t>(wanted, 1 << 30)), nullptr);
+    }
+    return payload;
   }
 
   void release() {
-    stop();
+    close_stream();
     if (device_ != nullptr && control_lost_handler_ != 0) g_signal_handler_disconnect(device_, control_lost_handler_);
     control_lost_handler_ = 0;
     device_ = nullptr;

@@ -64,39 +64,82 @@ class LibcameraCamera final : public Camera {
   }
 
   ~LibcameraCamera() override {
-    stop();
+    release_stream();
     camera_->disconnected.disconnect(this);
     camera_->release();
   }
 
   CameraInfo info() const override { return info_; }
 
-  void set_exposure_us(double exposure_us) override {
+  StreamStats stream_stats() const override { return stats_; }
+
+ private:
+  void set_exposure_us_device(double exposure_us) override {
     controls_.set(lc::controls::AeEnable, false);
     controls_.set(lc::controls::ExposureTime, static_cast<std::int32_t>(std::lround(exposure_us)));
     exposure_us_ = exposure_us;
   }
-  void set_gain_db(double gain_db) override {
+  void set_gain_db_device(double gain_db) override {
     controls_.set(lc::controls::AeEnable, false);
     controls_.set(lc::controls::AnalogueGain, static_cast<float>(std::pow(10.0, gain_db / 20.0)));
     gain_db_ = gain_db;
   }
-  void set_pixel_format(PixelFormat format) override {
+  void set_pixel_format_device(PixelFormat format) override {
     if (std::find(info_.pixel_formats.begin(), info_.pixel_formats.end(), format) == info_.pixel_formats.end()) {
       throw Error(ErrorKind::unsupported_setting, subject_, "the camera does not offer " + std::string(to_string(format)));
     }
     format_ = format;
   }
-  void set_trigger(TriggerSource trigger) override {
+  void set_trigger_device(TriggerSource trigger) override {
     if (trigger == TriggerSource::hardware) {
       throw Error(ErrorKind::unsupported_setting, subject_, "libcamera has no hardware trigger control");
     }
     trigger_ = trigger;
   }
 
-  void start(int buffer_count) override {
-    if (running_) stop();
+  void start_device(int buffer_count) override {
     if (disconnected_) throw Error(ErrorKind::disconnected, subject_, "disconnected");
+    try {
+      configure(buffer_count);
+      allocate_requests();
+      camera_->requestCompleted.connect(this, &LibcameraCamera::on_completed);
+      if (camera_->start(&controls_) != 0) throw Error(ErrorKind::device_busy, subject_, "cannot start the camera");
+      running_ = true;
+      for (auto& r : requests_) camera_->queueRequest(r.get());
+    } catch (...) {
+      release_stream();  // the base stays idle, so nothing of this start may remain
+      throw;
+    }
+  }
+
+  Frame next_frame_device(std::chrono::milliseconds timeout) override {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      lc::Request* request = nullptr;
+      {
+        std::unique_lock lock(mutex_);
+        if (!cv_.wait_until(lock, deadline, [&] { return !completed_.empty() || disconnected_; })) {
+          throw Error(ErrorKind::timeout, subject_, "no complete frame within " + std::to_string(timeout.count()) + " ms");
+        }
+        if (disconnected_) throw Error(ErrorKind::disconnected, subject_, "disconnected: the camera went away");
+        request = completed_.front();
+        completed_.pop_front();
+      }
+      std::optional<Frame> frame = take(request);
+      request->reuse(lc::Request::ReuseBuffers);
+      camera_->queueRequest(request);
+      if (frame) return std::move(*frame);
+    }
+  }
+
+  void stop_device() noexcept override { release_stream(); }
+
+  void trigger_software_device() override {
+    if (trigger_ == TriggerSource::software) trigger_after_ns_ = monotonic_now_ns();
+  }
+
+  // The still-capture stream in the chosen pixel format (the first offered one by default).
+  void configure(int buffer_count) {
     config_ = camera_->generateConfiguration({lc::StreamRole::StillCapture});
     if (!config_ || config_->empty()) throw Error(ErrorKind::unsupported_setting, subject_, "no still-capture stream");
     lc::StreamConfiguration& sc = config_->at(0);
@@ -118,6 +161,10 @@ class LibcameraCamera final : public Camera {
     }
     if (camera_->configure(config_.get()) != 0) throw Error(ErrorKind::device_busy, subject_, "cannot configure");
     stream_ = sc.stream();
+  }
+
+  // One mapped buffer and one request per buffer of the configured stream.
+  void allocate_requests() {
     allocator_ = std::make_unique<lc::FrameBufferAllocator>(camera_);
     if (allocator_->allocate(stream_) < 0) throw Error(ErrorKind::device_busy, subject_, "cannot allocate buffers");
     for (const auto& buffer : allocator_->buffers(stream_)) {
@@ -132,34 +179,10 @@ class LibcameraCamera final : public Camera {
       }
       requests_.push_back(std::move(request));
     }
-    camera_->requestCompleted.connect(this, &LibcameraCamera::on_completed);
-    if (camera_->start(&controls_) != 0) throw Error(ErrorKind::device_busy, subject_, "cannot start the camera");
-    running_ = true;
-    for (auto& r : requests_) camera_->queueRequest(r.get());
   }
 
-  Frame next_frame(std::chrono::milliseconds timeout) override {
-    if (!running_) throw Error(ErrorKind::internal, subject_, "next_frame() before start()");
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      lc::Request* request = nullptr;
-      {
-        std::unique_lock lock(mutex_);
-        if (!cv_.wait_until(lock, deadline, [&] { return !completed_.empty() || disconnected_; })) {
-          throw Error(ErrorKind::timeout, subject_, "no complete frame within " + std::to_string(timeout.count()) + " ms");
-        }
-        if (disconnected_) throw Error(ErrorKind::disconnected, subject_, "disconnected: the camera went away");
-        request = completed_.front();
-        completed_.pop_front();
-      }
-      std::optional<Frame> frame = take(request);
-      request->reuse(lc::Request::ReuseBuffers);
-      camera_->queueRequest(request);
-      if (frame) return std::move(*frame);
-    }
-  }
-
-  void stop() override {
+  // Stops the camera if it runs and frees what start_device() set up; safe to call at any time.
+  void release_stream() noexcept {
     if (running_) camera_->stop();
     running_ = false;
     camera_->requestCompleted.disconnect(this);
@@ -175,13 +198,6 @@ class LibcameraCamera final : public Camera {
     stream_ = nullptr;
   }
 
-  void trigger_software() override {
-    if (trigger_ == TriggerSource::software) trigger_after_ns_ = monotonic_now_ns();
-  }
-
-  StreamStats stream_stats() const override { return stats_; }
-
- private:
   void on_completed(lc::Request* request) {
     if (request->status() == lc::Request::RequestCancelled) return;
     std::lock_guard lock(mutex_);

@@ -115,14 +115,8 @@ void RecordingWriter::write(const Frame& frame) {
 RecordingCamera::RecordingCamera(std::unique_ptr<Camera> inner, fs::path dir)
     : inner_(std::move(inner)), writer_(std::move(dir), inner_->info()) {}
 
-Frame RecordingCamera::next_frame(std::chrono::milliseconds timeout) {
+Frame RecordingCamera::next_frame_device(std::chrono::milliseconds timeout) {
   Frame frame = inner_->next_frame(timeout);
-  writer_.write(frame);
-  return frame;
-}
-
-Frame RecordingCamera::capture(std::chrono::milliseconds timeout) {
-  Frame frame = inner_->capture(timeout);
   writer_.write(frame);
   return frame;
 }

@@ -67,26 +67,29 @@ class ReplayCamera final : public Camera {
 
   CameraInfo info() const override { return info_; }
 
-  void set_exposure_us(double) override {
+  StreamStats stream_stats() const override { return stats_; }
+
+ private:
+  void set_exposure_us_device(double) override {
     throw Error(ErrorKind::unsupported_setting, subject_, "a replay cannot change the recorded exposure");
   }
-  void set_gain_db(double) override {
+  void set_gain_db_device(double) override {
     throw Error(ErrorKind::unsupported_setting, subject_, "a replay cannot change the recorded gain");
   }
-  void set_pixel_format(PixelFormat format) override {
+  void set_pixel_format_device(PixelFormat format) override {
     if (frames_[0].meta.pixel_format != format) {
       throw Error(ErrorKind::unsupported_setting, subject_,
                   "the recording was made in " + std::string(to_string(frames_[0].meta.pixel_format)));
     }
   }
   // Frames come on demand anyway, so every trigger mode is honoured as recorded.
-  void set_trigger(TriggerSource) override {}
-  void start(int) override { started_ = true; }
-  void stop() override { started_ = false; }
-  void trigger_software() override {}
+  void set_trigger_device(TriggerSource) override {}
+  // Frames are read on demand: there is no stream to set up or tear down.
+  void start_device(int) override {}
+  void stop_device() noexcept override {}
+  void trigger_software_device() override {}
 
-  Frame next_frame(std::chrono::milliseconds) override {
-    if (!started_) throw Error(ErrorKind::internal, subject_, "next_frame() before start()");
+  Frame next_frame_device(std::chrono::milliseconds) override {
     if (next_ >= frames_.size()) {
       if (!loop_) {
         throw Error(ErrorKind::timeout, subject_,
@@ -122,9 +125,6 @@ class ReplayCamera final : public Camera {
     return frame;
   }
 
-  StreamStats stream_stats() const override { return stats_; }
-
- private:
   void load_recording() {
     const fs::path manifest_path = dir_ / "recording.json";
     nlohmann::json manifest;
@@ -202,7 +202,6 @@ class ReplayCamera final : public Camera {
   fs::path dir_;
   bool realtime_ = false;
   bool loop_ = false;
-  bool started_ = false;
   CameraInfo info_;
   std::vector<ReplayFrame> frames_;
   std::size_t next_ = 0;

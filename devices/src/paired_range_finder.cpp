@@ -27,22 +27,25 @@ class PairedCamera final : public Camera {
       : camera_(std::move(camera)), projector_(std::move(projector)) {}
 
   CameraInfo info() const override { return camera_->info(); }
-  void set_exposure_us(double exposure_us) override { camera_->set_exposure_us(exposure_us); }
-  void set_gain_db(double gain_db) override { camera_->set_gain_db(gain_db); }
-  void set_pixel_format(PixelFormat format) override { camera_->set_pixel_format(format); }
-  void set_trigger(TriggerSource trigger) override {
+  StreamStats stream_stats() const override { return camera_->stream_stats(); }
+
+ private:
+  void set_exposure_us_device(double exposure_us) override { camera_->set_exposure_us(exposure_us); }
+  void set_gain_db_device(double gain_db) override { camera_->set_gain_db(gain_db); }
+  void set_pixel_format_device(PixelFormat format) override { camera_->set_pixel_format(format); }
+  void set_trigger_device(TriggerSource trigger) override {
     camera_->set_trigger(trigger);
     trigger_ = trigger;
   }
 
-  void start(int buffer_count) override {
+  void start_device(int buffer_count) override {
     camera_->start(buffer_count);
     triggered_patterns_.clear();
     first_.reset();
     incomplete_at_start_ = camera_->stream_stats().frames_incomplete;
   }
 
-  Frame next_frame(std::chrono::milliseconds timeout) override {
+  Frame next_frame_device(std::chrono::milliseconds timeout) override {
     Frame frame = camera_->next_frame(timeout);
     frame.meta.pattern_index = -1;
     if (trigger_ != TriggerSource::software) return frame;
@@ -58,16 +61,13 @@ class PairedCamera final : public Camera {
     return frame;
   }
 
-  void stop() override { camera_->stop(); }
+  void stop_device() noexcept override { camera_->stop(); }
 
-  void trigger_software() override {
+  void trigger_software_device() override {
     if (trigger_ == TriggerSource::software) triggered_patterns_.push_back(projector_->current_pattern());
     camera_->trigger_software();
   }
 
-  StreamStats stream_stats() const override { return camera_->stream_stats(); }
-
- private:
   struct First {
     std::uint64_t sequence = 0;
     std::uint64_t ordinal = 0;

@@ -114,6 +114,8 @@ class V4l2Camera final : public Camera {
     info_.model = caps->card;
     info_.serial = caps->bus;
     info_.pixel_formats = caps->formats;
+    // The buffers are sized for the negotiated format, so it stays as it is while they exist.
+    fix_while_streaming(CameraSetting::pixel_format);
     try {
       const std::string fmt = uri.param("format");
       std::optional<PixelFormat> wanted;
@@ -135,58 +137,45 @@ class V4l2Camera final : public Camera {
   }
 
   ~V4l2Camera() override {
-    stop();
+    release_buffers();
     if (fd_ >= 0) v4l2_close(fd_);
   }
 
   CameraInfo info() const override { return info_; }
 
-  void set_exposure_us(double exposure_us) override {
+  StreamStats stream_stats() const override { return stats_; }
+
+ private:
+  void set_exposure_us_device(double exposure_us) override {
     // V4L2 counts absolute exposure in units of 100 us, after switching auto exposure off.
     set_control(V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL, "manual exposure");
     set_control(V4L2_CID_EXPOSURE_ABSOLUTE, static_cast<int>(std::lround(exposure_us / 100.0)), "exposure");
     exposure_us_ = exposure_us;
   }
-  void set_gain_db(double) override {
+  void set_gain_db_device(double) override {
     throw Error(ErrorKind::unsupported_setting, subject_, "V4L2 gain has no dB scale; set it with v4l2-ctl");
   }
-  void set_pixel_format(PixelFormat format) override {
-    if (streaming_) throw Error(ErrorKind::unsupported_setting, subject_, "cannot change format while streaming");
-    negotiate(format);
-  }
-  void set_trigger(TriggerSource trigger) override {
+  void set_pixel_format_device(PixelFormat format) override { negotiate(format); }
+  void set_trigger_device(TriggerSource trigger) override {
     if (trigger == TriggerSource::hardware) {
       throw Error(ErrorKind::unsupported_setting, subject_, "V4L2 has no hardware trigger");
     }
     trigger_ = trigger;
   }
 
-  void start(int buffer_count) override {
-    if (streaming_) stop();
-    v4l2_requestbuffers req{};
-    req.count = static_cast<std::uint32_t>(std::max(buffer_count, 2));
-    req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    req.memory = V4L2_MEMORY_MMAP;
-    if (xioctl(fd_, VIDIOC_REQBUFS, &req) != 0) fail("cannot allocate buffers");
-    for (std::uint32_t i = 0; i < req.count; ++i) {
-      v4l2_buffer b{};
-      b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-      b.memory = V4L2_MEMORY_MMAP;
-      b.index = i;
-      if (xioctl(fd_, VIDIOC_QUERYBUF, &b) != 0) fail("cannot query buffer");
-      void* p = v4l2_mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, b.m.offset);
-      if (p == MAP_FAILED) fail("cannot map buffer");
-      maps_.push_back({p, b.length});
-      if (xioctl(fd_, VIDIOC_QBUF, &b) != 0) fail("cannot queue buffer");
+  void start_device(int buffer_count) override {
+    try {
+      map_buffers(static_cast<std::uint32_t>(std::max(buffer_count, 2)));
+      v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+      if (xioctl(fd_, VIDIOC_STREAMON, &type) != 0) fail("cannot start streaming");
+    } catch (...) {
+      release_buffers();  // the base stays idle, so nothing of this start may remain
+      throw;
     }
-    v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    if (xioctl(fd_, VIDIOC_STREAMON, &type) != 0) fail("cannot start streaming");
-    streaming_ = true;
     trigger_after_ns_ = 0;
   }
 
-  Frame next_frame(std::chrono::milliseconds timeout) override {
-    if (!streaming_) throw Error(ErrorKind::internal, subject_, "next_frame() before start()");
+  Frame next_frame_device(std::chrono::milliseconds timeout) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
@@ -219,8 +208,35 @@ class V4l2Camera final : public Camera {
     }
   }
 
-  void stop() override {
-    if (!streaming_ && maps_.empty()) return;
+  void stop_device() noexcept override { release_buffers(); }
+
+  void trigger_software_device() override {
+    if (trigger_ == TriggerSource::software) trigger_after_ns_ = monotonic_now_ns();
+  }
+
+  // Allocates, maps and queues `count` driver buffers.
+  void map_buffers(std::uint32_t count) {
+    v4l2_requestbuffers req{};
+    req.count = count;
+    req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    req.memory = V4L2_MEMORY_MMAP;
+    if (xioctl(fd_, VIDIOC_REQBUFS, &req) != 0) fail("cannot allocate buffers");
+    for (std::uint32_t i = 0; i < req.count; ++i) {
+      v4l2_buffer b{};
+      b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+      b.memory = V4L2_MEMORY_MMAP;
+      b.index = i;
+      if (xioctl(fd_, VIDIOC_QUERYBUF, &b) != 0) fail("cannot query buffer");
+      void* p = v4l2_mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, b.m.offset);
+      if (p == MAP_FAILED) fail("cannot map buffer");
+      maps_.push_back({p, b.length});
+      if (xioctl(fd_, VIDIOC_QBUF, &b) != 0) fail("cannot queue buffer");
+    }
+  }
+
+  // Stops streaming and frees the driver's buffers, if any were allocated.
+  void release_buffers() noexcept {
+    if (maps_.empty()) return;
     v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     xioctl(fd_, VIDIOC_STREAMOFF, &type);  // a device that is gone cannot refuse
     for (const auto& [p, len] : maps_) v4l2_munmap(p, len);
@@ -229,16 +245,8 @@ class V4l2Camera final : public Camera {
     req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     req.memory = V4L2_MEMORY_MMAP;
     xioctl(fd_, VIDIOC_REQBUFS, &req);
-    streaming_ = false;
   }
 
-  void trigger_software() override {
-    if (trigger_ == TriggerSource::software) trigger_after_ns_ = monotonic_now_ns();
-  }
-
-  StreamStats stream_stats() const override { return stats_; }
-
- private:
   [[noreturn]] void fail(const std::string& what) {
     const int err = errno;
     throw Error(kind_for_errno(err), subject_, what + ": " + std::strerror(err));
@@ -336,7 +344,6 @@ class V4l2Camera final : public Camera {
   PixelFormat format_ = PixelFormat::mono8;
   int width_ = 0, height_ = 0;
   std::uint32_t stride_ = 0;
-  bool streaming_ = false;
   std::vector<std::pair<void*, std::size_t>> maps_;
   TriggerSource trigger_ = TriggerSource::free_run;
   std::int64_t trigger_after_ns_ = 0;

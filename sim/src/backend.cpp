@@ -133,31 +133,30 @@ class SimCamera : public Camera {
     return i;
   }
 
-  void set_exposure_us(double us) override {
+ private:
+  void set_exposure_us_device(double us) override {
     if (!(us >= 10 && us <= 1e7)) throw Error(ErrorKind::unsupported_setting, world_->uri(), "exposure must be 10 us..10 s");
     exposure_us_ = us;
   }
-  void set_gain_db(double db) override {
+  void set_gain_db_device(double db) override {
     if (!(db >= 0 && db <= 24)) throw Error(ErrorKind::unsupported_setting, world_->uri(), "gain must be 0..24 dB");
     gain_db_ = db;
   }
-  void set_pixel_format(PixelFormat f) override {
+  void set_pixel_format_device(PixelFormat f) override {
     const auto formats = info().pixel_formats;
     if (std::find(formats.begin(), formats.end(), f) == formats.end())
       throw Error(ErrorKind::unsupported_setting, world_->uri(), "pixel format " + std::string(devices::to_string(f)));
     format_ = f;
   }
-  void set_trigger(TriggerSource t) override {
+  void set_trigger_device(TriggerSource t) override {
     if (t == TriggerSource::hardware) throw Error(ErrorKind::unsupported_setting, world_->uri(), "no hardware trigger line");
     trigger_ = t;
   }
-  void start(int buffer_count) override {
+  void start_device(int buffer_count) override {
     if (buffer_count < 1) throw Error(ErrorKind::unsupported_setting, world_->uri(), "need at least one buffer");
-    streaming_ = true;
     triggers_ = 0;
   }
-  Frame next_frame(std::chrono::milliseconds) override {
-    if (!streaming_) throw Error(ErrorKind::usage, world_->uri(), "next_frame() before start()");
+  Frame next_frame_device(std::chrono::milliseconds) override {
     if (trigger_ == TriggerSource::software) {
       // No trigger, no exposure: a real camera would time out.
       if (triggers_ == 0) throw Error(ErrorKind::timeout, world_->uri(), "no software trigger was sent");
@@ -185,18 +184,16 @@ class SimCamera : public Camera {
     ++sequence_;
     return f;
   }
-  void stop() override { streaming_ = false; }
-  void trigger_software() override {
+  void stop_device() noexcept override {}
+  void trigger_software_device() override {
     if (trigger_ == TriggerSource::software) ++triggers_;
   }
 
- private:
   std::shared_ptr<SimWorld> world_;
   bool range_;
   PixelFormat format_;
   TriggerSource trigger_ = TriggerSource::free_run;
   double exposure_us_ = 10000, gain_db_ = 0;
-  bool streaming_ = false;
   int triggers_ = 0;
   std::uint64_t sequence_ = 0;
 };

@@ -5,6 +5,7 @@
 
 #include <deque>
 
+#include "accepting_camera.h"
 #include "facecap/devices/paired_range_finder.h"
 
 namespace facecap::devices {
@@ -18,25 +19,10 @@ struct Script {
   int triggers = 0;
 };
 
-class ScriptedCamera final : public Camera {
+class ScriptedCamera final : public test::AcceptingCamera {
  public:
   explicit ScriptedCamera(Script* script) : script_(script) {}
   CameraInfo info() const override { return {}; }
-  void set_exposure_us(double) override {}
-  void set_gain_db(double) override {}
-  void set_pixel_format(PixelFormat) override {}
-  void set_trigger(TriggerSource) override {}
-  void start(int) override {}
-  Frame next_frame(std::chrono::milliseconds) override {
-    Frame f;
-    f.meta.sequence = script_->sequences.front();
-    script_->sequences.pop_front();
-    // The damaged frames were seen before this good one arrived.
-    incomplete_ = script_->incomplete_before_first;
-    return f;
-  }
-  void stop() override {}
-  void trigger_software() override { ++script_->triggers; }
   StreamStats stream_stats() const override {
     StreamStats s;
     s.frames_incomplete = incomplete_;
@@ -44,6 +30,16 @@ class ScriptedCamera final : public Camera {
   }
 
  private:
+  Frame next_frame_device(std::chrono::milliseconds) override {
+    Frame f;
+    f.meta.sequence = script_->sequences.front();
+    script_->sequences.pop_front();
+    // The damaged frames were seen before this good one arrived.
+    incomplete_ = script_->incomplete_before_first;
+    return f;
+  }
+  void trigger_software_device() override { ++script_->triggers; }
+
   Script* script_;
   std::uint64_t incomplete_ = 0;
 };

@@ -8,6 +8,7 @@
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
 #include "facecap/devices/recording.h"
+#include "accepting_camera.h"
 #include "test_support.h"
 
 namespace facecap::devices {
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 
 // A camera of the test's own: frames with noise images of three types and distinct metadata,
 // 100 ms apart on the host clock.
-class NoiseCamera final : public Camera {
+class NoiseCamera final : public test::AcceptingCamera {
  public:
   CameraInfo info() const override {
     CameraInfo i;
@@ -31,14 +32,9 @@ class NoiseCamera final : public Camera {
     i.pixel_formats = {PixelFormat::mono8, PixelFormat::mono16, PixelFormat::bgr8};
     return i;
   }
-  void set_exposure_us(double) override {}
-  void set_gain_db(double) override {}
-  void set_pixel_format(PixelFormat) override {}
-  void set_trigger(TriggerSource) override {}
-  void start(int) override {}
-  void stop() override {}
-  void trigger_software() override {}
-  Frame next_frame(std::chrono::milliseconds) override {
+
+ private:
+  Frame next_frame_device(std::chrono::milliseconds) override {
     static const int kTypes[] = {CV_8UC1, CV_16UC1, CV_8UC3};
     Frame f;
     f.image.create(48, 64, kTypes[n_ % 3]);
@@ -56,7 +52,6 @@ class NoiseCamera final : public Camera {
     return f;
   }
 
- private:
   int n_ = 0;
 };
 

@@ -10,6 +10,7 @@
 #include "facecap/structured_light/acquire.h"
 #include "facecap/structured_light/decode.h"
 #include "facecap/structured_light/replay.h"
+#include "accepting_camera.h"
 #include "test_support.h"
 
 namespace sl = facecap::structured_light;
@@ -40,7 +41,7 @@ class TestProjector final : public dv::Projector {
 
 enum class Fault { none, late, duplicate, missing, timeout };
 
-class TestCamera final : public dv::Camera {
+class TestCamera final : public facecap::test::AcceptingCamera {
  public:
   TestCamera(const TestProjector& p, cv::Size size, Fault fault, int fault_at)
       : projector_(p), size_(size), fault_(fault), fault_at_(fault_at) {
@@ -50,19 +51,15 @@ class TestCamera final : public dv::Camera {
     projector_from_camera_ = cv::getPerspectiveTransform(cam, proj);
   }
   dv::CameraInfo info() const override { return {"test://camera", "test", "double", "0", size_.width, size_.height, {}}; }
-  void set_exposure_us(double) override {}
-  void set_gain_db(double) override {}
-  void set_pixel_format(dv::PixelFormat) override {}
-  void set_trigger(dv::TriggerSource) override {}
-  void start(int) override { streaming = true; }
-  void stop() override { streaming = false; }
-  void trigger_software() override {
+
+ private:
+  void trigger_software_device() override {
     // The exposure happens now, lit by the projector's current pattern.
     cv::Mat seen;
     cv::warpPerspective(projector_.image(), seen, projector_from_camera_, size_, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
     exposures_.push_back({seen, projector_.current_pattern()});
   }
-  dv::Frame next_frame(std::chrono::milliseconds) override {
+  dv::Frame next_frame_device(std::chrono::milliseconds) override {
     const int k = static_cast<int>(delivered_++);
     auto frame_of = [&](std::size_t e) {
       dv::Frame f;
@@ -86,9 +83,7 @@ class TestCamera final : public dv::Camera {
     }
     return frame_of(exposures_.size() - 1);
   }
-  bool streaming = false;
 
- private:
   const TestProjector& projector_;
   cv::Size size_;
   Fault fault_;
@@ -110,7 +105,7 @@ TEST(Acquire, CapturesEveryPatternInOrderAndDecodes) {
   const sl::PatternSequence seq = sl::opencv_graycode_layout(64, 32);
   const sl::ScanFrames scan = sl::acquire_sequence(camera, projector, seq);
   ASSERT_EQ(scan.images.size(), static_cast<std::size_t>(seq.size()));
-  EXPECT_FALSE(camera.streaming);
+  EXPECT_FALSE(camera.streaming());
   EXPECT_EQ(projector.current_pattern(), -1);  // left blank
   const sl::Decoded d = sl::decode(scan.sequence, scan.images);
   // The corners of the camera map to the projector points of the homography (within one pixel).
@@ -135,7 +130,7 @@ TEST(Acquire, LateDuplicateMissingOrTimedOutFramesFailTheScan) {
       EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
       EXPECT_EQ(facecap::exit_code_for(e.kind()), 4) << e.what();
     }
-    EXPECT_FALSE(camera.streaming) << word;
+    EXPECT_FALSE(camera.streaming()) << word;
     EXPECT_EQ(projector.current_pattern(), -1) << word;
   }
   TestProjector small(32, 32);
@@ -187,38 +182,31 @@ namespace {
 
 enum class Pulse { once, missed, doubled };
 
-class TriggeredCamera final : public dv::Camera {
+class TriggeredCamera final : public facecap::test::AcceptingCamera {
  public:
   dv::CameraInfo info() const override { return {"test://hw-camera", "test", "double", "0", 64, 32, {}}; }
-  void set_exposure_us(double) override {}
-  void set_gain_db(double) override {}
-  void set_pixel_format(dv::PixelFormat) override {}
-  void set_trigger(dv::TriggerSource t) override { trigger = t; }
-  void start(int) override { streaming = true; }
-  void stop() override {
-    streaming = false;
-    queue_.clear();
-  }
-  void trigger_software() override { ADD_FAILURE() << "software trigger in a hardware-synchronised scan"; }
   // The trigger input: one exposure, only while streaming in hardware-trigger mode.
   void pulse(const cv::Mat& lit) {
-    if (!streaming || trigger != dv::TriggerSource::hardware) return;
+    if (!streaming() || trigger != dv::TriggerSource::hardware) return;
     dv::Frame f;
     f.image = lit.clone();
     f.meta.sequence = counter_++;
     f.meta.trigger = dv::TriggerSource::hardware;
     queue_.push_back(f);
   }
-  dv::Frame next_frame(std::chrono::milliseconds) override {
+  dv::TriggerSource trigger = dv::TriggerSource::software;
+
+ private:
+  void set_trigger_device(dv::TriggerSource t) override { trigger = t; }
+  void stop_device() noexcept override { queue_.clear(); }
+  void trigger_software_device() override { ADD_FAILURE() << "software trigger in a hardware-synchronised scan"; }
+  dv::Frame next_frame_device(std::chrono::milliseconds) override {
     if (queue_.empty()) throw facecap::Error(facecap::ErrorKind::timeout, "test://hw-camera", "no frame in time");
     dv::Frame f = queue_.front();
     queue_.erase(queue_.begin());
     return f;
   }
-  dv::TriggerSource trigger = dv::TriggerSource::software;
-  bool streaming = false;
 
- private:
   std::vector<dv::Frame> queue_;
   std::uint64_t counter_ = 100;  // a camera's counter need not start at 0
 };
@@ -260,7 +248,7 @@ TEST(AcquireTriggered, FramesAreMatchedToPatternsByTriggerOrder) {
   for (int i = 0; i < seq.size(); ++i)  // frame i shows pattern i, pixel for pixel
     EXPECT_EQ(cv::norm(scan.images[static_cast<std::size_t>(i)], seq.render(i), cv::NORM_INF), 0.0) << i;
   EXPECT_EQ(camera.trigger, dv::TriggerSource::hardware);
-  EXPECT_FALSE(camera.streaming);
+  EXPECT_FALSE(camera.streaming());
   EXPECT_FALSE(projector.playing);
   const sl::Decoded d = sl::decode(scan.sequence, scan.images);
   EXPECT_FLOAT_EQ(d.column.at<float>(5, 40), 40.0f);
@@ -280,7 +268,7 @@ TEST(AcquireTriggered, MissedOrDoubledTriggerFailsTheScan) {
         EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
         EXPECT_EQ(facecap::exit_code_for(e.kind()), 4) << e.what();
       }
-      EXPECT_FALSE(camera.streaming) << word;
+      EXPECT_FALSE(camera.streaming()) << word;
       EXPECT_FALSE(projector.playing) << word;
     }
 }

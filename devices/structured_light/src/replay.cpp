@@ -46,24 +46,22 @@ class ReplayCamera final : public devices::Camera {
     const auto fmt = f.depth() == CV_16U ? devices::PixelFormat::mono16 : devices::PixelFormat::mono8;
     return {s_->uri, "facecap", "recorded scan (replay)", "", f.cols, f.rows, {fmt}};
   }
-  void set_exposure_us(double) override {}
-  void set_gain_db(double) override {}
-  void set_pixel_format(devices::PixelFormat format) override {
+
+ private:
+  void set_exposure_us_device(double) override {}
+  void set_gain_db_device(double) override {}
+  void set_pixel_format_device(devices::PixelFormat format) override {
     if (format != info().pixel_formats.front())
       throw Error(ErrorKind::unsupported_setting, s_->uri,
                   "replays " + std::string(devices::to_string(info().pixel_formats.front())) + " frames only");
   }
-  void set_trigger(devices::TriggerSource trigger) override {
+  void set_trigger_device(devices::TriggerSource trigger) override {
     if (trigger == devices::TriggerSource::hardware)
       throw Error(ErrorKind::unsupported_setting, s_->uri, "a replay has no hardware trigger");
     trigger_ = trigger;
   }
-  void start(int) override {
-    streaming_ = true;
-    pending_ = false;
-  }
-  devices::Frame next_frame(std::chrono::milliseconds) override {
-    if (!streaming_) throw Error(ErrorKind::unsupported_setting, s_->uri, "next_frame() before start()");
+  void start_device(int) override { pending_ = false; }
+  devices::Frame next_frame_device(std::chrono::milliseconds) override {
     if (trigger_ == devices::TriggerSource::software && !pending_)
       throw Error(ErrorKind::timeout, s_->uri, "no frame: the camera was not triggered");
     pending_ = false;
@@ -79,13 +77,12 @@ class ReplayCamera final : public devices::Camera {
     f.meta.pattern_index = s_->current;
     return f;
   }
-  void stop() override { streaming_ = false; }
-  void trigger_software() override { pending_ = true; }
+  void stop_device() noexcept override {}
+  void trigger_software_device() override { pending_ = true; }
 
- private:
   std::shared_ptr<ReplayState> s_;
   devices::TriggerSource trigger_ = devices::TriggerSource::free_run;
-  bool streaming_ = false, pending_ = false;
+  bool pending_ = false;
   std::uint64_t sequence_ = 0;
 };
 

@@ -45,24 +45,24 @@ class RecordingWriter {
 };
 
 // A Camera that passes everything through to `inner` and records every frame that next_frame()
-// or capture() returns. Owns `inner`.
+// or capture() returns. Owns `inner`, and keeps it in the same streaming state as itself.
 class RecordingCamera final : public Camera {
  public:
   RecordingCamera(std::unique_ptr<Camera> inner, std::filesystem::path dir);
   CameraInfo info() const override { return inner_->info(); }
-  void set_exposure_us(double v) override { inner_->set_exposure_us(v); }
-  void set_gain_db(double v) override { inner_->set_gain_db(v); }
-  void set_pixel_format(PixelFormat f) override { inner_->set_pixel_format(f); }
-  void set_trigger(TriggerSource t) override { inner_->set_trigger(t); }
-  void start(int buffer_count) override { inner_->start(buffer_count); }
-  Frame next_frame(std::chrono::milliseconds timeout) override;
-  void stop() override { inner_->stop(); }
-  void trigger_software() override { inner_->trigger_software(); }
-  Frame capture(std::chrono::milliseconds timeout) override;
   StreamStats stream_stats() const override { return inner_->stream_stats(); }
   std::size_t frames_recorded() const noexcept { return writer_.frame_count(); }
 
  private:
+  void set_exposure_us_device(double v) override { inner_->set_exposure_us(v); }
+  void set_gain_db_device(double v) override { inner_->set_gain_db(v); }
+  void set_pixel_format_device(PixelFormat f) override { inner_->set_pixel_format(f); }
+  void set_trigger_device(TriggerSource t) override { inner_->set_trigger(t); }
+  void start_device(int buffer_count) override { inner_->start(buffer_count); }
+  Frame next_frame_device(std::chrono::milliseconds timeout) override;
+  void stop_device() noexcept override { inner_->stop(); }
+  void trigger_software_device() override { inner_->trigger_software(); }
+
   std::unique_ptr<Camera> inner_;
   RecordingWriter writer_;
 };
