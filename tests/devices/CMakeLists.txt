@@ -18,6 +18,12 @@ facecap_test(devices_aravis_fake_test
   DEPENDS facecap::devices
   LABELS quick)
 
+# The Camera base's state machine over the sim, replay and Aravis fake-interface backends.
+facecap_test(devices_camera_state_test
+  SOURCES camera_state_test.cpp
+  DEPENDS facecap::devices facecap::sim
+  LABELS quick)
+
 facecap_test(devices_pixel_convert_test
   SOURCES pixel_convert_test.cpp
   DEPENDS facecap::devices opencv_imgcodecs
