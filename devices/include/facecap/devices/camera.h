@@ -88,6 +88,7 @@ class Camera {
   // whether it returns or throws.
   Frame capture(std::chrono::milliseconds timeout);
 
+  // True between a start() that returned and the next stop().
   bool streaming() const noexcept { return streaming_; }
 
   // Counters since the camera was opened (delivered, damaged, lost). Default: nothing known.
