@@ -16,6 +16,7 @@
 namespace sl = facecap::structured_light;
 using facecap::CameraModel;
 using facecap::Rigid3d;
+using facecap::test::thrown_kind;
 
 namespace {
 
@@ -201,10 +202,30 @@ TEST(Triangulate, RefusesMismatchedGeometry) {
   cv::Mat truth;
   sl::Decoded d = correspondences(g, rig_plane(g, 0.7), &truth);
   d.summary.projector_width = 800;
-  EXPECT_THROW(sl::triangulate(d, g), facecap::Error);
+  EXPECT_EQ(thrown_kind([&] { sl::triangulate(d, g); }), facecap::ErrorKind::inconsistent);
   sl::TriangulationOptions o;
   o.min_depth_m = -1;
-  EXPECT_THROW(sl::triangulate(correspondences(g, rig_plane(g, 0.7), &truth), g, o), facecap::Error);
+  EXPECT_EQ(thrown_kind([&] { sl::triangulate(correspondences(g, rig_plane(g, 0.7), &truth), g, o); }),
+            facecap::ErrorKind::usage);
+}
+
+// Decoded maps a caller assembles by hand that disagree with each other are refused by kind, not
+// read out of bounds.
+TEST(Triangulate, RefusesDecodedMapsThatDisagree) {
+  const sl::RangeGeometry g = test_geometry();
+  cv::Mat truth;
+  const sl::Decoded good = correspondences(g, rig_plane(g, 0.7), &truth);
+  const auto kind_with = [&](const std::function<void(sl::Decoded&)>& spoil) {
+    sl::Decoded d = good;
+    spoil(d);
+    return thrown_kind([&] { sl::triangulate(d, g); });
+  };
+  EXPECT_EQ(kind_with([](sl::Decoded& d) { d.row = cv::Mat(); }), facecap::ErrorKind::inconsistent);
+  EXPECT_EQ(kind_with([](sl::Decoded& d) { d.confidence = d.confidence(cv::Rect(0, 0, 10, 10)).clone(); }),
+            facecap::ErrorKind::inconsistent);
+  EXPECT_EQ(kind_with([](sl::Decoded& d) { d.column.convertTo(d.column, CV_64F); }), facecap::ErrorKind::inconsistent);
+  EXPECT_EQ(kind_with([](sl::Decoded& d) { d.white = cv::Mat(); }), facecap::ErrorKind::inconsistent);
+  EXPECT_EQ(kind_with([](sl::Decoded&) {}), std::nullopt);
 }
 
 // The PLY file as PCL reads it: every point with its intensity and normal, identical to the scan.

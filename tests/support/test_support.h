@@ -2,8 +2,11 @@
 // Shared helpers for tests: where things are, scratch folders, running the facecap executable.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "facecap/core/error.h"
 
 namespace facecap::test {
 
@@ -43,5 +46,17 @@ ProcessResult run_process(const std::filesystem::path& program, const std::vecto
 ProcessResult run_facecap(const std::vector<std::string>& args, double timeout_s = 120);
 
 void write_text(const std::filesystem::path& path, const std::string& text);
+
+// The kind of the facecap::Error that `f` throws, or nothing when it throws none, so that a test
+// expecting an error checks its kind: EXPECT_EQ(thrown_kind([&] { ... }), ErrorKind::usage).
+template <typename F>
+std::optional<ErrorKind> thrown_kind(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.kind();
+  }
+  return std::nullopt;
+}
 
 }  // namespace facecap::test

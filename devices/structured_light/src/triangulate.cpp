@@ -127,11 +127,12 @@ long drop_points(const cv::Mat& drop, RangeScan& scan) {
   return n;
 }
 
-}  // namespace
+std::string size_text(cv::Size size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
 
-RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const TriangulationOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "triangulation options", why);
+// The decoded maps must be the range camera's size and the projector the sequence's; the maps a
+// caller assembles by hand must also agree with each other (the per-pixel pass reads them as float
+// rows of the column map's size).
+void check_inputs(const Decoded& decoded, const RangeGeometry& g) {
   const cv::Size size = decoded.column.size();
   if (size.width != g.camera.width() || size.height != g.camera.height())
     throw Error(ErrorKind::inconsistent, "range_camera",
@@ -142,36 +143,57 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
                 "is " + std::to_string(g.projector.width()) + "x" + std::to_string(g.projector.height()) +
                     " in the rig but the sequence codes " + std::to_string(decoded.summary.projector_width) + "x" +
                     std::to_string(decoded.summary.projector_height));
-  const auto start = std::chrono::steady_clock::now();
-  TriangulationMethod method = options.method;
-  bool rows_decoded = false;
-  for (int y = 0; y < size.height && !rows_decoded; ++y)
-    for (int x = 0; x < size.width; ++x)
-      if (!std::isnan(decoded.row.at<float>(y, x))) {
-        rows_decoded = true;
-        break;
-      }
-  if (method == TriangulationMethod::automatic)
-    method = rows_decoded ? TriangulationMethod::ray_ray : TriangulationMethod::ray_plane;
-  if (method == TriangulationMethod::ray_ray && !rows_decoded)
-    throw Error(ErrorKind::inconsistent, "triangulation", "ray-ray needs decoded rows; the sequence has none");
+  const std::pair<const char*, const cv::Mat*> floats[] = {
+      {"column", &decoded.column}, {"row", &decoded.row}, {"confidence", &decoded.confidence}};
+  for (const auto& [name, map] : floats)
+    if (map->type() != CV_32FC1 || map->size() != size)
+      throw Error(ErrorKind::inconsistent, std::string("decoded ") + name,
+                  "must be a 32-bit float map of " + size_text(size) + ", not type " + std::to_string(map->type()) +
+                      " of " + size_text(map->size()));
+  if (decoded.white.size() != size || (decoded.white.depth() != CV_8U && decoded.white.depth() != CV_16U) ||
+      decoded.white.channels() != 1)
+    throw Error(ErrorKind::inconsistent, "decoded white",
+                "must be an 8- or 16-bit grey image of " + size_text(size) + ", not type " +
+                    std::to_string(decoded.white.type()) + " of " + size_text(decoded.white.size()));
+}
 
-  const Rigid3d projector_from_camera = g.rig_from_projector.inverse() * g.rig_from_camera;
-  const Solver solver{g.projector, projector_from_camera.rotation.toRotationMatrix(), projector_from_camera.translation};
-  const Eigen::Matrix3d rig_R = g.rig_from_camera.rotation.toRotationMatrix();
-  const Eigen::Vector3d rig_t = g.rig_from_camera.translation;
+bool any_row_decoded(const cv::Mat& row) {
+  for (int y = 0; y < row.rows; ++y)
+    for (int x = 0; x < row.cols; ++x)
+      if (!std::isnan(row.at<float>(y, x))) return true;
+  return false;
+}
 
+// The per-pixel pass's counts (TriangulationSummary's, before the neighbourhood tests).
+struct PixelCounts {
+  long decoded = 0, ok = 0, disagree = 0, depth = 0, none = 0;
+  double sum_row2 = 0;
+};
+
+// Allocates the scan's maps, and its intensity in 8-bit grey levels whatever the frames' depth.
+RangeScan empty_scan(const Decoded& decoded) {
+  const cv::Size size = decoded.column.size();
   RangeScan scan;
   scan.xyz.create(size, CV_32FC3);
   scan.depth.create(size, CV_32FC1);
   scan.normal.create(size, CV_32FC3);
   scan.confidence.create(size, CV_32FC1);
-  // Intensity in 8-bit grey levels, whatever the frames' depth.
   decoded.white.convertTo(scan.intensity, CV_32F, decoded.white.depth() == CV_16U ? 255.0 / 65535.0 : 1.0);
+  return scan;
+}
+
+// Every decoded camera pixel on its own: the depth along its ray where it reprojects onto its
+// projector column (and row), within the depth range and the row agreement the options allow.
+PixelCounts triangulate_pixels(const Decoded& decoded, const RangeGeometry& g, const TriangulationOptions& options,
+                               bool ray_ray, RangeScan& scan) {
+  const cv::Size size = decoded.column.size();
+  const Rigid3d projector_from_camera = g.rig_from_projector.inverse() * g.rig_from_camera;
+  const Solver solver{g.projector, projector_from_camera.rotation.toRotationMatrix(), projector_from_camera.translation};
+  const Eigen::Matrix3d rig_R = g.rig_from_camera.rotation.toRotationMatrix();
+  const Eigen::Vector3d rig_t = g.rig_from_camera.translation;
   std::atomic<long> n_decoded{0}, n_ok{0}, n_disagree{0}, n_depth{0}, n_none{0};
   std::mutex sum_mutex;
   double sum_row2 = 0;
-  const bool ray_ray = method == TriangulationMethod::ray_ray;
 
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
     long l_dec = 0, l_ok = 0, l_dis = 0, l_dep = 0, l_none = 0;
@@ -234,79 +256,87 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
     std::lock_guard<std::mutex> lock(sum_mutex);
     sum_row2 += l_row2;
   });
+  return {n_decoded, n_ok, n_disagree, n_depth, n_none, sum_row2};
+}
 
-  // Fringe compression: where the decoded position moves by more than max_*_span_px projector px per
-  // camera px, a camera pixel spans too much of a phase period for the phase to mean anything (a
-  // grazing surface washes the fringe out; a pixel mixing both sides of an occlusion carries a
-  // neighbour's code). The slope is measured over +-baseline camera px, not between adjacent pixels:
-  // the wrong bands are self-consistent a few pixels wide, so only a longer baseline sees them
-  // against the surface around. Decisions are taken on the decoded maps, so they do not spread.
-  long n_span = 0;
-  if (options.max_column_span_px > 0 || options.max_row_span_px > 0) {
-    const int k = options.fringe_span_baseline_px;
-    // The largest slope of `map` at (x, y) along the camera's rows or columns over +-k px; 0 where
-    // either end of a baseline is not decoded (nothing to measure there).
-    auto slope = [&](const cv::Mat& map, int x, int y) {
-      float worst = 0;
-      if (x - k >= 0 && x + k < size.width) {
-        const float d = std::abs(map.at<float>(y, x + k) - map.at<float>(y, x - k));
-        if (d > worst) worst = d;  // NaN compares false
+// Fringe compression: where the decoded position moves by more than max_*_span_px projector px per
+// camera px, a camera pixel spans too much of a phase period for the phase to mean anything (a
+// grazing surface washes the fringe out; a pixel mixing both sides of an occlusion carries a
+// neighbour's code). The slope is measured over +-baseline camera px, not between adjacent pixels:
+// the wrong bands are self-consistent a few pixels wide, so only a longer baseline sees them
+// against the surface around. Decisions are taken on the decoded maps, so they do not spread.
+// Returns how many points it dropped.
+long reject_compressed_fringes(const Decoded& decoded, const TriangulationOptions& options, RangeScan& scan) {
+  if (!(options.max_column_span_px > 0 || options.max_row_span_px > 0)) return 0;
+  const cv::Size size = decoded.column.size();
+  const int k = options.fringe_span_baseline_px;
+  // The largest slope of `map` at (x, y) along the camera's rows or columns over +-k px; 0 where
+  // either end of a baseline is not decoded (nothing to measure there).
+  auto slope = [&](const cv::Mat& map, int x, int y) {
+    float worst = 0;
+    if (x - k >= 0 && x + k < size.width) {
+      const float d = std::abs(map.at<float>(y, x + k) - map.at<float>(y, x - k));
+      if (d > worst) worst = d;  // NaN compares false
+    }
+    if (y - k >= 0 && y + k < size.height) {
+      const float d = std::abs(map.at<float>(y + k, x) - map.at<float>(y - k, x));
+      if (d > worst) worst = d;
+    }
+    return worst / float(2 * k);
+  };
+  cv::Mat compressed(size, CV_8UC1, cv::Scalar(0));
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        if (std::isnan(scan.depth.at<float>(y, x))) continue;
+        const bool too_steep =
+            (options.max_column_span_px > 0 && slope(decoded.column, x, y) > options.max_column_span_px) ||
+            (options.max_row_span_px > 0 && slope(decoded.row, x, y) > options.max_row_span_px);
+        compressed.at<std::uint8_t>(y, x) = too_steep;
       }
-      if (y - k >= 0 && y + k < size.height) {
-        const float d = std::abs(map.at<float>(y + k, x) - map.at<float>(y - k, x));
-        if (d > worst) worst = d;
-      }
-      return worst / float(2 * k);
-    };
-    cv::Mat compressed(size, CV_8UC1, cv::Scalar(0));
-    cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
-      for (int y = range.start; y < range.end; ++y)
-        for (int x = 0; x < size.width; ++x) {
-          if (std::isnan(scan.depth.at<float>(y, x))) continue;
-          const bool too_steep =
-              (options.max_column_span_px > 0 && slope(decoded.column, x, y) > options.max_column_span_px) ||
-              (options.max_row_span_px > 0 && slope(decoded.row, x, y) > options.max_row_span_px);
-          compressed.at<std::uint8_t>(y, x) = too_steep;
-        }
-    });
-    n_span = drop_points(compressed, scan);
-  }
+  });
+  return drop_points(compressed, scan);
+}
 
-  // Surface support: a point needs at least min_support_fraction of its (2r+1)^2 camera neighbourhood
-  // (the part inside the image) to be points within max_support_depth_gap_m of its depth. What is
-  // left after the per-pixel checks and the fringe test are small fragments -- a few pixels decoded
-  // with a carried code beside an occlusion, flyers mixing two surfaces -- that sit apart from the
-  // surface they seem to belong to; a point on a surface, even at its silhouette (about 4/7 of the
-  // window at a straight edge), has the neighbours. Decided on the maps as they are, no spreading.
-  long n_support = 0;
-  if (options.min_support_fraction > 0) {
-    const int r = options.support_radius_px;
-    const float max_gap = static_cast<float>(options.max_support_depth_gap_m);
-    cv::Mat unsupported(size, CV_8UC1, cv::Scalar(0));
-    cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
-      for (int y = range.start; y < range.end; ++y)
-        for (int x = 0; x < size.width; ++x) {
-          const float z = scan.depth.at<float>(y, x);
-          if (std::isnan(z)) continue;
-          const int y0 = std::max(0, y - r), y1 = std::min(size.height - 1, y + r);
-          const int x0 = std::max(0, x - r), x1 = std::min(size.width - 1, x + r);
-          int near = 0;
-          for (int yy = y0; yy <= y1; ++yy) {
-            const float* d = scan.depth.ptr<float>(yy);
-            for (int xx = x0; xx <= x1; ++xx) {
-              const int steps = std::max({std::abs(xx - x), std::abs(yy - y), 1});
-              near += std::abs(d[xx] - z) < max_gap * float(steps);  // NaN: false
-            }
+// Surface support: a point needs at least min_support_fraction of its (2r+1)^2 camera neighbourhood
+// (the part inside the image) to be points within max_support_depth_gap_m of its depth. What is
+// left after the per-pixel checks and the fringe test are small fragments -- a few pixels decoded
+// with a carried code beside an occlusion, flyers mixing two surfaces -- that sit apart from the
+// surface they seem to belong to; a point on a surface, even at its silhouette (about 4/7 of the
+// window at a straight edge), has the neighbours. Decided on the maps as they are, no spreading.
+// Returns how many points it dropped.
+long reject_unsupported(const TriangulationOptions& options, RangeScan& scan) {
+  if (!(options.min_support_fraction > 0)) return 0;
+  const cv::Size size = scan.depth.size();
+  const int r = options.support_radius_px;
+  const float max_gap = static_cast<float>(options.max_support_depth_gap_m);
+  cv::Mat unsupported(size, CV_8UC1, cv::Scalar(0));
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const float z = scan.depth.at<float>(y, x);
+        if (std::isnan(z)) continue;
+        const int y0 = std::max(0, y - r), y1 = std::min(size.height - 1, y + r);
+        const int x0 = std::max(0, x - r), x1 = std::min(size.width - 1, x + r);
+        int near = 0;
+        for (int yy = y0; yy <= y1; ++yy) {
+          const float* d = scan.depth.ptr<float>(yy);
+          for (int xx = x0; xx <= x1; ++xx) {
+            const int steps = std::max({std::abs(xx - x), std::abs(yy - y), 1});
+            near += std::abs(d[xx] - z) < max_gap * float(steps);  // NaN: false
           }
-          const int window = (y1 - y0 + 1) * (x1 - x0 + 1);
-          unsupported.at<std::uint8_t>(y, x) = near < options.min_support_fraction * window;
         }
-    });
-    n_support = drop_points(unsupported, scan);
-  }
+        const int window = (y1 - y0 + 1) * (x1 - x0 + 1);
+        unsupported.at<std::uint8_t>(y, x) = near < options.min_support_fraction * window;
+      }
+  });
+  return drop_points(unsupported, scan);
+}
 
-  // Normals from the organised neighbours, in the rig frame, facing the camera.
-  const Eigen::Vector3f camera_centre = rig_t.cast<float>();
+// Normals from the organised neighbours, in the rig frame, facing the camera at `camera_centre`;
+// no normal across neighbours further apart than max_neighbour_gap of the depth.
+void estimate_normals(const TriangulationOptions& options, const Eigen::Vector3f& camera_centre, RangeScan& scan) {
+  const cv::Size size = scan.xyz.size();
   const float gap = static_cast<float>(options.max_neighbour_gap);
   auto at = [&](int x, int y) -> const cv::Vec3f* {
     if (x < 0 || y < 0 || x >= size.width || y >= size.height) return nullptr;
@@ -341,17 +371,38 @@ RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const Tria
         n_out = cv::Vec3f(n.x(), n.y(), n.z());
       }
   });
+}
+
+}  // namespace
+
+RangeScan triangulate(const Decoded& decoded, const RangeGeometry& g, const TriangulationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "triangulation options", why);
+  check_inputs(decoded, g);
+  const auto start = std::chrono::steady_clock::now();
+  TriangulationMethod method = options.method;
+  const bool rows_decoded = any_row_decoded(decoded.row);
+  if (method == TriangulationMethod::automatic)
+    method = rows_decoded ? TriangulationMethod::ray_ray : TriangulationMethod::ray_plane;
+  if (method == TriangulationMethod::ray_ray && !rows_decoded)
+    throw Error(ErrorKind::inconsistent, "triangulation", "ray-ray needs decoded rows; the sequence has none");
+
+  RangeScan scan = empty_scan(decoded);
+  const PixelCounts n = triangulate_pixels(decoded, g, options, method == TriangulationMethod::ray_ray, scan);
+  const long n_span = reject_compressed_fringes(decoded, options, scan);
+  const long n_support = reject_unsupported(options, scan);
+  estimate_normals(options, g.rig_from_camera.translation.cast<float>(), scan);
 
   TriangulationSummary& s = scan.summary;
   s.method = method;
-  s.decoded = n_decoded;
-  s.triangulated = n_ok - n_span - n_support;
+  s.decoded = n.decoded;
+  s.triangulated = n.ok - n_span - n_support;
   s.rejected_unsupported = n_support;
   s.rejected_fringe_span = n_span;
-  s.rejected_disagreement = n_disagree;
-  s.rejected_depth = n_depth;
-  s.no_solution = n_none;
-  s.rms_row_disagreement_px = n_ok > 0 && rows_decoded ? std::sqrt(sum_row2 / double(n_ok)) : 0.0;
+  s.rejected_disagreement = n.disagree;
+  s.rejected_depth = n.depth;
+  s.no_solution = n.none;
+  s.rms_row_disagreement_px = n.ok > 0 && rows_decoded ? std::sqrt(n.sum_row2 / double(n.ok)) : 0.0;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return scan;
 }
