@@ -1,8 +1,10 @@
 #include "facecap/blend/wrinkle.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -64,27 +66,32 @@ Polyline interpolate_axis(const Polyline& neutral_axis, std::span<const WrinkleS
   return axis;
 }
 
-bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, std::span<const WrinkleStrip> strips,
-                          const TextureBlendOptions& options, cv::Mat* out) {
-  std::string why;
-  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "texture options", why);
-  CV_Assert(neutral.type() == CV_8UC3 && out->size() == neutral.size() && out->type() == CV_8UC3);
+namespace {
+
+std::string size_text(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+
+// The strips with a non-zero weight, each checked against the neutral: the same size, 8-bit
+// colour, and an axis with a direction. Throws facecap::Error (inconsistent, malformed).
+std::vector<WrinkleStrip> active_strips(const cv::Mat& neutral, std::span<const WrinkleStrip> strips) {
   std::vector<WrinkleStrip> active;
-  double longest = polyline_length(neutral_axis);
   for (const WrinkleStrip& s : strips) {
     if (s.weight == 0.0f) continue;
-    CV_Assert(s.texture->size() == neutral.size() && s.texture->type() == CV_8UC3 && s.axis->size() >= 2);
+    if (s.texture->size() != neutral.size() || s.texture->type() != CV_8UC3)
+      throw Error(ErrorKind::inconsistent, "wrinkle strip texture",
+                  "must be 8-bit colour of the neutral's size " + size_text(neutral) + ", not type " +
+                      std::to_string(s.texture->type()) + " of " + size_text(*s.texture));
+    if (s.axis->size() < 2)
+      throw Error(ErrorKind::malformed, "wrinkle strip axis",
+                  "needs at least 2 points, not " + std::to_string(s.axis->size()));
     active.push_back(s);
-    longest = std::max(longest, polyline_length(*s.axis));
   }
-  if (active.empty()) return false;
+  return active;
+}
 
-  const float h = static_cast<float>(options.strip_width_px / 2);
-  const int half = static_cast<int>(std::ceil(h));
-  // One template column per pixel of the longest strip's arc, so no strip is undersampled.
-  const int count = std::max(2, static_cast<int>(std::ceil(longest)) + 1);
-
-  // Templates blended by the diff rule, in float so that only the final paste rounds.
+// Templates blended by the diff rule, T = T_n + sum_i R_i (T_i - T_n), in float so that only the
+// final paste rounds.
+cv::Mat blend_templates(const cv::Mat& neutral, const Polyline& neutral_axis, std::span<const WrinkleStrip> active,
+                        int count, int half) {
   const Polyline axis_n = resample_polyline(neutral_axis, count);
   const cv::Mat t_n = sample_template(neutral, axis_n, half);
   cv::Mat blended = t_n.clone();
@@ -92,23 +99,23 @@ bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, 
     const cv::Mat t_i = sample_template(*s.texture, resample_polyline(*s.axis, count), half);
     cv::scaleAdd(t_i - t_n, s.weight, blended, blended);
   }
-  const Polyline axis = interpolate_axis(neutral_axis, active, count);
-  const float spacing = static_cast<float>(polyline_length(axis) / (count - 1));
+  return blended;
+}
 
-  // For every pixel near the interpolated axis: its nearest point on the axis as (s, d), s the
-  // fractional template column and d the signed distance across.
-  cv::Rect box = cv::boundingRect(axis);
-  box.x -= half + 2;
-  box.y -= half + 2;
-  box.width += 2 * half + 4;
-  box.height += 2 * half + 4;
-  box &= cv::Rect(0, 0, neutral.cols, neutral.rows);
-  if (box.empty()) return false;
-  cv::Mat best_dist(box.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
-  cv::Mat best_s(box.size(), CV_32F), best_d(box.size(), CV_32F);
-  const float reach = h + 1.0f;
-  for (int j = 0; j + 1 < count; ++j) {
-    const cv::Point2f a = axis[static_cast<std::size_t>(j)], b = axis[static_cast<std::size_t>(j + 1)];
+// For every pixel of `box` near `axis`: its nearest point on the axis as (s, d), s the fractional
+// template column and d the signed distance across, and the squared distance (infinite where no
+// segment comes within `reach`).
+struct AxisField {
+  cv::Mat dist2, s, d;  // CV_32F, box-sized
+};
+
+AxisField nearest_axis_points(const Polyline& axis, const cv::Rect& box, float reach) {
+  AxisField f;
+  f.dist2 = cv::Mat(box.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  f.s.create(box.size(), CV_32F);
+  f.d.create(box.size(), CV_32F);
+  for (std::size_t j = 0; j + 1 < axis.size(); ++j) {
+    const cv::Point2f a = axis[j], b = axis[j + 1];
     const cv::Point2f ab = b - a;
     const float len2 = ab.dot(ab);
     const int x0 = std::max(box.x, static_cast<int>(std::floor(std::min(a.x, b.x) - reach)));
@@ -116,9 +123,9 @@ bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, 
     const int y0 = std::max(box.y, static_cast<int>(std::floor(std::min(a.y, b.y) - reach)));
     const int y1 = std::min(box.y + box.height - 1, static_cast<int>(std::ceil(std::max(a.y, b.y) + reach)));
     for (int y = y0; y <= y1; ++y) {
-      float* dist = best_dist.ptr<float>(y - box.y);
-      float* ss = best_s.ptr<float>(y - box.y);
-      float* dd = best_d.ptr<float>(y - box.y);
+      float* dist = f.dist2.ptr<float>(y - box.y);
+      float* ss = f.s.ptr<float>(y - box.y);
+      float* dd = f.d.ptr<float>(y - box.y);
       for (int x = x0; x <= x1; ++x) {
         const cv::Point2f ap(static_cast<float>(x) - a.x, static_cast<float>(y) - a.y);
         const float u = len2 > 0 ? std::clamp(ap.dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
@@ -134,15 +141,21 @@ bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, 
       }
     }
   }
+  return f;
+}
 
+// Pastes the blended template onto `out` along the axis the field measures: alpha 1 near the
+// axis falling to 0 at the strip's edge and ends (wrinkle.h), bilinear in the template.
+void paste_template(const cv::Mat& blended, const AxisField& field, const cv::Rect& box, float h, int half,
+                    float spacing, const TextureBlendOptions& options, cv::Mat* out) {
   const float inner = h * static_cast<float>(1.0 - options.feather);
-  const float arc = spacing * static_cast<float>(count - 1);
   const int cols = blended.cols;
+  const float arc = spacing * static_cast<float>(cols - 1);
   cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& rows) {
     for (int by = rows.start; by < rows.end; ++by) {
-      const float* dist = best_dist.ptr<float>(by);
-      const float* ss = best_s.ptr<float>(by);
-      const float* dd = best_d.ptr<float>(by);
+      const float* dist = field.dist2.ptr<float>(by);
+      const float* ss = field.s.ptr<float>(by);
+      const float* dd = field.d.ptr<float>(by);
       auto* dst = out->ptr<cv::Vec3b>(box.y + by) + box.x;
       for (int bx = 0; bx < box.width; ++bx) {
         if (!(dist[bx] < h * h)) continue;
@@ -164,6 +177,42 @@ bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, 
       }
     }
   });
+}
+
+}  // namespace
+
+bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, std::span<const WrinkleStrip> strips,
+                          const TextureBlendOptions& options, cv::Mat* out) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "texture options", why);
+  if (neutral.type() != CV_8UC3)
+    throw Error(ErrorKind::inconsistent, "neutral texture", "must be 8-bit colour, not type " + std::to_string(neutral.type()));
+  if (out->size() != neutral.size() || out->type() != CV_8UC3)
+    throw Error(ErrorKind::inconsistent, "wrinkle output",
+                "must be 8-bit colour of the neutral's size " + size_text(neutral) + ", not type " +
+                    std::to_string(out->type()) + " of " + size_text(*out));
+  const std::vector<WrinkleStrip> active = active_strips(neutral, strips);
+  if (active.empty()) return false;
+  double longest = polyline_length(neutral_axis);
+  for (const WrinkleStrip& s : active) longest = std::max(longest, polyline_length(*s.axis));
+
+  const float h = static_cast<float>(options.strip_width_px / 2);
+  const int half = static_cast<int>(std::ceil(h));
+  // One template column per pixel of the longest strip's arc, so no strip is undersampled.
+  const int count = std::max(2, static_cast<int>(std::ceil(longest)) + 1);
+  const cv::Mat blended = blend_templates(neutral, neutral_axis, active, count, half);
+  const Polyline axis = interpolate_axis(neutral_axis, active, count);
+  const float spacing = static_cast<float>(polyline_length(axis) / (count - 1));
+
+  cv::Rect box = cv::boundingRect(axis);
+  box.x -= half + 2;
+  box.y -= half + 2;
+  box.width += 2 * half + 4;
+  box.height += 2 * half + 4;
+  box &= cv::Rect(0, 0, neutral.cols, neutral.rows);
+  if (box.empty()) return false;
+  const AxisField field = nearest_axis_points(axis, box, h + 1.0f);
+  paste_template(blended, field, box, h, half, spacing, options, out);
   return true;
 }
 

@@ -11,6 +11,7 @@
 #include "facecap/blend/wrinkle.h"
 #include "blend_checks.h"
 #include "head_model.h"
+#include "test_support.h"
 
 namespace facecap::blend {
 namespace {
@@ -120,6 +121,24 @@ TEST(WrinkleRule, TheRestOfTheFaceStaysTheNeutrals) {
   cv::Mat inside;
   cv::absdiff(out, model.neutral.texture, inside);
   EXPECT_GT(cv::norm(inside, cv::NORM_INF), 50.0);  // and the strips did change
+}
+
+// What a caller can get wrong is refused by kind (exit 3), not by an OpenCV assertion (exit 70).
+TEST(WrinkleRule, RefusesTexturesAndAxesThatDoNotFit) {
+  const cv::Mat neutral(64, 64, CV_8UC3, cv::Scalar(100, 100, 100));
+  const cv::Mat face(64, 64, CV_8UC3, cv::Scalar(50, 50, 50));
+  const Polyline axis = {{10, 32}, {54, 32}};
+  const TextureBlendOptions o;
+  const auto paste = [&](const cv::Mat& n, const cv::Mat& f, const Polyline& a, cv::Mat out) {
+    const WrinkleStrip strip{&f, &a, 0.5f};
+    return test::thrown_kind([&] { paste_wrinkle_region(n, axis, std::span(&strip, 1), o, &out); });
+  };
+  EXPECT_EQ(paste(neutral, face, axis, neutral.clone()), std::nullopt);
+  EXPECT_EQ(paste(neutral, cv::Mat(32, 64, CV_8UC3), axis, neutral.clone()), ErrorKind::inconsistent);
+  EXPECT_EQ(paste(neutral, cv::Mat(64, 64, CV_8UC1), axis, neutral.clone()), ErrorKind::inconsistent);
+  EXPECT_EQ(paste(neutral, face, axis, cv::Mat(64, 32, CV_8UC3)), ErrorKind::inconsistent);
+  EXPECT_EQ(paste(cv::Mat(64, 64, CV_32FC3), face, axis, neutral.clone()), ErrorKind::inconsistent);
+  EXPECT_EQ(paste(neutral, face, Polyline{{10, 32}}, neutral.clone()), ErrorKind::malformed);
 }
 
 }  // namespace

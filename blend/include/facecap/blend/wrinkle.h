@@ -29,13 +29,16 @@ struct WrinkleStrip {
 
 // Pastes one region's blended strip onto `out` (CV_8UC3, the neutral's size, already holding the
 // neutral or earlier regions). Strips with weight 0 are skipped. Returns false when nothing was
-// pasted (no strip with a non-zero weight, or the strip lies outside the texture).
+// pasted (no strip with a non-zero weight, or the strip lies outside the texture). Throws
+// facecap::Error: usage (invalid options), inconsistent (a neutral, output or weighted strip texture
+// that is not 8-bit colour of the neutral's size), malformed (a weighted strip's axis of fewer than
+// 2 points).
 bool paste_wrinkle_region(const cv::Mat& neutral, const Polyline& neutral_axis, std::span<const WrinkleStrip> strips,
                           const TextureBlendOptions& options, cv::Mat* out);
 
 // The wrinkle rule over a whole model: `out` starts as the neutral texture and every region with
-// a weighted target is pasted in wrinkles.json's order. Throws facecap::Error (usage) for invalid
-// options or weights.
+// a weighted target is pasted in wrinkles.json's order. Throws facecap::Error: usage (invalid
+// options or weights), and what paste_wrinkle_region throws for the model's textures and polylines.
 void blend_wrinkles(const Model& model, std::span<const float> weights, const TextureBlendOptions& options, cv::Mat* out,
                     TextureBlendSummary* summary = nullptr);
 
