@@ -35,6 +35,7 @@ struct Solution {
   bool converged = false;
   int iterations = 0;
   double cost = 0;
+  std::string report;  // Ceres' one-line summary, for a solve that does not converge
 };
 
 // Solves intrinsics and poses over `corners` of the views marked in `use`, starting from `start`.
@@ -67,6 +68,7 @@ Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use,
   s.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
   s.iterations = static_cast<int>(summary.iterations.size());
   s.cost = summary.final_cost;
+  if (!s.converged) s.report = summary.message;
   if (stddev) {
     stddev->fill(0);
     int free_params = 0;
@@ -244,17 +246,20 @@ bool CameraCalibrationOptions::IsValid(std::string* error) const {
   return why.empty();
 }
 
-CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vector<CalibrationView>& views, int width,
-                                          int height, const CameraCalibrationOptions& options) {
-  CameraCalibrationSummary out;
-  std::string why;
-  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "camera calibration options", why);
+namespace {
+
+// The corners of the views that hold enough of them, in input order; the others are named in
+// `out->views_left_out`. Throws facecap::Error (inconsistent) for a view of another size.
+struct UsedCorners {
+  std::vector<int> views;  // index into the caller's views, per solver view
+  std::vector<Corner> corners;
+};
+
+UsedCorners collect_corners(const BoardSpec& board, const std::vector<CalibrationView>& views, int width, int height,
+                            const CameraCalibrationOptions& options, CameraCalibrationSummary* out) {
   std::map<int, Eigen::Vector3d> board_points;
   for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
-
-  // Views with enough corners, in input order.
-  std::vector<int> used_views;  // index into `views`
-  std::vector<Corner> corners;
+  UsedCorners used;
   for (size_t v = 0; v < views.size(); ++v) {
     const BoardObservation& obs = views[v].observation;
     if (obs.image_width != width || obs.image_height != height)
@@ -262,132 +267,181 @@ CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vec
                   "image is " + std::to_string(obs.image_width) + "x" + std::to_string(obs.image_height) +
                       " but the others are " + std::to_string(width) + "x" + std::to_string(height));
     if (static_cast<int>(obs.size()) < options.min_corners_per_view) {
-      out.views_left_out.push_back(views[v].name);
+      out->views_left_out.push_back(views[v].name);
       continue;
     }
-    const int index = static_cast<int>(used_views.size());
-    used_views.push_back(static_cast<int>(v));
+    const int index = static_cast<int>(used.views.size());
+    used.views.push_back(static_cast<int>(v));
     for (size_t i = 0; i < obs.size(); ++i) {
       const auto it = board_points.find(obs.ids[i]);
       if (it == board_points.end()) continue;
-      corners.push_back({index, obs.ids[i], it->second, obs.pixels[i]});
+      used.corners.push_back({index, obs.ids[i], it->second, obs.pixels[i]});
     }
   }
-  const int nviews = static_cast<int>(used_views.size());
+  return used;
+}
+
+// The corners within the robust spread of the residuals at `robust`; the others are reported in
+// `out->outliers` and counted per view in `view_outliers`.
+std::vector<Corner> reject_outliers(const UsedCorners& used, const Solution& robust,
+                                    const std::vector<CalibrationView>& views, const CameraCalibrationOptions& options,
+                                    std::vector<int>* view_outliers, CameraCalibrationSummary* out) {
+  std::vector<double> norms;
+  for (const Corner& c : used.corners) norms.push_back(residual_of(c, robust).norm());
+  // For 2-D Gaussian residuals the median of |r| is 1.1774 sigma (Rayleigh distribution).
+  const double sigma = median(norms) / 1.1774;
+  const double threshold = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
+  std::vector<Corner> inliers;
+  view_outliers->assign(used.views.size(), 0);
+  for (size_t i = 0; i < used.corners.size(); ++i) {
+    const Corner& c = used.corners[i];
+    if (norms[i] > threshold) {
+      out->outliers.push_back({views[static_cast<size_t>(used.views[static_cast<size_t>(c.view)])].name, c.id, norms[i]});
+      ++(*view_outliers)[static_cast<size_t>(c.view)];
+    } else {
+      inliers.push_back(c);
+    }
+  }
+  return inliers;
+}
+
+// Every inlier's residual, the overall RMS and one report per used view.
+void report_residuals(const std::vector<Corner>& inliers, const Solution& solution, const UsedCorners& used,
+                      const std::vector<CalibrationView>& views, const std::vector<int>& view_outliers,
+                      CameraCalibrationSummary* out) {
+  const size_t nviews = used.views.size();
+  std::vector<double> sum2(nviews, 0);
+  std::vector<int> count(nviews, 0);
+  double total = 0;
+  for (const Corner& c : inliers) {
+    const Eigen::Vector2d r = residual_of(c, solution);
+    sum2[static_cast<size_t>(c.view)] += r.squaredNorm();
+    ++count[static_cast<size_t>(c.view)];
+    total += r.squaredNorm();
+    out->residuals.push_back({used.views[static_cast<size_t>(c.view)], c.pixel, -r});
+  }
+  out->rms_px = inliers.empty() ? 0 : std::sqrt(total / static_cast<double>(inliers.size()));
+  for (size_t v = 0; v < nviews; ++v) {
+    ViewReport r;
+    r.name = views[static_cast<size_t>(used.views[v])].name;
+    r.corners = count[v];
+    r.outliers = view_outliers[v];
+    r.rms_px = r.corners ? std::sqrt(sum2[v] / r.corners) : 0;
+    r.camera_from_board = detail::from_params(solution.poses[v]);
+    out->views.push_back(r);
+  }
+}
+
+// Cross-validation on halves (even and odd views), each solved from the full solution.
+void cross_validate(const std::vector<Corner>& inliers, const Solution& solution, int nviews, int width, int height,
+                    const CameraCalibrationOptions& options, CrossValidation* out) {
+  std::vector<bool> even(static_cast<size_t>(nviews)), odd(static_cast<size_t>(nviews));
+  for (int v = 0; v < nviews; ++v) (v % 2 == 0 ? even : odd)[static_cast<size_t>(v)] = true;
+  const Solution a = solve(inliers, even, solution, options, false, nullptr);
+  const Solution b = solve(inliers, odd, solution, options, false, nullptr);
+  const CameraModel ma(width, height, a.intrinsics), mb(width, height, b.intrinsics);
+  if (a.converged && b.converged && ma.validate().empty() && mb.validate().empty()) {
+    out->done = true;
+    out->half_a = a.intrinsics;
+    out->half_b = b.intrinsics;
+    projection_difference(ma, mb, &out->rms_difference_px, &out->max_difference_px);
+  }
+}
+
+// Leave-one-out: a view hurts when its residuals stand out or leaving it out moves the focal
+// length by more than 3 sigma; it adds nothing when leaving it out barely loosens the intrinsics.
+void judge_views(const std::vector<Corner>& inliers, const Solution& solution, const CameraModel::Params& stddev,
+                 const CameraCalibrationOptions& options, std::vector<ViewReport>* views) {
+  const int nviews = static_cast<int>(views->size());
+  const std::vector<bool> all(static_cast<size_t>(nviews), true);
+  std::vector<double> rms;
+  for (const ViewReport& r : *views) rms.push_back(r.rms_px);
+  const double median_rms = median(rms);
+  for (int v = 0; v < nviews; ++v) {
+    ViewReport& report = (*views)[static_cast<size_t>(v)];
+    if (report.rms_px > 3 * median_rms && report.rms_px > 0.3) {
+      report.verdict = "hurts: residual RMS " + fmt(report.rms_px, 2) + " px is " +
+                       fmt(report.rms_px / median_rms, 1) + "x the median view's";
+      continue;
+    }
+    if (report.outliers * 5 > report.corners + report.outliers) {
+      report.verdict = "hurts: " + std::to_string(report.outliers) + " of its corners are outliers";
+      continue;
+    }
+    std::vector<bool> without = all;
+    without[static_cast<size_t>(v)] = false;
+    CameraModel::Params loo_std{};
+    const Solution loo = solve(inliers, without, solution, options, false, &loo_std);
+    if (!loo.converged) continue;
+    const double shift = std::abs(loo.intrinsics[CameraModel::kFx] - solution.intrinsics[CameraModel::kFx]);
+    if (loo_std[CameraModel::kFx] > 0 && shift > 3 * loo_std[CameraModel::kFx]) {
+      report.verdict = "hurts: without it fx moves " + fmt(shift, 2) + " px, " +
+                       fmt(shift / loo_std[CameraModel::kFx], 1) + " sigma";
+      continue;
+    }
+    bool adds = false;
+    for (int p : {CameraModel::kFx, CameraModel::kCx, CameraModel::kCy, CameraModel::kK1}) {
+      if (options.fixed[static_cast<size_t>(p)] || stddev[static_cast<size_t>(p)] <= 0) continue;
+      if (loo_std[static_cast<size_t>(p)] > 1.005 * stddev[static_cast<size_t>(p)]) adds = true;
+    }
+    if (!adds) report.verdict = "adds nothing: leaving it out loosens fx, cx, cy and k1 by under 0.5 %";
+  }
+}
+
+}  // namespace
+
+CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vector<CalibrationView>& views, int width,
+                                          int height, const CameraCalibrationOptions& options) {
+  CameraCalibrationSummary out;
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "camera calibration options", why);
+  const UsedCorners used = collect_corners(board, views, width, height, options, &out);
+  const int nviews = static_cast<int>(used.views.size());
   if (nviews < options.min_views) {
+    out.failure = ErrorKind::malformed;
     out.message = "the board was found in " + std::to_string(nviews) + " view(s); at least " +
                   std::to_string(options.min_views) + " are needed";
     return out;
   }
   Solution start;
-  if (!initial_guess(corners, nviews, width, height, options, &start, &why)) {
+  if (!initial_guess(used.corners, nviews, width, height, options, &start, &why)) {
+    out.failure = ErrorKind::malformed;
     out.message = "OpenCV's initial calibration failed (views too few or degenerate): " + why;
     return out;
   }
   const std::vector<bool> all(static_cast<size_t>(nviews), true);
 
   // Stage 1: robust. Then reject outliers against the robust spread of the residuals.
-  Solution robust = solve(corners, all, start, options, true, nullptr);
-  std::vector<double> norms;
-  for (const Corner& c : corners) norms.push_back(residual_of(c, robust).norm());
-  // For 2-D Gaussian residuals the median of |r| is 1.1774 sigma (Rayleigh distribution).
-  const double sigma = median(norms) / 1.1774;
-  const double threshold = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
-  std::vector<Corner> inliers;
-  std::vector<int> view_outliers(static_cast<size_t>(nviews), 0);
-  for (size_t i = 0; i < corners.size(); ++i) {
-    if (norms[i] > threshold) {
-      out.outliers.push_back({views[static_cast<size_t>(used_views[static_cast<size_t>(corners[i].view)])].name,
-                              corners[i].id, norms[i]});
-      ++view_outliers[static_cast<size_t>(corners[i].view)];
-    } else {
-      inliers.push_back(corners[i]);
-    }
-  }
+  const Solution robust = solve(used.corners, all, start, options, true, nullptr);
+  std::vector<int> view_outliers;
+  const std::vector<Corner> inliers = reject_outliers(used, robust, views, options, &view_outliers, &out);
 
   // Stage 2: plain least squares on the inliers, with the covariance.
   CameraModel::Params stddev{};
-  Solution final_solution = solve(inliers, all, robust, options, false, &stddev, &out.covariance);
+  const Solution final_solution = solve(inliers, all, robust, options, false, &stddev, &out.covariance);
   out.model = CameraModel(width, height, final_solution.intrinsics);
   out.stddev = stddev;
   out.iterations = robust.iterations + final_solution.iterations;
   out.corners = static_cast<int>(inliers.size());
   out.usable = final_solution.converged && out.model.validate().empty();
-  if (!out.usable) out.message = final_solution.converged ? out.model.validate() : "the solver did not converge";
-
-  std::vector<double> sum2(static_cast<size_t>(nviews), 0);
-  std::vector<int> count(static_cast<size_t>(nviews), 0);
-  double total = 0;
-  for (const Corner& c : inliers) {
-    const Eigen::Vector2d r = residual_of(c, final_solution);
-    sum2[static_cast<size_t>(c.view)] += r.squaredNorm();
-    ++count[static_cast<size_t>(c.view)];
-    total += r.squaredNorm();
-    out.residuals.push_back({used_views[static_cast<size_t>(c.view)], c.pixel, -r});
+  if (!out.usable) {
+    // The solve ran: a result that fails its own check, not bad input (docs/errors.md).
+    out.failure = ErrorKind::check_failed;
+    out.message = final_solution.converged
+                      ? out.model.validate()
+                      : "the solver did not converge after " + std::to_string(out.iterations) +
+                            " iterations: " + final_solution.report;
   }
-  out.rms_px = inliers.empty() ? 0 : std::sqrt(total / static_cast<double>(inliers.size()));
-  for (int v = 0; v < nviews; ++v) {
-    ViewReport r;
-    r.name = views[static_cast<size_t>(used_views[static_cast<size_t>(v)])].name;
-    r.corners = count[static_cast<size_t>(v)];
-    r.outliers = view_outliers[static_cast<size_t>(v)];
-    r.rms_px = r.corners ? std::sqrt(sum2[static_cast<size_t>(v)] / r.corners) : 0;
-    r.camera_from_board = detail::from_params(final_solution.poses[static_cast<size_t>(v)]);
-    out.views.push_back(r);
-  }
-
-  // Cross-validation on halves (even and odd views), each solved from the full solution.
-  if (options.cross_validate && nviews >= 2 * options.min_views) {
-    std::vector<bool> even(static_cast<size_t>(nviews)), odd(static_cast<size_t>(nviews));
-    for (int v = 0; v < nviews; ++v) (v % 2 == 0 ? even : odd)[static_cast<size_t>(v)] = true;
-    const Solution a = solve(inliers, even, final_solution, options, false, nullptr);
-    const Solution b = solve(inliers, odd, final_solution, options, false, nullptr);
-    const CameraModel ma(width, height, a.intrinsics), mb(width, height, b.intrinsics);
-    if (a.converged && b.converged && ma.validate().empty() && mb.validate().empty()) {
-      out.cross_validation.done = true;
-      out.cross_validation.half_a = a.intrinsics;
-      out.cross_validation.half_b = b.intrinsics;
-      projection_difference(ma, mb, &out.cross_validation.rms_difference_px, &out.cross_validation.max_difference_px);
-    }
-  }
-
-  // Leave-one-out: a view hurts when its residuals stand out or leaving it out moves the focal
-  // length by more than 3 sigma; it adds nothing when leaving it out barely loosens the intrinsics.
-  if (options.judge_views && out.usable && nviews > options.min_views && nviews <= options.max_views_to_judge) {
-    std::vector<double> rms;
-    for (const ViewReport& r : out.views) rms.push_back(r.rms_px);
-    const double median_rms = median(rms);
-    for (int v = 0; v < nviews; ++v) {
-      ViewReport& report = out.views[static_cast<size_t>(v)];
-      if (report.rms_px > 3 * median_rms && report.rms_px > 0.3) {
-        report.verdict = "hurts: residual RMS " + fmt(report.rms_px, 2) + " px is " +
-                         fmt(report.rms_px / median_rms, 1) + "x the median view's";
-        continue;
-      }
-      if (report.outliers * 5 > report.corners + report.outliers) {
-        report.verdict = "hurts: " + std::to_string(report.outliers) + " of its corners are outliers";
-        continue;
-      }
-      std::vector<bool> without = all;
-      without[static_cast<size_t>(v)] = false;
-      CameraModel::Params loo_std{};
-      const Solution loo = solve(inliers, without, final_solution, options, false, &loo_std);
-      if (!loo.converged) continue;
-      const double shift = std::abs(loo.intrinsics[CameraModel::kFx] - final_solution.intrinsics[CameraModel::kFx]);
-      if (loo_std[CameraModel::kFx] > 0 && shift > 3 * loo_std[CameraModel::kFx]) {
-        report.verdict = "hurts: without it fx moves " + fmt(shift, 2) + " px, " +
-                         fmt(shift / loo_std[CameraModel::kFx], 1) + " sigma";
-        continue;
-      }
-      bool adds = false;
-      for (int p : {CameraModel::kFx, CameraModel::kCx, CameraModel::kCy, CameraModel::kK1}) {
-        if (options.fixed[static_cast<size_t>(p)] || stddev[static_cast<size_t>(p)] <= 0) continue;
-        if (loo_std[static_cast<size_t>(p)] > 1.005 * stddev[static_cast<size_t>(p)]) adds = true;
-      }
-      if (!adds) report.verdict = "adds nothing: leaving it out loosens fx, cx, cy and k1 by under 0.5 %";
-    }
-  }
+  report_residuals(inliers, final_solution, used, views, view_outliers, &out);
+  if (options.cross_validate && nviews >= 2 * options.min_views)
+    cross_validate(inliers, final_solution, nviews, width, height, options, &out.cross_validation);
+  if (options.judge_views && out.usable && nviews > options.min_views && nviews <= options.max_views_to_judge)
+    judge_views(inliers, final_solution, stddev, options, &out.views);
   return out;
+}
+
+void CameraCalibrationSummary::require_usable(const std::string& subject) const {
+  if (!usable) throw Error(failure, subject, "calibration failed: " + message);
 }
 
 std::string CameraCalibrationSummary::BriefReport() const {

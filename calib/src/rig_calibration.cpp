@@ -77,9 +77,11 @@ bool RigCalibrationOptions::IsValid(std::string* error) const {
   return why.empty();
 }
 
-RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
-                                    const RigCalibrationOptions& options) {
-  RigCalibrationSummary out;
+namespace {
+
+// Every device must have one observation per pose, each of the device's size. Throws
+// facecap::Error: usage, inconsistent. Returns the number of poses.
+size_t check_rig_inputs(const std::vector<RigDeviceInput>& devices, const RigCalibrationOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "rig calibration options", why);
   if (devices.empty()) throw Error(ErrorKind::usage, "rig calibration", "no devices");
@@ -95,18 +97,27 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
                         std::to_string(d.poses[p].image_height) + ", the device " + std::to_string(d.width) + "x" +
                         std::to_string(d.height));
   }
-  std::map<int, Eigen::Vector3d> board_points;
-  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+  return npose;
+}
 
-  // Seeds: each device alone, then its pose relative to the reference device.
-  const size_t ndev = devices.size();
-  RigState state;
-  state.intrinsics.resize(ndev);
-  state.rig_from_device.resize(ndev, detail::to_params(Rigid3d()));
-  state.rig_from_board.resize(npose, detail::to_params(Rigid3d()));
-  state.board_bow.resize(npose, detail::BowParams{});
-  const detail::BoardBow bow{board.width_m() / 2, board.height_m() / 2};
-  out.pose_used.assign(npose, false);
+// Marks `out` unusable for want of data (not a solve that failed).
+bool not_enough_data(RigCalibrationSummary* out, const std::string& why) {
+  out->failure = ErrorKind::malformed;
+  out->message = why;
+  return false;
+}
+
+// Seeds: each device alone (its intrinsics and the board's pose at each view), then the board's
+// poses from the reference device and every other device's pose relative to it. False, with
+// `out->message`, when a device cannot be calibrated alone or the devices share too few poses.
+bool seed_state(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
+                const RigCalibrationOptions& options, RigState* state, RigCalibrationSummary* out) {
+  const size_t ndev = devices.size(), npose = devices.front().poses.size();
+  state->intrinsics.resize(ndev);
+  state->rig_from_device.resize(ndev, detail::to_params(Rigid3d()));
+  state->rig_from_board.resize(npose, detail::to_params(Rigid3d()));
+  state->board_bow.resize(npose, detail::BowParams{});
+  out->pose_used.assign(npose, false);
   std::vector<std::map<int, Rigid3d>> device_from_board(ndev);
   for (size_t d = 0; d < ndev; ++d) {
     std::vector<CalibrationView> views;
@@ -118,39 +129,43 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     RigDeviceReport report;
     report.seed = calibrate_camera(board, views, devices[d].width, devices[d].height, seed_options);
     if (!report.seed.usable) {
-      out.message = devices[d].name + ": " + report.seed.message;
-      return out;
+      out->failure = report.seed.failure;
+      out->message = devices[d].name + ": " + report.seed.message;
+      return false;
     }
-    state.intrinsics[d] = report.seed.model.params();
+    state->intrinsics[d] = report.seed.model.params();
     for (const ViewReport& v : report.seed.views) device_from_board[d][std::stoi(v.name)] = v.camera_from_board;
-    out.devices.push_back(std::move(report));
+    out->devices.push_back(std::move(report));
   }
   for (const auto& [p, t] : device_from_board[0]) {
-    state.rig_from_board[static_cast<size_t>(p)] = detail::to_params(t);
-    out.pose_used[static_cast<size_t>(p)] = true;
+    state->rig_from_board[static_cast<size_t>(p)] = detail::to_params(t);
+    out->pose_used[static_cast<size_t>(p)] = true;
   }
   const int poses_used = static_cast<int>(device_from_board[0].size());
-  if (poses_used < options.min_poses) {
-    out.message = devices[0].name + " saw the board in " + std::to_string(poses_used) + " pose(s); " +
-                  std::to_string(options.min_poses) + " needed";
-    return out;
-  }
+  if (poses_used < options.min_poses)
+    return not_enough_data(out, devices[0].name + " saw the board in " + std::to_string(poses_used) + " pose(s); " +
+                                    std::to_string(options.min_poses) + " needed");
   for (size_t d = 1; d < ndev; ++d) {
     std::vector<Rigid3d> estimates;
     for (const auto& [p, t] : device_from_board[d])
-      if (out.pose_used[static_cast<size_t>(p)])
-        estimates.push_back(detail::from_params(state.rig_from_board[static_cast<size_t>(p)]) * t.inverse());
-    if (estimates.empty()) {
-      out.message = devices[d].name + " never saw the board in a pose " + devices[0].name + " saw";
-      return out;
-    }
-    state.rig_from_device[d] = detail::to_params(mean_transform(estimates));
+      if (out->pose_used[static_cast<size_t>(p)])
+        estimates.push_back(detail::from_params(state->rig_from_board[static_cast<size_t>(p)]) * t.inverse());
+    if (estimates.empty())
+      return not_enough_data(out, devices[d].name + " never saw the board in a pose " + devices[0].name + " saw");
+    state->rig_from_device[d] = detail::to_params(mean_transform(estimates));
   }
+  return true;
+}
 
+// Every corner of a used pose that is on the board, device by device.
+std::vector<RigCorner> collect_rig_corners(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
+                                           const std::vector<bool>& pose_used) {
+  std::map<int, Eigen::Vector3d> board_points;
+  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
   std::vector<RigCorner> corners;
-  for (size_t d = 0; d < ndev; ++d)
-    for (size_t p = 0; p < npose; ++p) {
-      if (!out.pose_used[p]) continue;
+  for (size_t d = 0; d < devices.size(); ++d)
+    for (size_t p = 0; p < pose_used.size(); ++p) {
+      if (!pose_used[p]) continue;
       const BoardObservation& obs = devices[d].poses[p];
       for (size_t i = 0; i < obs.size(); ++i) {
         const auto it = board_points.find(obs.ids[i]);
@@ -158,32 +173,46 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
           corners.push_back({static_cast<int>(d), static_cast<int>(p), obs.ids[i], it->second, obs.pixels[i]});
       }
     }
+  return corners;
+}
 
-  // (ScaledLoss scales the cost, so the Huber scale stays in pixels.)
+// A pose's bend is solved only where it is pinned down: enough corners, seen by at least two
+// devices (from one viewpoint a bend of a near-frontal board is almost a change of pose). Returns
+// per pose the corners that count for that (0 where fewer than two devices see 8 or more).
+std::vector<int> corners_pinning_bow(const std::vector<RigCorner>& corners, size_t npose, size_t ndev) {
+  std::vector<int> corners_at_pose(npose, 0);
+  std::vector<std::vector<int>> per_device(npose, std::vector<int>(ndev, 0));
+  for (const RigCorner& c : corners) ++per_device[static_cast<size_t>(c.pose)][static_cast<size_t>(c.device)];
+  for (size_t p = 0; p < npose; ++p) {
+    int devices_seeing = 0, total = 0;
+    for (int n : per_device[p]) {
+      devices_seeing += n >= 8 ? 1 : 0;
+      total += n;
+    }
+    corners_at_pose[p] = devices_seeing >= 2 ? total : 0;
+  }
+  return corners_at_pose;
+}
+
+// The joint problem over a set of corners, with what stays the same between its two passes.
+struct JointSolve {
+  const std::vector<RigDeviceInput>& devices;
+  const RigCalibrationOptions& options;
+  const std::vector<bool>& pose_used;
+  const std::vector<int>& corners_at_pose;
   // Each device's residuals are weighted by 1 / its own noise level (from its seed), so that one
   // joint least-squares cost is whitened and its covariance means what it says for every device.
-  std::vector<double> weight(ndev);
-  for (size_t d = 0; d < ndev; ++d) {
-    const double per_axis = std::max(out.devices[d].seed.rms_px / std::sqrt(2.0), 1e-3);
-    weight[d] = 1.0 / per_axis;
+  std::vector<double> weight;
+  detail::BoardBow bow;
+
+  // Where the bend is not pinned down, and when the options say the board is rigid, it stays flat.
+  bool bow_solved(size_t pose) const {
+    return options.solve_board_bow && corners_at_pose[pose] >= options.min_corners_for_bow;
   }
-  // A pose's bend is solved only where it is pinned down: enough corners, seen by at least two
-  // devices (from one viewpoint a bend of a near-frontal board is almost a change of pose);
-  // elsewhere, and when the options say the board is rigid, it stays flat.
-  std::vector<int> corners_at_pose(npose, 0);
-  {
-    std::vector<std::vector<int>> per_device(npose, std::vector<int>(ndev, 0));
-    for (const RigCorner& c : corners) ++per_device[static_cast<size_t>(c.pose)][static_cast<size_t>(c.device)];
-    for (size_t p = 0; p < npose; ++p) {
-      int devices_seeing = 0, total = 0;
-      for (int n : per_device[p]) {
-        devices_seeing += n >= 8 ? 1 : 0;
-        total += n;
-      }
-      corners_at_pose[p] = devices_seeing >= 2 ? total : 0;
-    }
-  }
-  auto solve = [&](const std::vector<RigCorner>& use, bool robust, ceres::Problem* problem, ceres::Solver::Summary* summary) {
+
+  void run(const std::vector<RigCorner>& use, bool robust, RigState& state, ceres::Problem* problem,
+           ceres::Solver::Summary* summary) const {
+    const size_t ndev = devices.size();
     for (size_t d = 0; d < ndev; ++d) {
       problem->AddParameterBlock(state.intrinsics[d].data(), CameraModel::kNumParams);
       std::array<bool, CameraModel::kNumParams> fixed = devices[d].intrinsics.fixed;
@@ -192,14 +221,14 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
       problem->AddParameterBlock(state.rig_from_device[d].data(), 6);
     }
     problem->SetParameterBlockConstant(state.rig_from_device[0].data());  // the rig frame
-    for (size_t p = 0; p < npose; ++p) {
-      if (!out.pose_used[p]) continue;
+    for (size_t p = 0; p < pose_used.size(); ++p) {
+      if (!pose_used[p]) continue;
       problem->AddParameterBlock(state.board_bow[p].data(), 3);
-      if (!options.solve_board_bow || corners_at_pose[p] < options.min_corners_for_bow)
-        problem->SetParameterBlockConstant(state.board_bow[p].data());
+      if (!bow_solved(p)) problem->SetParameterBlockConstant(state.board_bow[p].data());
     }
     for (const RigCorner& c : use) {
       const size_t d = static_cast<size_t>(c.device);
+      // (ScaledLoss scales the cost, so the Huber scale stays in pixels.)
       ceres::LossFunction* loss =
           robust ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(options.huber_px)) : nullptr;
       problem->AddResidualBlock(
@@ -217,53 +246,137 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     ceres::Solve(solver, problem, summary);
     for (size_t d = 0; d < ndev; ++d)
       if (devices[d].intrinsics.same_focal) state.intrinsics[d][CameraModel::kFy] = state.intrinsics[d][CameraModel::kFx];
-  };
+  }
+
+  // The parameters the joint solve frees: poses, solved bends, free intrinsics, non-reference
+  // devices' poses.
+  int free_parameters() const {
+    int free_params = 0;
+    for (size_t p = 0; p < pose_used.size(); ++p)
+      if (pose_used[p]) free_params += 6 + (bow_solved(p) ? 3 : 0);
+    for (size_t d = 0; d < devices.size(); ++d) {
+      for (int i = 0; i < CameraModel::kNumParams; ++i)
+        free_params += devices[d].intrinsics.fixed[static_cast<size_t>(i)] ||
+                               (devices[d].intrinsics.same_focal && i == CameraModel::kFy)
+                           ? 0
+                           : 1;
+      if (d > 0) free_params += 6;
+    }
+    return free_params;
+  }
+};
+
+// Outliers against each device's robust spread: returns the inliers and counts the others in
+// each device's report.
+std::vector<RigCorner> reject_rig_outliers(const std::vector<RigCorner>& corners, const RigState& state,
+                                           const JointSolve& joint, RigCalibrationSummary* out) {
+  const size_t ndev = joint.devices.size();
+  std::vector<std::vector<double>> norms(ndev);
+  std::vector<double> norm_of(corners.size());
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const size_t d = static_cast<size_t>(corners[i].device);
+    norm_of[i] = residual_of(corners[i], state, joint.devices[d].intrinsics.same_focal, joint.bow).norm();
+    norms[d].push_back(norm_of[i]);
+  }
+  std::vector<double> threshold(ndev);
+  for (size_t d = 0; d < ndev; ++d)
+    threshold[d] = std::max(joint.options.min_outlier_px, joint.options.outlier_sigmas * median(norms[d]) / 1.1774);
+  std::vector<RigCorner> inliers;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const size_t d = static_cast<size_t>(corners[i].device);
+    if (norm_of[i] > threshold[d]) ++out->devices[d].outliers;
+    else inliers.push_back(corners[i]);
+  }
+  return inliers;
+}
+
+// A device's standard deviations and intrinsics covariance from the joint covariance scaled by
+// the whitened residual variance `sigma2`, or infinite ones when there is no covariance.
+void device_uncertainty(const ceres::Covariance* cov, double sigma2, const RigState& state, size_t d, bool same_focal,
+                        RigDeviceReport& r) {
+  CameraModel::Params ps{};
+  std::array<double, 6> pose_sd{};
+  if (cov) {
+    std::array<double, 81> c{};
+    cov->GetCovarianceBlock(state.intrinsics[d].data(), state.intrinsics[d].data(), c.data());
+    for (int i = 0; i < 9; ++i) ps[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * 10)] * sigma2));
+    for (size_t i = 0; i < 81; ++i) r.covariance[i] = c[i] * sigma2;
+    if (same_focal) ps[CameraModel::kFy] = ps[CameraModel::kFx];
+    if (d > 0) {
+      std::array<double, 36> cp{};
+      cov->GetCovarianceBlock(state.rig_from_device[d].data(), state.rig_from_device[d].data(), cp.data());
+      for (int i = 0; i < 6; ++i) pose_sd[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, cp[static_cast<size_t>(i * 7)] * sigma2));
+    }
+  } else {
+    const double inf = std::numeric_limits<double>::infinity();
+    ps.fill(inf);
+    for (int i = 0; i < 9; ++i) r.covariance[static_cast<size_t>(i * 10)] = inf;
+    if (d > 0) pose_sd.fill(inf);
+  }
+  r.device.params_stddev = ps;
+  r.device.pose_stddev = pose_sd;
+}
+
+// A device's residuals over the inliers: every corner's, per pose RMS and overall RMS. Returns the
+// sum of its squared residuals.
+double device_residuals(const std::vector<RigCorner>& inliers, const RigState& state, const JointSolve& joint, size_t d,
+                        size_t npose, RigDeviceReport& r) {
+  r.pose_rms_px.assign(npose, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> sum(npose, 0);
+  std::vector<int> count(npose, 0);
+  double dev2 = 0;
+  for (const RigCorner& c : inliers) {
+    if (c.device != static_cast<int>(d)) continue;
+    const Eigen::Vector2d res = residual_of(c, state, joint.devices[d].intrinsics.same_focal, joint.bow);
+    const double e2 = res.squaredNorm();
+    r.residuals.push_back({c.pose, c.pixel, -res});  // observed - predicted
+    sum[static_cast<size_t>(c.pose)] += e2;
+    ++count[static_cast<size_t>(c.pose)];
+    dev2 += e2;
+    ++r.corners;
+  }
+  for (size_t p = 0; p < npose; ++p)
+    if (count[p]) r.pose_rms_px[p] = std::sqrt(sum[p] / count[p]);
+  r.device.rms_reprojection_px = r.corners ? std::sqrt(dev2 / r.corners) : 0.0;
+  return dev2;
+}
+
+}  // namespace
+
+RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
+                                    const RigCalibrationOptions& options) {
+  RigCalibrationSummary out;
+  const size_t npose = check_rig_inputs(devices, options);
+  const size_t ndev = devices.size();
+  RigState state;
+  if (!seed_state(board, devices, options, &state, &out)) return out;
+  const std::vector<RigCorner> corners = collect_rig_corners(board, devices, out.pose_used);
+  const std::vector<int> corners_at_pose = corners_pinning_bow(corners, npose, ndev);
+  JointSolve joint{devices, options, out.pose_used, corners_at_pose, {}, {board.width_m() / 2, board.height_m() / 2}};
+  for (size_t d = 0; d < ndev; ++d)
+    joint.weight.push_back(1.0 / std::max(out.devices[d].seed.rms_px / std::sqrt(2.0), 1e-3));
 
   {
     ceres::Problem robust_problem;
     ceres::Solver::Summary summary;
-    solve(corners, true, &robust_problem, &summary);
+    joint.run(corners, true, state, &robust_problem, &summary);
     out.iterations += static_cast<int>(summary.iterations.size());
   }
-  // Outliers against each device's robust spread.
-  std::vector<std::vector<double>> norms(ndev);
-  std::vector<double> norm_of(corners.size());
-  for (size_t i = 0; i < corners.size(); ++i) {
-    norm_of[i] = residual_of(corners[i], state, devices[static_cast<size_t>(corners[i].device)].intrinsics.same_focal, bow).norm();
-    norms[static_cast<size_t>(corners[i].device)].push_back(norm_of[i]);
-  }
-  std::vector<double> threshold(ndev);
-  for (size_t d = 0; d < ndev; ++d)
-    threshold[d] = std::max(options.min_outlier_px, options.outlier_sigmas * median(norms[d]) / 1.1774);
-  std::vector<RigCorner> inliers;
-  for (size_t i = 0; i < corners.size(); ++i) {
-    const size_t d = static_cast<size_t>(corners[i].device);
-    if (norm_of[i] > threshold[d]) ++out.devices[d].outliers;
-    else inliers.push_back(corners[i]);
-  }
-
+  const std::vector<RigCorner> inliers = reject_rig_outliers(corners, state, joint, &out);
   ceres::Problem problem;
   ceres::Solver::Summary summary;
-  solve(inliers, false, &problem, &summary);
+  joint.run(inliers, false, state, &problem, &summary);
   out.iterations += static_cast<int>(summary.iterations.size());
   if (!summary.IsSolutionUsable() || summary.termination_type != ceres::CONVERGENCE) {
-    out.message = "the joint solve did not converge: " + summary.message;
+    // The solve ran: a result that fails its own check, not bad input (docs/errors.md).
+    out.failure = ErrorKind::check_failed;
+    out.message = "the joint solve did not converge after " + std::to_string(summary.iterations.size()) +
+                  " iterations: " + summary.message;
     return out;
   }
 
   // Covariance of every device's intrinsics and pose, scaled by the whitened residual variance.
-  int free_params = 6 * poses_used;
-  for (size_t p = 0; p < npose; ++p)
-    if (out.pose_used[p] && options.solve_board_bow && corners_at_pose[p] >= options.min_corners_for_bow) free_params += 3;
-  for (size_t d = 0; d < ndev; ++d) {
-    for (int i = 0; i < CameraModel::kNumParams; ++i)
-      free_params += devices[d].intrinsics.fixed[static_cast<size_t>(i)] ||
-                             (devices[d].intrinsics.same_focal && i == CameraModel::kFy)
-                         ? 0
-                         : 1;
-    if (d > 0) free_params += 6;
-  }
-  const int dof = 2 * static_cast<int>(inliers.size()) - free_params;
+  const int dof = 2 * static_cast<int>(inliers.size()) - joint.free_parameters();
   const double sigma2 = dof > 0 ? 2 * summary.final_cost / dof : std::numeric_limits<double>::infinity();
   std::vector<std::pair<const double*, const double*>> blocks;
   for (size_t d = 0; d < ndev; ++d) {
@@ -273,7 +386,6 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
   ceres::Covariance* cov_raw = nullptr;
   const bool have_cov = dof > 0 && detail::covariance_blocks(&problem, blocks, &cov_raw);
   std::unique_ptr<ceres::Covariance> cov(cov_raw);
-  const double inf = std::numeric_limits<double>::infinity();
 
   double total2 = 0;
   for (size_t d = 0; d < ndev; ++d) {
@@ -282,50 +394,18 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
     r.device.kind = devices[d].kind;
     r.device.model = CameraModel(devices[d].width, devices[d].height, state.intrinsics[d]);
     r.device.rig_from_device = detail::from_params(state.rig_from_device[d]);
-    CameraModel::Params ps{};
-    std::array<double, 6> pose_sd{};
-    if (have_cov) {
-      std::array<double, 81> c{};
-      cov->GetCovarianceBlock(state.intrinsics[d].data(), state.intrinsics[d].data(), c.data());
-      for (int i = 0; i < 9; ++i) ps[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, c[static_cast<size_t>(i * 10)] * sigma2));
-      for (size_t i = 0; i < 81; ++i) r.covariance[i] = c[i] * sigma2;
-      if (devices[d].intrinsics.same_focal) ps[CameraModel::kFy] = ps[CameraModel::kFx];
-      if (d > 0) {
-        std::array<double, 36> cp{};
-        cov->GetCovarianceBlock(state.rig_from_device[d].data(), state.rig_from_device[d].data(), cp.data());
-        for (int i = 0; i < 6; ++i) pose_sd[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, cp[static_cast<size_t>(i * 7)] * sigma2));
-      }
-    } else {
-      ps.fill(inf);
-      for (int i = 0; i < 9; ++i) r.covariance[static_cast<size_t>(i * 10)] = inf;
-      if (d > 0) pose_sd.fill(inf);
-    }
-    r.device.params_stddev = ps;
-    r.device.pose_stddev = pose_sd;
-    r.pose_rms_px.assign(npose, std::numeric_limits<double>::quiet_NaN());
-    std::vector<double> sum(npose, 0);
-    std::vector<int> count(npose, 0);
-    double dev2 = 0;
-    for (const RigCorner& c : inliers) {
-      if (c.device != static_cast<int>(d)) continue;
-      const Eigen::Vector2d res = residual_of(c, state, devices[d].intrinsics.same_focal, bow);
-      const double e2 = res.squaredNorm();
-      r.residuals.push_back({c.pose, c.pixel, -res});  // observed - predicted
-      sum[static_cast<size_t>(c.pose)] += e2;
-      ++count[static_cast<size_t>(c.pose)];
-      dev2 += e2;
-      ++r.corners;
-    }
-    for (size_t p = 0; p < npose; ++p)
-      if (count[p]) r.pose_rms_px[p] = std::sqrt(sum[p] / count[p]);
-    r.device.rms_reprojection_px = r.corners ? std::sqrt(dev2 / r.corners) : 0.0;
-    total2 += dev2;
+    device_uncertainty(have_cov ? cov.get() : nullptr, sigma2, state, d, devices[d].intrinsics.same_focal, r);
+    total2 += device_residuals(inliers, state, joint, d, npose, r);
   }
   out.rms_px = inliers.empty() ? 0 : std::sqrt(total2 / static_cast<double>(inliers.size()));
   for (size_t p = 0; p < npose; ++p) out.rig_from_board.push_back(detail::from_params(state.rig_from_board[p]));
   out.usable = true;
   if (!have_cov) out.message = "the covariance is rank deficient: some parameters are not determined by these poses";
   return out;
+}
+
+void RigCalibrationSummary::require_usable(const std::string& subject) const {
+  if (!usable) throw Error(failure, subject, "rig calibration failed: " + message);
 }
 
 Rig RigCalibrationSummary::rig() const {

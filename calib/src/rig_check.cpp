@@ -1,10 +1,12 @@
 #include "format_number.h"
 #include "facecap/calib/rig_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
 #include <opencv2/calib3d.hpp>
 #include <sstream>
 
@@ -34,90 +36,95 @@ bool RigCheckOptions::IsValid(std::string* error) const {
   return why.empty();
 }
 
-RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vector<std::string>& pose_names,
-                          const std::vector<PoseObservations>& poses, const RigCheckOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "rig check options", why);
-  const RigDevice* devices[3] = {&rig.require("photo"), &rig.require("range_camera"), &rig.require("range_projector")};
-  std::map<int, Eigen::Vector3d> board_points;
-  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+namespace {
 
-  RigCheckSummary out;
-  out.pose_names = pose_names;
-  for (const RigDevice* d : devices)
-    out.devices.push_back({d->name, d->model.width(), d->model.height(), {}, {}, 0});
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (size_t p = 0; p < poses.size(); ++p) {
-    const BoardObservation* obs[3] = {&poses[p].photo, &poses[p].range_camera, &poses[p].range_projector};
-    for (int d = 0; d < 3; ++d) {
-      if (obs[d]->size() > 0 && (obs[d]->image_width != devices[d]->model.width() ||
-                                 obs[d]->image_height != devices[d]->model.height()))
-        throw Error(ErrorKind::inconsistent, pose_names[p] + " " + devices[d]->name,
-                    "image is " + std::to_string(obs[d]->image_width) + "x" + std::to_string(obs[d]->image_height) +
-                        " but the rig's " + devices[d]->name + " is " + std::to_string(devices[d]->model.width()) +
-                        "x" + std::to_string(devices[d]->model.height()));
-    }
-    // The board's pose from the photo alone.
-    std::vector<cv::Point3f> object;
-    std::vector<cv::Point2f> image;
-    for (size_t i = 0; i < obs[0]->size(); ++i) {
-      const auto it = board_points.find(obs[0]->ids[i]);
-      if (it == board_points.end()) continue;
-      object.emplace_back(static_cast<float>(it->second.x()), static_cast<float>(it->second.y()), 0.f);
-      image.emplace_back(static_cast<float>(obs[0]->pixels[i].x()), static_cast<float>(obs[0]->pixels[i].y()));
-    }
-    cv::Mat rvec, tvec;
-    const bool posed = object.size() >= 6 && cv::solvePnP(object, image, camera_matrix(devices[0]->model),
-                                                          distortion(devices[0]->model), rvec, tvec);
-    out.pose_checked.push_back(posed);
-    if (!posed) {
-      for (auto& d : out.devices) d.pose_rms_px.push_back(nan);
-      continue;
-    }
-    cv::Mat r;
-    cv::Rodrigues(rvec, r);
-    Eigen::Matrix3d rm;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) rm(i, j) = r.at<double>(i, j);
-    const Rigid3d photo_from_board(Eigen::Quaterniond(rm), Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
-    const Rigid3d rig_from_board = devices[0]->rig_from_device * photo_from_board;
-    for (int d = 0; d < 3; ++d) {
-      const Rigid3d device_from_board = devices[d]->rig_from_device.inverse() * rig_from_board;
-      double sum = 0;
-      int n = 0;
-      for (size_t i = 0; i < obs[d]->size(); ++i) {
-        const auto it = board_points.find(obs[d]->ids[i]);
-        if (it == board_points.end()) continue;
-        const auto predicted = devices[d]->model.project(device_from_board * it->second);
-        if (!predicted) continue;
-        const Eigen::Vector2d res = obs[d]->pixels[i] - *predicted;
-        out.devices[static_cast<size_t>(d)].residuals.push_back({static_cast<int>(p), obs[d]->pixels[i], res});
-        sum += res.squaredNorm();
-        ++n;
-      }
-      out.devices[static_cast<size_t>(d)].pose_rms_px.push_back(n ? std::sqrt(sum / n) : nan);
-    }
-    // Range finder triangulation: closest point of the range camera's and the projector's rays.
-    std::map<int, Eigen::Vector2d> projector_pixel;
-    for (size_t i = 0; i < obs[2]->size(); ++i) projector_pixel[obs[2]->ids[i]] = obs[2]->pixels[i];
-    for (size_t i = 0; i < obs[1]->size(); ++i) {
-      const auto pp = projector_pixel.find(obs[1]->ids[i]);
-      const auto bp = board_points.find(obs[1]->ids[i]);
-      if (pp == projector_pixel.end() || bp == board_points.end()) continue;
-      const auto rc = devices[1]->model.unproject(obs[1]->pixels[i]);
-      const auto rp = devices[2]->model.unproject(pp->second);
-      if (!rc || !rp) continue;
-      const Eigen::Vector3d o1 = devices[1]->rig_from_device.translation, o2 = devices[2]->rig_from_device.translation;
-      const Eigen::Vector3d d1 = (devices[1]->rig_from_device.rotation * *rc).normalized();
-      const Eigen::Vector3d d2 = (devices[2]->rig_from_device.rotation * *rp).normalized();
-      const Eigen::Vector3d w = o1 - o2;
-      const double b = d1.dot(d2), dd = d1.dot(w), e = d2.dot(w), denom = 1 - b * b;
-      if (denom < 1e-9) continue;  // parallel rays
-      const double s1 = (b * e - dd) / denom, s2 = (e - b * dd) / denom;
-      const Eigen::Vector3d x = 0.5 * ((o1 + s1 * d1) + (o2 + s2 * d2));
-      out.range_errors_mm.push_back((x - rig_from_board * bp->second).norm() * 1000);
-    }
+using BoardPoints = std::map<int, Eigen::Vector3d>;
+
+// Every observation a device made must be of the rig's size for that device. Throws
+// facecap::Error (inconsistent).
+void check_observation_sizes(const std::string& pose_name, const BoardObservation* const obs[3],
+                             const RigDevice* const devices[3]) {
+  for (int d = 0; d < 3; ++d) {
+    if (obs[d]->size() > 0 && (obs[d]->image_width != devices[d]->model.width() ||
+                               obs[d]->image_height != devices[d]->model.height()))
+      throw Error(ErrorKind::inconsistent, pose_name + " " + devices[d]->name,
+                  "image is " + std::to_string(obs[d]->image_width) + "x" + std::to_string(obs[d]->image_height) +
+                      " but the rig's " + devices[d]->name + " is " + std::to_string(devices[d]->model.width()) +
+                      "x" + std::to_string(devices[d]->model.height()));
   }
+}
+
+// The board's pose from the photo's corners alone (PnP with the rig's photo intrinsics), or
+// nothing when the photo saw fewer than 6 corners or PnP fails.
+std::optional<Rigid3d> photo_from_board(const BoardObservation& photo, const CameraModel& model,
+                                        const BoardPoints& board_points) {
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  for (size_t i = 0; i < photo.size(); ++i) {
+    const auto it = board_points.find(photo.ids[i]);
+    if (it == board_points.end()) continue;
+    object.emplace_back(static_cast<float>(it->second.x()), static_cast<float>(it->second.y()), 0.f);
+    image.emplace_back(static_cast<float>(photo.pixels[i].x()), static_cast<float>(photo.pixels[i].y()));
+  }
+  cv::Mat rvec, tvec;
+  if (!(object.size() >= 6 && cv::solvePnP(object, image, camera_matrix(model), distortion(model), rvec, tvec)))
+    return std::nullopt;
+  cv::Mat r;
+  cv::Rodrigues(rvec, r);
+  Eigen::Matrix3d rm;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) rm(i, j) = r.at<double>(i, j);
+  return Rigid3d(Eigen::Quaterniond(rm), Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+}
+
+// One device's corners at one pose predicted through the rig and compared with what it saw;
+// returns their RMS (NaN when it saw none).
+double check_reprojection(const BoardObservation& obs, const RigDevice& device, const Rigid3d& rig_from_board,
+                          const BoardPoints& board_points, int pose, DeviceCheck* out) {
+  const Rigid3d device_from_board = device.rig_from_device.inverse() * rig_from_board;
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < obs.size(); ++i) {
+    const auto it = board_points.find(obs.ids[i]);
+    if (it == board_points.end()) continue;
+    const auto predicted = device.model.project(device_from_board * it->second);
+    if (!predicted) continue;
+    const Eigen::Vector2d res = obs.pixels[i] - *predicted;
+    out->residuals.push_back({pose, obs.pixels[i], res});
+    sum += res.squaredNorm();
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Range finder triangulation: closest point of the range camera's and the projector's rays, for
+// every corner both saw, against the corner posed from the photo (mm).
+void check_range(const BoardObservation& camera_obs, const BoardObservation& projector_obs, const RigDevice& camera,
+                 const RigDevice& projector, const Rigid3d& rig_from_board, const BoardPoints& board_points,
+                 std::vector<double>* errors_mm) {
+  std::map<int, Eigen::Vector2d> projector_pixel;
+  for (size_t i = 0; i < projector_obs.size(); ++i) projector_pixel[projector_obs.ids[i]] = projector_obs.pixels[i];
+  for (size_t i = 0; i < camera_obs.size(); ++i) {
+    const auto pp = projector_pixel.find(camera_obs.ids[i]);
+    const auto bp = board_points.find(camera_obs.ids[i]);
+    if (pp == projector_pixel.end() || bp == board_points.end()) continue;
+    const auto rc = camera.model.unproject(camera_obs.pixels[i]);
+    const auto rp = projector.model.unproject(pp->second);
+    if (!rc || !rp) continue;
+    const Eigen::Vector3d o1 = camera.rig_from_device.translation, o2 = projector.rig_from_device.translation;
+    const Eigen::Vector3d d1 = (camera.rig_from_device.rotation * *rc).normalized();
+    const Eigen::Vector3d d2 = (projector.rig_from_device.rotation * *rp).normalized();
+    const Eigen::Vector3d w = o1 - o2;
+    const double b = d1.dot(d2), dd = d1.dot(w), e = d2.dot(w), denom = 1 - b * b;
+    if (denom < 1e-9) continue;  // parallel rays
+    const double s1 = (b * e - dd) / denom, s2 = (e - b * dd) / denom;
+    const Eigen::Vector3d x = 0.5 * ((o1 + s1 * d1) + (o2 + s2 * d2));
+    errors_mm->push_back((x - rig_from_board * bp->second).norm() * 1000);
+  }
+}
+
+// The RMS figures, and the verdict against the options' tolerances (the first failure found).
+void summarise(const RigCheckOptions& options, RigCheckSummary& out) {
   for (auto& d : out.devices) {
     double sum = 0;
     for (const auto& r : d.residuals) sum += r.residual.squaredNorm();
@@ -151,6 +158,42 @@ RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vec
     out.failure = "range-vs-photo RMS " + fmt(out.range_rms_mm, 3) + " mm is over the tolerance " +
                   fmt(options.max_range_mm, 3) + " mm";
   }
+}
+
+}  // namespace
+
+RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vector<std::string>& pose_names,
+                          const std::vector<PoseObservations>& poses, const RigCheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "rig check options", why);
+  if (pose_names.size() != poses.size())
+    throw Error(ErrorKind::inconsistent, "rig check", std::to_string(pose_names.size()) + " pose names for " +
+                                                          std::to_string(poses.size()) + " poses");
+  const RigDevice* devices[3] = {&rig.require("photo"), &rig.require("range_camera"), &rig.require("range_projector")};
+  BoardPoints board_points;
+  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+
+  RigCheckSummary out;
+  out.pose_names = pose_names;
+  for (const RigDevice* d : devices)
+    out.devices.push_back({d->name, d->model.width(), d->model.height(), {}, {}, 0});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t p = 0; p < poses.size(); ++p) {
+    const BoardObservation* obs[3] = {&poses[p].photo, &poses[p].range_camera, &poses[p].range_projector};
+    check_observation_sizes(pose_names[p], obs, devices);
+    const std::optional<Rigid3d> posed = photo_from_board(*obs[0], devices[0]->model, board_points);
+    out.pose_checked.push_back(posed.has_value());
+    if (!posed) {
+      for (auto& d : out.devices) d.pose_rms_px.push_back(nan);
+      continue;
+    }
+    const Rigid3d rig_from_board = devices[0]->rig_from_device * *posed;
+    for (int d = 0; d < 3; ++d)
+      out.devices[static_cast<size_t>(d)].pose_rms_px.push_back(check_reprojection(
+          *obs[d], *devices[d], rig_from_board, board_points, static_cast<int>(p), &out.devices[static_cast<size_t>(d)]));
+    check_range(*obs[1], *obs[2], *devices[1], *devices[2], rig_from_board, board_points, &out.range_errors_mm);
+  }
+  summarise(options, out);
   return out;
 }
 

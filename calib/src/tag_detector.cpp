@@ -25,6 +25,10 @@ bool TagDetectorOptions::IsValid(std::string* error) const {
 }
 
 cv::Mat to_grey8(const cv::Mat& image) {
+  // A caller's image of another channel count would reach the detectors as a grey one.
+  if (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)
+    throw Error(ErrorKind::malformed, "board image",
+                "has " + std::to_string(image.channels()) + " channels; grey, BGR or BGRA is needed");
   cv::Mat grey = image;
   if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
   else if (grey.channels() == 4) cv::cvtColor(grey, grey, cv::COLOR_BGRA2GRAY);

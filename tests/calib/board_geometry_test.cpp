@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/calib/board.h"
+#include "facecap/calib/board_detector.h"
 #include "facecap/calib/board_render.h"
 #include "facecap/calib/tag_detector.h"
 #include "facecap/core/error.h"
@@ -107,6 +108,16 @@ TEST(BoardRender, LibapriltagReadsRenderedTagsAtTheirCorners) {
 }
 
 // cv::aruco reads our charuco render, markers and interpolated corners where we put them.
+// An image of a channel count the detectors cannot read is the caller's input: refused by kind,
+// not by an OpenCV assertion.
+TEST(BoardDetector, RefusesAnImageOfTwoChannels) {
+  const BoardDetector detector(board(kCharucoApriltag));
+  EXPECT_EQ(test::thrown_kind([&] { (void)detector.detect(cv::Mat(40, 40, CV_8UC2, cv::Scalar(0, 0))); }),
+            ErrorKind::malformed);
+  EXPECT_EQ(test::thrown_kind([&] { (void)detector.detect(cv::Mat(40, 40, CV_8UC3, cv::Scalar(0, 0, 0))); }),
+            std::nullopt);
+}
+
 TEST(BoardRender, ArucoReadsRenderedCharuco) {
   const BoardSpec spec = board(kCharuco);
   const double ppm = 5000;

@@ -8,6 +8,8 @@
 
 #include "facecap/calib/camera_calibration.h"
 #include "facecap/calib/rig_calibration.h"
+#include "facecap/calib/rig_check.h"
+#include "test_support.h"
 
 namespace facecap::calib {
 namespace {
@@ -132,6 +134,64 @@ TEST(SyntheticCamera, RejectsAndReportsOutliers) {
   EXPECT_TRUE(s.cross_validation.done);
   // Halves of 0.1 px noise should agree in projection to well under a pixel over the image.
   EXPECT_LT(s.cross_validation.rms_difference_px, 0.5);
+}
+
+// A solve stopped before it converges ran but fails its own check (exit 1, with Ceres' summary);
+// too few views are bad input (exit 3).
+TEST(SyntheticCamera, FailuresSayWhatKindTheyAre) {
+  std::mt19937 rng(7);
+  const TrueDevice photo = true_rig()[0];
+  std::vector<CalibrationView> views;
+  for (const Rigid3d& pose : board_poses(12, rng)) views.push_back({"v", observe(photo, pose, rng, 0.1)});
+  CameraCalibrationOptions options;
+  options.fix_k3();
+  options.max_iterations = 1;
+  const auto stopped = calibrate_camera(test_board(), views, 1280, 1024, options);
+  ASSERT_FALSE(stopped.usable);
+  EXPECT_EQ(stopped.failure, ErrorKind::check_failed);
+  EXPECT_NE(stopped.message.find("did not converge"), std::string::npos) << stopped.message;
+  EXPECT_EQ(test::thrown_kind([&] { stopped.require_usable("photos"); }), ErrorKind::check_failed);
+
+  const std::vector<CalibrationView> two(views.begin(), views.begin() + 2);
+  const auto few = calibrate_camera(test_board(), two, 1280, 1024, CameraCalibrationOptions{});
+  ASSERT_FALSE(few.usable);
+  EXPECT_EQ(test::thrown_kind([&] { few.require_usable("photos"); }), ErrorKind::malformed);
+  const auto fine = calibrate_camera(test_board(), views, 1280, 1024, CameraCalibrationOptions{});
+  EXPECT_EQ(test::thrown_kind([&] { fine.require_usable("photos"); }), std::nullopt) << fine.message;
+}
+
+// The joint solve stopped before it converges: check_failed with the solver's summary, after
+// seeds that did converge.
+TEST(SyntheticRig, AJointSolveThatDoesNotConvergeIsACheckFailure) {
+  std::mt19937 rng(3);
+  RigCalibrationOptions options;
+  options.max_iterations = 1;
+  const RigCalibrationSummary s = calibrate_rig(test_board(), inputs(true_rig(), board_poses(12, rng), rng, 1), options);
+  ASSERT_FALSE(s.usable);
+  EXPECT_EQ(s.failure, ErrorKind::check_failed);
+  EXPECT_NE(s.message.find("the joint solve did not converge"), std::string::npos) << s.message;
+  EXPECT_EQ(test::thrown_kind([&] { s.require_usable("captures"); }), ErrorKind::check_failed);
+}
+
+// A rig checked against poses with a wrong number of names is refused, not read out of bounds.
+TEST(SyntheticRig, CheckRefusesPoseNamesThatDoNotMatchThePoses) {
+  std::mt19937 rng(5);
+  Rig rig;
+  for (const TrueDevice& d : true_rig()) {
+    RigDevice device;
+    device.name = d.name;
+    device.kind = d.kind;
+    device.model = d.model;
+    device.rig_from_device = d.rig_from_device;
+    rig.devices.push_back(device);
+  }
+  const auto truth = true_rig();
+  std::vector<PoseObservations> poses;
+  for (const Rigid3d& pose : board_poses(2, rng))
+    poses.push_back({observe(truth[0], pose, rng, 0), observe(truth[1], pose, rng, 0), observe(truth[2], pose, rng, 0),
+                     1024, 768});
+  EXPECT_EQ(test::thrown_kind([&] { check_rig(test_board(), rig, {"only one"}, poses); }), ErrorKind::inconsistent);
+  EXPECT_EQ(test::thrown_kind([&] { check_rig(test_board(), rig, {"a", "b"}, poses); }), std::nullopt);
 }
 
 TEST(SyntheticRig, ExactRecoveryWithoutNoise) {

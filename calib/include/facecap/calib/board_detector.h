@@ -56,7 +56,8 @@ class BoardDetector {
   BoardDetector(const BoardDetector&) = delete;
   BoardDetector& operator=(const BoardDetector&) = delete;
 
-  // Every corner found (possibly none) in an image of any depth/channels facecap reads.
+  // Every corner found (possibly none) in an image of any depth facecap reads, grey, BGR or BGRA.
+  // Throws facecap::Error (malformed) for another channel count.
   BoardObservation detect(const cv::Mat& image) const;
 
   const BoardSpec& spec() const;

@@ -17,6 +17,7 @@
 #include "facecap/calib/board.h"
 #include "facecap/calib/board_detector.h"
 #include "facecap/core/camera_model.h"
+#include "facecap/core/error.h"
 #include "facecap/core/rigid3.h"
 
 namespace facecap::calib {
@@ -75,6 +76,10 @@ struct CrossValidation {
 struct CameraCalibrationSummary {
   bool usable = false;  // the solve converged with enough views; otherwise `message` says why
   std::string message;
+  // When not usable, what kind of failure it is (docs/errors.md): malformed when the views hold too
+  // little to start a solve, check_failed when the solve ran and did not converge (the message then
+  // carries Ceres' summary) or converged to a model that fails its own check.
+  ErrorKind failure = ErrorKind::check_failed;
   CameraModel model;
   CameraModel::Params stddev{};  // one sigma per parameter (0 for fixed ones)
   // The intrinsics' 9x9 covariance (row-major, scaled like `stddev`), when the views determine it.
@@ -95,11 +100,14 @@ struct CameraCalibrationSummary {
 
   std::string BriefReport() const;
   std::string FullReport() const;
+  // Throws facecap::Error of kind `failure`, "SUBJECT: calibration failed: MESSAGE", when not usable.
+  void require_usable(const std::string& subject) const;
 };
 
 // Calibrates from views of `board` taken at `width` x `height`. Views whose observation has another
 // size are refused: facecap::Error (inconsistent) naming the view. Never throws for a solve that
-// fails: the summary then says `usable = false` and why.
+// fails: the summary then says `usable = false`, why, and what kind of failure (require_usable()
+// turns that into the error).
 CameraCalibrationSummary calibrate_camera(const BoardSpec& board, const std::vector<CalibrationView>& views, int width,
                                           int height, const CameraCalibrationOptions& options = {});
 

@@ -11,6 +11,7 @@
 #include "facecap/calib/board_detector.h"
 #include "facecap/calib/camera_calibration.h"
 #include "facecap/calib/rig_check.h"
+#include "facecap/core/error.h"
 #include "facecap/core/rig.h"
 
 namespace facecap::calib {
@@ -56,6 +57,10 @@ struct RigDeviceReport {
 struct RigCalibrationSummary {
   bool usable = false;
   std::string message;
+  // When not usable, what kind of failure it is (docs/errors.md): malformed when the observations
+  // hold too little to seed the solve (a device's own calibration, poses the devices share),
+  // check_failed when the joint solve ran and did not converge (the message carries Ceres' summary).
+  ErrorKind failure = ErrorKind::check_failed;
   std::vector<RigDeviceReport> devices;
   std::vector<Rigid3d> rig_from_board;  // per pose (identity where the reference did not see it)
   std::vector<bool> pose_used;
@@ -64,11 +69,14 @@ struct RigCalibrationSummary {
 
   Rig rig() const;  // the devices as a rig file holds them
   std::string FullReport() const;
+  // Throws facecap::Error of kind `failure`, "SUBJECT: rig calibration failed: MESSAGE", when not
+  // usable.
+  void require_usable(const std::string& subject) const;
 };
 
 // Throws facecap::Error: usage (invalid options), inconsistent (devices with different pose
 // counts, or an observation whose size is not its device's). Solve failures come back as
-// usable = false with the reason.
+// usable = false with the reason and its kind (require_usable() turns that into the error).
 RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
                                     const RigCalibrationOptions& options = {});
 

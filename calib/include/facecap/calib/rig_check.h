@@ -48,7 +48,8 @@ struct RigCheckSummary {
   std::string FullReport() const;
 };
 
-// `rig` must hold photo, range_camera and range_projector (facecap::Error inconsistent otherwise).
+// `rig` must hold photo, range_camera and range_projector, and `pose_names` name `poses` one to one
+// (facecap::Error inconsistent otherwise).
 RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vector<std::string>& pose_names,
                           const std::vector<PoseObservations>& poses, const RigCheckOptions& options = {});
 

@@ -41,7 +41,8 @@ class TagDetector {
   TagDetector(const TagDetector&) = delete;
   TagDetector& operator=(const TagDetector&) = delete;
 
-  // Tags in an 8-bit grey image (a colour or 16-bit image is converted), sorted by id.
+  // Tags in an 8-bit grey image (a BGR, BGRA or 16-bit image is converted), sorted by id. Throws
+  // facecap::Error (malformed) for another channel count.
   std::vector<TagDetection> detect(const cv::Mat& image) const;
 
  private:
