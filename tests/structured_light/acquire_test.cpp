@@ -140,7 +140,8 @@ TEST(Acquire, LateDuplicateMissingOrTimedOutFramesFailTheScan) {
   }
   TestProjector small(32, 32);
   TestCamera camera(small, cv::Size(80, 48), Fault::none, -1);
-  EXPECT_THROW(sl::acquire_sequence(camera, small, seq), facecap::Error);  // projector size vs sequence
+  EXPECT_EQ(facecap::test::thrown_kind([&] { sl::acquire_sequence(camera, small, seq); }),
+            facecap::ErrorKind::inconsistent);  // projector size vs sequence
 }
 
 // A recorded scan replayed through acquisition gives the same frames, and so the same decode, bit
@@ -176,8 +177,11 @@ TEST(Acquire, ReplayedScanReDecodesIdentically) {
   columns_only.width = 64;
   columns_only.height = 32;
   columns_only.gray_rows = false;
-  EXPECT_THROW(sl::acquire_sequence(*again.camera, *again.projector, sl::make_sequence(columns_only)), facecap::Error);
-  EXPECT_THROW(sl::open_scan_range_finder("replay://" + (dir / "nothing").string()), facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind(
+                [&] { sl::acquire_sequence(*again.camera, *again.projector, sl::make_sequence(columns_only)); }),
+            facecap::ErrorKind::inconsistent);
+  EXPECT_EQ(facecap::test::thrown_kind([&] { sl::open_scan_range_finder("replay://" + (dir / "nothing").string()); }),
+            facecap::ErrorKind::device_not_found);
 }
 
 // Hardware synchronisation: a pattern-sequence projector whose trigger output is wired into a

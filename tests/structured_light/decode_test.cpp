@@ -142,15 +142,15 @@ TEST(Decode, BadInputIsRefused) {
     EXPECT_EQ(e.kind(), facecap::ErrorKind::malformed);
   }
   std::vector<cv::Mat> fewer(black.begin(), black.end() - 1);
-  EXPECT_THROW(sl::decode(seq, fewer), facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind([&] { sl::decode(seq, fewer); }), facecap::ErrorKind::inconsistent);
   std::vector<cv::Mat> mixed = black;
   mixed[3] = cv::Mat(21, 30, CV_8UC1, cv::Scalar(0));
-  EXPECT_THROW(sl::decode(seq, mixed), facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind([&] { sl::decode(seq, mixed); }), facecap::ErrorKind::inconsistent);
   sl::DecodeOptions o;
   o.projector_black = 1.0;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_THROW(sl::decode(seq, black, o), facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind([&] { sl::decode(seq, black, o); }), facecap::ErrorKind::usage);
 }
 
 namespace {

@@ -13,6 +13,7 @@
 #include "facecap/structured_light/dlpc350.h"
 #include "facecap/structured_light/projector_backends.h"
 #include "facecap/structured_light/sequence.h"
+#include "test_support.h"
 
 // Xlib last: its macros (None, Status, ...) would break the headers above.
 #include <X11/Xlib.h>
@@ -102,11 +103,14 @@ TEST(X11Projector, ShowsPatternsPixelExactUnderXvfb) {
   }
   projector->blank();
   EXPECT_EQ(projector->current_pattern(), -1);
-  EXPECT_THROW(projector->show(cv::Mat(100, 100, CV_8UC1), 0), facecap::Error);  // no scaling
+  EXPECT_EQ(facecap::test::thrown_kind([&] { projector->show(cv::Mat(100, 100, CV_8UC1), 0); }),
+            facecap::ErrorKind::inconsistent);  // no scaling
   XCloseDisplay(d);
   projector.reset();
-  EXPECT_THROW(sl::open_x11_projector(facecap::devices::parse_device_uri("x11://:" + std::to_string(999) + "9")),
-               facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind([] {
+              sl::open_x11_projector(facecap::devices::parse_device_uri("x11://:" + std::to_string(999) + "9"));
+            }),
+            facecap::ErrorKind::device_not_found);
 }
 
 // Framing: report ID 0, flags (write + reply = 0x40, read = 0xC0), sequence, length = 2 + payload
@@ -141,8 +145,8 @@ TEST(Dlpc350, CommandFramingByteForByte) {
   EXPECT_EQ(bytes(dl::pattern_config(42, true, 42, 2)), (std::vector<std::uint8_t>{0x31, 0x1A, 41, 0x01, 41, 0x01}));
   EXPECT_EQ(bytes(dl::trigger_out1(false, 0xBB, 0xBB)), (std::vector<std::uint8_t>{0x1D, 0x1A, 0x00, 0xBB, 0xBB}));
   EXPECT_EQ(bytes(dl::validate_lut()), (std::vector<std::uint8_t>{0x1A, 0x1A, 0x00}));
-  EXPECT_THROW(dl::pattern_config(0, false, 1, 1), facecap::Error);
-  EXPECT_THROW(dl::exposure_and_period(2000, 1000), facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind([] { (void)dl::pattern_config(0, false, 1, 1); }), facecap::ErrorKind::usage);
+  EXPECT_EQ(facecap::test::thrown_kind([] { (void)dl::exposure_and_period(2000, 1000); }), facecap::ErrorKind::usage);
 }
 
 // LUT word: bits 1:0 trigger, 7:2 pattern number, 11:8 bit depth, 14:12 LED, 16 invert, 17 insert
@@ -161,7 +165,7 @@ TEST(Dlpc350, PatternLutEncoding) {
   EXPECT_EQ(e.word(), 0x77115u);
   dl::LutEntry bad;
   bad.pattern_number = 24;
-  EXPECT_THROW((void)bad.word(), facecap::Error);
+  EXPECT_EQ(facecap::test::thrown_kind([&] { (void)bad.word(); }), facecap::ErrorKind::usage);
 
   std::vector<dl::LutEntry> lut(30);  // 90 bytes of data: the message spans two reports
   for (int i = 0; i < 30; ++i) lut[static_cast<std::size_t>(i)].pattern_number = i % 24;
