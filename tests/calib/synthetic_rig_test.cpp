@@ -97,11 +97,18 @@ std::vector<RigDeviceInput> inputs(const std::vector<TrueDevice>& truth, const s
   return out;
 }
 
-TEST(SyntheticCamera, ExactRecoveryWithoutNoise) {
-  std::mt19937 rng(7);
+// `count` views of the board by the true photo camera, with corner noise `noise_px`.
+std::vector<CalibrationView> photo_views(unsigned seed, int count, double noise_px) {
+  std::mt19937 rng(seed);
   const TrueDevice photo = true_rig()[0];
   std::vector<CalibrationView> views;
-  for (const Rigid3d& pose : board_poses(12, rng)) views.push_back({"v", observe(photo, pose, rng, 0)});
+  for (const Rigid3d& pose : board_poses(count, rng)) views.push_back({"v", observe(photo, pose, rng, noise_px)});
+  return views;
+}
+
+TEST(SyntheticCamera, ExactRecoveryWithoutNoise) {
+  const TrueDevice photo = true_rig()[0];
+  const std::vector<CalibrationView> views = photo_views(7, 12, 0);
   CameraCalibrationOptions options;
   options.fix_k3();
   const auto s = calibrate_camera(test_board(), views, 1280, 1024, options);
@@ -116,10 +123,8 @@ TEST(SyntheticCamera, ExactRecoveryWithoutNoise) {
 
 // Corrupted corners are rejected and named; the solution stays where the clean corners put it.
 TEST(SyntheticCamera, RejectsAndReportsOutliers) {
-  std::mt19937 rng(11);
   const TrueDevice photo = true_rig()[0];
-  std::vector<CalibrationView> views;
-  for (const Rigid3d& pose : board_poses(10, rng)) views.push_back({"view", observe(photo, pose, rng, 0.1)});
+  std::vector<CalibrationView> views = photo_views(11, 10, 0.1);
   views[3].name = "bad_view";
   views[3].observation.pixels[5] += Eigen::Vector2d(6, -4);  // a mis-detected corner
   views[6].observation.pixels[9] += Eigen::Vector2d(-3, 8);
@@ -139,10 +144,7 @@ TEST(SyntheticCamera, RejectsAndReportsOutliers) {
 // A solve stopped before it converges ran but fails its own check (exit 1, with Ceres' summary);
 // too few views are bad input (exit 3).
 TEST(SyntheticCamera, FailuresSayWhatKindTheyAre) {
-  std::mt19937 rng(7);
-  const TrueDevice photo = true_rig()[0];
-  std::vector<CalibrationView> views;
-  for (const Rigid3d& pose : board_poses(12, rng)) views.push_back({"v", observe(photo, pose, rng, 0.1)});
+  const std::vector<CalibrationView> views = photo_views(7, 12, 0.1);
   CameraCalibrationOptions options;
   options.fix_k3();
   options.max_iterations = 1;

@@ -277,6 +277,10 @@ class BandDecoder {
   int band_rows() const { return band_rows_; }
 
   // Rows [y0, y0 + rows), rows <= band_rows().
+  // One function (about 110 lines) on purpose: it is the decoder's hot loop (bench_structured_light),
+  // and split into a member function per step (white and black, planes, light separation, outputs,
+  // per-row finish) it measured slower in an A/B run of bench/compare.sh, so its steps are marked
+  // by comments instead.
   void run_band(int y0, int rows, int next_rows) {
     const int w = w_;
     auto row_of = [&](int index, int y) { return frames_[static_cast<std::size_t>(index)].template ptr<Acc>(y); };
