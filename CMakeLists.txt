@@ -28,6 +28,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(FacecapTargets)
 include(FacecapDependencies)
+include(FacecapLayerCheck)
 
 if(FACECAP_BUILD_TESTS)
   enable_testing()
@@ -37,7 +38,7 @@ endif()
 # Every layer's public headers live in LAYER/include/facecap/LAYER/, and that include directory
 # reaches a target only by linking the layer, so the link graph is what enforces the direction.
 add_subdirectory(core)
-add_subdirectory(devices)
+add_subdirectory(devices)       # devices/structured_light is the structured_light layer
 add_subdirectory(calib)
 add_subdirectory(blend)
 add_subdirectory(fusion)
@@ -45,13 +46,27 @@ add_subdirectory(capture)
 add_subdirectory(sim)
 add_subdirectory(app)
 
-# The dependency direction, checked at configure time: a layer may link only layers listed before it.
-set(FACECAP_LAYER_ORDER core devices calib blend fusion capture sim)
-facecap_check_layer_order(${FACECAP_LAYER_ORDER})
-
 if(FACECAP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(FACECAP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The dependency direction, checked at configure time over every project target, tests and
+# benchmarks included (cmake/FacecapLayerCheck.cmake): a target may link only layers before its own.
+set(FACECAP_LAYER_ORDER core devices structured_light calib blend fusion capture sim)
+# For the check's own test (tests/cmake/): "FROM:TO" adds the link FROM -> TO before the check.
+set(FACECAP_LAYER_CHECK_EXTRA_LINK "" CACHE STRING "Test of the layer check: FROM:TO adds a link before it")
+if(FACECAP_LAYER_CHECK_EXTRA_LINK)
+  string(REPLACE ":" ";" extra_link "${FACECAP_LAYER_CHECK_EXTRA_LINK}")
+  list(GET extra_link 0 extra_from)
+  list(GET extra_link 1 extra_to)
+  get_target_property(extra_type ${extra_from} TYPE)
+  if(extra_type STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(${extra_from} INTERFACE ${extra_to})
+  else()
+    target_link_libraries(${extra_from} PRIVATE ${extra_to})
+  endif()
+endif()
+facecap_check_layers(${FACECAP_LAYER_ORDER})

@@ -18,7 +18,6 @@ target_link_libraries(facecap_cli PUBLIC
   facecap::structured_light
   facecap::calib
   facecap::blend
-  facecap::fusion
   facecap::capture
   facecap::sim
   CLI11::CLI11

@@ -5,9 +5,6 @@ facecap_layer(capture
   DEPENDS
     facecap::core
     facecap::devices
-    facecap::calib
-    facecap::blend
-    facecap::fusion
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
     OpenSSL::Crypto

@@ -22,3 +22,5 @@ add_subdirectory(blend)
 add_subdirectory(capture)
 add_subdirectory(sim)
 add_subdirectory(app)
+
+add_subdirectory(cmake)
