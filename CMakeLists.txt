@@ -16,8 +16,13 @@ option(FACECAP_BUILD_BENCHMARKS "Build the benchmarks under bench/" ON)
 set(FACECAP_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "The real captures with reference figures (read in place, never copied)")
 
-# The executable lands at build/facecap, as CONTRACT.md promises.
+# The executable lands at build/facecap (docs/cli.md).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+
+# `cmake --install` puts the executable in PREFIX/bin and the run-time assets (assets/) in
+# PREFIX/share/facecap, where the executable finds them (core/assets.h).
+include(GNUInstallDirs)
+set(FACECAP_INSTALL_ASSETSDIR "${CMAKE_INSTALL_DATADIR}/facecap")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -45,6 +50,9 @@ add_subdirectory(fusion)
 add_subdirectory(capture)
 add_subdirectory(sim)
 add_subdirectory(app)
+
+install(TARGETS facecap RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY assets/ DESTINATION "${FACECAP_INSTALL_ASSETSDIR}")
 
 if(FACECAP_BUILD_TESTS)
   add_subdirectory(tests)

@@ -12,7 +12,6 @@ using namespace facecap::sim;
 
 SimOptions options(int w, int h) {
   SimOptions o;
-  o.shared_data = FACECAP_BENCH_SHARED_DATA;
   o.rig.set_camera_size(w, h);
   return o;
 }

@@ -12,6 +12,7 @@ facecap_layer(sim
     src/scene.cpp
     src/sensor.cpp
     src/subject.cpp
+    src/subject_files.cpp
     src/truth_model.cpp
     src/virtual_rig.cpp
   DEPENDS
@@ -27,5 +28,3 @@ facecap_layer(sim
     TinyGLTF::TinyGLTF
     nlohmann_json::nlohmann_json
 )
-# Where the virtual subject's head scan and landmark template are read from by default.
-target_compile_definitions(facecap_sim PRIVATE FACECAP_SIM_SHARED_DATA="${FACECAP_SHARED_DATA}")

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/blend/gltf.h"
+#include "facecap/core/assets.h"
 #include "facecap/core/image_io.h"
 #include "test_support.h"
 
@@ -59,7 +60,7 @@ void paint_wrinkle(cv::Mat& texture, const Polyline& line, float depth, float si
 }
 
 blend::Mesh load_head_mesh() {
-  blend::GltfMesh g = blend::read_glb_mesh(shared_data() / "face" / "leeperrysmith-head" / "LeePerrySmith.glb");
+  blend::GltfMesh g = blend::read_glb_mesh(asset_path("face/leeperrysmith-head/LeePerrySmith.glb"));
   blend::Mesh mesh = g.mesh;
   // Scan units are about 2 cm; the scan is y-up facing +z. The rig frame is y-down with the
   // camera looking along +z, so turn half a turn about x (facing the camera) and move it out.
@@ -73,7 +74,7 @@ blend::Mesh load_head_mesh() {
 }
 
 cv::Mat load_head_albedo(int size) {
-  cv::Mat albedo = read_image(shared_data() / "face" / "leeperrysmith-head" / "Map-COL.jpg");
+  cv::Mat albedo = read_image(asset_path("face/leeperrysmith-head/Map-COL.jpg"));
   if (albedo.channels() == 4) cv::cvtColor(albedo, albedo, cv::COLOR_BGRA2BGR);
   if (albedo.cols != size) cv::resize(albedo, albedo, cv::Size(size, size), 0, 0, cv::INTER_AREA);
   return albedo;

@@ -1,6 +1,6 @@
 #pragma once
-// A base-face model built from the real LeePerrySmith head scan (../shared/data/face/
-// leeperrysmith-head, "Infinite, 3D Head Scan" by Lee Perry-Smith, CC BY 3.0), standing in for
+// A base-face model built from the real LeePerrySmith head scan (the shipped asset
+// face/leeperrysmith-head, "Infinite, 3D Head Scan" by Lee Perry-Smith, CC BY 3.0), standing in for
 // the virtual rig's ground-truth model until the simulator writes one. Every base face gets a
 // smooth, placed deformation of the real mesh, a faint colour change, and synthetic wrinkles
 // painted along known polylines at known, different positions per target; the polylines are

@@ -24,7 +24,6 @@ constexpr int kTextureSize = 512;
 const Model& truth() {
   static const Model model = [] {
     sim::TruthModelOptions o;
-    o.shared_data = test::shared_data();
     o.texture_size = kTextureSize;
     o.with_visemes = false;
     return sim::make_truth_model(o);

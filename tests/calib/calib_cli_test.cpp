@@ -23,6 +23,7 @@ std::vector<std::string> charuco_photos() {
 }
 
 TEST(CalibCameraCommand, WritesARigFileWithUncertainties) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("calibration/opencv-charuco");
   test::ScratchDir dir("calib_camera_cli");
   test::write_text(dir / "board.yaml", kCharuco);
   std::vector<std::string> args = {"--json", "calib", "camera", "--board", (dir / "board.yaml").string(), "--out",
@@ -46,6 +47,8 @@ TEST(CalibCameraCommand, WritesARigFileWithUncertainties) {
 }
 
 TEST(CalibCameraCommand, BadInputExitsThreeNamingTheFile) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("calibration/opencv-charuco");
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode");
   test::ScratchDir dir("calib_camera_bad");
   test::write_text(dir / "board.yaml", kCharuco);
   const std::string board = (dir / "board.yaml").string();
@@ -81,6 +84,7 @@ TEST(CalibCameraCommand, BadInputExitsThreeNamingTheFile) {
 // A captures folder where one pose's scan lacks its patterns (procam capture_1 keeps only the
 // white and black frames): exit 3 naming that pose's folder.
 TEST(CalibRigCommand, MissingPatternsExitThreeNamingTheFolder) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode");
   test::ScratchDir dir("calib_rig_missing");
   const fs::path procam = test::shared_data() / "structured_light/procam-graycode";
   test::write_text(dir / "board.yaml", "%YAML:1.0\n---\ntype: chessboard\nsquares_x: 10\nsquares_y: 8\nsquare_size: 0.075\n");

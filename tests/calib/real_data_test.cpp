@@ -50,6 +50,7 @@ std::vector<ReferenceTag> read_reference(const std::filesystem::path& path) {
 // there, which moves corners of weak, small tags by up to ~0.15 px. So: at least 90 % of the
 // reference tags within 0.1 px on every coordinate, and every one within 0.2 px.
 TEST(RealData, ApriltagCornersMatchTheReference) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("calibration/apriltag-test");
   TagDetectorOptions options;
   options.quad_decimate = 1;
   options.refine_edges = false;
@@ -103,6 +104,7 @@ std::vector<CalibrationView> detect_views(const BoardSpec& spec, const std::vect
 // all five distortion terms). Four views of a small board pin the focal length only loosely, so
 // the issue asks for 2 %; we also require our own 3-sigma to cover the difference.
 TEST(RealData, CharucoPhotosCalibrateNearOpenCVsReference) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("calibration/opencv-charuco");
   const BoardSpec spec =
       parse_board("type: charuco\nsquares_x: 5\nsquares_y: 7\nsquare_size: 0.04\nmarker_size: 0.02\ndictionary: DICT_6X6_250\n",
                   "charuco.yaml");
@@ -123,6 +125,7 @@ TEST(RealData, CharucoPhotosCalibrateNearOpenCVsReference) {
 // (75 mm). The reference fx 3452.4 comes from all five poses (with the projector in a stereo
 // solve); the issue asks for 1.5 %.
 TEST(RealData, ProcamWhiteFramesGiveTheCameraFocalLength) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode");
   const BoardSpec spec = parse_board("type: chessboard\nsquares_x: 10\nsquares_y: 8\nsquare_size: 0.075\n", "chess.yaml");
   std::vector<std::filesystem::path> files;
   for (int i = 0; i < 5; ++i)
@@ -154,6 +157,7 @@ namespace {
 // the projector corners must sit on the board's homography within a fraction of a pixel, and
 // freeing the principal point must be reported as undetermined (infinite or huge sigma).
 TEST(RealData, ProjectorFromProcamCapture0) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   const auto scan = structured_light::read_scan_frames(data() / "structured_light/procam-graycode/capture_0",
                                                        cv::Size(1024, 768));
   const auto decoded_scan = structured_light::decode(scan.sequence, scan.images);

@@ -37,6 +37,7 @@ TEST(SnapCommand, HelpNamesItsFlagsAndMissingFlagsAreUsage) {
 }
 
 TEST(SnapCommand, DeviceErrorsExitFourAndLeaveNoFile) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   test::ScratchDir dir("snap-cli");
   const auto frames = test::shared_data() / "structured_light/procam-graycode/capture_0";
   // A replay cannot change its recorded exposure: an unsupported setting, exit 4.

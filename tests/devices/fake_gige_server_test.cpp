@@ -52,6 +52,7 @@ bool wait_listed(const std::string& uri) {
 }
 
 TEST(FakeGigeServer, DeliversExactlyThePixelsPutInInOrder) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   test::ScratchDir dir("fake-gige");
   const auto images = write_inputs(dir.path());
   cv::Size size;
@@ -81,6 +82,7 @@ TEST(FakeGigeServer, DeliversExactlyThePixelsPutInInOrder) {
 }
 
 TEST(FakeGigeServer, TheToolServesAFolderToSnap) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   test::ScratchDir dir("fake-gige-tool");
   const auto images = write_inputs(dir.path());
   const std::string serial = "FCTOOL" + std::to_string(::getpid() % 10000);

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "facecap/core/assets.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/devices/pixel_convert.h"
@@ -17,7 +18,7 @@ namespace facecap::devices {
 namespace {
 
 cv::Mat scene() {
-  cv::Mat photo = read_image(test::shared_data() / "face/leeperrysmith-head/Map-COL.jpg");
+  cv::Mat photo = read_image(asset_path("face/leeperrysmith-head/Map-COL.jpg"));
   cv::Mat small;
   cv::resize(photo, small, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
   return small;  // 8-bit BGR

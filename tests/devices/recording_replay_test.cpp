@@ -161,6 +161,7 @@ TEST(RecordingReplay, BadRecordingsAreTypedErrors) {
 }
 
 TEST(RecordingReplay, PlaysAPlainFolderOfRealScanFramesInNameOrder) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   const fs::path capture = test::shared_data() / "structured_light/procam-graycode/capture_0";
   auto replay = open_replay("replay://" + capture.string());
   replay->start(1);

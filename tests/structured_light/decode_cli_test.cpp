@@ -92,8 +92,8 @@ TEST(DecodeCli, BadInputExits3WithOneLine) {
 
 // The real capture through the command: the maps hold projector coordinates inside the projector.
 TEST(DecodeCli, RealCaptureThroughTheCommand) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   const fs::path capture = facecap::test::shared_data() / "structured_light/procam-graycode/capture_0";
-  if (!fs::exists(capture)) GTEST_SKIP() << capture << " absent";
   facecap::test::ScratchDir dir("sl_decode_cli_real");
   const auto r = run_facecap({"decode", "--patterns", capture.string(), "--projector", "1024x768", "--out",
                               (dir / "out").string()});

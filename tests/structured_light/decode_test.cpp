@@ -322,8 +322,8 @@ std::vector<cv::Mat> messy_frames(const sl::PatternSequence& seq, int depth) {
 // least as many pixels as OpenCV's getProjPixel with the reference thresholds (black 40, white 5)
 // and agree with it within one projector pixel on at least 99 % of the pixels both decode (issue 5).
 TEST(Decode, RealCaptureMatchesOpenCvGetProjPixel) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   const auto dir = facecap::test::shared_data() / "structured_light" / "procam-graycode" / "capture_0";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << dir << " absent";
   const sl::ScanFrames scan = sl::read_scan_frames(dir, cv::Size(1024, 768));
   const sl::Decoded dec = sl::decode(scan.sequence, scan.images);
 

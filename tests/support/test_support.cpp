@@ -19,6 +19,14 @@ namespace facecap::test {
 namespace fs = std::filesystem;
 
 fs::path shared_data() { return FACECAP_TEST_SHARED_DATA; }
+std::string missing_shared_data(const std::string& relative) {
+  const fs::path path = shared_data() / relative;
+  std::error_code ec;
+  if (fs::exists(path, ec)) return {};
+  return "needs the real data " + path.string() +
+         ", which is not there (../shared/data beside the project; FACECAP_SHARED_DATA at configure time)";
+}
+
 fs::path fixtures() { return FACECAP_TEST_FIXTURES; }
 fs::path facecap_executable() { return FACECAP_TEST_EXECUTABLE; }
 

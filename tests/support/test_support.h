@@ -5,10 +5,24 @@
 #include <string>
 #include <vector>
 
+// In a test body or a fixture's SetUp: skips the test, saying what is missing, unless
+// shared_data() / relative exists (GTEST_SKIP returns from the function it is in, hence a macro).
+#define FACECAP_SKIP_WITHOUT_SHARED_DATA(relative)                                                \
+  do {                                                                                            \
+    if (const std::string facecap_missing = ::facecap::test::missing_shared_data(relative);       \
+        !facecap_missing.empty())                                                                 \
+      GTEST_SKIP() << facecap_missing;                                                            \
+  } while (false)
+
 namespace facecap::test {
 
-// ../shared/data from the project's root (FACECAP_SHARED_DATA at configure time).
+// The real captures with reference figures: ../shared/data beside the project (FACECAP_SHARED_DATA
+// at configure time). CI and developers have it; a user's clone does not, so a test that reads it
+// starts with FACECAP_SKIP_WITHOUT_SHARED_DATA. What the program needs ships in assets/
+// (facecap::asset_path, core/assets.h) and is always there.
 std::filesystem::path shared_data();
+// Empty when shared_data() / relative exists, otherwise why a test that needs it is skipped.
+std::string missing_shared_data(const std::string& relative);
 // The project's fixtures/ folder.
 std::filesystem::path fixtures();
 // build/facecap.

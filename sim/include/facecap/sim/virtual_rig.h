@@ -28,7 +28,9 @@ struct SimOptions {
   SimRigOptions rig;
   PhotoOptions photo;
   ScanOptions scan;
-  std::filesystem::path shared_data;  // ../shared/data (head scan and landmark template)
+  // The subject's head scan and landmark template: a folder laid out like the shipped assets
+  // (subject_files() in subject.h); empty for the shipped assets themselves.
+  std::filesystem::path asset_dir;
   double head_motion = 1.0;           // scale of the subject's sway between and within takes
   int calibration_poses = 12;
   calib::BoardSpec board;             // defaults to a 9x7 charuco_apriltag, 30 mm squares
@@ -44,9 +46,6 @@ struct SimOptions {
   // Sensor noise on or off for both cameras.
   void set_noise(bool on);
 };
-
-// The path FACECAP_SHARED_DATA was configured with, or $FACECAP_SHARED_DATA when set.
-std::filesystem::path default_shared_data();
 
 struct RecordingSummary {
   std::string kind;  // "scan", "calibration", "session"
