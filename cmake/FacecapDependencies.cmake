@@ -4,15 +4,13 @@
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio aruco structured_light ximgproc)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco structured_light ximgproc)
 find_package(Ceres 2.1 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
-find_package(OpenEXR REQUIRED)
-find_package(TIFF REQUIRED)
 
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
@@ -22,10 +20,9 @@ pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(X11 REQUIRED IMPORTED_TARGET x11)
 # calib: printable board targets (SVG, PDF)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 
-# PCL pulls in VTK and much of Boost; it is found here but only fusion/ links it, so its heavy
-# headers stay out of every other translation unit.
+# PCL pulls in VTK and much of Boost; it is found here but only facecap_structured_light_pcl (and the
+# tests of it) link it, so its heavy headers stay out of every other translation unit.
 find_package(PCL 1.13 QUIET REQUIRED COMPONENTS common io kdtree search features surface registration)
 
 if(FACECAP_BUILD_TESTS)
@@ -37,7 +34,6 @@ if(FACECAP_BUILD_BENCHMARKS)
 endif()
 
 find_program(ARV_FAKE_GV_CAMERA arv-fake-gv-camera-0.8)
-find_program(XVFB_RUN xvfb-run)
 
 # capture/: SHA-256 checksums of session files (libssl-dev).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
