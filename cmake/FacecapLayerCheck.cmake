@@ -33,17 +33,24 @@ function(facecap_layer_of out target)
   set(${out} "${best}" PARENT_SCOPE)
 endfunction()
 
+# facecap_floor_of(OUT_LAYER OUT_FLOOR TARGET ORDER...): TARGET's layer and its floor's index, 0 for
+# the first layer of ORDER up to the top floor's, the number of layers.
+function(facecap_floor_of out_layer out_floor target)
+  facecap_layer_of(layer "${target}" ${ARGN})
+  set(floors ${ARGN} ${FACECAP_TOP_FLOOR})
+  list(FIND floors "${layer}" floor)
+  set(${out_layer} "${layer}" PARENT_SCOPE)
+  set(${out_floor} "${floor}" PARENT_SCOPE)
+endfunction()
+
 # facecap_layer_violations(OUT GRAPH ORDER...): one message per wrong-way link of the graph, in the
 # form "TARGET (layer A) links LINK (layer B)"; empty when every link goes down the floors.
 function(facecap_layer_violations out graph)
-  set(floors ${ARGN} ${FACECAP_TOP_FLOOR})
   set(found)
   foreach(target IN LISTS ${graph}_TARGETS)
-    facecap_layer_of(own_layer "${target}" ${ARGN})
-    list(FIND floors "${own_layer}" own_floor)
+    facecap_floor_of(own_layer own_floor "${target}" ${ARGN})
     foreach(link IN LISTS ${graph}_LINKS_${target})
-      facecap_layer_of(link_layer "${link}" ${ARGN})
-      list(FIND floors "${link_layer}" link_floor)
+      facecap_floor_of(link_layer link_floor "${link}" ${ARGN})
       # Same floor: libraries of one layer (structured_light_pcl on structured_light), or the top
       # floor's executables on its support libraries.
       if(link_floor GREATER own_floor)
