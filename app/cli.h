@@ -1,6 +1,6 @@
 #pragma once
 // The executable's frame: what every subcommand shares (output mode, verbosity) and the helpers
-// that keep stdout for results and stderr for everything human (CONTRACT.md §1).
+// that keep stdout for results and stderr for everything human (docs/cli.md).
 
 #include <CLI/CLI.hpp>
 #include <functional>

@@ -1,4 +1,4 @@
-// Blending speed (issue 7): the diff rule over eleven weighted base faces at 1024x1024 and
+// Blending speed: the diff rule over eleven weighted base faces at 1024x1024 and
 // 2048x2048 RGB8 against (a) the naive OpenCV version a user would write and (b) the memory bound,
 // the time to read the twelve textures once; plus geometry blending of the whole head model.
 // The ratios are printed at the end of the run. Goal: >= 5x faster than naive, within 2x of the

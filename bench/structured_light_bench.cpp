@@ -1,7 +1,7 @@
 // Decoding speed on the real procam-graycode capture_0 (1280x1024 camera, 42 frames, 1024x768
 // projector): facecap's decoder, OpenCV's per-pixel GrayCodePattern::getProjPixel over the same
 // frames, and the floor, merely reading the 42 frames' pixels once. Prints the ratios at the end.
-// One thread for the comparisons (issue 5 asks for them on one core, CPU time); the decoder on two
+// One thread for the comparisons (on one core, CPU time); the decoder on two
 // threads (wall time, against the same read) shows what the rig's two cores give.
 #include <benchmark/benchmark.h>
 

@@ -30,5 +30,5 @@ facecap_layer(devices
 add_executable(facecap-fake-gige aravis/tools/fake_gige_main.cpp)
 target_link_libraries(facecap-fake-gige PRIVATE facecap::devices CLI11::CLI11)
 target_compile_options(facecap-fake-gige PRIVATE ${FACECAP_WARNINGS})
-# Structured light (issue 5): patterns, decoding, triangulation, range scans.
+# Structured light (its own layer, docs/architecture.md): patterns, decoding, triangulation, range scans.
 add_subdirectory(structured_light)

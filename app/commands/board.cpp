@@ -19,7 +19,7 @@ void add_board_commands(CLI::App& root, Context& ctx) {
     double dpi = 300;
   };
   auto args = std::make_shared<Args>();
-  render->add_option("--board", args->board, "the board file (CONTRACT.md board file: BOARD.yaml)")->required();
+  render->add_option("--board", args->board, "the board file (BOARD.yaml, docs/formats.md)")->required();
   render->add_option("--out", args->out, "the print: FILE.png, FILE.svg or FILE.pdf (by extension)")->required();
   render->add_option("--dpi", args->dpi, "resolution of a PNG print, dots per inch (50..2400; default 300)")
       ->check(CLI::Range(50.0, 2400.0));

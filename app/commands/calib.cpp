@@ -25,7 +25,7 @@ namespace facecap::app {
 namespace {
 
 // Ceres talks through glog on stderr (rank-deficiency warnings and the like); facecap reports those
-// findings itself, and stderr is for facecap's own lines (CONTRACT.md §1).
+// findings itself, and stderr is for facecap's own lines (docs/cli.md).
 void quiet_solver_logs() { FLAGS_minloglevel = google::GLOG_FATAL; }
 
 const char* const kParamNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};

@@ -1,5 +1,5 @@
 // facecap decode --patterns DIR --projector WxH --out DIR: one structured-light sequence into
-// projector coordinates (CONTRACT.md §3 "Decoded sequence").
+// projector coordinates (docs/formats.md, "Decoded sequence").
 #include <memory>
 #include <optional>
 #include <regex>

@@ -102,7 +102,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
   add_common(calib, *flags);
   calib->add_option("--poses", flags->poses, "board poses (default 12)");
   calib->add_option("--board", flags->board,
-                    "board file of any CONTRACT.md type (default: charuco_apriltag 9x7, 30 mm squares, tag36h11)");
+                    "board file of any type docs/formats.md lists (default: charuco_apriltag 9x7, 30 mm squares, tag36h11)");
   calib->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));

@@ -1,5 +1,5 @@
 # structured_light: pattern sequences, the raw scan folder, decoding, triangulation and range
-# scans of the projector + camera range finder (issue 5).
+# scans of the projector + camera range finder.
 add_library(facecap_structured_light STATIC
   src/acquire.cpp
   src/consistency.cpp

@@ -1,4 +1,4 @@
-// The executable's contract (CONTRACT.md §1): exit codes, one line on stderr, --json on stdout.
+// The executable's contract (docs/cli.md, docs/errors.md): exit codes, one line on stderr, --json on stdout.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -50,7 +50,7 @@ TEST(Cli, RigShowVersion99ExitsThree) {
   EXPECT_NE(r.err.find("version 99"), std::string::npos) << r.err;
 }
 
-// A rig written by OpenCV's own cv::FileStorage in the layout of CONTRACT.md §3 is shown right.
+// A rig written by OpenCV's own cv::FileStorage in the layout of docs/formats.md is shown right.
 TEST(Cli, RigShowPrintsAnOpenCvWrittenRig) {
   ScratchDir dir("cli-show");
   const std::string path = (dir / "rig.yaml").string();

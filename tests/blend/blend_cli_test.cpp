@@ -1,5 +1,5 @@
 // facecap blend end to end on a model directory written by write_model_dir: its outputs are the
-// library's, and bad input exits 2 or 3 with one line naming the culprit (CONTRACT.md §1).
+// library's, and bad input exits 2 or 3 with one line naming the culprit (docs/errors.md).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

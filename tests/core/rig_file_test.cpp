@@ -68,7 +68,7 @@ TEST(RigFile, ReadsTheContractLayoutAndIgnoresUnknownKeys) {
 }
 
 // A rig file written by OpenCV's own cv::FileStorage (as cv2.FileStorage would write it from
-// Python) in the layout of CONTRACT.md §3, with extra keys of its own.
+// Python) in the layout of docs/formats.md, with extra keys of its own.
 TEST(RigFile, ReadsWhatCvFileStorageWrites) {
   ScratchDir dir("rig-opencv");
   const std::string path = (dir / "opencv_rig.yaml").string();
@@ -147,7 +147,7 @@ TEST_P(MalformedRig, IsRefusedWithOneLineNamingTheFileAndTheProblem) {
   }
 }
 
-// A valid two-device rig in the flow style of CONTRACT.md §3; each case breaks one thing in it.
+// A valid two-device rig in the flow style docs/formats.md shows; each case breaks one thing in it.
 const char* const kGoodRig = R"(%YAML:1.0
 ---
 format: facecap-rig

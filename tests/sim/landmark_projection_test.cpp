@@ -95,7 +95,7 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
   std::sort(all.begin(), all.end());
   std::printf("landmark markers: brows+nose max %.3f px; all %zu: median %.3f px, 90%% %.3f px, max %.3f px\n",
               firm.back(), all.size(), all[all.size() / 2], all[all.size() * 9 / 10], all.back());
-  // Tolerance of issue 3: 0.5 px. On the brows and the nose the skin is smooth and seen face on,
+  // Tolerance: 0.5 px, the landmark accuracy the virtual rig promises its tests. On the brows and the nose the skin is smooth and seen face on,
   // so a marker is a clean disc and its centroid is its centre's projection: every one must be
   // within 0.5 px. Jaw-line points sit on the silhouette (the disc is cut) and lid and lip points
   // on folds (the disc is bent), which biases the centroid itself; for all 68 the median must
@@ -300,7 +300,7 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
       EXPECT_LT(f.error, 1.0) << GetParam() << " landmark 15";
       continue;
     }
-    // Tolerance of issue 3: 0.5 px, for every landmark the photo camera sees.
+    // Tolerance: 0.5 px, for every landmark the photo camera sees.
     worst = std::max(worst, f.error);
     EXPECT_LT(f.error, 0.5) << GetParam() << " landmark " << f.id << " (fit residual " << f.residual_mm << " mm over "
                             << f.pixels << " px)";

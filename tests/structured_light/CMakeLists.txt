@@ -33,7 +33,7 @@ facecap_test(structured_light_projector_test
   SOURCES projector_test.cpp
   DEPENDS facecap::structured_light PkgConfig::X11
   LABELS quick)
-# Accuracy on the virtual rig (issue 5): needs `facecap sim scan` (sim/); slow.
+# Accuracy on the virtual rig: needs `facecap sim scan` (sim/); slow.
 facecap_test(structured_light_sim_accuracy_test
   SOURCES sim_accuracy_test.cpp
   DEPENDS facecap::core

@@ -320,7 +320,7 @@ std::vector<cv::Mat> messy_frames(const sl::PatternSequence& seq, int depth) {
 
 // The real capture (procam-graycode capture_0, 1280x1024 camera, 1024x768 projector): we decode at
 // least as many pixels as OpenCV's getProjPixel with the reference thresholds (black 40, white 5)
-// and agree with it within one projector pixel on at least 99 % of the pixels both decode (issue 5).
+// and agree with it within one projector pixel on at least 99 % of the pixels both decode.
 TEST(Decode, RealCaptureMatchesOpenCvGetProjPixel) {
   FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode/capture_0");
   const auto dir = facecap::test::shared_data() / "structured_light" / "procam-graycode" / "capture_0";

@@ -5,7 +5,7 @@
 // With --phase-steps it adds N-step phase along columns and rows, through the projector's gamma
 // (2.2, not compensated): the phase figures, with the range finder's own choice of 8 steps at a
 // 16-pixel period (8 steps cancel the gamma's harmonics up to the 6th; see decode.h).
-// The face (FacePhaseShifting) is checked against issue 5's coverage and RMS goals.
+// The face (FacePhaseShifting) is checked against the range finder's coverage and RMS goals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,7 +100,7 @@ Accuracy scan_and_compare(const std::string& target, const facecap::test::Scratc
 
 }  // namespace
 
-// Plane at 0.7 m, Gray code alone: issue 5 asks for at most 0.5 mm depth RMS.
+// Plane at 0.7 m, Gray code alone: the goal is at most 0.5 mm depth RMS.
 TEST(SimAccuracy, PlaneGrayCodeAlone) {
   facecap::test::ScratchDir dir("sl_sim_plane");
   const Accuracy a = scan_and_compare("plane", dir);
@@ -109,7 +109,7 @@ TEST(SimAccuracy, PlaneGrayCodeAlone) {
   EXPECT_GT(a.both, 0.97 * a.truth);
 }
 
-// Plane at 0.7 m with phase: issue 5 asks for at most 0.15 mm depth RMS, and the plane, lit all
+// Plane at 0.7 m with phase: the goal is at most 0.15 mm depth RMS, and the plane, lit all
 // over, must decode as fully as with Gray code alone.
 TEST(SimAccuracy, PlanePhaseShifting) {
   facecap::test::ScratchDir dir("sl_sim_plane_phase");
@@ -119,8 +119,8 @@ TEST(SimAccuracy, PlanePhaseShifting) {
   EXPECT_GT(a.both, 0.97 * a.truth);
 }
 
-// The face at the issue's settings (noise on, 1280x1024, 8-step phase at a 16-px period): issue 5
-// asks for at least 97 % of the surface that camera and projector both see to be decoded, and at
+// The face at the range finder's settings (noise on, 1280x1024, 8-step phase at a 16-px period): the
+// goals are at least 97 % of the surface that camera and projector both see to be decoded, and at
 // most 0.3 mm depth RMS where both decode; both are asserted at the goals themselves. Measured
 // (seed 1): 0.10 mm at 98.3 %, so a change to the subject, the simulator or the decoder has ~1.3
 // points of coverage and 0.2 mm of RMS to lose before it fails. (The simulator's skin spread was

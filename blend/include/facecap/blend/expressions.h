@@ -1,5 +1,5 @@
 #pragma once
-// The canonical target names of CONTRACT.md §3: the neutral, the eleven base faces in their fixed
+// The canonical target names (docs/formats.md): the neutral, the eleven base faces in their fixed
 // order with the operator's prompts and FACS action units, and the viseme sets.
 
 #include <optional>
@@ -21,7 +21,7 @@ struct Expression {
 
 inline constexpr std::string_view kNeutral = "neutral";
 
-// The neutral, then the eleven base faces in CONTRACT.md's order.
+// The neutral, then the eleven base faces in their fixed order.
 std::span<const Expression> base_faces();
 // The fifteen OVR / OpenXR visemes (viseme_sil first).
 std::span<const Expression> visemes();

@@ -5,7 +5,7 @@
 // Positions are in metres in the rig frame (the photo camera's frame: x right, y down, z forward).
 // Texture coordinates follow glTF: u to the right, v downwards, (0, 0) the top-left corner of the
 // texture image and (1, 1) its bottom-right corner, so texture pixel (x, y) (centre convention of
-// CONTRACT.md §3) is at (u * width - 0.5, v * height - 0.5). OBJ files store v upwards; the OBJ
+// docs/architecture.md) is at (u * width - 0.5, v * height - 0.5). OBJ files store v upwards; the OBJ
 // reader and writer flip it.
 
 #include <Eigen/Core>

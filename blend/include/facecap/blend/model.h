@@ -2,7 +2,7 @@
 // The base-face model: the neutral face and its targets (the eleven base faces and the visemes),
 // every one a whole mesh of one shared topology (rig frame, metres) with a texture normalised to
 // the neutral's layout (one size, pixel-aligned), plus the wrinkle regions. On disk it is the
-// model directory of CONTRACT.md §3, laid out in docs/formats.md ("Model directory").
+// model directory laid out in docs/formats.md ("Model directory").
 //
 // Fusion writes models with write_model_dir, the simulator writes its ground-truth models the
 // same way, and blending reads them with read_model_dir, which refuses an inconsistent model.

@@ -1,5 +1,5 @@
 #pragma once
-// Calibration boards: the board file of CONTRACT.md §3 and the board's geometry.
+// Calibration boards: the board file (docs/formats.md) and the board's geometry.
 //
 // Board frame: origin at the top-left outer corner of the printed pattern, x along squares_x
 // (to the right on the print), y along squares_y (down on the print), z into the board, metres.

@@ -13,7 +13,7 @@
 
 namespace facecap::calib {
 
-// A decoded sequence as CONTRACT.md's `facecap decode` writes it (and structured_light::decode
+// A decoded sequence as `facecap decode` writes it (docs/formats.md) (and structured_light::decode
 // returns it): per camera pixel the projector column and row (CV_32F, NaN where not decoded).
 struct DecodedMap {
   cv::Mat column;

@@ -25,7 +25,7 @@ struct FileDigest {
 };
 
 struct TakeRecord {
-  std::string name;   // a canonical expression name (CONTRACT.md §3)
+  std::string name;   // a canonical expression name (blend/expressions.h)
   std::string photo;  // relative path of the photo
   std::string scan;   // relative path of the raw scan folder
   std::vector<FileDigest> files;  // every file of the take

@@ -3,7 +3,7 @@
 // an inverse camera: the same model maps a point to the projector pixel that lights it.
 //
 // Frames: a device frame has x right, y down, z forward (out of the lens).
-// Pixels: the centre of the top-left pixel is (0, 0) (CONTRACT.md §3).
+// Pixels: the centre of the top-left pixel is (0, 0) (docs/architecture.md).
 //
 // The static templates take a plain parameter array so that Ceres can differentiate them with
 // ceres::Jet; the member functions are the double-precision conveniences built on them.

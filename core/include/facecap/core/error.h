@@ -1,7 +1,7 @@
 #pragma once
 // The project's one error type. Every failure a user or a device can cause is thrown as a
-// facecap::Error with a kind; the executable maps kinds to the exit codes of CONTRACT.md
-// (docs/errors.md). Assertions are kept for the project's own bugs.
+// facecap::Error with a kind; the executable maps kinds to the exit codes of
+// docs/errors.md. Assertions are kept for the project's own bugs.
 
 #include <optional>
 #include <stdexcept>
@@ -27,7 +27,7 @@ enum class ErrorKind {
   internal,             // a bug in facecap (exit 70)
 };
 
-// Exit code of CONTRACT.md §1 for an error kind.
+// Exit code (docs/errors.md) for an error kind.
 int exit_code_for(ErrorKind kind) noexcept;
 
 // Stable lower-case name of a kind ("malformed", "timeout", ...), used in --json output.

@@ -1,5 +1,5 @@
 #pragma once
-// Logging goes through spdlog to stderr, never stdout (stdout is for results, CONTRACT.md §1).
+// Logging goes through spdlog to stderr, never stdout (stdout is for results, docs/cli.md).
 
 namespace facecap {
 

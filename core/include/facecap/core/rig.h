@@ -1,7 +1,7 @@
 #pragma once
 // A rig: the still camera, the range finder's camera and its projector, each with intrinsics and
 // its pose in the rig frame (the photo camera's frame). Read and written as the rig file of
-// CONTRACT.md §3 (OpenCV FileStorage YAML, readable by cv2.FileStorage).
+// docs/formats.md (OpenCV FileStorage YAML, readable by cv2.FileStorage).
 
 #include <filesystem>
 #include <map>

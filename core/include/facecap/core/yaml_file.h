@@ -2,7 +2,7 @@
 // Opening the OpenCV FileStorage YAML that rig and board files are written in.
 //
 // OpenCV's YAML reader takes a `#` after a value as part of the value, yet the files people write
-// (and CONTRACT.md's own examples) carry trailing comments; so comments are removed first. A file
+// (and the examples in docs/formats.md) carry trailing comments; so comments are removed first. A file
 // without the `%YAML:1.0` header is accepted too.
 
 #include <opencv2/core.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Device URIs (CONTRACT.md §2): BACKEND://ID[?key=value&...].
+// Device URIs (docs/devices.md): BACKEND://ID[?key=value&...].
 
 #include <map>
 #include <string>

@@ -9,7 +9,7 @@
 
 namespace facecap::sim {
 
-// An ideal pinhole: x right, y down, z forward, pixel centres at integers (CONTRACT.md §3).
+// An ideal pinhole: x right, y down, z forward, pixel centres at integers (docs/architecture.md, "Conventions").
 struct Pinhole {
   double fx = 0, fy = 0, cx = 0, cy = 0;
   int width = 0, height = 0;

@@ -1,7 +1,7 @@
 #pragma once
 // The virtual subject: the real head scan shipped in assets/face/leeperrysmith-head ("Infinite,
 // 3D Head Scan" by Lee Perry-Smith, CC BY 3.0), given its own identity and made to pull the
-// expressions of CONTRACT.md's canonical names.
+// expressions of the canonical names (blend/expressions.h).
 //
 // Head frame: origin at the tip of the neutral nose, x to the camera's right (the subject's
 // left), y down, z into the head (away from a camera that faces the subject), metres. The scan

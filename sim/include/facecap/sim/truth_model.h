@@ -2,7 +2,7 @@
 // The virtual rig's ground-truth base-face model: what a perfect fusion of a session of the virtual
 // subject would build. The subject has one topology for every expression and draws its albedo in one
 // UV layout, so its faces are already "fused": the meshes share vertices and the textures are
-// pixel-aligned with the neutral's. Written as the model directory of CONTRACT.md §3 through
+// pixel-aligned with the neutral's. Written as the model directory of docs/formats.md through
 // blend::write_model_dir, it is what blending is tested and demonstrated on until fusion builds
 // models from sessions.
 //

@@ -117,7 +117,7 @@ void decode_into(const PatternSequence& sequence, const std::vector<cv::Mat>& fr
                  Decoded& out);
 
 // Writes column.tiff, row.tiff (32-bit float, NaN where not decoded) and mask.png into `dir`
-// (CONTRACT.md §3 "Decoded sequence"), each atomically. Throws facecap::Error (io).
+// (docs/formats.md, "Decoded sequence"), each atomically. Throws facecap::Error (io).
 void write_decoded(const Decoded& decoded, const std::filesystem::path& dir);
 
 }  // namespace facecap::structured_light

@@ -8,7 +8,7 @@
 // white and black, then the phase-shift frames. Real captures made with OpenCV therefore decode
 // as they are (opencv_graycode_layout()).
 //
-// Coding: projector column x (0 .. width-1, pixel centres as in CONTRACT.md §3) is lit in bit
+// Coding: projector column x (0 .. width-1, pixel centres as in docs/architecture.md) is lit in bit
 // plane k when bit k of its reflected Gray code g = x ^ (x >> 1) is 1; the inverse frame lights
 // the complement. Phase step n of N lights column x with 127.5 + 127.5 cos(2 pi x / P - 2 pi n / N),
 // P the period in projector pixels (it divides the width exactly, so the phase wraps cleanly).
