@@ -8,8 +8,8 @@ facecap_layer(capture
     facecap::core
     facecap::devices
     facecap::structured_light
-    facecap::blend
   PRIVATE_DEPENDS
+    facecap::blend
     nlohmann_json::nlohmann_json
     OpenSSL::Crypto
 )

@@ -16,6 +16,7 @@ facecap_layer(sim
     src/sensor.cpp
     src/sim_devices.cpp
     src/subject.cpp
+    src/subject_files.cpp
     src/truth_model.cpp
     src/virtual_rig.cpp
     src/world.cpp
@@ -24,7 +25,6 @@ facecap_layer(sim
     facecap::devices
     facecap::calib
     facecap::blend
-    facecap::fusion
     facecap::capture
     facecap::structured_light
     opencv_imgproc
@@ -33,5 +33,3 @@ facecap_layer(sim
     TinyGLTF::TinyGLTF
     nlohmann_json::nlohmann_json
 )
-# Where the virtual subject's head scan and landmark template are read from by default.
-target_compile_definitions(facecap_sim PRIVATE FACECAP_SIM_SHARED_DATA="${FACECAP_SHARED_DATA}")
