@@ -1,23 +1,20 @@
 #include "facecap/blend/render/rasterizer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "facecap/blend/render/gbuffer.h"
 #include "facecap/core/error.h"
 
 namespace facecap::blend::render {
 namespace {
-
-struct ScreenVertex {
-  float x, y;      // pixel (supersampled)
-  float inv_z;     // 1 / depth
-  bool valid;      // in front of the lens
-};
 
 cv::Vec3f sample_bilinear(const cv::Mat& texture, float u, float v) {
   const float px = std::clamp(u * static_cast<float>(texture.cols) - 0.5f, 0.0f, static_cast<float>(texture.cols - 1));
@@ -59,106 +56,120 @@ std::string RenderSummary::report() const {
   return out.str();
 }
 
-cv::Mat render_mesh(const Mesh& mesh, const cv::Mat& texture, const CameraModel& camera, const Rigid3d& camera_from_mesh,
-                    const RenderOptions& options, RenderSummary* summary) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+void check_render_inputs(const Mesh& mesh, const cv::Mat& texture, const CameraModel& camera,
+                         const RenderOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "render options", why);
   if (const std::string bad = mesh.validate(); !bad.empty()) throw Error(ErrorKind::inconsistent, "mesh", bad);
   if (texture.empty() || texture.type() != CV_8UC3) throw Error(ErrorKind::inconsistent, "texture", "must be a non-empty 8-bit RGB image");
   if (const std::string bad = camera.validate(); !bad.empty()) throw Error(ErrorKind::usage, "camera", bad);
+}
 
-  const int k = options.supersample;
-  const int width = camera.width() * k, height = camera.height() * k;
-  // Supersampling scales the pixel grid: pixel centres map as x_k = k * (x + 0.5) - 0.5.
+// The camera's parameters on a pixel grid k times finer: pixel centres map as x_k = k (x + 0.5) - 0.5.
+CameraModel::Params supersampled(const CameraModel& camera, int k) {
   CameraModel::Params params = camera.params();
   params[CameraModel::kFx] *= k;
   params[CameraModel::kFy] *= k;
   params[CameraModel::kCx] = k * (params[CameraModel::kCx] + 0.5) - 0.5;
   params[CameraModel::kCy] = k * (params[CameraModel::kCy] + 0.5) - 0.5;
+  return params;
+}
 
+// The mesh in the camera's frame and on its image: what the G-buffer pass and the shading need.
+struct CameraView {
+  std::vector<ScreenVertex> screen;
+  Eigen::Matrix3Xf points;   // camera frame
+  Eigen::Matrix3Xf normals;  // camera frame
+};
+
+// Projects every vertex with the full camera model (lens distortion included), so that straight
+// edges are drawn between distorted corners; a vertex the model cannot project is not in view.
+CameraView view_of(const Mesh& mesh, const CameraModel::Params& params, const Rigid3d& camera_from_mesh) {
   const Eigen::Matrix3f rot = camera_from_mesh.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f trans = camera_from_mesh.translation.cast<float>();
   const int n = mesh.vertex_count();
-  std::vector<ScreenVertex> screen(static_cast<std::size_t>(n));
-  Eigen::Matrix3Xf normals;
-  if (mesh.normals.cols() == n) normals = rot * mesh.normals;
+  CameraView view;
+  view.screen.resize(static_cast<std::size_t>(n));
+  if (mesh.normals.cols() == n) view.normals = rot * mesh.normals;
   else {
-    compute_normals(mesh.positions, mesh.triangles, &normals);
-    normals = rot * normals;
+    compute_normals(mesh.positions, mesh.triangles, &view.normals);
+    view.normals = rot * view.normals;
   }
-  Eigen::Matrix3Xf cam_points(3, n);
+  view.points.resize(3, n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f p = rot * mesh.positions.col(i) + trans;
-    cam_points.col(i) = p;
+    view.points.col(i) = p;
     const double point[3] = {p.x(), p.y(), p.z()};
     double pixel[2] = {0, 0};
-    ScreenVertex& s = screen[static_cast<std::size_t>(i)];
-    s.valid = CameraModel::project(params.data(), point, pixel);
-    s.x = static_cast<float>(pixel[0]);
-    s.y = static_cast<float>(pixel[1]);
-    s.inv_z = s.valid ? 1.0f / p.z() : 0.0f;
+    const bool in_view = CameraModel::project(params.data(), point, pixel);
+    view.screen[static_cast<std::size_t>(i)] = {static_cast<float>(pixel[0]), static_cast<float>(pixel[1]),
+                                                in_view ? 1.0f / p.z() : 0.0f};
   }
+  return view;
+}
 
-  cv::Mat color(height, width, CV_8UC3, options.background);
-  cv::Mat depth(height, width, CV_32F, cv::Scalar(0));  // 1/z; 0 = nothing drawn (far)
-  int drawn = 0;
-  long covered = 0;
-  for (int t = 0; t < mesh.triangle_count(); ++t) {
-    const int ia = mesh.triangles(0, t), ib = mesh.triangles(1, t), ic = mesh.triangles(2, t);
-    const ScreenVertex& a = screen[static_cast<std::size_t>(ia)];
-    const ScreenVertex& b = screen[static_cast<std::size_t>(ib)];
-    const ScreenVertex& c = screen[static_cast<std::size_t>(ic)];
-    if (!a.valid || !b.valid || !c.valid) continue;  // no near-plane clipping: previews see whole faces
-    const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    if (std::abs(area) < 1e-12f) continue;
-    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({a.x, b.x, c.x}))));
-    const int x1 = std::min(width - 1, static_cast<int>(std::floor(std::max({a.x, b.x, c.x}))));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y, b.y, c.y}))));
-    const int y1 = std::min(height - 1, static_cast<int>(std::floor(std::max({a.y, b.y, c.y}))));
-    if (x0 > x1 || y0 > y1) continue;
-    const float inv_area = 1.0f / area;
-    // Attributes over depth, for perspective-correct interpolation.
-    const Eigen::Vector2f uv_a = mesh.uvs.col(ia) * a.inv_z, uv_b = mesh.uvs.col(ib) * b.inv_z, uv_c = mesh.uvs.col(ic) * c.inv_z;
-    const Eigen::Vector3f n_a = normals.col(ia) * a.inv_z, n_b = normals.col(ib) * b.inv_z, n_c = normals.col(ic) * c.inv_z;
-    const Eigen::Vector3f p_a = cam_points.col(ia) * a.inv_z, p_b = cam_points.col(ib) * b.inv_z, p_c = cam_points.col(ic) * c.inv_z;
-    bool any = false;
-    for (int y = y0; y <= y1; ++y) {
-      float* zrow = depth.ptr<float>(y);
-      auto* crow = color.ptr<cv::Vec3b>(y);
-      const float py = static_cast<float>(y);
-      for (int x = x0; x <= x1; ++x) {
-        const float px = static_cast<float>(x);
-        // Barycentric weights from edge functions (sign-independent of the winding).
-        const float w_a = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv_area;
-        const float w_b = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv_area;
-        const float w_c = 1.0f - w_a - w_b;
-        if (w_a < 0 || w_b < 0 || w_c < 0) continue;
-        const float inv_z = w_a * a.inv_z + w_b * b.inv_z + w_c * c.inv_z;
-        if (inv_z <= zrow[x]) continue;
-        zrow[x] = inv_z;
-        const float z = 1.0f / inv_z;
-        const Eigen::Vector2f uv = (w_a * uv_a + w_b * uv_b + w_c * uv_c) * z;
+// The preview's shading pass: the texture sampled at the pixel's uv, lit (optionally) by ambient
+// light plus a headlight along the view ray.
+cv::Mat shade_preview(const GBuffer& g, const Mesh& mesh, const CameraView& view, const cv::Mat& texture,
+                      const RenderOptions& options) {
+  cv::Mat color(g.triangle.size(), CV_8UC3, options.background);
+  cv::parallel_for_(cv::Range(0, g.triangle.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const int* tri = g.triangle.ptr<int>(y);
+      const cv::Vec3f* bary = g.bary.ptr<cv::Vec3f>(y);
+      auto* out = color.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < g.triangle.cols; ++x) {
+        if (tri[x] < 0) continue;
+        const int ia = mesh.triangles(0, tri[x]), ib = mesh.triangles(1, tri[x]), ic = mesh.triangles(2, tri[x]);
+        const Eigen::Vector2f uv = mix_corners<Eigen::Vector2f>(bary[x], mesh.uvs.col(ia), mesh.uvs.col(ib), mesh.uvs.col(ic));
         cv::Vec3f rgb = sample_bilinear(texture, uv.x(), uv.y());
         if (options.shading) {
-          const Eigen::Vector3f nrm = (w_a * n_a + w_b * n_b + w_c * n_c).normalized();
-          const Eigen::Vector3f view = ((w_a * p_a + w_b * p_b + w_c * p_c) * z).normalized();
-          const float lambert = std::abs(nrm.dot(view));  // headlight: light along the view ray
+          const Eigen::Vector3f normal =
+              mix_corners<Eigen::Vector3f>(bary[x], view.normals.col(ia), view.normals.col(ib), view.normals.col(ic));
+          const Eigen::Vector3f ray =
+              mix_corners<Eigen::Vector3f>(bary[x], view.points.col(ia), view.points.col(ib), view.points.col(ic));
+          const float lambert = std::abs(normal.normalized().dot(ray.normalized()));
           rgb *= std::min(options.ambient + options.diffuse * lambert, 1.5f);
         }
-        crow[x] = cv::Vec3b(cv::saturate_cast<uchar>(rgb[0]), cv::saturate_cast<uchar>(rgb[1]), cv::saturate_cast<uchar>(rgb[2]));
-        any = true;
+        out[x] = cv::Vec3b(cv::saturate_cast<uchar>(rgb[0]), cv::saturate_cast<uchar>(rgb[1]), cv::saturate_cast<uchar>(rgb[2]));
       }
     }
-    drawn += any;
+  });
+  return color;
+}
+
+// Triangles seen in the G-buffer, and the pixels they cover.
+void summarise(const GBuffer& g, int triangle_count, RenderSummary* summary) {
+  std::vector<bool> seen(static_cast<std::size_t>(triangle_count), false);
+  long covered = 0;
+  for (int y = 0; y < g.triangle.rows; ++y) {
+    const int* tri = g.triangle.ptr<int>(y);
+    for (int x = 0; x < g.triangle.cols; ++x) {
+      if (tri[x] < 0) continue;
+      ++covered;
+      seen[static_cast<std::size_t>(tri[x])] = true;
+    }
   }
-  covered = cv::countNonZero(depth);
-  cv::Mat out;
-  if (k == 1) out = color;
-  else cv::resize(color, out, cv::Size(camera.width(), camera.height()), 0, 0, cv::INTER_AREA);
+  summary->triangles_drawn = static_cast<int>(std::count(seen.begin(), seen.end(), true));
+  summary->pixels_covered = covered;
+}
+
+}  // namespace
+
+cv::Mat render_mesh(const Mesh& mesh, const cv::Mat& texture, const CameraModel& camera, const Rigid3d& camera_from_mesh,
+                    const RenderOptions& options, RenderSummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  check_render_inputs(mesh, texture, camera, options);
+  const int k = options.supersample;
+  const CameraView view = view_of(mesh, supersampled(camera, k), camera_from_mesh);
+  const GBuffer g = rasterize_gbuffer(view.screen, mesh.triangles, camera.width() * k, camera.height() * k);
+  const cv::Mat color = shade_preview(g, mesh, view, texture, options);
+  cv::Mat out = color;
+  if (k > 1) cv::resize(color, out, cv::Size(camera.width(), camera.height()), 0, 0, cv::INTER_AREA);
   if (summary) {
-    summary->triangles_drawn = drawn;
-    summary->pixels_covered = covered;
+    summarise(g, mesh.triangle_count(), summary);
     summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return out;

@@ -1,12 +1,12 @@
 #pragma once
-// Preview rendering: a small CPU rasteriser that draws a textured triangle mesh as a camera sees
-// it, self-contained (mesh + texture + camera -> image) so that the simulator can reuse it.
+// Preview rendering: draws a textured triangle mesh as a camera sees it, self-contained
+// (mesh + texture + camera -> image).
 //
-// Vertices are projected with the full CameraModel (lens distortion included); triangles are then
-// filled in the image with straight edges, a z-buffer, and perspective-correct interpolation
-// (attributes divided by depth, interpolated linearly on screen, divided back). Textures are
-// sampled bilinearly. Shading is optional: ambient plus a headlight at the camera, so that shape
-// shows in a preview. Runs on the calling thread; nothing is shared between calls.
+// Vertices are projected with the full CameraModel (lens distortion included); the triangles are
+// then drawn by the project's one G-buffer pass (gbuffer.h: straight edges, nearest z wins,
+// perspective-correct barycentric coordinates), and a shading pass samples the texture bilinearly
+// and, optionally, lights it with ambient light plus a headlight at the camera so that shape
+// shows in a preview. Nothing is shared between calls.
 
 #include <string>
 
@@ -28,7 +28,7 @@ struct RenderOptions {
 };
 
 struct RenderSummary {
-  int triangles_drawn = 0;   // triangles with at least one covered pixel
+  int triangles_drawn = 0;   // triangles seen in at least one pixel (at the supersampled size)
   long pixels_covered = 0;   // output pixels the mesh covers (at the supersampled size)
   double seconds = 0;
   std::string report() const;
