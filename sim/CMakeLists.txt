@@ -25,7 +25,6 @@ facecap_layer(sim
     opencv_imgproc
   PRIVATE_DEPENDS
     opencv_ximgproc
-    TinyGLTF::TinyGLTF
     nlohmann_json::nlohmann_json
 )
 # Where the virtual subject's head scan and landmark template are read from by default.

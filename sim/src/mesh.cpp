@@ -1,13 +1,9 @@
 #include "facecap/sim/mesh.h"
 
-#include <tiny_gltf.h>
-
 #include <Eigen/Geometry>
-#include <cstring>
 #include <map>
 
-#include "facecap/core/error.h"
-#include "facecap/core/file_io.h"
+#include "facecap/blend/gltf.h"
 
 namespace facecap::sim {
 
@@ -53,81 +49,18 @@ TriMesh TriMesh::subdivided() const {
   return out;
 }
 
-namespace {
-
-// Reads accessor `index` as `components` floats per element (or integers widened to int).
-template <typename T>
-std::vector<T> read_accessor(const tinygltf::Model& model, int index, int components, const std::string& source) {
-  if (index < 0 || index >= static_cast<int>(model.accessors.size()))
-    throw Error(ErrorKind::malformed, source, "accessor " + std::to_string(index) + " is missing");
-  const auto& acc = model.accessors[index];
-  if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(model.bufferViews.size()))
-    throw Error(ErrorKind::malformed, source, "accessor without a buffer view");
-  const auto& view = model.bufferViews[acc.bufferView];
-  if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
-    throw Error(ErrorKind::malformed, source, "buffer view without a buffer");
-  const auto& buffer = model.buffers[view.buffer].data;
-  const int component_bytes = tinygltf::GetComponentSizeInBytes(acc.componentType);
-  const int count_per = tinygltf::GetNumComponentsInType(acc.type);
-  if (component_bytes <= 0 || count_per != components)
-    throw Error(ErrorKind::malformed, source, "accessor " + std::to_string(index) + " has an unexpected type");
-  const std::size_t stride = view.byteStride ? view.byteStride : static_cast<std::size_t>(component_bytes * count_per);
-  const std::size_t start = view.byteOffset + acc.byteOffset;
-  if (acc.count == 0 || start + stride * (acc.count - 1) + component_bytes * count_per > buffer.size())
-    throw Error(ErrorKind::malformed, source, "accessor " + std::to_string(index) + " runs past its buffer");
-  std::vector<T> out(acc.count * components);
-  for (std::size_t i = 0; i < acc.count; ++i) {
-    const unsigned char* p = buffer.data() + start + stride * i;
-    for (int c = 0; c < components; ++c) {
-      const unsigned char* q = p + c * component_bytes;
-      switch (acc.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, q, 4); out[i * components + c] = static_cast<T>(f); break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t s; std::memcpy(&s, q, 2); out[i * components + c] = static_cast<T>(s); break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t s; std::memcpy(&s, q, 4); out[i * components + c] = static_cast<T>(s); break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i * components + c] = static_cast<T>(*q); break;
-        default: throw Error(ErrorKind::malformed, source, "unsupported accessor component type");
-      }
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 TriMesh load_glb_mesh(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
-  tinygltf::TinyGLTF loader;
-  tinygltf::Model model;
-  std::string err, warn;
-  const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                              static_cast<unsigned int>(bytes.size()), path.parent_path().string());
-  if (!ok) throw Error(ErrorKind::malformed, path.string(), "not a readable glTF binary: " + err);
-  if (model.meshes.empty() || model.meshes[0].primitives.empty())
-    throw Error(ErrorKind::malformed, path.string(), "holds no mesh");
-  const auto& prim = model.meshes[0].primitives[0];
-  if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
-    throw Error(ErrorKind::malformed, path.string(), "first primitive is not a triangle list");
-  const auto pos_it = prim.attributes.find("POSITION");
-  const auto uv_it = prim.attributes.find("TEXCOORD_0");
-  if (pos_it == prim.attributes.end() || uv_it == prim.attributes.end() || prim.indices < 0)
-    throw Error(ErrorKind::malformed, path.string(), "mesh needs POSITION, TEXCOORD_0 and indices");
-  const auto pos = read_accessor<float>(model, pos_it->second, 3, path.string());
-  const auto uv = read_accessor<float>(model, uv_it->second, 2, path.string());
-  const auto idx = read_accessor<int>(model, prim.indices, 1, path.string());
-  const std::size_t n = pos.size() / 3;
-  if (uv.size() / 2 != n || idx.size() % 3 != 0)
-    throw Error(ErrorKind::malformed, path.string(), "attribute counts disagree");
+  // The project's one glTF reader (blend/gltf.h) checks the file; the normals are the rig's own.
+  const blend::Mesh read = blend::read_glb_mesh(path).mesh;
   TriMesh mesh;
-  for (std::size_t i = 0; i < n; ++i) {
-    mesh.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-    mesh.uvs.emplace_back(uv[2 * i], uv[2 * i + 1]);
+  mesh.positions.reserve(static_cast<std::size_t>(read.vertex_count()));
+  mesh.uvs.reserve(static_cast<std::size_t>(read.vertex_count()));
+  for (int i = 0; i < read.vertex_count(); ++i) {
+    mesh.positions.emplace_back(read.positions.col(i));
+    mesh.uvs.emplace_back(read.uvs.col(i));
   }
-  for (std::size_t i = 0; i < idx.size(); i += 3) {
-    for (int k = 0; k < 3; ++k)
-      if (idx[i + k] < 0 || static_cast<std::size_t>(idx[i + k]) >= n)
-        throw Error(ErrorKind::malformed, path.string(), "triangle index out of range");
-    mesh.triangles.emplace_back(idx[i], idx[i + 1], idx[i + 2]);
-  }
+  mesh.triangles.reserve(static_cast<std::size_t>(read.triangle_count()));
+  for (int t = 0; t < read.triangle_count(); ++t) mesh.triangles.emplace_back(read.triangles.col(t));
   mesh.compute_normals();
   return mesh;
 }
