@@ -47,7 +47,8 @@ std::string Mesh::validate() const {
   return {};
 }
 
-void compute_normals(const Eigen::Matrix3Xf& positions, const Eigen::Matrix3Xi& triangles, Eigen::Matrix3Xf* normals) {
+void compute_normals(const Eigen::Ref<const Eigen::Matrix3Xf>& positions, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                     Eigen::Matrix3Xf* normals) {
   normals->resize(3, positions.cols());
   normals->setZero();
   for (Eigen::Index t = 0; t < triangles.cols(); ++t) {

@@ -4,19 +4,24 @@
 #include <map>
 
 #include "facecap/blend/gltf.h"
+#include "facecap/blend/mesh.h"
+#include "facecap/sim/raster.h"
 
 namespace facecap::sim {
 
 void TriMesh::compute_normals() {
-  normals.assign(positions.size(), Eigen::Vector3f::Zero());
-  for (const auto& t : triangles) {
-    // The cross product's length is twice the area: larger faces weigh more, as they should.
-    const Eigen::Vector3f n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-    for (int k = 0; k < 3; ++k) normals[t[k]] += n;
+  if (positions.empty()) {
+    normals.clear();
+    return;
   }
-  for (auto& n : normals) {
-    const float len = n.norm();
-    n = len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f(0, 0, 1);
+  Eigen::Matrix3Xf unit;
+  blend::compute_normals(Eigen::Map<const Eigen::Matrix3Xf>(positions.front().data(), 3, static_cast<Eigen::Index>(positions.size())),
+                         triangle_columns(triangles), &unit);
+  normals.resize(positions.size());
+  // A vertex without area around it still needs a direction for shading: the camera's axis.
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const auto n = unit.col(static_cast<Eigen::Index>(i));
+    normals[i] = n.isZero(0) ? Eigen::Vector3f(0, 0, 1) : Eigen::Vector3f(n);
   }
 }
 

@@ -28,10 +28,13 @@ struct Mesh {
   std::string validate() const;
 };
 
-// Area-weighted vertex normals from the triangles (a vertex no triangle touches gets (0, 0, 0)).
-// `normals` is resized to match `positions`. Runs in O(vertices + triangles), no allocation when
-// `normals` already has the right size.
-void compute_normals(const Eigen::Matrix3Xf& positions, const Eigen::Matrix3Xi& triangles, Eigen::Matrix3Xf* normals);
+// Area-weighted vertex normals from the triangles (a vertex no triangle touches gets (0, 0, 0)):
+// the project's one normal computation, for this Mesh and for the virtual rig's meshes alike
+// (which pass their vertex arrays mapped, without a copy). `normals` is resized to match
+// `positions`. Runs in O(vertices + triangles), no allocation when `normals` already has the
+// right size.
+void compute_normals(const Eigen::Ref<const Eigen::Matrix3Xf>& positions, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                     Eigen::Matrix3Xf* normals);
 
 // Reads the OBJ subset write_obj writes: `v x y z`, `vt u v`, `vn x y z`, triangles `f a/a/a`
 // with one index per vertex for position and texture coordinate (what a shared topology needs).

@@ -15,7 +15,8 @@ struct TriMesh {
   std::vector<Eigen::Vector3i> triangles;
   std::vector<Eigen::Vector3f> normals;  // filled by compute_normals()
 
-  // Area-weighted vertex normals, pointing out of the surface (counter-clockwise winding as glTF).
+  // Area-weighted vertex normals, pointing out of the surface (counter-clockwise winding as glTF),
+  // computed by blend::compute_normals; a vertex without area around it gets (0, 0, 1).
   void compute_normals();
   // Midpoint subdivision: every triangle becomes four; positions and uvs interpolate linearly, so
   // a point given by barycentric coordinates on the coarse mesh lies on the fine one unchanged.
