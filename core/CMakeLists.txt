@@ -5,6 +5,7 @@ facecap_layer(core
     src/camera_model.cpp
     src/error.cpp
     src/file_io.cpp
+    src/image_size.cpp
     src/image_io.cpp
     src/logging.cpp
     src/progress.cpp

@@ -18,6 +18,7 @@
 #include "facecap/calib/rig_check.h"
 #include "facecap/calib/views.h"
 #include "facecap/core/error.h"
+#include "facecap/core/image_size.h"
 #include "facecap/core/progress.h"
 #include "facecap/core/rig.h"
 
@@ -174,12 +175,8 @@ void add_camera_command(CLI::App& group, Context& ctx) {
 
 // Parses WxH.
 std::pair<int, int> parse_size(const std::string& text, const std::string& flag) {
-  int w = 0, h = 0;
-  char x = 0;
-  std::istringstream in(text);
-  if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2 || w > 100000 || h > 100000)
-    throw Error(ErrorKind::usage, flag, "'" + text + "' is not a size WxH such as 1024x768");
-  return {w, h};
+  const cv::Size size = parse_image_size(text, flag, 2, 100000);
+  return {size.width, size.height};
 }
 
 // Every pose's observations, with progress; a pose whose scan is incomplete fails naming it.

@@ -2,10 +2,10 @@
 // projector coordinates (CONTRACT.md §3 "Decoded sequence").
 #include <memory>
 #include <optional>
-#include <regex>
 
 #include "../cli.h"
 #include "facecap/core/error.h"
+#include "facecap/core/image_size.h"
 #include "facecap/structured_light/decode.h"
 #include "facecap/structured_light/scan_frames.h"
 
@@ -19,14 +19,7 @@ struct DecodeArgs {
 
 std::optional<cv::Size> parse_size(const std::string& text, const std::string& flag) {
   if (text.empty()) return std::nullopt;
-  static const std::regex re("^([0-9]{1,5})x([0-9]{1,5})$");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    throw Error(ErrorKind::usage, flag, "\"" + text + "\" is not WIDTHxHEIGHT (for example 1024x768)");
-  const cv::Size size(std::stoi(m[1]), std::stoi(m[2]));
-  if (size.width < 2 || size.height < 2 || size.width > 16384 || size.height > 16384)
-    throw Error(ErrorKind::usage, flag, "\"" + text + "\" is outside 2x2 .. 16384x16384");
-  return size;
+  return parse_image_size(text, flag, 2, 16384);
 }
 
 }  // namespace

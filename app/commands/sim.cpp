@@ -9,6 +9,7 @@
 #include "facecap/sim/truth_model.h"
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/blend/model.h"
+#include "facecap/core/image_size.h"
 #include "facecap/core/rig.h"
 
 namespace facecap::app {
@@ -51,11 +52,8 @@ sim::SimOptions options_from(const SimFlags& f) {
   sim::SimOptions o;
   o.seed = f.seed;
   if (!f.size.empty()) {
-    int w = 0, h = 0;
-    char tail = 0;
-    if (std::sscanf(f.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
-      throw Error(ErrorKind::usage, "--size", "must be WxH with 16..8192 pixels each, got '" + f.size + "'");
-    o.rig.set_camera_size(w, h);
+    const cv::Size size = parse_image_size(f.size, "--size", 16, 8192);
+    o.rig.set_camera_size(size.width, size.height);
   }
   o.set_noise(!f.no_noise);
   if (f.read_noise_e >= 0) o.photo.sensor.read_noise_e = o.scan.sensor.read_noise_e = f.read_noise_e;

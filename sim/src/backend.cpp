@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/core/error.h"
+#include "facecap/core/image_size.h"
 #include "facecap/devices/backend.h"
 #include "facecap/sim/virtual_rig.h"
 
@@ -27,10 +28,8 @@ class SimWorld {
       if (key == "seed") {
         o.seed = parse_number(key, value);
       } else if (key == "size") {
-        int w = 0, h = 0;
-        if (std::sscanf(value.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
-          throw Error(ErrorKind::usage, uri_, "size must be WxH, 16..8192");
-        o.rig.set_camera_size(w, h);
+        const cv::Size size = parse_image_size(value, uri_ + " size", 16, 8192);
+        o.rig.set_camera_size(size.width, size.height);
       } else if (key == "target") {
         if (value != "face" && value != "plane" && value != "board")
           throw Error(ErrorKind::usage, uri_, "target must be face, plane or board");
