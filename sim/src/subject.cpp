@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -176,6 +177,16 @@ ExpressionDef definition(const std::string& name) {
 }  // namespace
 
 Subject::Subject(const SubjectOptions& options) {
+  load_scan(options);
+  see_reference_view();
+  fit_landmarks(options.landmark_template);
+  morph_identity();
+  load_albedo(options);
+  build_mouth();
+}
+
+// The scan in the head frame, subdivided: the rest mesh before the identity morph.
+void Subject::load_scan(const SubjectOptions& options) {
   TriMesh scan = load_glb_mesh(options.scan_dir / "LeePerrySmith.glb");
   // Scan frame (y up, face towards +z) to the head frame (y down, z into the head), metres,
   // tilted so the face looks at the camera, origin at the nose tip (the most forward vertex).
@@ -197,8 +208,11 @@ Subject::Subject(const SubjectOptions& options) {
   if (options.subdivisions == 0) coarse_triangles_ = scan.triangles;
   scan.compute_normals();
   rest_ = scan;
+}
 
-  // Landmarks: the annotation of a real face, fitted to the anchors, cast onto the mesh.
+// The reference view (a frontal camera at kRefDistance) of the rest mesh: its G-buffer, which
+// casts reference pixels onto the skin, and each vertex's pixel there.
+void Subject::see_reference_view() {
   std::vector<Eigen::Vector3f> cam(rest_.positions.size());
   for (std::size_t i = 0; i < cam.size(); ++i) cam[i] = rest_.positions[i] + V3(0, 0, float(kRefDistance));
   const GBuffer g = rasterize(cam, rest_.triangles, reference_pinhole());
@@ -213,7 +227,11 @@ Subject::Subject(const SubjectOptions& options) {
   }
   reference_triangle_ = g.triangle;
   reference_bary_ = g.bary;
-  const auto pts = read_pts(options.landmark_template);
+}
+
+// Landmarks: the annotation of a real face, fitted to the anchors, cast onto the mesh.
+void Subject::fit_landmarks(const std::filesystem::path& landmark_template) {
+  const auto pts = read_pts(landmark_template);
   // Least-squares similarity (rotation, scale, shift) as complex numbers: dst = a * src + b.
   std::complex<double> ms, md;
   for (const Anchor& a : kAnchors) ms += std::complex<double>(pts[a.index].x, pts[a.index].y), md += std::complex<double>(a.u, a.v);
@@ -242,7 +260,9 @@ Subject::Subject(const SubjectOptions& options) {
     if (landmarks_.back().triangle < 0)
       throw Error(ErrorKind::internal, "sim subject", "a landmark does not land on the head scan");
   }
+}
 
+void Subject::morph_identity() {
   // Identity: this person has a wider, shorter face, a longer nose, a stronger chin and fuller
   // cheeks than the scanned one, and a different complexion.
   std::vector<Move> identity;
@@ -256,14 +276,16 @@ Subject::Subject(const SubjectOptions& options) {
   rest_.positions = morphed;
   rest_.compute_normals();
   jaw_weight_ = jaw_weights();
+}
 
+// The albedo: the scan's photograph as linear reflectance, in this person's complexion.
+void Subject::load_albedo(const SubjectOptions& options) {
   cv::Mat tex = read_image(options.scan_dir / "Map-COL.jpg");
   if (tex.channels() != 3) throw Error(ErrorKind::malformed, (options.scan_dir / "Map-COL.jpg").string(), "not colour");
   cv::resize(tex, tex, cv::Size(options.texture_size, options.texture_size), 0, 0, cv::INTER_AREA);
   tex.convertTo(albedo_, CV_32FC3, 1.0 / 255);
   cv::pow(albedo_, 2.2, albedo_);  // sRGB-encoded photograph to linear reflectance
   cv::multiply(albedo_, cv::Scalar(0.88, 0.95, 1.06), albedo_);  // warmer, olive complexion
-  build_mouth();
 }
 
 void Subject::build_mouth() {
@@ -535,55 +557,65 @@ std::vector<std::pair<std::string, std::vector<cv::Point2d>>> wrinkle_lines(cons
 
 }  // namespace
 
-FaceState Subject::face(const std::string& expression, double strength) const {
-  if (!blend::find_expression(expression) && expression.rfind("viseme_", 0) != 0)
-    throw Error(ErrorKind::usage, expression, "not a canonical expression name");
-  const ExpressionDef def = definition(expression);
-  FaceState f;
-  f.expression = expression;
-  f.eye_openness = 1.0 + (def.eye_openness - 1.0) * strength;
-  f.positions = displaced(def.moves, def.jaw_deg, strength);
-  f.albedo = albedo_.clone();
-  const int tw = albedo_.cols, th = albedo_.rows;
-  auto to_texel = [&](const SurfacePoint& s) {
-    const Eigen::Vector2f t = uv(s);
-    return cv::Point2f(t.x() * tw - 0.5f, t.y() * th - 0.5f);
-  };
-  // A polyline cast densely onto the skin, in texels (points that miss the head are dropped), as
-  // runs: it is cut where it crosses a seam of the texture atlas (one reference pixel is ~1
-  // texel on the face, so a jump of many texels is a seam), or the drawing would join texels of
-  // two islands with a line across unrelated skin.
-  auto cast_line = [&](const std::vector<cv::Point2d>& px, std::vector<SurfacePoint>* anchors) {
-    std::vector<std::vector<cv::Point>> runs(1);
-    cv::Point2f previous(-1e9f, -1e9f);
-    for (std::size_t i = 0; i + 1 < px.size(); ++i) {
-      const int n = std::max(1, int(cv::norm(px[i + 1] - px[i])));
-      for (int k = 0; k < n || (i + 2 == px.size() && k == n); ++k) {
-        const SurfacePoint s = cast(px[i] + (px[i + 1] - px[i]) * (double(k) / n));
-        if (s.triangle < 0) continue;
-        // A polyline's points are its segments' starts and, on the last segment, its end: the
-        // line drawn below runs through all of them, so the truth ends where the groove does.
-        if (anchors && (k == 0 || k == n)) anchors->push_back(s);
-        const cv::Point2f t = to_texel(s);
-        if (cv::norm(t - previous) > 6 && !runs.back().empty()) runs.emplace_back();
-        previous = t;
-        runs.back().emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::polylines
-      }
-    }
-    std::vector<std::vector<cv::Point>> out;
-    for (auto& run : runs) {
-      if (run.size() == 1) run.push_back(run.front());  // a lone point past a seam: a dot
-      if (!run.empty()) out.push_back(std::move(run));
-    }
-    return out;
-  };
+// The steps of face(), over one face being built: its texture's size, and the skin casting and
+// texel mapping every step draws with.
+struct Subject::FaceSteps {
+  const Subject& subject;
+  FaceState& f;
+  int tw, th;
 
-  // Wrinkles: grooves drawn in texture space, darkening the albedo and pressing the skin in.
+  cv::Point2f to_texel(const SurfacePoint& s) const {
+    const Eigen::Vector2f t = subject.uv(s);
+    return cv::Point2f(t.x() * tw - 0.5f, t.y() * th - 0.5f);
+  }
+  std::vector<std::vector<cv::Point>> cast_line(const std::vector<cv::Point2d>& px, std::vector<SurfacePoint>* anchors) const;
+  cv::Mat draw_grooves(const std::vector<WrinkleGroup>& groups, double strength) const;
+  void press_grooves(cv::Mat groove) const;
+  void turn_mouth_floor(double jaw_deg, double strength) const;
+  std::array<cv::Point2d, 6> lid_outline(int first, double aperture) const;
+  void open_eye(const std::array<cv::Point2d, 6>& lid) const;
+  void paint_eye(const std::vector<cv::Point>& texels, const cv::Point2d& centre) const;
+  void compute_normals() const;
+};
+
+// A polyline cast densely onto the skin, in texels (points that miss the head are dropped), as
+// runs: it is cut where it crosses a seam of the texture atlas (one reference pixel is ~1 texel
+// on the face, so a jump of many texels is a seam), or the drawing would join texels of two
+// islands with a line across unrelated skin.
+std::vector<std::vector<cv::Point>> Subject::FaceSteps::cast_line(const std::vector<cv::Point2d>& px,
+                                                                  std::vector<SurfacePoint>* anchors) const {
+  std::vector<std::vector<cv::Point>> runs(1);
+  cv::Point2f previous(-1e9f, -1e9f);
+  for (std::size_t i = 0; i + 1 < px.size(); ++i) {
+    const int n = std::max(1, int(cv::norm(px[i + 1] - px[i])));
+    for (int k = 0; k < n || (i + 2 == px.size() && k == n); ++k) {
+      const SurfacePoint s = subject.cast(px[i] + (px[i + 1] - px[i]) * (double(k) / n));
+      if (s.triangle < 0) continue;
+      // A polyline's points are its segments' starts and, on the last segment, its end: the
+      // line drawn below runs through all of them, so the truth ends where the groove does.
+      if (anchors && (k == 0 || k == n)) anchors->push_back(s);
+      const cv::Point2f t = to_texel(s);
+      if (cv::norm(t - previous) > 6 && !runs.back().empty()) runs.emplace_back();
+      previous = t;
+      runs.back().emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::polylines
+    }
+  }
+  std::vector<std::vector<cv::Point>> out;
+  for (auto& run : runs) {
+    if (run.size() == 1) run.push_back(run.front());  // a lone point past a seam: a dot
+    if (!run.empty()) out.push_back(std::move(run));
+  }
+  return out;
+}
+
+// Wrinkles: the grooves' depth drawn in texture space (CV_32F), and their polylines recorded as
+// the face's true wrinkles.
+cv::Mat Subject::FaceSteps::draw_grooves(const std::vector<WrinkleGroup>& groups, double strength) const {
   cv::Mat groove(th, tw, CV_32F, cv::Scalar(0));
-  for (const WrinkleGroup& group : def.wrinkles) {
+  for (const WrinkleGroup& group : groups) {
     const float depth = group.depth * static_cast<float>(strength);
     std::vector<std::vector<cv::Point>> lines;
-    for (const auto& [region, px] : wrinkle_lines(group.name, landmark_pixels_)) {
+    for (const auto& [region, px] : wrinkle_lines(group.name, subject.landmark_pixels_)) {
       WrinklePolyline line{region, {}};
       auto runs = cast_line(px, &line.points);
       if (runs.empty()) continue;
@@ -597,37 +629,154 @@ FaceState Subject::face(const std::string& expression, double strength) const {
     one.convertTo(f1, CV_32F, depth / 255.0);
     groove = cv::max(groove, f1);
   }
-  if (!f.wrinkles.empty()) {
-    const double sigma = 1.1;  // texels: a groove ~1 mm wide on the face
-    cv::GaussianBlur(groove, groove, cv::Size(), sigma);
-    groove *= std::sqrt(2 * M_PI) * sigma;  // a blurred one-texel line peaks at the depth again
-    for (int y = 0; y < th; ++y)
-      for (int x = 0; x < tw; ++x) {
-        const float g = std::min(1.f, groove.at<float>(y, x));
-        if (g > 0) f.albedo.at<cv::Vec3f>(y, x) *= 1.f - 0.5f * g;
-      }
-    // Geometry: 0.45 mm deep at full depth, into the skin along the rest normal.
-    for (std::size_t i = 0; i < f.positions.size(); ++i) {
-      const Eigen::Vector2f t = rest_.uvs[i];
-      const float gx = t.x() * tw - 0.5f, gy = t.y() * th - 0.5f;
-      const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
-      if (x0 < 0 || y0 < 0 || x0 + 1 >= tw || y0 + 1 >= th) continue;
-      const float ax = gx - x0, ay = gy - y0;
-      const float g = (groove.at<float>(y0, x0) * (1 - ax) + groove.at<float>(y0, x0 + 1) * ax) * (1 - ay) +
-                      (groove.at<float>(y0 + 1, x0) * (1 - ax) + groove.at<float>(y0 + 1, x0 + 1) * ax) * ay;
-      if (g > 0) f.positions[i] -= rest_.normals[i] * (0.00045f * std::min(1.f, g));
-    }
-  }
+  return groove;
+}
 
-  // The mouth's inside: the cavity behind the lips, its floor turning with the jaw.
-  f.mouth_positions = mouth_.positions;
-  if (def.jaw_deg != 0) {
-    const V3 pivot(0, 0, 0.085f);
-    for (std::size_t i = 0; i < f.mouth_positions.size(); ++i) {
-      const float a = static_cast<float>(def.jaw_deg * strength * M_PI / 180.0) * mouth_jaw_weight_[i];
-      f.mouth_positions[i] = pivot + Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix() * (f.mouth_positions[i] - pivot);
+// The grooves darken the albedo and press the skin in.
+void Subject::FaceSteps::press_grooves(cv::Mat groove) const {
+  const double sigma = 1.1;  // texels: a groove ~1 mm wide on the face
+  cv::GaussianBlur(groove, groove, cv::Size(), sigma);
+  groove *= std::sqrt(2 * M_PI) * sigma;  // a blurred one-texel line peaks at the depth again
+  for (int y = 0; y < th; ++y)
+    for (int x = 0; x < tw; ++x) {
+      const float g = std::min(1.f, groove.at<float>(y, x));
+      if (g > 0) f.albedo.at<cv::Vec3f>(y, x) *= 1.f - 0.5f * g;
+    }
+  // Geometry: 0.45 mm deep at full depth, into the skin along the rest normal.
+  const TriMesh& rest = subject.rest_;
+  for (std::size_t i = 0; i < f.positions.size(); ++i) {
+    const Eigen::Vector2f t = rest.uvs[i];
+    const float gx = t.x() * tw - 0.5f, gy = t.y() * th - 0.5f;
+    const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= tw || y0 + 1 >= th) continue;
+    const float ax = gx - x0, ay = gy - y0;
+    const float g = (groove.at<float>(y0, x0) * (1 - ax) + groove.at<float>(y0, x0 + 1) * ax) * (1 - ay) +
+                    (groove.at<float>(y0 + 1, x0) * (1 - ax) + groove.at<float>(y0 + 1, x0 + 1) * ax) * ay;
+    if (g > 0) f.positions[i] -= rest.normals[i] * (0.00045f * std::min(1.f, g));
+  }
+}
+
+// The mouth's inside: the cavity behind the lips, its floor turning with the jaw.
+void Subject::FaceSteps::turn_mouth_floor(double jaw_deg, double strength) const {
+  f.mouth_positions = subject.mouth_.positions;
+  if (jaw_deg == 0) return;
+  const V3 pivot(0, 0, 0.085f);
+  for (std::size_t i = 0; i < f.mouth_positions.size(); ++i) {
+    const float a = static_cast<float>(jaw_deg * strength * M_PI / 180.0) * subject.mouth_jaw_weight_[i];
+    f.mouth_positions[i] = pivot + Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix() * (f.mouth_positions[i] - pivot);
+  }
+}
+
+// The lid margins of the eye whose landmarks start at `first` (corners first and first+3, upper
+// first+1, first+2, lower first+5, first+4, paired), in outline order: corner, upper 1, upper 2,
+// corner, lower 2, lower 1. Each lid point's height above the corner line is scaled by the
+// aperture; when nearly shut, an upper point and its lower partner also meet along the line, so
+// the seam is one line. The face's lid landmarks move to the margins.
+std::array<cv::Point2d, 6> Subject::FaceSteps::lid_outline(int first, double aperture) const {
+  const auto& pixels = subject.landmark_pixels_;
+  const cv::Point2d a = pixels[first], b = pixels[first + 3];
+  const cv::Point2d d = b - a;
+  auto on_line = [&](const cv::Point2d& p) { return a + d * ((p - a).dot(d) / d.dot(d)); };
+  const double meet = std::min(1.0, aperture / 0.4);
+  auto lid_point = [&](int index, int partner) {
+    const cv::Point2d p = pixels[index];
+    const cv::Point2d on = on_line(p), mid = 0.5 * (on + on_line(pixels[partner]));
+    return mid + (on - mid) * meet + (p - on) * aperture;
+  };
+  const int upper[2] = {first + 1, first + 2}, lower[2] = {first + 5, first + 4};
+  std::array<cv::Point2d, 6> lid;
+  for (int j = 0; j < 2; ++j) {
+    lid[1 + j] = lid_point(upper[j], lower[j]);
+    lid[5 - j] = lid_point(lower[j], upper[j]);
+  }
+  lid[0] = a, lid[3] = b;
+  for (int j = 0; j < 2; ++j) {
+    for (const auto& [index, pixel] : {std::pair{upper[j], lid[1 + j]}, std::pair{lower[j], lid[5 - j]}}) {
+      const SurfacePoint sp = subject.cast(pixel);
+      if (sp.triangle >= 0) f.landmarks[index] = sp;
     }
   }
+  return lid;
+}
+
+// An open eye between the lid margins: the skin inside the almond gives way to the eyeball.
+void Subject::FaceSteps::open_eye(const std::array<cv::Point2d, 6>& lid) const {
+  // Smooth the almond with a few points per side.
+  std::vector<cv::Point2f> dense;
+  for (int i = 0; i < 6; ++i)
+    for (int s = 0; s < 6; ++s) dense.push_back(lid[i] + (lid[(i + 1) % 6] - lid[i]) * (s / 6.0));
+  // Geometry: the eyeball 1 mm behind the lids' surface, reached within 0.6 mm of the margin
+  // (the lid margin is about that thick).
+  const cv::Rect2f box = cv::boundingRect(dense);
+  for (std::size_t i = 0; i < f.positions.size(); ++i) {
+    const cv::Point2f& q = subject.reference_vertex_pixels_[i];
+    if (!box.contains(q)) continue;
+    const double inside_px = cv::pointPolygonTest(dense, q, true);
+    if (inside_px <= 0) continue;
+    f.positions[i] += subject.rest_.normals[i] * (-0.001f * smoothstep(float(inside_px / (0.6 * kMmPx))));
+  }
+  std::vector<cv::Point> texels;
+  for (const auto& p : dense) {
+    const SurfacePoint sp = subject.cast(p);
+    if (sp.triangle < 0) continue;
+    const cv::Point2f t = to_texel(sp);
+    texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
+  }
+  if (texels.size() < 3) return;
+  paint_eye(texels, 0.5 * (lid[0] + lid[3]) + cv::Point2d(0, 0.3 * kMmPx));
+}
+
+// The eyeball's colours inside the almond `texels`: sclera, an iris and a pupil about `centre`.
+void Subject::FaceSteps::paint_eye(const std::vector<cv::Point>& texels, const cv::Point2d& centre) const {
+  cv::Mat eye(th, tw, CV_8U, cv::Scalar(0)), iris(th, tw, CV_8U, cv::Scalar(0)), pupil(th, tw, CV_8U, cv::Scalar(0));
+  cv::fillPoly(eye, std::vector<std::vector<cv::Point>>{texels}, cv::Scalar(255), cv::LINE_AA, 4);
+  for (auto [mask, radius] : {std::pair{&iris, 5.8 * kMmPx}, std::pair{&pupil, 2.0 * kMmPx}}) {
+    std::vector<cv::Point> circle;
+    for (int s = 0; s < 32; ++s) {
+      const SurfacePoint sp = subject.cast(centre + cv::Point2d(std::cos(s * M_PI / 16), std::sin(s * M_PI / 16)) * radius);
+      if (sp.triangle < 0) continue;
+      const cv::Point2f t = to_texel(sp);
+      circle.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
+    }
+    if (circle.size() > 3) cv::fillPoly(*mask, std::vector<std::vector<cv::Point>>{circle}, cv::Scalar(255), cv::LINE_AA, 4);
+  }
+  const cv::Rect tbox = cv::boundingRect(texels);
+  const cv::Rect area = cv::Rect(tbox.x / 16 - 2, tbox.y / 16 - 2, tbox.width / 16 + 5, tbox.height / 16 + 5) &
+                        cv::Rect(0, 0, tw, th);
+  for (int y = area.y; y < area.y + area.height; ++y)
+    for (int x = area.x; x < area.x + area.width; ++x) {
+      const float e = eye.at<std::uint8_t>(y, x) / 255.f;
+      if (e <= 0) continue;
+      const float ir = iris.at<std::uint8_t>(y, x) / 255.f, pu = pupil.at<std::uint8_t>(y, x) / 255.f;
+      cv::Vec3f c = cv::Vec3f(0.50f, 0.55f, 0.60f);                 // sclera
+      c = c * (1 - ir) + cv::Vec3f(0.035f, 0.07f, 0.09f) * ir;      // hazel iris
+      c = c * (1 - pu) + cv::Vec3f(0.005f, 0.005f, 0.005f) * pu;    // pupil
+      cv::Vec3f& dst = f.albedo.at<cv::Vec3f>(y, x);
+      dst = dst * (1 - e) + c * e;
+    }
+}
+
+void Subject::FaceSteps::compute_normals() const {
+  TriMesh tmp;
+  tmp.positions = f.positions;
+  tmp.triangles = subject.rest_.triangles;
+  tmp.compute_normals();
+  f.normals = std::move(tmp.normals);
+}
+
+FaceState Subject::face(const std::string& expression, double strength) const {
+  if (!blend::find_expression(expression) && expression.rfind("viseme_", 0) != 0)
+    throw Error(ErrorKind::usage, expression, "not a canonical expression name");
+  const ExpressionDef def = definition(expression);
+  FaceState f;
+  f.expression = expression;
+  f.eye_openness = 1.0 + (def.eye_openness - 1.0) * strength;
+  f.positions = displaced(def.moves, def.jaw_deg, strength);
+  f.albedo = albedo_.clone();
+  const FaceSteps steps{*this, f, albedo_.cols, albedo_.rows};
+  const cv::Mat groove = steps.draw_grooves(def.wrinkles, strength);
+  if (!f.wrinkles.empty()) steps.press_grooves(groove);
+  steps.turn_mouth_floor(def.jaw_deg, strength);
 
   // Eyes. The scan's lids are closed: its surface there is the closed lids over the eyeballs. An
   // open eye is an almond between the lid margins, its size scaled by openness about the line
@@ -637,89 +786,11 @@ FaceState Subject::face(const std::string& expression, double strength) const {
   // A blink is eyes_close at a strength between 0 and 1.
   f.landmarks = landmarks_;
   const double aperture = std::min(f.eye_openness, 1.4) * 0.8;
-  for (int side = 0; side < 2; ++side) {
-    const int o = side == 0 ? 36 : 42;  // corners o and o+3, upper o+1,o+2, lower o+5,o+4 (paired)
-    const cv::Point2d a = landmark_pixels_[o], b = landmark_pixels_[o + 3];
-    const cv::Point2d d = b - a;
-    auto on_line = [&](const cv::Point2d& p) { return a + d * ((p - a).dot(d) / d.dot(d)); };
-    // A lid point at this aperture: its height above the corner line scaled; when nearly shut,
-    // an upper point and its lower partner also meet along the line, so the seam is one line.
-    const double meet = std::min(1.0, aperture / 0.4);
-    auto lid_point = [&](int index, int partner) {
-      const cv::Point2d p = landmark_pixels_[index];
-      const cv::Point2d on = on_line(p), mid = 0.5 * (on + on_line(landmark_pixels_[partner]));
-      return mid + (on - mid) * meet + (p - on) * aperture;
-    };
-    const int upper[2] = {o + 1, o + 2}, lower[2] = {o + 5, o + 4};
-    cv::Point2d lid[6];  // outline order: a, upper 1, upper 2, b, lower 2, lower 1
-    for (int j = 0; j < 2; ++j) {
-      lid[1 + j] = lid_point(upper[j], lower[j]);
-      lid[5 - j] = lid_point(lower[j], upper[j]);
-    }
-    lid[0] = a, lid[3] = b;
-    for (int j = 0; j < 2; ++j) {
-      for (const auto& [index, pixel] : {std::pair{upper[j], lid[1 + j]}, std::pair{lower[j], lid[5 - j]}}) {
-        const SurfacePoint sp = cast(pixel);
-        if (sp.triangle >= 0) f.landmarks[index] = sp;
-      }
-    }
-    if (f.eye_openness <= 0.05) continue;
-    // Smooth the almond with a few points per side.
-    std::vector<cv::Point2f> dense;
-    for (int i = 0; i < 6; ++i)
-      for (int s = 0; s < 6; ++s) dense.push_back(lid[i] + (lid[(i + 1) % 6] - lid[i]) * (s / 6.0));
-    // Geometry: the eyeball 1 mm behind the lids' surface, reached within 0.6 mm of the margin
-    // (the lid margin is about that thick).
-    const cv::Rect2f box = cv::boundingRect(dense);
-    for (std::size_t i = 0; i < f.positions.size(); ++i) {
-      const cv::Point2f& q = reference_vertex_pixels_[i];
-      if (!box.contains(q)) continue;
-      const double inside_px = cv::pointPolygonTest(dense, q, true);
-      if (inside_px <= 0) continue;
-      f.positions[i] += rest_.normals[i] * (-0.001f * smoothstep(float(inside_px / (0.6 * kMmPx))));
-    }
-    std::vector<cv::Point> texels;
-    for (const auto& p : dense) {
-      const SurfacePoint sp = cast(p);
-      if (sp.triangle < 0) continue;
-      const cv::Point2f t = to_texel(sp);
-      texels.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
-    }
-    if (texels.size() < 3) continue;
-    cv::Mat eye(th, tw, CV_8U, cv::Scalar(0)), iris(th, tw, CV_8U, cv::Scalar(0)), pupil(th, tw, CV_8U, cv::Scalar(0));
-    cv::fillPoly(eye, std::vector<std::vector<cv::Point>>{texels}, cv::Scalar(255), cv::LINE_AA, 4);
-    const cv::Point2d centre = 0.5 * (a + b) + cv::Point2d(0, 0.3 * kMmPx);
-    for (auto [mask, radius] : {std::pair{&iris, 5.8 * kMmPx}, std::pair{&pupil, 2.0 * kMmPx}}) {
-      std::vector<cv::Point> circle;
-      for (int s = 0; s < 32; ++s) {
-        const SurfacePoint sp = cast(centre + cv::Point2d(std::cos(s * M_PI / 16), std::sin(s * M_PI / 16)) * radius);
-        if (sp.triangle < 0) continue;
-        const cv::Point2f t = to_texel(sp);
-        circle.emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));
-      }
-      if (circle.size() > 3) cv::fillPoly(*mask, std::vector<std::vector<cv::Point>>{circle}, cv::Scalar(255), cv::LINE_AA, 4);
-    }
-    const cv::Rect tbox = cv::boundingRect(texels);
-    const cv::Rect area = cv::Rect(tbox.x / 16 - 2, tbox.y / 16 - 2, tbox.width / 16 + 5, tbox.height / 16 + 5) &
-                          cv::Rect(0, 0, tw, th);
-    for (int y = area.y; y < area.y + area.height; ++y)
-      for (int x = area.x; x < area.x + area.width; ++x) {
-        const float e = eye.at<std::uint8_t>(y, x) / 255.f;
-        if (e <= 0) continue;
-        const float ir = iris.at<std::uint8_t>(y, x) / 255.f, pu = pupil.at<std::uint8_t>(y, x) / 255.f;
-        cv::Vec3f c = cv::Vec3f(0.50f, 0.55f, 0.60f);                 // sclera
-        c = c * (1 - ir) + cv::Vec3f(0.035f, 0.07f, 0.09f) * ir;      // hazel iris
-        c = c * (1 - pu) + cv::Vec3f(0.005f, 0.005f, 0.005f) * pu;    // pupil
-        cv::Vec3f& dst = f.albedo.at<cv::Vec3f>(y, x);
-        dst = dst * (1 - e) + c * e;
-      }
+  for (const int first : {36, 42}) {
+    const std::array<cv::Point2d, 6> lid = steps.lid_outline(first, aperture);
+    if (f.eye_openness > 0.05) steps.open_eye(lid);
   }
-
-  TriMesh tmp;
-  tmp.positions = f.positions;
-  tmp.triangles = rest_.triangles;
-  tmp.compute_normals();
-  f.normals = std::move(tmp.normals);
+  steps.compute_normals();
   return f;
 }
 

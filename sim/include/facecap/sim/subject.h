@@ -98,7 +98,14 @@ class Subject {
   SurfacePoint cast(const cv::Point2d& reference_pixel) const;
   Eigen::Vector3f rest_landmark(int i) const;
   std::vector<float> jaw_weights() const;  // each rest vertex's share of the jaw's turn
+  // The constructor's steps, in the order it takes them.
+  void load_scan(const SubjectOptions& options);
+  void see_reference_view();
+  void fit_landmarks(const std::filesystem::path& landmark_template);
+  void morph_identity();
+  void load_albedo(const SubjectOptions& options);
   void build_mouth();
+  struct FaceSteps;  // the steps of face() (subject.cpp)
 
   TriMesh rest_;         // identity-morphed, subdivided, head frame
   std::vector<Eigen::Vector3i> coarse_triangles_;
