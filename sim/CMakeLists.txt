@@ -30,6 +30,5 @@ facecap_layer(sim
     opencv_imgproc
   PRIVATE_DEPENDS
     opencv_ximgproc
-    TinyGLTF::TinyGLTF
     nlohmann_json::nlohmann_json
 )

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "facecap/core/error.h"
+#include "facecap/core/image_size.h"
 #include "facecap/devices/backend.h"
 #include "facecap/sim/world.h"
 
@@ -33,10 +34,8 @@ SimRequest parse_request(const DeviceUri& uri) {
     if (key == "seed") {
       r.options.seed = parse_number(key, value);
     } else if (key == "size") {
-      int w = 0, h = 0;
-      if (std::sscanf(value.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
-        throw Error(ErrorKind::usage, text, "size must be WxH, 16..8192");
-      r.options.rig.set_camera_size(w, h);
+      const cv::Size size = parse_image_size(value, text + " size", 16, 8192);
+      r.options.rig.set_camera_size(size.width, size.height);
     } else if (key == "target") {
       if (value != "face" && value != "plane" && value != "board")
         throw Error(ErrorKind::usage, text, "target must be face, plane or board");
