@@ -39,6 +39,8 @@ int exit_code_for(ErrorKind kind) noexcept {
     case ErrorKind::unsupported_setting:
     case ErrorKind::incomplete_frame:
       return 4;
+    case ErrorKind::cancelled:
+      return 130;  // what a shell reports for a job stopped by Ctrl-C (128 + SIGINT)
     case ErrorKind::internal:
       return 70;
   }
@@ -60,6 +62,7 @@ std::string_view to_string(ErrorKind kind) noexcept {
     case ErrorKind::incomplete_frame: return "incomplete_frame";
     case ErrorKind::check_failed: return "check_failed";
     case ErrorKind::io: return "io";
+    case ErrorKind::cancelled: return "cancelled";
     case ErrorKind::internal: return "internal";
   }
   return "internal";

@@ -24,6 +24,7 @@ enum class ErrorKind {
   incomplete_frame,     // a frame arrived damaged (exit 4)
   check_failed,         // the command ran but its result fails its own check (exit 1)
   io,                   // the output could not be written (exit 3: the path given is unusable)
+  cancelled,            // the caller stopped the job (a CancelToken, core/progress.h) (exit 130)
   internal,             // a bug in facecap (exit 70)
 };
 
