@@ -13,6 +13,7 @@ facecap_layer(blend
     src/wrinkle.cpp
     src/wrinkles.cpp
     src/sheet.cpp
+    src/turntable.cpp
     src/render/rasterizer.cpp
   DEPENDS
     facecap::core

@@ -8,6 +8,7 @@ add_library(facecap_structured_light STATIC
   src/projector_backends.cpp
   src/replay.cpp
   src/scan_frames.cpp
+  src/scanner.cpp
   src/sequence.cpp
   src/triangulate.cpp
   src/x11_projector.cpp

@@ -20,3 +20,7 @@ facecap_test(blend_truth_test
   DEPENDS facecap::blend facecap::sim facecap_head_model nlohmann_json::nlohmann_json
   LABELS slow)
 add_dependencies(blend_truth_test facecap)
+facecap_test(blend_turntable_test
+  SOURCES turntable_test.cpp
+  DEPENDS facecap::blend
+  LABELS quick)

@@ -29,3 +29,7 @@ facecap_test(calib_virtual_rig_sweep_test
   DEPENDS facecap::core
   LABELS sweep
   TIMEOUT 1500)
+facecap_test(calib_rig_inputs_test
+  SOURCES rig_inputs_test.cpp
+  DEPENDS facecap::calib
+  LABELS quick)

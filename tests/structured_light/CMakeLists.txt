@@ -29,6 +29,10 @@ facecap_test(structured_light_scan_cli_test
   LABELS quick)
 target_include_directories(structured_light_scan_cli_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 add_dependencies(structured_light_scan_cli_test facecap)
+facecap_test(structured_light_scanner_test
+  SOURCES scanner_test.cpp
+  DEPENDS facecap::structured_light
+  LABELS quick)
 facecap_test(structured_light_projector_test
   SOURCES projector_test.cpp
   DEPENDS facecap::structured_light PkgConfig::X11
