@@ -16,16 +16,18 @@
 namespace facecap::app {
 namespace {
 
+nlohmann::json error_json(ErrorKind kind, const std::string& message) {
+  return {{"kind", std::string(to_string(kind))}, {"message", message}, {"exit_code", exit_code_for(kind)}};
+}
+
 // The one line every non-zero exit prints on stderr (and, with --json, the one object on stdout).
 int fail(const Context& ctx, ErrorKind kind, const std::string& message) {
-  const int code = exit_code_for(kind);
   std::cerr << "facecap: error: " << message << std::endl;
   if (ctx.json) {
-    nlohmann::json out = {{"ok", false},
-                          {"error", {{"kind", std::string(to_string(kind))}, {"message", message}, {"exit_code", code}}}};
+    const nlohmann::json out = {{"ok", false}, {"error", error_json(kind, message)}};
     std::cout << out.dump(2) << std::endl;
   }
-  return code;
+  return exit_code_for(kind);
 }
 
 bool wants_json(int argc, char** argv) {
@@ -45,6 +47,28 @@ void Context::report(const nlohmann::json& result, const std::function<void(std:
     human(std::cout);
     std::cout.flush();
   }
+}
+
+int Context::report_failure(const nlohmann::json& result, const std::function<void(std::ostream&)>& human,
+                            const Error& error) const {
+  if (json) {
+    nlohmann::json out = result;
+    out["ok"] = false;
+    out["error"] = error_json(error.kind(), error.what());
+    std::cout << out.dump(2) << std::endl;
+  } else {
+    human(std::cout);
+    std::cout.flush();
+  }
+  std::cerr << "facecap: error: " << error.what() << std::endl;
+  return exit_code_for(error.kind());
+}
+
+int Context::finish(const CommandResult& result) const {
+  const auto human = [&](std::ostream& out) { out << result.human; };
+  if (result.failure) return report_failure(result.json, human, *result.failure);
+  report(result.json, human);
+  return 0;
 }
 
 int run(int argc, char** argv) {

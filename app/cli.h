@@ -4,10 +4,21 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "facecap/core/error.h"
+
 namespace facecap::app {
+
+// What a command found: its result, its human text, and the error when the result fails its own
+// check (then it is reported with the result, in one object, and sets the exit code).
+struct CommandResult {
+  nlohmann::json json;  // the --json result, without "ok"
+  std::string human;    // what the command prints on stdout without --json
+  std::optional<Error> failure;
+};
 
 struct Context {
   bool json = false;  // --json: stdout carries exactly one JSON object
@@ -18,6 +29,13 @@ struct Context {
 
   // Prints a command's result: the JSON object with --json, else what `human` writes to stdout.
   void report(const nlohmann::json& result, const std::function<void(std::ostream&)>& human) const;
+  // Prints a result that fails (a check over tolerance, a solve that did not converge): with --json
+  // the one object is the result with "ok": false and the error beside it, else what `human`
+  // writes to stdout; then the error's one line on stderr. Returns the error's exit code.
+  int report_failure(const nlohmann::json& result, const std::function<void(std::ostream&)>& human,
+                     const Error& error) const;
+  // Reports `result` (report, or report_failure when it carries a failure); returns the exit code.
+  int finish(const CommandResult& result) const;
 };
 
 // Each file under app/commands/ adds one subcommand (or a group) to the root.

@@ -2,14 +2,16 @@
 // contact sheet of every base face under every texture method.
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 
-#include "../cli.h"
+#include <sstream>
+
+#include "steps.h"
 #include "facecap/blend/geometry.h"
 #include "facecap/blend/model.h"
 #include "facecap/blend/render/rasterizer.h"
 #include "facecap/blend/sheet.h"
 #include "facecap/blend/texture.h"
+#include "facecap/blend/turntable.h"
 #include "facecap/blend/weights.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
@@ -45,19 +47,19 @@ void check_image_extension(const std::string& path, const std::string& flag) {
   }
 }
 
-// The viewpoint of a rendered view: --rig's photo camera, else MODEL_DIR/rig.yaml's, else a
-// camera framing the neutral from the front.
-std::optional<std::pair<CameraModel, Rigid3d>> photo_camera(const BlendArgs& a) {
+// The photo camera of --rig, else of MODEL_DIR/rig.yaml, else none (blend::view_from frames the
+// neutral from the front then).
+std::optional<Viewpoint> photo_camera(const BlendArgs& a) {
   fs::path rig_path = a.rig;
   if (rig_path.empty() && fs::exists(fs::path(a.model) / "rig.yaml")) rig_path = fs::path(a.model) / "rig.yaml";
   if (rig_path.empty()) return std::nullopt;
   const Rig rig = read_rig_file(rig_path);
   const RigDevice& photo = rig.require("photo");
   // Model vertices are in the rig frame: camera_from_rig = (rig_from_photo)^-1.
-  return std::make_pair(photo.model, photo.rig_from_device.inverse());
+  return Viewpoint{photo.model, photo.rig_from_device.inverse()};
 }
 
-int run_blend(const Context& ctx, const BlendArgs& a) {
+CommandResult run_blend(const BlendArgs& a) {
   check_image_extension(a.out, "--out");
   if (a.sheet && (a.texture || !a.mesh.empty())) throw Error(ErrorKind::usage, "--sheet", "cannot be combined with --texture or --mesh");
   if (!a.sheet && a.method.empty()) throw Error(ErrorKind::usage, "--method", "is required (rgb, diff, emphasis or wrinkle) unless --sheet");
@@ -85,18 +87,17 @@ int run_blend(const Context& ctx, const BlendArgs& a) {
     sopt.render = ropt;
     sopt.cell_size = std::min(a.size, 512);
     if (camera) {
-      sopt.camera = camera->first;
-      sopt.camera_from_model = camera->second;
+      sopt.camera = camera->camera;
+      sopt.camera_from_model = camera->camera_from_model;
     }
     const auto entries = default_sheet_entries(model);
     const cv::Mat sheet = make_contact_sheet(model, entries, sopt);
     write_image(a.out, sheet);
     result["sheet"] = {{"rows", entries.size()}, {"methods", sopt.methods.size()}, {"width", sheet.cols}, {"height", sheet.rows}};
-    ctx.report(result, [&](std::ostream& o) {
-      o << a.out << ": contact sheet of " << entries.size() << " expressions under " << sopt.methods.size() << " methods (" << sheet.cols
-        << "x" << sheet.rows << ")\n";
-    });
-    return 0;
+    std::ostringstream human;
+    human << a.out << ": contact sheet of " << entries.size() << " expressions under " << sopt.methods.size()
+          << " methods (" << sheet.cols << "x" << sheet.rows << ")\n";
+    return {result, human.str(), std::nullopt};
   }
 
   TextureBlendSummary tsum;
@@ -122,31 +123,29 @@ int run_blend(const Context& ctx, const BlendArgs& a) {
     write_image(a.out, texture);
     what = "blended texture";
   } else {
-    CameraModel cam;
-    Rigid3d pose;
-    if (camera) {
-      cam = scale_camera(camera->first, a.size);
-      pose = camera->second;
-    } else {
-      cam = render::framing_camera(model.neutral_mesh(), a.size, a.size, &pose);
-    }
-    const int views = std::max(1, a.turntable);
-    cv::Mat strip(cam.height(), cam.width() * views, CV_8UC3);
-    for (int v = 0; v < views; ++v) {
-      // A turntable sweeps from -60 to +60 degrees about the head's vertical axis.
-      const double yaw = (a.yaw_deg + (views > 1 ? -60.0 + 120.0 * v / (views - 1) : 0.0)) * std::numbers::pi / 180.0;
-      const cv::Mat view = render::render_mesh(mesh, texture, cam, render::turntable_pose(mesh, pose, yaw), ropt);
-      view.copyTo(strip(cv::Rect(v * cam.width(), 0, cam.width(), cam.height())));
-    }
+    TurntableOptions turntable;
+    turntable.views = std::max(1, a.turntable);
+    turntable.yaw_deg = a.yaw_deg;
+    turntable.render = ropt;
+    const int views = turntable.views;
+    const cv::Mat strip = render_turntable(mesh, texture, view_from(camera, model.neutral_mesh(), a.size), turntable);
     write_image(a.out, strip);
     what = views > 1 ? std::to_string(views) + "-view turntable" : "rendered view";
     result["view"] = {{"width", strip.cols}, {"height", strip.rows}, {"views", views}, {"camera", camera ? "photo" : "framing"}};
   }
-  ctx.report(result, [&](std::ostream& o) { o << a.out << ": " << what << ", " << tsum.report() << "\n"; });
-  return 0;
+  return {result, a.out + ": " + what + ", " + tsum.report() + "\n", std::nullopt};
 }
 
 }  // namespace
+
+CommandResult blend_sheet_step(const std::string& model, int size, const std::string& out) {
+  BlendArgs a;
+  a.model = model;
+  a.sheet = true;
+  a.size = size;
+  a.out = out;
+  return run_blend(a);
+}
 
 void add_blend_command(CLI::App& root, Context& ctx) {
   auto a = std::make_shared<BlendArgs>();
@@ -173,7 +172,7 @@ void add_blend_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--yaw", a->yaw_deg, "turn the head by this many degrees about its vertical axis");
   cmd->add_option("--size", a->size, "longer side of a rendered view (or sheet cell, at most 512) in pixels")->capture_default_str();
   cmd->add_flag("--unlit", a->unlit, "render the texture without shading");
-  cmd->callback([&ctx, a] { ctx.action = [&ctx, a] { return run_blend(ctx, *a); }; });
+  cmd->callback([&ctx, a] { ctx.action = [&ctx, a] { return ctx.finish(run_blend(*a)); }; });
 }
 
 }  // namespace facecap::app

@@ -1,24 +1,21 @@
 // facecap calib camera|rig|check: calibration commands (wiring only; the work is in calib/).
-#include <chrono>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <ctime>
 #include <glog/logging.h>
-#include <optional>
-#include <iostream>
 #include <sstream>
 #include <spdlog/spdlog.h>
 
-#include "../cli.h"
+#include "steps.h"
 #include "facecap/calib/board.h"
 #include "facecap/calib/camera_calibration.h"
 #include "facecap/calib/captures.h"
 #include "facecap/calib/report.h"
 #include "facecap/calib/rig_calibration.h"
 #include "facecap/calib/rig_check.h"
+#include "facecap/calib/rig_inputs.h"
+#include "facecap/calib/rig_update.h"
 #include "facecap/calib/views.h"
 #include "facecap/core/error.h"
-#include "facecap/core/progress.h"
 #include "facecap/core/rig.h"
 
 namespace facecap::app {
@@ -29,15 +26,6 @@ namespace {
 void quiet_solver_logs() { FLAGS_minloglevel = google::GLOG_FATAL; }
 
 const char* const kParamNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
-
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 nlohmann::json params_json(const CameraModel::Params& p) {
   nlohmann::json j;
@@ -68,21 +56,13 @@ nlohmann::json summary_json(const calib::CameraCalibrationSummary& s) {
   return j;
 }
 
-// A rig file holds only finite figures: sigmas the data could not determine are left out.
-template <typename A>
-std::optional<A> finite_or_none(const std::optional<A>& values) {
-  if (!values) return std::nullopt;
-  for (double v : *values)
-    if (!std::isfinite(v)) return std::nullopt;
-  return values;
-}
-
-// The rig file to update: the existing one at `path` if there is one (its other devices are
-// kept), else an empty rig.
-Rig rig_to_update(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) return read_rig_file(path);
-  return Rig{};
+// A solve that ran and did not converge (or converged on an impossible model) is a result that
+// fails its own check: exit 1 with its summary (docs/errors.md). One that could not start, the
+// board seen in too few views, is bad input: `not_started` (exit 3).
+CommandResult unusable_solve(const nlohmann::json& result, const std::string& report, int iterations,
+                             const Error& not_started) {
+  if (iterations == 0) throw not_started;
+  return {result, report, Error(ErrorKind::check_failed, not_started.subject(), not_started.problem())};
 }
 
 void add_camera_command(CLI::App& group, Context& ctx) {
@@ -140,24 +120,14 @@ void add_camera_command(CLI::App& group, Context& ctx) {
       }
       const calib::CameraCalibrationSummary s =
           calib::calibrate_camera(spec, views, detected.width, detected.height, options);
-      if (!s.usable) throw Error(ErrorKind::malformed, args->inputs.front(), "calibration failed: " + s.message);
+      if (!s.usable)
+        return ctx.finish(unusable_solve(summary_json(s), s.FullReport(), s.iterations,
+                                         Error(ErrorKind::malformed, args->inputs.front(), "calibration failed: " + s.message)));
 
-      Rig rig = rig_to_update(args->out);
-      RigDevice* device = nullptr;
-      for (RigDevice& d : rig.devices)
-        if (d.name == args->name) device = &d;
-      if (!device) {
-        rig.devices.push_back({});
-        device = &rig.devices.back();
-        device->name = args->name;
-      }
-      device->kind = DeviceKind::camera;
-      device->model = s.model;
-      device->params_stddev = finite_or_none(std::optional<CameraModel::Params>(s.stddev));
-      device->rms_reprojection_px = s.rms_px;
-      rig.provenance["solved_at"] = utc_now();
-      rig.provenance["solved_by"] = "facecap calib camera (" + args->name + ", " + std::to_string(s.views.size()) +
-                                    " views of " + args->board + ")";
+      Rig rig = calib::rig_to_update(args->out);
+      calib::set_camera(rig, args->name, s);
+      calib::stamp_provenance(rig, "facecap calib camera (" + args->name + ", " + std::to_string(s.views.size()) +
+                                       " views of " + args->board + ")");
       write_rig_file(rig, args->out);
       if (!args->report.empty())
         calib::write_report(args->report, "facecap calib camera: " + args->name, s.FullReport(),
@@ -182,19 +152,53 @@ std::pair<int, int> parse_size(const std::string& text, const std::string& flag)
   return {w, h};
 }
 
-// Every pose's observations, with progress; a pose whose scan is incomplete fails naming it.
-std::vector<calib::PoseObservations> observe_all(const calib::BoardSpec& spec, const calib::Captures& captures,
-                                                 std::pair<int, int> projector) {
-  std::vector<calib::PoseObservations> out;
-  for (const auto& pose : captures.poses) calib::check_scan(pose.range_dir, projector.first, projector.second);
-  Progress progress("detecting and decoding poses", captures.poses.size());
-  for (const auto& pose : captures.poses) {
-    out.push_back(calib::observe_pose(spec, pose, projector.first, projector.second));
-    progress.step();
+nlohmann::json rig_result_json(const std::string& out_path, const calib::RigCalibrationSummary& s) {
+  nlohmann::json result = {{"out", out_path}, {"rms_px", s.rms_px}, {"devices", nlohmann::json::array()}};
+  for (const auto& d : s.devices) {
+    const auto& t = d.device.rig_from_device.translation;
+    const Eigen::AngleAxisd aa(d.device.rig_from_device.rotation);
+    result["devices"].push_back({{"name", d.device.name},
+                                 {"intrinsics", params_json(d.device.model.params())},
+                                 {"stddev", params_json(*d.device.params_stddev)},
+                                 {"rig_from_device_translation_m", {t.x(), t.y(), t.z()}},
+                                 {"rig_from_device_rotation_deg", aa.angle() * 180 / M_PI},
+                                 {"rig_from_device_stddev", *d.device.pose_stddev},
+                                 {"rms_px", *d.device.rms_reprojection_px},
+                                 {"corners", d.corners},
+                                 {"outliers", d.outliers}});
   }
-  progress.done();
-  return out;
+  return result;
 }
+
+}  // namespace
+
+CommandResult calib_rig_step(const CalibRigArgs& args) {
+  quiet_solver_logs();
+  const calib::BoardSpec spec = calib::read_board_file(args.board);
+  const auto projector = parse_size(args.projector, "--projector");
+  const calib::Captures captures = calib::read_captures(args.captures);
+  const auto observed = calib::observe_poses(spec, captures, projector.first, projector.second);
+  const std::vector<calib::RigDeviceInput> devices = calib::standard_rig_inputs(captures, observed);
+  calib::RigCalibrationOptions rig_options;
+  rig_options.solve_board_bow = true;  // hand-held boards bend (the virtual rig's do too)
+  const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices, rig_options);
+  if (!s.usable)
+    return unusable_solve({{"out", args.out}, {"rms_px", s.rms_px}, {"iterations", s.iterations}}, s.FullReport(),
+                          s.iterations, Error(ErrorKind::malformed, args.captures, "rig calibration failed: " + s.message));
+  Rig rig = s.rig();
+  calib::drop_undetermined_sigmas(rig);
+  calib::stamp_provenance(rig, "facecap calib rig (" + std::to_string(captures.poses.size()) + " poses of " +
+                                   args.captures + ")");
+  write_rig_file(rig, args.out);
+  if (!args.report.empty()) {
+    std::vector<calib::ReportDevice> report;
+    for (const auto& d : s.devices) report.push_back(calib::report_device(d));
+    calib::write_report(args.report, "facecap calib rig: " + args.captures, s.FullReport(), report);
+  }
+  return {rig_result_json(args.out, s), s.FullReport() + "wrote " + args.out + "\n", std::nullopt};
+}
+
+namespace {
 
 void add_rig_command(CLI::App& group, Context& ctx) {
   CLI::App* cmd = group.add_subcommand(
@@ -202,10 +206,7 @@ void add_rig_command(CLI::App& group, Context& ctx) {
       "the whole rig from calibration captures: photo camera, range camera and projector intrinsics and their "
       "rig_from_device extrinsics (photo = rig frame) in one joint Ceres problem over all poses, seeded from "
       "per-device solutions. Writes RIG.yaml with standard deviations and residual statistics");
-  struct Args {
-    std::string board, captures, out, report, projector = "1024x768";
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<CalibRigArgs>();
   cmd->add_option("--board", args->board, "the board file (BOARD.yaml)")->required();
   cmd->add_option("--captures", args->captures, "calibration captures folder (manifest.json, poses/NNN/...)")->required();
   cmd->add_option("--out", args->out, "the rig file to write")->required();
@@ -213,71 +214,7 @@ void add_rig_command(CLI::App& group, Context& ctx) {
                   "projector size WxH for scans without sequence.json (default 1024x768)");
   cmd->add_option("--report", args->report, "write DIR/report.html: residual vectors, histogram, per-pose RMS, "
                                             "coverage, projection-uncertainty map");
-  cmd->callback([&ctx, args] {
-    ctx.action = [&ctx, args] {
-      quiet_solver_logs();
-      const calib::BoardSpec spec = calib::read_board_file(args->board);
-      const auto projector = parse_size(args->projector, "--projector");
-      const calib::Captures captures = calib::read_captures(args->captures);
-      const auto observed = observe_all(spec, captures, projector);
-      std::vector<calib::RigDeviceInput> devices(3);
-      devices[0].name = "photo";
-      devices[1].name = "range_camera";
-      devices[2].name = "range_projector";
-      devices[2].kind = DeviceKind::projector;
-      for (auto& d : devices) d.intrinsics.fix_k3();  // k3 needs wide-angle views to be determined
-      for (size_t p = 0; p < observed.size(); ++p) {
-        const auto& o = observed[p];
-        const calib::BoardObservation* obs[3] = {&o.photo, &o.range_camera, &o.range_projector};
-        for (int d = 0; d < 3; ++d) {
-          auto& dev = devices[static_cast<size_t>(d)];
-          if (p == 0) {
-            dev.width = d == 2 ? o.projector_width : obs[d]->image_width;
-            dev.height = d == 2 ? o.projector_height : obs[d]->image_height;
-          } else if ((d == 2 ? o.projector_width : obs[d]->image_width) != dev.width ||
-                     (d == 2 ? o.projector_height : obs[d]->image_height) != dev.height) {
-            throw Error(ErrorKind::inconsistent, captures.poses[p].name,
-                        dev.name + " size differs from pose " + captures.poses[0].name + "'s");
-          }
-          dev.poses.push_back(*obs[d]);
-        }
-      }
-      calib::RigCalibrationOptions rig_options;
-      rig_options.solve_board_bow = true;  // hand-held boards bend (the virtual rig's do too)
-      const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices, rig_options);
-      if (!s.usable) throw Error(ErrorKind::malformed, args->captures, "rig calibration failed: " + s.message);
-      Rig rig = s.rig();
-      for (RigDevice& d : rig.devices) {
-        d.params_stddev = finite_or_none(d.params_stddev);
-        d.pose_stddev = finite_or_none(d.pose_stddev);
-      }
-      rig.provenance["solved_at"] = utc_now();
-      rig.provenance["solved_by"] = "facecap calib rig (" + std::to_string(captures.poses.size()) + " poses of " +
-                                    args->captures + ")";
-      write_rig_file(rig, args->out);
-      if (!args->report.empty()) {
-        std::vector<calib::ReportDevice> report;
-        for (const auto& d : s.devices) report.push_back(calib::report_device(d));
-        calib::write_report(args->report, "facecap calib rig: " + args->captures, s.FullReport(), report);
-      }
-      nlohmann::json result = {{"out", args->out}, {"rms_px", s.rms_px}, {"devices", nlohmann::json::array()}};
-      for (const auto& d : s.devices) {
-        const auto& t = d.device.rig_from_device.translation;
-        const Eigen::AngleAxisd aa(d.device.rig_from_device.rotation);
-        result["devices"].push_back({{"name", d.device.name},
-                                     {"intrinsics", params_json(d.device.model.params())},
-                                     {"stddev", params_json(*d.device.params_stddev)},
-                                     {"rig_from_device_translation_m", {t.x(), t.y(), t.z()}},
-                                     {"rig_from_device_rotation_deg", aa.angle() * 180 / M_PI},
-                                     {"rig_from_device_stddev", *d.device.pose_stddev},
-                                     {"rms_px", *d.device.rms_reprojection_px},
-                                     {"corners", d.corners},
-                                     {"outliers", d.outliers}});
-      }
-      ctx.report(result, [&](std::ostream& out) { out << s.FullReport() << "wrote " << args->out << "\n"; });
-      return 0;
-    };
-  });
+  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return ctx.finish(calib_rig_step(*args)); }; });
 }
 
 void add_check_command(CLI::App& group, Context& ctx) {
@@ -305,7 +242,8 @@ void add_check_command(CLI::App& group, Context& ctx) {
       const calib::Captures captures = calib::read_captures(args->captures);
       const calib::BoardSpec spec =
           calib::read_board_file(args->board.empty() ? captures.board_file : std::filesystem::path(args->board));
-      const auto observed = observe_all(spec, captures, parse_size(args->projector, "--projector"));
+      const auto projector = parse_size(args->projector, "--projector");
+      const auto observed = calib::observe_poses(spec, captures, projector.first, projector.second);
       std::vector<std::string> names;
       for (const auto& p : captures.poses) names.push_back(p.name);
       calib::RigCheckOptions options;
@@ -326,11 +264,9 @@ void add_check_command(CLI::App& group, Context& ctx) {
                                {"devices", nlohmann::json::array()}};
       for (const auto& d : s.devices)
         result["devices"].push_back({{"name", d.name}, {"rms_px", d.rms_px}, {"corners", d.residuals.size()}});
-      ctx.report(result, [&](std::ostream& out) { out << s.FullReport(); });
-      if (!s.passed) {
-        std::cerr << "facecap: check failed: " << args->rig << ": " << s.failure << std::endl;
-        return 1;
-      }
+      const auto human = [&](std::ostream& out) { out << s.FullReport(); };
+      if (!s.passed) return ctx.report_failure(result, human, Error(ErrorKind::check_failed, args->rig, s.failure));
+      ctx.report(result, human);
       return 0;
     };
   });

@@ -1,14 +1,13 @@
 // facecap demo [--out DIR] [--size WxH] [--seed N]: the main job on the embedded default, stage by
-// stage, each stage being the very command an operator would type (run in this process, so the
-// demo exercises exactly the code paths of those commands). Stages whose code has not landed yet
-// are listed as such, plainly, rather than faked.
+// stage, each stage being the very command an operator would type: the demo calls the function
+// that command runs (steps.h), so it exercises exactly that command's code. Stages whose code has
+// not landed yet are listed as such, plainly, rather than faked.
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
-#include <iostream>
-#include <sstream>
+#include <functional>
 
-#include "../cli.h"
+#include "steps.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
@@ -23,8 +22,10 @@ struct DemoOptions {
 
 struct Stage {
   std::string name;
-  // The commands of the stage (without "facecap"), each run with --json; empty: not there yet.
-  std::vector<std::vector<std::string>> commands;
+  // The command of the stage as an operator types it (without "facecap"), and the function that
+  // command runs; no run: not there yet.
+  std::vector<std::string> command;
+  std::function<CommandResult()> run;
 };
 
 std::vector<Stage> demo_stages(const DemoOptions& o) {
@@ -34,65 +35,50 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
   const std::string rig = (out / "rig.yaml").string();
   const std::string seed = std::to_string(o.seed);
   const std::string truth_model = (out / "ground-truth-model").string();
+  const std::uint64_t seed_value = static_cast<std::uint64_t>(o.seed);
+  CalibRigArgs calib;
+  calib.board = (std::filesystem::path(captures) / "board.yaml").string();
+  calib.captures = captures;
+  calib.out = rig;
+  calib.report = (out / "calibration-report").string();
+  const std::string sheet = (out / "contact-sheet.png").string();
   return {
       {"capture a session of the virtual subject (neutral, 11 base faces, visemes; with its calibration captures)",
-       {{"sim", "session", "--out", session, "--size", o.size, "--seed", seed}}},
-      {"verify the session on disk (manifest, takes, checksums)", {{"session", "check", session}}},
+       {"sim", "session", "--out", session, "--size", o.size, "--seed", seed},
+       [=] { return sim_session_step(session, o.size, seed_value); }},
+      {"verify the session on disk (manifest, takes, checksums)",
+       {"session", "check", session},
+       [=] { return session_check_step(session); }},
       {"calibrate the rig from the session's AprilTag board captures",
-       {{"calib", "rig", "--board", (std::filesystem::path(captures) / "board.yaml").string(), "--captures", captures,
-         "--out", rig, "--report", (out / "calibration-report").string()}}},
-      {"show the calibrated rig", {{"rig", "show", rig}}},
-      {"build the base-face model from the session (fusion)", {}},
+       {"calib", "rig", "--board", calib.board, "--captures", captures, "--out", rig, "--report", calib.report},
+       [=] { return calib_rig_step(calib); }},
+      {"show the calibrated rig", {"rig", "show", rig}, [=] { return rig_show_step(rig); }},
+      {"build the base-face model from the session (fusion)", {}, nullptr},
       // Until fusion builds models from the session, the contact sheet is made from the model a
       // perfect fusion would build: the virtual subject's ground truth, written by the simulator.
       {"write the virtual rig's ground-truth base-face model (stands in for fusion's)",
-       {{"sim", "model", "--out", truth_model, "--texture-size", "512", "--no-visemes", "--seed", seed}}},
+       {"sim", "model", "--out", truth_model, "--texture-size", "512", "--no-visemes", "--seed", seed},
+       [=] { return sim_model_step(truth_model, 512, false, seed_value); }},
       {"write the expression contact sheet, from the virtual rig's ground truth until fusion builds models from the session",
-       {{"blend", "--model", truth_model, "--sheet", "--size", "192", "--out", (out / "contact-sheet.png").string()}}},
-      {"write the lip-sync video (needs the model and visemes over time)", {}},
+       {"blend", "--model", truth_model, "--sheet", "--size", "192", "--out", sheet},
+       [=] { return blend_sheet_step(truth_model, 192, sheet); }},
+      {"write the lip-sync video (needs the model and visemes over time)", {}, nullptr},
   };
 }
 
-// Runs one facecap command in this process with --json and returns its result object. Its stdout
-// (the JSON) is captured; its human output and logs go to stderr as usual. A failing step throws
-// facecap::Error with the step's own kind, so the demo exits as that command would have.
-nlohmann::json run_step(std::vector<std::string> args) {
-  args.insert(args.begin(), "facecap");
-  args.push_back("--json");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  // The step's JSON result is captured from stdout; its own error line (std::cerr) too, since the
-  // demo reports a failing step in its one line. Logs (spdlog) still reach stderr.
-  std::ostringstream captured, captured_error;
-  std::streambuf* saved_out = std::cout.rdbuf(captured.rdbuf());
-  std::streambuf* saved_err = std::cerr.rdbuf(captured_error.rdbuf());
-  int code = 0;
+// Runs one stage and returns its command's result. A failing stage throws facecap::Error with the
+// command's own kind, so the demo exits as that command would have; its human output goes to
+// stderr, as the command's would under --json.
+nlohmann::json run_stage(const Stage& stage, const std::string& line) {
+  const std::string subject = "demo step '" + line + "'";
+  CommandResult result;
   try {
-    code = run(static_cast<int>(args.size()), argv.data());
-  } catch (...) {
-    std::cout.rdbuf(saved_out);
-    std::cerr.rdbuf(saved_err);
-    throw;
+    result = stage.run();
+  } catch (const Error& e) {
+    throw Error(e.kind(), subject, e.what());
   }
-  std::cout.rdbuf(saved_out);
-  std::cerr.rdbuf(saved_err);
-  std::string command;
-  for (std::size_t i = 1; i + 1 < args.size(); ++i) command += (i > 1 ? " " : "") + args[i];
-  nlohmann::json result = nlohmann::json::parse(captured.str(), nullptr, false);
-  if (code != 0) {
-    // The step's JSON error names its kind, so the demo exits exactly as the step did.
-    ErrorKind kind = ErrorKind::internal;
-    std::string message = "failed";
-    if (result.is_object() && result.contains("error")) {
-      message = result["error"].value("message", message);
-      kind = error_kind_from_string(result["error"].value("kind", "")).value_or(ErrorKind::internal);
-    }
-    throw Error(kind, "demo step 'facecap " + command + "'", message);
-  }
-  if (!result.is_object()) throw Error(ErrorKind::internal, "demo step 'facecap " + command + "'", "printed no JSON result");
-  result.erase("ok");
-  return result;
+  if (result.failure) throw Error(result.failure->kind(), subject, result.failure->what());
+  return result.json;
 }
 
 }  // namespace
@@ -111,7 +97,7 @@ void add_demo_command(CLI::App& root, Context& ctx) {
       nlohmann::json stages = nlohmann::json::array();
       int missing = 0;
       for (const Stage& stage : demo_stages(*o)) {
-        if (stage.commands.empty()) {
+        if (!stage.run) {
           ++missing;
           spdlog::warn("not there yet: {}", stage.name);
           stages.push_back({{"stage", stage.name}, {"status", "not_available"}});
@@ -120,12 +106,10 @@ void add_demo_command(CLI::App& root, Context& ctx) {
         spdlog::info("{} ...", stage.name);
         nlohmann::json results = nlohmann::json::array();
         nlohmann::json commands = nlohmann::json::array();
-        for (const auto& command : stage.commands) {
-          std::string line = "facecap";
-          for (const auto& a : command) line += " " + a;
-          commands.push_back(line);
-          results.push_back(run_step(command));
-        }
+        std::string line = "facecap";
+        for (const auto& a : stage.command) line += " " + a;
+        commands.push_back(line);
+        results.push_back(run_stage(stage, line));
         stages.push_back({{"stage", stage.name}, {"status", "done"}, {"commands", commands}, {"results", results}});
       }
       ctx.report({{"out", o->out}, {"stages", stages}, {"not_available", missing}}, [&](std::ostream& os) {

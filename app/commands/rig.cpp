@@ -3,7 +3,9 @@
 #include <cmath>
 #include <iomanip>
 
-#include "../cli.h"
+#include <sstream>
+
+#include "steps.h"
 #include "facecap/core/rig.h"
 
 namespace facecap::app {
@@ -61,22 +63,25 @@ void print_human(std::ostream& out, const std::string& path, const Rig& rig) {
 
 }  // namespace
 
+CommandResult rig_show_step(const std::string& path) {
+  const Rig rig = read_rig_file(path);
+  CommandResult r;
+  r.json = {{"file", path}, {"version", Rig::kVersion}, {"devices", nlohmann::json::array()}};
+  for (const RigDevice& d : rig.devices) r.json["devices"].push_back(device_json(d));
+  if (!rig.provenance.empty()) r.json["provenance"] = rig.provenance;
+  std::ostringstream human;
+  print_human(human, path, rig);
+  r.human = human.str();
+  return r;
+}
+
 void add_rig_commands(CLI::App& root, Context& ctx) {
   CLI::App* rig_group = root.add_subcommand("rig", "inspect rig files");
   rig_group->require_subcommand(1);
   CLI::App* show = rig_group->add_subcommand("show", "what a rig file holds: devices, intrinsics, extrinsics");
   auto path = std::make_shared<std::string>();
   show->add_option("RIG.yaml", *path, "the rig file")->required();
-  show->callback([&ctx, path] {
-    ctx.action = [&ctx, path] {
-      const Rig rig = read_rig_file(*path);
-      nlohmann::json result = {{"file", *path}, {"version", Rig::kVersion}, {"devices", nlohmann::json::array()}};
-      for (const RigDevice& d : rig.devices) result["devices"].push_back(device_json(d));
-      if (!rig.provenance.empty()) result["provenance"] = rig.provenance;
-      ctx.report(result, [&](std::ostream& out) { print_human(out, *path, rig); });
-      return 0;
-    };
-  });
+  show->callback([&ctx, path] { ctx.action = [&ctx, path] { return ctx.finish(rig_show_step(*path)); }; });
 }
 
 }  // namespace facecap::app

@@ -2,7 +2,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "../cli.h"
+#include <sstream>
+
+#include "steps.h"
 #include "facecap/calib/board.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
@@ -79,20 +81,54 @@ sim::SimOptions options_from(const SimFlags& f) {
   return o;
 }
 
-int report(const Context& ctx, const std::string& out, const sim::RecordingSummary& s) {
-  const nlohmann::json result = {{"kind", s.kind},   {"out", out},           {"takes", s.takes},
-                                 {"photos", s.photos}, {"scan_frames", s.scan_frames}, {"seconds", s.seconds}};
-  ctx.report(result, [&](std::ostream& o) { o << s.to_string() << " -> " << out << "\n"; });
-  return 0;
+CommandResult recording_result(const std::string& out, const sim::RecordingSummary& s) {
+  return {{{"kind", s.kind},     {"out", out},
+           {"takes", s.takes},   {"photos", s.photos},
+           {"scan_frames", s.scan_frames}, {"seconds", s.seconds}},
+          s.to_string() + " -> " + out + "\n",
+          std::nullopt};
 }
 
-}  // namespace
+CommandResult session_step(const SimFlags& flags) {
+  sim::VirtualRig rig(options_from(flags));
+  return recording_result(flags.out, rig.record_session(flags.out));
+}
 
-void add_sim_commands(CLI::App& root, Context& ctx) {
-  CLI::App* group = root.add_subcommand("sim", "recordings of the virtual rig (sim://rig), with the ground truth beside them");
-  group->require_subcommand(1);
-  auto flags = std::make_shared<SimFlags>();
+struct ModelFlags {
+  sim::TruthModelOptions options;
+  std::string out, data;
+  bool no_visemes = false;
+};
 
+CommandResult model_step(const ModelFlags& flags) {
+  const auto start = std::chrono::steady_clock::now();
+  sim::TruthModelOptions o = flags.options;
+  o.shared_data = flags.data.empty() ? sim::default_shared_data() : std::filesystem::path(flags.data);
+  o.with_visemes = !flags.no_visemes;
+  const sim::SimOptions defaults;
+  o.subject_distance_m = defaults.rig.subject_distance_m;
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "--texture-size", why);
+  const blend::Model m = sim::make_truth_model(o);
+  blend::write_model_dir(m, flags.out);
+  // The true rig beside it, so that `facecap blend` renders from the photo camera.
+  write_rig_file(sim::make_sim_rig(defaults.rig), std::filesystem::path(flags.out) / "rig.yaml");
+  CommandResult r;
+  r.json = {{"out", flags.out},
+            {"targets", m.targets.size()},
+            {"vertex_count", m.topology.vertex_count()},
+            {"triangle_count", m.topology.triangle_count()},
+            {"texture_size", o.texture_size},
+            {"wrinkle_regions", m.wrinkles.regions.size()},
+            {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  std::ostringstream human;
+  human << "ground-truth model: " << m.targets.size() << " targets, " << m.topology.vertex_count() << " vertices, "
+        << o.texture_size << " px textures, " << m.wrinkles.regions.size() << " wrinkle regions -> " << flags.out << "\n";
+  r.human = human.str();
+  return r;
+}
+
+void add_calib_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
   CLI::App* calib = group->add_subcommand(
       "calib", "calibration captures: a board at poses covering both views, the pattern sequence projected on it");
   add_common(calib, *flags);
@@ -102,10 +138,12 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
   calib->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
-      return report(ctx, flags->out, rig.record_calibration(flags->out));
+      return ctx.finish(recording_result(flags->out, rig.record_calibration(flags->out)));
     };
   });
+}
 
+void add_scan_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
   CLI::App* scan = group->add_subcommand("scan", "one raw structured-light scan of a plane or the face");
   add_common(scan, *flags);
   scan->add_option("--target", flags->target, "plane or face (default face)")->check(CLI::IsMember({"plane", "face"}));
@@ -113,10 +151,12 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
       const auto target = flags->target == "plane" ? sim::ScanTarget::plane : sim::ScanTarget::face;
-      return report(ctx, flags->out, rig.record_scan(flags->out, target));
+      return ctx.finish(recording_result(flags->out, rig.record_scan(flags->out, target)));
     };
   });
+}
 
+void add_sheet_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
   CLI::App* sheet = group->add_subcommand(
       "sheet", "a contact sheet (PNG/JPEG): every expression as the photo camera sees it, one Gray-code frame on the face");
   add_common(sheet, *flags);
@@ -131,60 +171,60 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
       return 0;
     };
   });
+}
 
+void add_session_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
   CLI::App* session = group->add_subcommand(
       "session", "a whole capture session: neutral, base faces and visemes (photo + scan each) and calibration captures");
   add_common(session, *flags);
   session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
   session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
-  session->callback([&ctx, flags] {
-    ctx.action = [&ctx, flags] {
-      sim::VirtualRig rig(options_from(*flags));
-      return report(ctx, flags->out, rig.record_session(flags->out));
-    };
-  });
-  // The ground-truth base-face model: what a perfect fusion of a session would build.
+  session->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(session_step(*flags)); }; });
+}
+
+// The ground-truth base-face model: what a perfect fusion of a session would build.
+void add_model_subcommand(CLI::App* group, Context& ctx) {
   CLI::App* model = group->add_subcommand(
       "model", "the virtual subject's ground-truth base-face model (a model directory, as fusion will write one)");
-  auto model_flags = std::make_shared<sim::TruthModelOptions>();
-  auto model_out = std::make_shared<std::string>();
-  auto model_data = std::make_shared<std::string>();
-  auto model_no_visemes = std::make_shared<bool>(false);
-  model->add_option("--out", *model_out, "model directory to write (created; files in it are replaced)")->required();
-  model->add_option("--texture-size", model_flags->texture_size, "side of the square textures, 64..4096 (default 1024)");
-  model->add_option("--seed", model_flags->seed,
+  auto flags = std::make_shared<ModelFlags>();
+  model->add_option("--out", flags->out, "model directory to write (created; files in it are replaced)")->required();
+  model->add_option("--texture-size", flags->options.texture_size, "side of the square textures, 64..4096 (default 1024)");
+  model->add_option("--seed", flags->options.seed,
                     "recorded in model.json's subject like the other sim commands' seeds (the ground truth has no random part)");
-  model->add_flag("--no-visemes", *model_no_visemes, "the eleven base faces only (faster)");
-  model->add_option("--data", *model_data, "the shared data folder holding face/leeperrysmith-head (default: as configured)");
-  model->callback([&ctx, model_flags, model_out, model_data, model_no_visemes] {
-    ctx.action = [&ctx, model_flags, model_out, model_data, model_no_visemes] {
-      const auto start = std::chrono::steady_clock::now();
-      sim::TruthModelOptions o = *model_flags;
-      o.shared_data = model_data->empty() ? sim::default_shared_data() : std::filesystem::path(*model_data);
-      o.with_visemes = !*model_no_visemes;
-      const sim::SimOptions defaults;
-      o.subject_distance_m = defaults.rig.subject_distance_m;
-      std::string why;
-      if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "--texture-size", why);
-      const blend::Model m = sim::make_truth_model(o);
-      blend::write_model_dir(m, *model_out);
-      // The true rig beside it, so that `facecap blend` renders from the photo camera.
-      write_rig_file(sim::make_sim_rig(defaults.rig), std::filesystem::path(*model_out) / "rig.yaml");
-      const nlohmann::json result = {{"out", *model_out},
-                                     {"targets", m.targets.size()},
-                                     {"vertex_count", m.topology.vertex_count()},
-                                     {"triangle_count", m.topology.triangle_count()},
-                                     {"texture_size", o.texture_size},
-                                     {"wrinkle_regions", m.wrinkles.regions.size()},
-                                     {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
-      ctx.report(result, [&](std::ostream& os) {
-        os << "ground-truth model: " << m.targets.size() << " targets, " << m.topology.vertex_count() << " vertices, "
-           << o.texture_size << " px textures, " << m.wrinkles.regions.size() << " wrinkle regions -> " << *model_out << "\n";
-      });
-      return 0;
-    };
-  });
+  model->add_flag("--no-visemes", flags->no_visemes, "the eleven base faces only (faster)");
+  model->add_option("--data", flags->data, "the shared data folder holding face/leeperrysmith-head (default: as configured)");
+  model->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(model_step(*flags)); }; });
+}
+
+}  // namespace
+
+CommandResult sim_session_step(const std::string& out, const std::string& size, std::uint64_t seed) {
+  SimFlags flags;
+  flags.out = out;
+  flags.size = size;
+  flags.seed = seed;
+  return session_step(flags);
+}
+
+CommandResult sim_model_step(const std::string& out, int texture_size, bool visemes, std::uint64_t seed) {
+  ModelFlags flags;
+  flags.out = out;
+  flags.options.texture_size = texture_size;
+  flags.options.seed = seed;
+  flags.no_visemes = !visemes;
+  return model_step(flags);
+}
+
+void add_sim_commands(CLI::App& root, Context& ctx) {
+  CLI::App* group = root.add_subcommand("sim", "recordings of the virtual rig (sim://rig), with the ground truth beside them");
+  group->require_subcommand(1);
+  auto flags = std::make_shared<SimFlags>();
+  add_calib_subcommand(group, ctx, flags);
+  add_scan_subcommand(group, ctx, flags);
+  add_sheet_subcommand(group, ctx, flags);
+  add_session_subcommand(group, ctx, flags);
+  add_model_subcommand(group, ctx);
 }
 
 }  // namespace facecap::app

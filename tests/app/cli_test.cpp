@@ -95,5 +95,58 @@ TEST(Cli, JsonErrorsAreOneObjectOnStdoutAndOneLineOnStderr) {
   EXPECT_EQ(j["error"]["exit_code"], 3);
 }
 
+// Every command, failing in a way of its own, with --json: stdout is exactly one object (parse
+// fails on trailing text such as a second object), with ok false, the error's kind, and an
+// exit_code that is the process's own; stderr has the one error line.
+TEST(Cli, EveryFailingCommandPrintsOneJsonObjectWhoseExitCodeIsTheProcesss) {
+  ScratchDir dir("cli-json-failures");
+  test::write_text(dir / "rig.yaml", "%YAML:1.0\n---\nformat: facecap-rig\nversion: 1\ndevices: []\n");
+  test::write_text(dir / "board.yaml", "%YAML:1.0\n---\ntype: circles\nsquares_x: 5\n");
+  const std::string missing = (dir / "missing").string();
+  const std::string rig = (dir / "rig.yaml").string(), board = (dir / "board.yaml").string();
+  const std::string out = (dir / "out").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string kind;
+  };
+  const std::vector<Case> cases = {
+      {{"frobnicate"}, "usage"},
+      {{"rig", "show", missing + ".yaml"}, "file_not_found"},
+      {{"session", "check", missing}, "file_not_found"},
+      {{"devices", "--no-such-flag"}, "usage"},
+      {{"snap", "--camera", "nosuchbackend://x", "--out", out + ".png"}, "device_not_found"},
+      {{"blend", "--model", missing, "--method", "rgb", "--out", out + ".png"}, "file_not_found"},
+      {{"blend", "--model", missing, "--out", out + ".bmpx"}, "usage"},
+      {{"decode", "--patterns", missing, "--projector", "64x64", "--out", out}, "file_not_found"},
+      {{"scan", "--rangefinder", "replay://" + missing, "--rig", rig, "--out", out}, "malformed"},
+      {{"scan", "--rig", rig, "--out", out}, "usage"},
+      {{"board", "render", "--board", board, "--out", out + ".png"}, "malformed"},
+      {{"calib", "camera", "--board", board, "--out", out + ".yaml", missing}, "malformed"},
+      {{"calib", "rig", "--board", board, "--captures", missing, "--out", out + ".yaml"}, "malformed"},
+      {{"calib", "check", "--rig", missing, "--captures", missing}, "file_not_found"},
+      {{"sim", "scan", "--out", out, "--size", "4x4"}, "usage"},
+      {{"sim", "model", "--out", out, "--texture-size", "3"}, "usage"},
+      {{"demo", "--out", out, "--size", "4x4"}, "usage"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.push_back("--json");
+    const auto r = run_facecap(args);
+    std::string line;
+    for (const auto& a : c.args) line += a + " ";
+    nlohmann::json j;
+    ASSERT_NO_THROW(j = nlohmann::json::parse(r.out)) << line << "\n" << r.out;
+    ASSERT_TRUE(j.is_object()) << line;
+    EXPECT_EQ(j["ok"], false) << line;
+    EXPECT_EQ(j["error"]["kind"], c.kind) << line << r.err;
+    EXPECT_NE(r.exit_code, 0) << line;
+    EXPECT_EQ(j["error"]["exit_code"], r.exit_code) << line;
+    // One error line (the demo's stage logs may come before it).
+    int error_lines = 0;
+    for (const auto& l : r.err_lines()) error_lines += l.rfind("facecap: error: ", 0) == 0;
+    EXPECT_EQ(error_lines, 1) << line << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace facecap

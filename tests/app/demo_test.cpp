@@ -59,12 +59,24 @@ TEST(Demo, CapturesCalibratesAndSaysWhatIsNotThereYet) {
   EXPECT_EQ(damaged.exit_code, 1);
   ASSERT_EQ(damaged.err_lines().size(), 1u) << damaged.err;
   EXPECT_NE(damaged.err.find("brow_raise"), std::string::npos) << damaged.err;
+  // With --json: one object, the result (the problem list) with ok false and the error beside it.
+  const auto json = run_facecap({"--json", "session", "check", session});
+  EXPECT_EQ(json.exit_code, 1);
+  const auto j = nlohmann::json::parse(json.out);  // fails on a second object
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_EQ(j["error"]["kind"], "check_failed");
+  EXPECT_EQ(j["error"]["exit_code"], 1);
+  EXPECT_EQ(j["sound"], false);
+  ASSERT_FALSE(j["problems"].empty());
+  EXPECT_NE(j["problems"][0].get<std::string>().find("brow_raise"), std::string::npos) << json.out;
 }
 
 TEST(SessionCheck, MissingSessionExitsThree) {
   const auto r = run_facecap({"session", "check", "/nonexistent/session"});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+  const auto j = nlohmann::json::parse(run_facecap({"--json", "session", "check", "/nonexistent/session"}).out);
+  EXPECT_EQ(j["error"]["kind"], "file_not_found");
 }
 
 }  // namespace

@@ -193,11 +193,19 @@ TEST(RigEndToEnd, CalibRigRecoversTheRenderedRigAndCalibCheckJudgesIt) {
   for (RigDevice& d : moved.devices)
     if (d.name == "range_camera") d.rig_from_device.translation.x() += 0.005;
   write_rig_file(moved, dir / "moved.yaml");
-  r = test::run_facecap({"calib", "check", "--rig", (dir / "moved.yaml").string(), "--captures",
+  r = test::run_facecap({"--json", "calib", "check", "--rig", (dir / "moved.yaml").string(), "--captures",
                          (dir / "holdout").string(), "--projector", "512x384"},
                         600);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("moved.yaml"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+  // The envelope agrees with the exit code: the figures, passed false, ok false and the error.
+  const auto failed = nlohmann::json::parse(r.out);
+  EXPECT_EQ(failed["ok"], false);
+  EXPECT_EQ(failed["passed"], false);
+  EXPECT_EQ(failed["error"]["kind"], "check_failed");
+  EXPECT_EQ(failed["error"]["exit_code"], 1);
+  EXPECT_GT(failed["range_rms_mm"].get<double>(), j["range_rms_mm"].get<double>());
 }
 
 }  // namespace

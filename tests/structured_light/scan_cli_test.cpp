@@ -13,6 +13,7 @@
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
 #include "facecap/structured_light/scan_frames.h"
+#include "facecap/structured_light/scanner.h"
 #include "test_support.h"
 
 namespace sl = facecap::structured_light;
@@ -149,3 +150,26 @@ TEST(ScanCli, BadRigOrDeviceExitsWithOneLine) {
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_EQ(r.err_lines().size(), 1u);
 }
+
+// The library's scanner with its defaults is the command's: process_scan over the frames `facecap
+// scan` recorded gives its depth.tiff bit for bit, so capture and fusion scanning through the
+// library get what the command gives.
+TEST(ScanCli, LibraryDefaultsAreTheCommands) {
+  facecap::test::ScratchDir dir("sl_scan_library");
+  const facecap::Rig rig = test_rig();
+  facecap::write_rig_file(rig, dir / "rig.yaml");
+  const sl::ScannerProfile profile;
+  render_plane_scan(rig, profile.sequence_for(512, 384), dir / "recorded");
+  const auto r = facecap::test::run_facecap({"scan", "--rangefinder", "replay://" + (dir / "recorded").string(), "--rig",
+                                             (dir / "rig.yaml").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat command_depth = facecap::read_image(dir / "out" / "depth.tiff");
+
+  const sl::ProcessedScan library = sl::process_scan(sl::read_scan_frames(dir / "recorded"), rig, profile);
+  ASSERT_EQ(library.range.depth.size(), command_depth.size());
+  ASSERT_EQ(library.range.depth.type(), command_depth.type());
+  EXPECT_GT(library.range.point_count(), 0);
+  // NaN != NaN, so the comparison is of the bytes.
+  EXPECT_EQ(std::memcmp(library.range.depth.data, command_depth.data, command_depth.total() * command_depth.elemSize()), 0);
+}
+

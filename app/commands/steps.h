@@ -1,0 +1,29 @@
+#pragma once
+// The work of the commands `facecap demo` strings together, as functions that return what the
+// command reports. Each command's action is its function plus Context::finish, and the demo calls
+// the same functions, so it runs exactly the commands' code without going through argv and stdout.
+
+#include <cstdint>
+#include <string>
+
+#include "../cli.h"
+
+namespace facecap::app {
+
+// facecap sim session --out OUT --size SIZE --seed SEED
+CommandResult sim_session_step(const std::string& out, const std::string& size, std::uint64_t seed);
+// facecap sim model --out OUT --texture-size N [--no-visemes] --seed SEED
+CommandResult sim_model_step(const std::string& out, int texture_size, bool visemes, std::uint64_t seed);
+// facecap session check DIR
+CommandResult session_check_step(const std::string& dir);
+// facecap calib rig --board BOARD --captures DIR --out RIG [--report DIR] [--projector WxH]
+struct CalibRigArgs {
+  std::string board, captures, out, report, projector = "1024x768";
+};
+CommandResult calib_rig_step(const CalibRigArgs& args);
+// facecap rig show RIG
+CommandResult rig_show_step(const std::string& path);
+// facecap blend --model DIR --sheet --size N --out IMAGE
+CommandResult blend_sheet_step(const std::string& model, int size, const std::string& out);
+
+}  // namespace facecap::app
