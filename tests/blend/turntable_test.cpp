@@ -58,7 +58,11 @@ TEST(Turntable, BadOptionsAreUsageErrors) {
   const Mesh mesh = facing_square();
   const cv::Mat texture(8, 8, CV_8UC3, cv::Scalar::all(200));
   const Viewpoint view{CameraModel(64, 48, {60, 60, 31.5, 23.5, 0, 0, 0, 0, 0}), Rigid3d::identity()};
-  for (const TurntableOptions& bad : {TurntableOptions{0}, TurntableOptions{3, std::nan("")}}) {
+  TurntableOptions no_views, no_yaw;
+  no_views.views = 0;
+  no_yaw.views = 3;
+  no_yaw.yaw_deg = std::nan("");
+  for (const TurntableOptions& bad : {no_views, no_yaw}) {
     try {
       render_turntable(mesh, texture, view, bad);
       FAIL() << "accepted views " << bad.views << ", yaw " << bad.yaw_deg;
