@@ -62,13 +62,13 @@ TEST(Demo, CapturesCalibratesAndSaysWhatIsNotThereYet) {
   // With --json: one object, the result (the problem list) with ok false and the error beside it.
   const auto json = run_facecap({"--json", "session", "check", session});
   EXPECT_EQ(json.exit_code, 1);
-  const auto j = nlohmann::json::parse(json.out);  // fails on a second object
-  EXPECT_EQ(j["ok"], false);
-  EXPECT_EQ(j["error"]["kind"], "check_failed");
-  EXPECT_EQ(j["error"]["exit_code"], 1);
-  EXPECT_EQ(j["sound"], false);
-  ASSERT_FALSE(j["problems"].empty());
-  EXPECT_NE(j["problems"][0].get<std::string>().find("brow_raise"), std::string::npos) << json.out;
+  const auto check = nlohmann::json::parse(json.out);  // fails on a second object
+  EXPECT_EQ(check["ok"], false);
+  EXPECT_EQ(check["error"]["kind"], "check_failed");
+  EXPECT_EQ(check["error"]["exit_code"], 1);
+  EXPECT_EQ(check["sound"], false);
+  ASSERT_FALSE(check["problems"].empty());
+  EXPECT_NE(check["problems"][0].get<std::string>().find("brow_raise"), std::string::npos) << json.out;
 }
 
 TEST(SessionCheck, MissingSessionExitsThree) {
