@@ -14,6 +14,7 @@ facecap_layer(blend
     src/wrinkles.cpp
     src/sheet.cpp
     src/render/gbuffer.cpp
+    src/turntable.cpp
     src/render/rasterizer.cpp
   DEPENDS
     facecap::core

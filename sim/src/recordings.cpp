@@ -18,6 +18,7 @@
 #include "facecap/sim/ground_truth.h"
 #include "facecap/sim/world.h"
 #include "facecap/structured_light/scan_frames.h"
+#include "facecap/structured_light/scanner.h"
 #include "seeds.h"
 
 namespace facecap::sim {
@@ -128,13 +129,7 @@ RecordingSummary record_calibration(VirtualRig& rig, const fs::path& dir) {
 
 structured_light::PatternSequence session_scan_sequence(const VirtualRig& rig) {
   const CameraModel& projector = rig.rig().require("range_projector").model;
-  structured_light::SequenceOptions so;
-  so.width = projector.width();
-  so.height = projector.height();
-  so.phase_steps = 8;
-  so.phase_period = 16;
-  so.phase_rows = projector.height() % so.phase_period == 0;
-  return structured_light::make_sequence(so);
+  return structured_light::ScannerProfile{}.sequence_for(projector.width(), projector.height());
 }
 
 namespace {
