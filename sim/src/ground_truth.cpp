@@ -118,10 +118,8 @@ std::string format_board_pose(const Rigid3d& rig_from_board) {
 }
 
 void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_photo, const Rigid3d& at_scan,
-                      const fs::path& dir) {
-  const Subject& s = rig.subject();
-  const Surface photo_surface = s.surface(face, at_photo), scan_surface = s.surface(face, at_scan);
-  const TruthMesh mesh(s);
+                      const Surface& photo_surface, const Surface& scan_surface, const fs::path& dir) {
+  const TruthMesh mesh(rig.subject());
   write_surface_ply(dir / "surface.ply", mesh.points(photo_surface), mesh.triangles);
   write_surface_ply(dir / "surface_scan.ply", mesh.points(scan_surface), mesh.triangles);
   write_file_atomic(dir / "landmarks.json",

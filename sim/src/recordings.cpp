@@ -146,11 +146,15 @@ class SessionStaging final : public capture::TakeHooks {
     face_ = s.face(take);
     at_photo_ = rig_.head_pose(index, false);
     at_scan_ = rig_.head_pose(index, true);
-    world_.stage(s.surface(face_, at_photo_));
+    photo_surface_ = s.surface(face_, at_photo_);
+    world_.stage(photo_surface_);
   }
-  void before_scan(const std::string&, int) override { world_.stage(rig_.subject().surface(face_, at_scan_)); }
+  void before_scan(const std::string&, int) override {
+    scan_surface_ = rig_.subject().surface(face_, at_scan_);
+    world_.stage(scan_surface_);
+  }
   void after_commit(const std::string& take, int, const fs::path&) override {
-    write_take_truth(rig_, face_, at_photo_, at_scan_, truth_ / "takes" / take);
+    write_take_truth(rig_, face_, at_photo_, at_scan_, photo_surface_, scan_surface_, truth_ / "takes" / take);
   }
 
  private:
@@ -159,6 +163,7 @@ class SessionStaging final : public capture::TakeHooks {
   fs::path truth_;
   FaceState face_;
   Rigid3d at_photo_, at_scan_;
+  Surface photo_surface_, scan_surface_;  // what the cameras saw, kept for the ground truth
 };
 
 }  // namespace

@@ -22,9 +22,10 @@ void write_surface_ply(const std::filesystem::path& path, const std::vector<Eige
 std::string format_board_pose(const Rigid3d& rig_from_board);
 
 // One take of the subject in `face`, its head at `at_photo` when the photo was taken and at
-// `at_scan` during the scan: writes DIR/surface.ply, surface_scan.ply, landmarks.json and
-// wrinkles.json.
+// `at_scan` during the scan, with the surfaces the cameras saw at those instants
+// (Subject::surface of `face` at each pose): writes DIR/surface.ply, surface_scan.ply,
+// landmarks.json and wrinkles.json.
 void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_photo, const Rigid3d& at_scan,
-                      const std::filesystem::path& dir);
+                      const Surface& photo_surface, const Surface& scan_surface, const std::filesystem::path& dir);
 
 }  // namespace facecap::sim
