@@ -12,6 +12,14 @@ if(FACECAP_SANITIZE)
   add_link_options(${FACECAP_SANITIZER_FLAGS})
 endif()
 
+# LLVM's linker when the toolchain has it: the test executables each link every layer, and lld
+# links them in about half the time of the default linker.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld FACECAP_HAVE_LLD)
+if(FACECAP_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 # facecap_layer(NAME SOURCES ... DEPENDS ...)
 # A layer library: facecap_NAME with alias facecap::NAME, public headers in NAME/include.
 # DEPENDS lists what it may use: other layers (facecap::core, ...) and outside libraries.
