@@ -120,7 +120,7 @@ void add_demo_command(CLI::App& root, Context& ctx) {
           if (s.contains("commands"))
             for (const auto& c : s["commands"]) os << "                   $ " << c.get<std::string>() << "\n";
         }
-        if (missing > 0) os << missing << " stage(s) of the pipeline are not built yet; see the open issues.\n";
+        if (missing > 0) os << missing << " stage(s) of the pipeline are not built yet (marked \"not there yet\" above).\n";
       });
       return 0;
     };

@@ -102,7 +102,7 @@ std::vector<CalibrationView> detect_views(const BoardSpec& spec, const std::vect
 
 // OpenCV's tutorial calibration of img_00..03 gives fx 452.51, fy 456.77 (calibrate_camera_charuco,
 // all five distortion terms). Four views of a small board pin the focal length only loosely, so
-// the issue asks for 2 %; we also require our own 3-sigma to cover the difference.
+// the target is 2 % (docs/accuracy.md); we also require our own 3-sigma to cover the difference.
 TEST(RealData, CharucoPhotosCalibrateNearOpenCVsReference) {
   FACECAP_SKIP_WITHOUT_SHARED_DATA("calibration/opencv-charuco");
   const BoardSpec spec =
@@ -123,7 +123,7 @@ TEST(RealData, CharucoPhotosCalibrateNearOpenCVsReference) {
 
 // kamino410's procam sample: the white frames of five poses of a 9x7-inner-corner chessboard
 // (75 mm). The reference fx 3452.4 comes from all five poses (with the projector in a stereo
-// solve); the issue asks for 1.5 %.
+// solve); the target is 1.5 % (docs/accuracy.md).
 TEST(RealData, ProcamWhiteFramesGiveTheCameraFocalLength) {
   FACECAP_SKIP_WITHOUT_SHARED_DATA("structured_light/procam-graycode");
   const BoardSpec spec = parse_board("type: chessboard\nsquares_x: 10\nsquares_y: 8\nsquare_size: 0.075\n", "chess.yaml");

@@ -3,7 +3,7 @@
 // renders the photos and the range camera's Gray-code frames (board albedo x projected pattern)
 // with core's camera model and structured_light's OpenCV-layout sequence, writes the captures folder of
 // docs/formats.md, and runs the real commands on it. (The full virtual rig, with defocus, gamma
-// and the 20-seed checks, is `facecap sim calib` on branch sim.)
+// and the 20-seed checks of docs/accuracy.md, is `facecap sim calib`: virtual_rig_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

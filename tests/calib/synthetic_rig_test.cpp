@@ -1,6 +1,6 @@
 // The camera and rig solvers on synthetic corner observations generated with core's camera model:
 // exact recovery without noise, accuracy and 3-sigma honesty of the reported uncertainty with it.
-// (The virtual-rig checks through rendered images need `facecap sim calib`, not yet on main.)
+// (virtual_rig_test.cpp makes the same checks through rendered images of the virtual rig.)
 #include <gtest/gtest.h>
 
 #include <map>
@@ -212,7 +212,7 @@ TEST(SyntheticRig, ExactRecoveryWithoutNoise) {
 }
 
 // 20 seeds with realistic corner noise (0.1 px cameras, 0.2 px projector), 30 poses each: the
-// issue's accuracy targets (photo fx 0.1 %, principal point 0.5 px, extrinsic 0.05 deg / 0.2 mm),
+// calibration targets of docs/accuracy.md (photo fx 0.1 %, principal point 0.5 px, extrinsic 0.05 deg / 0.2 mm),
 // each met in at least 19 of the 20 seeds (the solver's own sigma for cx here is ~0.27 px, so a
 // 0.5 px miss is a ~2 sigma event that 20 draws will sometimes show), and the reported sigmas
 // honest: |error| <= 3 sigma in >= 95 % of all the errors checked.
@@ -231,7 +231,7 @@ TEST(SyntheticRig, AccurateAndHonestOverTwentySeeds) {
     misses["cy"] += std::abs(photo.model.cy() - truth[0].model.cy()) > 0.5;
     for (size_t d = 1; d < truth.size(); ++d) {
       const RigDevice& got = s.devices[d].device;
-      // The targets are for the photo-to-range-finder extrinsic (the range camera). The
+      // The extrinsic targets are for the photo-to-range-finder extrinsic (the range camera). The
       // projector sees the board through decoded corners (0.2 px) in a narrower field, so its own
       // pose is held to three times those bounds; its 3-sigma honesty is checked below as well.
       const double slack = truth[d].kind == DeviceKind::projector ? 3.0 : 1.0;

@@ -1,9 +1,9 @@
-// Issue 6's check on the virtual rig: `facecap sim calib` renders calibration captures (board
+// The calibration targets' check on the virtual rig: `facecap sim calib` renders calibration captures (board
 // photos and the range finder's pattern sequence on the board, with defocus, board flex, sensor
 // shot and read noise), `facecap calib rig` solves them, and the solution is compared with the
 // simulator's true rig (ground_truth/rig.yaml).
 //
-// The issue's targets: photo focal length within 0.1 %, principal point within 0.5 px, the range
+// The targets (docs/accuracy.md): photo focal length within 0.1 %, principal point within 0.5 px, the range
 // camera's and projector's rig_from_device within 0.05 deg and 0.2 mm, the true error within 3
 // sigma in 95 % of 20 seeds. The sweep holds them at 640x512 (its comment gives the figures).
 //

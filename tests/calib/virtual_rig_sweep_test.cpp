@@ -1,4 +1,4 @@
-// Issue 6's check on the virtual rig, twenty seeds (virtual_rig_seed.h says how a seed is run).
+// The calibration targets' check on the virtual rig, twenty seeds (virtual_rig_seed.h says how a seed is run).
 #include "virtual_rig_seed.h"
 
 namespace facecap::calib {
@@ -7,10 +7,10 @@ namespace {
 using virtual_rig_check::run_seed;
 using virtual_rig_check::SeedResult;
 
-// The issue's 20-seed check (label `sweep`, so CI runs it outside the sanitizer pass: 20 x ~26 s
+// The 20-seed check (label `sweep`, so CI runs it outside the sanitizer pass: 20 x ~26 s
 // on two idle cores, ~9 minutes; 32 minutes on a machine shared four ways), at the size and poses
-// of the single-seed test (virtual_rig_test.cpp). It holds the issue's targets at 640x512:
-// - honesty, the issue's own figure: over all seeds and all 24 parameters with a sigma, the true
+// of the single-seed test (virtual_rig_test.cpp). It holds the targets of docs/accuracy.md at 640x512:
+// - honesty: over all seeds and all 24 parameters with a sigma, the true
 //   error is within 3 reported sigmas in at least 95 % of the cases (measured: 476 of 480);
 // - the focal length within 0.1 % in every seed (measured: worst 0.020 %);
 // - the principal point within 0.5 px (measured: worst 0.29 px; cx -0.18 +- 0.07, cy -0.06 +-
@@ -22,7 +22,7 @@ using virtual_rig_check::SeedResult;
 // render's and detector's fixed errors (tests/sim/board_corner_truth_test.cpp: 0.007 px RMS).
 // Before the saddle fit and the band-limited print these were 0.04 px and the worst principal
 // point 0.88 px, translation 0.58 mm. Each seed's log line prints the sigmas.
-TEST(VirtualRigCalibration, TwentySeedsMeetTheIssuesTargetsAndAreHonest) {
+TEST(VirtualRigCalibration, TwentySeedsMeetTheCalibrationTargetsAndAreHonest) {
   int within = 0, cases = 0, fx_ok = 0, solved = 0;
   double worst_pp = 0, worst_rot = 0, worst_trans = 0;
   for (int seed = 1; seed <= 20; ++seed) {

@@ -1,4 +1,4 @@
-// Issue 6's check on the virtual rig, one seed (virtual_rig_seed.h says how a seed is run).
+// The calibration targets' check on the virtual rig, one seed (virtual_rig_seed.h says how a seed is run).
 #include "virtual_rig_seed.h"
 
 namespace facecap::calib {
@@ -9,7 +9,7 @@ using virtual_rig_check::SeedResult;
 
 // One seed at 640x512 (the demo's size), 12 poses: ~30 s of CPU, most of it rendering.
 //
-// Tolerances: the issue's targets, as in the 20-seed sweep (virtual_rig_sweep_test.cpp).
+// Tolerances: the targets of docs/accuracy.md, as in the 20-seed sweep (virtual_rig_sweep_test.cpp).
 // Measured on this seed: photo fx 0.009 %, principal point (-0.39, -0.08) px, range camera
 // 0.013 deg / 0.06 mm, projector 0.016 deg / 0.03 mm, 24 of 24 within 3 sigma. They also catch
 // the simulator and detector faults found behind earlier biases (an aliased board print: cx

@@ -110,7 +110,7 @@ TEST(BoardCornerTruth, PhotoCornersHaveNoBias) {
               all.error.size(), all.mean().x(), all.mean().y(), all.rms(), worst_pose_rms, slope, all_plain.mean().x(),
               all_plain.mean().y(), all_plain.rms());
   // A shift common to all corners is a principal point shift one for one: 0.005 px is 1 % of
-  // the 0.5 px (measured: under 0.001 px).
+  // the 0.5 px target of docs/accuracy.md (measured: under 0.001 px).
   EXPECT_LT(std::abs(all.mean().x()), 0.005);
   EXPECT_LT(std::abs(all.mean().y()), 0.005);
   // Nor may the error change across the image (what a wrong distortion or principal point
