@@ -85,6 +85,8 @@ blend::Model make_truth_model(const Subject& subject, const TruthModelOptions& o
   std::map<std::string, std::size_t> region_index;
   for (const std::string& name : Subject::expressions()) {
     const auto e = blend::find_expression(name);
+    // Subject::expressions() starts with the neutral, which is the model's neutral, not a target.
+    if (e && e->kind == blend::TargetKind::neutral) continue;
     if (!options.with_visemes && (!e || e->kind != blend::TargetKind::base)) continue;
     const FaceState face = subject.face(name);
     model.targets.push_back(blend::make_face(name, rig_positions(face), encode_albedo(face.albedo)));
