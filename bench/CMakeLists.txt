@@ -14,9 +14,10 @@ endfunction()
 
 facecap_benchmark(bench_core SOURCES core_bench.cpp DEPENDS facecap::core)
 facecap_benchmark(bench_aravis SOURCES aravis_bench.cpp DEPENDS facecap::devices facecap::sim)
-# The blend benchmark builds its geometry model from the head scan with the tests' helper.
-if(TARGET facecap_head_model)
-  facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_head_model)
+# The blend benchmark blends the geometry of the virtual rig's ground-truth model, taken from the
+# tests' support library.
+if(TARGET facecap_test_support_blend)
+  facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_test_support_blend)
 endif()
 facecap_benchmark(bench_calib SOURCES calib_bench.cpp DEPENDS facecap::calib)
 facecap_benchmark(bench_sim SOURCES sim_bench.cpp DEPENDS facecap::sim)

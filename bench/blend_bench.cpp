@@ -1,6 +1,7 @@
 // Blending speed: the diff rule over eleven weighted base faces at 1024x1024 and
 // 2048x2048 RGB8 against (a) the naive OpenCV version a user would write and (b) the memory bound,
-// the time to read the twelve textures once; plus geometry blending of the whole head model.
+// the time to read the twelve textures once; plus geometry blending of the virtual rig's whole
+// ground-truth model (its base faces and visemes).
 // The ratios are printed at the end of the run. Goal: >= 5x faster than naive, within 2x of the
 // memory bound.
 #include <benchmark/benchmark.h>
@@ -14,7 +15,7 @@
 #include "facecap/blend/geometry.h"
 #include "facecap/blend/model.h"
 #include "facecap/blend/texture.h"
-#include "head_model.h"
+#include "truth_model_cache.h"
 
 namespace {
 using namespace facecap::blend;
@@ -112,10 +113,8 @@ void BM_ReadTwelveTextures(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadTwelveTextures)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const Model& head() {
-  static const Model model = facecap::test::make_head_model({.texture_size = 64, .with_visemes = true});
-  return model;
-}
+// Geometry blending does not read the textures: the smallest the model builds.
+const Model& head() { return facecap::test::cached_truth_model(64); }
 
 void BM_GeometryPositions(benchmark::State& state) {
   const GeometryBlender blender(head());

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
-
-#include "head_model.h"
 
 namespace facecap::test {
 namespace {
@@ -66,6 +65,17 @@ float sample_at(const cv::Mat& image, cv::Point2f p) {
   cv::Mat patch;
   cv::getRectSubPix(image, {1, 1}, p, patch, CV_32F);
   return patch.at<float>(0, 0);
+}
+
+double distance_to_polyline(const cv::Point2f& p, const blend::Polyline& line) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j + 1 < line.size(); ++j) {
+    const cv::Point2f a = line[j], ab = line[j + 1] - line[j];
+    const float len2 = ab.dot(ab);
+    const float u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
+    best = std::min(best, cv::norm(p - (a + u * ab)));
+  }
+  return best;
 }
 
 std::vector<std::pair<cv::Point2f, cv::Point2f>> axis_stations(const blend::Polyline& axis, int count, float from, float to) {

@@ -1,7 +1,7 @@
 #pragma once
-// What the blend tests measure, shared by the tests on the head-scan model and on the virtual rig's
-// ground-truth model: the texture rules recomputed from the formulas (independently of the
-// SIMD kernel), and the measures of where a wrinkle lies in a texture and whether a strip shows a seam.
+// What the blend tests measure on the virtual rig's ground-truth model and on models derived from
+// it: the texture rules recomputed from the formulas (independently of the SIMD kernel), and
+// the measures of where a wrinkle lies in a texture and whether a strip shows a seam.
 
 #include <utility>
 #include <vector>
@@ -24,6 +24,9 @@ double max_level_difference(const cv::Mat& a, const cv::Mat& b);
 cv::Mat luminance_image(const cv::Mat& bgr);
 // Bilinear sample of a CV_32F image at a sub-pixel point.
 float sample_at(const cv::Mat& image, cv::Point2f p);
+
+// The distance from `p` to the nearest point of a polyline's segments, in pixels.
+double distance_to_polyline(const cv::Point2f& p, const blend::Polyline& line);
 
 // `count` points along the middle of an axis (fractions `from`..`to` of its arc length), each with
 // the unit normal there.

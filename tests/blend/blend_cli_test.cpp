@@ -11,7 +11,7 @@
 #include "facecap/blend/texture.h"
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
-#include "head_model.h"
+#include "truth_model_cache.h"
 #include "test_support.h"
 
 namespace facecap::blend {
@@ -23,20 +23,17 @@ class BlendCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::ScratchDir("blend-cli");
-    model_ = new Model(test::make_head_model({.texture_size = 128, .with_visemes = true}));
+    model_ = &test::cached_truth_model(test::kSmallTextureSize);
     write_model_dir(*model_, model_dir());
   }
-  static void TearDownTestSuite() {
-    delete model_;
-    delete dir_;
-  }
+  static void TearDownTestSuite() { delete dir_; }
   static fs::path model_dir() { return dir_->path() / "model"; }
   static fs::path out(const std::string& name) { return dir_->path() / name; }
   static test::ScratchDir* dir_;
-  static Model* model_;
+  static const Model* model_;
 };
 test::ScratchDir* BlendCli::dir_ = nullptr;
-Model* BlendCli::model_ = nullptr;
+const Model* BlendCli::model_ = nullptr;
 
 TEST_F(BlendCli, TextureOutputIsTheLibrarysBlendForEveryMethod) {
   std::vector<float> w(model_->targets.size(), 0.0f);
@@ -60,7 +57,7 @@ TEST_F(BlendCli, MeshOutputIsTheBlendedGeometryWithItsTexture) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["weights"]["mouth_open_wide"], 1.0);
-  EXPECT_EQ(j["mesh"]["vertices"], 9279);
+  EXPECT_EQ(j["mesh"]["vertices"], model_->topology.vertex_count());
   const Mesh back = read_obj(obj);
   std::vector<float> w(model_->targets.size(), 0.0f);
   w[static_cast<std::size_t>(model_->find("mouth_open_wide"))] = 1.0f;

@@ -1,23 +1,22 @@
 // Geometry blending against v = v_n + sum_i R_i (v_i - v_n), recomputed here in double, on the
-// head-scan model (9279 vertices). Tolerance 1e-6 m: float rounding of positions near 0.6 m.
+// virtual rig's ground-truth model with its visemes (the subject's coarse mesh, 26 targets; the
+// textures play no part). Tolerance 1e-6 m: float rounding of positions near 0.7 m (the subject's
+// distance) over a few weighted targets.
 #include <gtest/gtest.h>
 
 #include "facecap/blend/geometry.h"
 #include "facecap/blend/model.h"
 #include "facecap/core/error.h"
-#include "head_model.h"
+#include "truth_model_cache.h"
 
 namespace facecap::blend {
 namespace {
 
-const Model& head() {
-  static const Model model = test::make_head_model({.texture_size = 256, .with_visemes = true});
-  return model;
-}
+const Model& truth() { return test::cached_truth_model(test::kSmallTextureSize); }
 
 TEST(Geometry, BlendMatchesTheFormulaForBaseFacesAndVisemes) {
-  const Model& model = head();
-  ASSERT_EQ(model.neutral.positions.cols(), 9279);
+  const Model& model = truth();
+  ASSERT_EQ(model.targets.size(), 26u);  // the eleven base faces and the fifteen visemes
   const GeometryBlender blender(model);
   std::vector<float> w(model.targets.size(), 0.0f);
   w[static_cast<std::size_t>(model.find("brow_raise"))] = 0.7f;
@@ -38,7 +37,7 @@ TEST(Geometry, BlendMatchesTheFormulaForBaseFacesAndVisemes) {
 }
 
 TEST(Geometry, NormalsAreRecomputedFromTheBlendedShape) {
-  const Model& model = head();
+  const Model& model = truth();
   const GeometryBlender blender(model);
   std::vector<float> w(model.targets.size(), 0.0f);
   w[static_cast<std::size_t>(model.find("mouth_open_wide"))] = 1.0f;
@@ -49,12 +48,12 @@ TEST(Geometry, NormalsAreRecomputedFromTheBlendedShape) {
   // And they are not the neutral's where the jaw moved.
   const Mesh neutral = model.neutral_mesh();
   EXPECT_GT((mesh.normals - neutral.normals).colwise().norm().maxCoeff(), 0.05f);
-  // Unit length (every vertex of the scan is on a triangle).
+  // Unit length (every vertex of the subject's coarse mesh is on a triangle).
   EXPECT_NEAR(mesh.normals.colwise().norm().minCoeff(), 1.0f, 1e-4f);
 }
 
 TEST(Geometry, ZeroWeightsGiveTheNeutralAndOneGivesTheTarget) {
-  const Model& model = head();
+  const Model& model = truth();
   const GeometryBlender blender(model);
   std::vector<float> w(model.targets.size(), 0.0f);
   Eigen::Matrix3Xf out;
@@ -67,7 +66,7 @@ TEST(Geometry, ZeroWeightsGiveTheNeutralAndOneGivesTheTarget) {
 }
 
 TEST(Geometry, WeightsOutsideZeroOneAreRefusedNotClamped) {
-  const Model& model = head();
+  const Model& model = truth();
   const GeometryBlender blender(model);
   Eigen::Matrix3Xf out;
   for (float bad : {-0.001f, 1.5f, std::numeric_limits<float>::infinity(), std::nanf("")}) {

@@ -10,17 +10,14 @@
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
-#include "head_model.h"
+#include "truth_model_cache.h"
 #include "test_support.h"
 
 namespace facecap::blend {
 namespace {
 namespace fs = std::filesystem;
 
-const Model& small_head() {
-  static const Model model = test::make_head_model({.texture_size = 128, .with_visemes = true});
-  return model;
-}
+const Model& small_model() { return test::cached_truth_model(test::kSmallTextureSize); }
 
 ErrorKind read_error(const fs::path& dir, std::string* message) {
   try {
@@ -34,7 +31,7 @@ ErrorKind read_error(const fs::path& dir, std::string* message) {
 
 TEST(ModelIo, WriteThenReadGivesTheSameModel) {
   test::ScratchDir dir("model-roundtrip");
-  const Model& model = small_head();
+  const Model& model = small_model();
   write_model_dir(model, dir.path());
   const Model back = read_model_dir(dir.path());
   ASSERT_EQ(back.targets.size(), model.targets.size());
@@ -49,9 +46,11 @@ TEST(ModelIo, WriteThenReadGivesTheSameModel) {
     EXPECT_EQ(cv::norm(back.targets[i].texture, model.targets[i].texture, cv::NORM_INF), 0.0);  // PNG is lossless
   }
   ASSERT_EQ(back.wrinkles.regions.size(), model.wrinkles.regions.size());
+  ASSERT_FALSE(model.wrinkles.regions.empty());
   EXPECT_EQ(back.wrinkles.regions[0].targets.size(), model.wrinkles.regions[0].targets.size());
   const auto j = nlohmann::json::parse(read_file(dir / "model.json"));
   EXPECT_EQ(j["format"], "facecap-model");
+  // The targets in the canonical order (expressions.h): the base faces from nose_wrinkle, then the visemes.
   EXPECT_EQ(j["targets"][0]["facs"], "AU9");
   EXPECT_EQ(j["targets"][12]["kind"], "viseme");
 }
@@ -60,12 +59,12 @@ TEST(ModelIo, WriteThenReadGivesTheSameModel) {
 // each morph target exactly the target's displacement.
 TEST(ModelIo, BasefacesGlbHoldsOneMorphTargetPerTarget) {
   test::ScratchDir dir("model-glb");
-  const Model& model = small_head();
+  const Model& model = small_model();
   write_model_dir(model, dir.path());
   const GltfMesh g = read_glb_mesh(dir / "basefaces.glb");
   ASSERT_EQ(g.target_names.size(), model.targets.size());
   ASSERT_EQ(g.target_deltas.size(), model.targets.size());
-  EXPECT_EQ(g.mesh.vertex_count(), 9279);
+  EXPECT_EQ(g.mesh.vertex_count(), model.topology.vertex_count());
   EXPECT_EQ(g.mesh.triangles, model.topology.triangles);
   for (std::size_t i = 0; i < model.targets.size(); ++i) {
     EXPECT_EQ(g.target_names[i], model.targets[i].name);
@@ -77,7 +76,7 @@ TEST(ModelIo, BasefacesGlbHoldsOneMorphTargetPerTarget) {
 
 TEST(ModelIo, TexturesOfTwoSizesAreRefusedNamingTheFile) {
   test::ScratchDir dir("model-sizes");
-  write_model_dir(small_head(), dir.path());
+  write_model_dir(small_model(), dir.path());
   cv::Mat t = read_image(dir / "textures" / "brow_raise.png");
   cv::resize(t, t, {64, 64});
   write_image(dir / "textures" / "brow_raise.png", t);
@@ -89,7 +88,7 @@ TEST(ModelIo, TexturesOfTwoSizesAreRefusedNamingTheFile) {
 
 TEST(ModelIo, AMeshOfAnotherTopologyIsRefused) {
   test::ScratchDir dir("model-topology");
-  write_model_dir(small_head(), dir.path());
+  write_model_dir(small_model(), dir.path());
   // Drop the last triangle of one target's OBJ.
   std::string obj = read_file(dir / "meshes" / "eyes_close.obj");
   obj.erase(obj.rfind("\nf ") + 1);
@@ -101,7 +100,7 @@ TEST(ModelIo, AMeshOfAnotherTopologyIsRefused) {
 
 TEST(ModelIo, ManifestProblemsAreRefused) {
   test::ScratchDir dir("model-manifest");
-  write_model_dir(small_head(), dir.path());
+  write_model_dir(small_model(), dir.path());
   const std::string good = read_file(dir / "model.json");
   auto with = [&](const std::function<void(nlohmann::json&)>& edit) {
     auto j = nlohmann::json::parse(good);
@@ -124,10 +123,11 @@ TEST(ModelIo, ManifestProblemsAreRefused) {
 }
 
 TEST(ModelIo, WrinklesNamingAnUnknownTargetAreRefused) {
-  Model model = small_head();
+  Model model = small_model();
+  ASSERT_GE(model.wrinkles.regions.size(), 2u);
   model.wrinkles.regions[0].targets["frown_extreme"] = model.wrinkles.regions[0].neutral;
   EXPECT_NE(model.validate().find("frown_extreme"), std::string::npos);
-  Model off = small_head();
+  Model off = small_model();
   off.wrinkles.regions[1].neutral[0].x = 1e30f;  // would make a template of absurd size
   EXPECT_NE(off.validate().find("leaves the texture"), std::string::npos);
   test::ScratchDir dir("model-wrinkles");

@@ -1,12 +1,12 @@
 // The preview rasteriser: perspective-correct texturing against the analytic projection of a
-// tilted textured plane, the z-buffer against draw order, and the head scan's silhouette against
-// its projected vertices.
+// tilted textured plane, the z-buffer against draw order, and the silhouette of the virtual rig's
+// ground-truth head (its neutral) against its projected vertices.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/blend/render/rasterizer.h"
-#include "head_model.h"
+#include "truth_model_cache.h"
 
 namespace facecap::blend::render {
 namespace {
@@ -98,11 +98,31 @@ TEST(Rasterizer, NearerSurfaceWinsWhateverTheDrawOrder) {
   }
 }
 
+// Triangles whose outward normal (the mean of its vertices' normals) points towards the camera.
+int camera_facing_triangles(const Mesh& mesh, const Rigid3d& camera_from_mesh) {
+  const Eigen::Matrix3d rotation = camera_from_mesh.rotation.toRotationMatrix();
+  int facing = 0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      centre += camera_from_mesh * mesh.positions.col(mesh.triangles(k, t)).cast<double>() / 3.0;
+      normal += rotation * mesh.normals.col(mesh.triangles(k, t)).cast<double>();
+    }
+    if (normal.dot(centre) < 0) ++facing;
+  }
+  return facing;
+}
+
 TEST(Rasterizer, HeadSilhouetteMatchesItsProjectedVertices) {
-  const Mesh head = test::load_head_mesh();
-  const cv::Mat albedo = test::load_head_albedo(256);
+  const Model& model = test::cached_truth_model(test::kSmallTextureSize);
+  const Mesh head = model.neutral_mesh();
+  const cv::Mat& albedo = model.neutral.texture;
+  // 800 px: most of the subject's coarse triangles (~1.5 mm edges) are then a few pixels across, so
+  // a triangle the z-buffer lets through is mostly seen in a pixel (at 400 px many of the face's fall
+  // between pixel centres).
+  constexpr int kSide = 800;
   Rigid3d pose;
-  const CameraModel camera = framing_camera(head, 400, 400, &pose);
+  const CameraModel camera = framing_camera(head, kSide, kSide, &pose);
   RenderOptions o = flat();
   o.background = cv::Scalar(255, 0, 255);
   RenderSummary summary;
@@ -126,15 +146,19 @@ TEST(Rasterizer, HeadSilhouetteMatchesItsProjectedVertices) {
   EXPECT_NEAR(drawn.y, y0, 1.5);
   EXPECT_NEAR(drawn.y + drawn.height - 1, y1, 1.5);
   // The head fills the view as framing_camera promises (about 90% of the side).
-  EXPECT_GT(std::max(drawn.height, drawn.width), 340);
-  EXPECT_GT(summary.triangles_drawn, head.triangle_count() / 3);  // the front half and more
+  EXPECT_GT(std::max(drawn.height, drawn.width), 0.85 * kSide);
+  // Most triangles that face the camera are seen. About a third of them are hidden behind others
+  // whatever the size (the ears, the folds of the nostrils, lips and lids: 66 % are seen at 1600 px),
+  // and at this size some of the face's smallest fall between pixel centres (55 % are seen): half of
+  // them is the bound, which a rasteriser that dropped or misplaced triangles would not reach.
+  EXPECT_GT(summary.triangles_drawn, camera_facing_triangles(head, pose) / 2);
   // The face's centre is skin from the albedo, not background.
-  const cv::Vec3b centre = image.at<cv::Vec3b>(200, 200);
+  const cv::Vec3b centre = image.at<cv::Vec3b>(kSide / 2, kSide / 2);
   EXPECT_FALSE(centre == cv::Vec3b(255, 0, 255));
 }
 
 TEST(Rasterizer, TurntableTurnsAboutTheVerticalAxis) {
-  const Mesh head = test::load_head_mesh();
+  const Mesh head = test::cached_truth_model(test::kSmallTextureSize).neutral_mesh();
   Rigid3d pose;
   framing_camera(head, 100, 100, &pose);
   const Rigid3d turned = turntable_pose(head, pose, M_PI / 2);

@@ -1,18 +1,16 @@
 // The texture rules against the formulas, recomputed here independently in double
-// precision pixel by pixel (no shared code with the SIMD kernel), on small hand-made textures and
-// on the head-scan model. Tolerance: 1 level per channel, the rounding of the 8-bit result plus
-// float accumulation (the bound).
+// precision pixel by pixel (no shared code with the SIMD kernel), on small hand-made textures
+// (truth_model_test.cpp compares them on the ground-truth model's faces). Tolerance: 1 level per
+// channel, the rounding of the 8-bit result plus float accumulation (the bound).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "facecap/blend/model.h"
 #include "facecap/blend/texture.h"
 #include "facecap/core/error.h"
 #include "blend_checks.h"
-#include "head_model.h"
 
 namespace facecap::blend {
 namespace {
@@ -134,21 +132,6 @@ TEST(TextureRules, RefusesBadWeightsAndMismatchedSizes) {
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_FALSE(why.empty());
-}
-
-// The same comparison on the head model's 1024x1024 textures with all eleven base faces weighted.
-TEST(TextureRules, EachRuleMatchesItsFormulaOnTheHeadModel) {
-  const Model model = test::make_head_model({.texture_size = 1024, .with_visemes = false});
-  std::vector<float> w(model.targets.size());
-  for (std::size_t i = 0; i < w.size(); ++i) w[i] = 0.05f + 0.08f * static_cast<float>(i);
-  std::vector<cv::Mat> faces;
-  for (const Face& f : model.targets) faces.push_back(f.texture);
-  for (TextureMethod m : {TextureMethod::rgb, TextureMethod::diff, TextureMethod::emphasis}) {
-    TextureBlendOptions o;
-    o.method = m;
-    const cv::Mat got = blend_texture(model, w, o);
-    EXPECT_LE(max_level_difference(got, reference(m, model.neutral.texture, faces, w, o.emphasis_threshold)), 1.0) << to_string(m);
-  }
 }
 
 }  // namespace

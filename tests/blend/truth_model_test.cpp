@@ -9,27 +9,18 @@
 #include <opencv2/imgproc.hpp>
 
 #include "blend_checks.h"
-#include "head_model.h"
 #include "facecap/blend/model.h"
 #include "facecap/blend/texture.h"
 #include "facecap/blend/wrinkle.h"
-#include "facecap/sim/truth_model.h"
 #include "test_support.h"
+#include "truth_model_cache.h"
 
 namespace facecap::blend {
 namespace {
 
 constexpr int kTextureSize = 512;
 
-const Model& truth() {
-  static const Model model = [] {
-    sim::TruthModelOptions o;
-    o.texture_size = kTextureSize;
-    o.with_visemes = false;
-    return sim::make_truth_model(o);
-  }();
-  return model;
-}
+const Model& truth() { return test::cached_truth_model(kTextureSize, /*with_visemes=*/false); }
 
 using Weights = std::vector<std::pair<std::string, float>>;
 
@@ -136,7 +127,7 @@ TEST(TruthModel, TextureRulesMatchTheirFormulas) {
 // wrinkle at fixed points of the skin, so in the shared layout its axis is the same in every face
 // and the interpolated axis is that polyline: the check is that the rule pastes the blended
 // template back onto it (not displaced by the resampling along and across the axis) and at the
-// depth the diff rule gives. The head-scan model's test covers axes that move between targets.
+// depth the diff rule gives. wrinkle_test.cpp covers axes that move between targets.
 TEST(TruthModel, WrinkleRuleKeepsEachWrinkleOnTheTruePolyline) {
   const Model& model = truth();
   const cv::Mat yn = test::luminance_image(model.neutral.texture);
@@ -189,11 +180,10 @@ TEST(TruthModel, WrinkleRuleKeepsEachWrinkleOnTheTruePolyline) {
 }
 
 TEST(TruthModel, WrinkleRuleLeavesNoSeam) {
-  // As on the head-scan model (blend_checks.h): the gradient across the strip's edge against the
-  // gradient in the skin just outside it.
-  // gradient in the skin just outside it, at stations farther than the measured span (h + 4 px)
-  // plus a groove's width from any other wrinkle: the subject's lines run a few pixels apart in
-  // places (nose bridge, crow's feet), and their own slopes are no seam.
+  // The gradient across the strip's edge against the gradient in the skin just outside it
+  // (blend_checks.h), at stations farther than the measured span (h + 4 px) plus a groove's width
+  // from any other wrinkle: the subject's lines run a few pixels apart in places (nose bridge,
+  // crow's feet), and their own slopes are no seam.
   const double isolation = TextureBlendOptions{}.strip_width_px / 2 + 4 + 3;
   // Left out too: stations where a weighted face changes the skin next to the strip by more than 2
   // levels (eyes opened or closed, the mouth's interior): the rule keeps the neutral there by design.
@@ -207,8 +197,8 @@ TEST(TruthModel, WrinkleRuleLeavesNoSeam) {
   // diff rule, which pastes nothing, measures the same 5 % there. So the check is that the strips'
   // edges add nothing to the skin's own gradient at the same places (1 %: a one-level step along
   // a tenth of the edges would add several). Here a hard-edged strip shows no seam either, since
-  // the subject changes only its wrinkles inside the strips; the head-scan model's test shows that
-  // this measure sees a hard edge where the colour changes.
+  // the subject changes only its wrinkles inside the strips; wrinkle_test.cpp shows that this
+  // measure sees a hard edge where a target's colour changes.
   EXPECT_LE(soft.edge, 1.01 * plain.edge);
   EXPECT_LE(soft.skin, 1.01 * plain.skin);
 }

@@ -1,126 +1,194 @@
-// The wrinkle rule on the head-scan model, whose wrinkles were painted along known polylines at
-// known, different positions per target (head_model.h): a blend must put each wrinkle on the
-// weight-interpolated polyline (within 1 px, the bound) and leave no seam at the strip's
-// edges.
+// The wrinkle rule where the targets' axes disagree, and what its feathering buys. On the virtual
+// rig's ground-truth model every wrinkle lies on the same texels in every face (the subject draws it
+// at fixed points of the skin; truth_model_test.cpp checks the rule there), and the targets change
+// nothing but their wrinkles and eyes near the strips. So two models are derived from it here, each
+// giving the rule what the truth model lacks: one whose targets are each moved by their own whole-pixel
+// offset (texture and polylines alike, as if each had been fused a few pixels off), so that a region's
+// axes differ between targets and the weight-interpolated axis lies between them; and one whose
+// targets are flushed all over, a colour change that a strip pasted with hard edges shows.
 #include <gtest/gtest.h>
 
+#include <iostream>
+#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/blend/model.h"
 #include "facecap/blend/texture.h"
 #include "facecap/blend/wrinkle.h"
 #include "blend_checks.h"
-#include "head_model.h"
 #include "test_support.h"
+#include "truth_model_cache.h"
 
 namespace facecap::blend {
 namespace {
 
-const Model& head() {
-  static const Model model = test::make_head_model({.texture_size = 1024, .with_visemes = false});
-  return model;
-}
+// 512 px, as in truth_model_test.cpp: the subject's lines (1.6 px/mm here) stay a few pixels apart.
+constexpr int kTextureSize = 512;
 
-using test::luminance_image;
+const Model& truth() { return test::cached_truth_model(kTextureSize, /*with_visemes=*/false); }
 
-struct Case {
-  std::vector<std::pair<std::string, float>> weights;
+using Weights = std::vector<std::pair<std::string, float>>;
+
+// Mixtures of base faces that wrinkle the same regions (forehead, crow's feet, nasolabial folds,
+// nose bridge and glabella), and one face at full weight.
+const std::vector<Weights> kCases = {
+    {{"brow_raise", 0.6f}, {"eyes_wide", 0.4f}},
+    {{"brow_raise", 1.0f}},
+    {{"eyes_close", 0.5f}, {"cheek_raise", 0.5f}},
+    {{"cheek_raise", 0.7f}, {"upper_lip_raise", 0.3f}, {"mouth_stretch", 0.5f}},
+    {{"nose_wrinkle", 0.8f}, {"brow_knit", 0.6f}},
 };
 
-const std::vector<Case> kCases = {
-    {{{"brow_raise", 0.5f}}},
-    {{{"brow_raise", 1.0f}}},
-    {{{"brow_raise", 0.6f}, {"eyes_wide", 0.4f}}},
-    {{{"cheek_raise", 0.7f}, {"mouth_stretch", 0.3f}, {"upper_lip_raise", 0.5f}}},
-    {{{"eyes_close", 0.8f}, {"brow_knit", 0.45f}, {"nose_wrinkle", 0.9f}}},
-    {{{"mouth_corner_depress", 0.5f}, {"lower_lip_depress", 0.5f}}},
-};
-
-std::vector<float> weights_of(const Model& model, const Case& c) {
+std::vector<float> weights_of(const Model& model, const Weights& c) {
   std::vector<float> w(model.targets.size(), 0.0f);
-  for (const auto& [name, value] : c.weights) w[static_cast<std::size_t>(model.find(name))] = value;
+  for (const auto& [name, value] : c) w[static_cast<std::size_t>(model.find(name))] = value;
   return w;
 }
 
-// The ground-truth axis under weights: the painted polylines interpolated by arc length.
-Polyline truth_axis(const Model& model, const WrinkleRegion& r, const std::vector<float>& w) { return test::weighted_axis(model, r, w); }
-
 std::vector<std::vector<float>> case_weights() {
   std::vector<std::vector<float>> out;
-  for (const Case& c : kCases) out.push_back(weights_of(head(), c));
+  for (const Weights& c : kCases) out.push_back(weights_of(truth(), c));
   return out;
 }
 
+// Each base face's offset in texture pixels: different directions and sizes (up to 6 px, ~4 mm), so
+// that the cases' weights put each interpolated axis between its targets' axes.
+const std::map<std::string, cv::Point> kOffsets = {
+    {"nose_wrinkle", {3, -2}},        {"brow_knit", {-4, 2}},   {"eyes_wide", {2, 4}},
+    {"brow_raise", {0, -6}},          {"mouth_open_wide", {-3, 3}}, {"eyes_close", {5, 1}},
+    {"cheek_raise", {-3, -4}},        {"upper_lip_raise", {4, -3}}, {"lower_lip_depress", {0, 3}},
+    {"mouth_corner_depress", {-2, -2}}, {"mouth_stretch", {6, 2}},
+};
+
+// The truth model with every target's texture and polylines moved by its offset. Whole pixels keep
+// each target's strip, resampled along its own axis, exactly the texels it was before the move.
+Model with_targets_moved(const Model& truth) {
+  Model moved = truth;
+  for (Face& face : moved.targets) {
+    const cv::Point o = kOffsets.at(face.name);
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, o.x, 0, 1, o.y);
+    cv::Mat texture;  // a new buffer: the copy's texture still shares the cached model's pixels
+    cv::warpAffine(face.texture, texture, shift, face.texture.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+    face.texture = texture;
+    for (WrinkleRegion& region : moved.wrinkles.regions) {
+      const auto it = region.targets.find(face.name);
+      if (it == region.targets.end()) continue;
+      for (cv::Point2f& p : it->second) p += cv::Point2f(o);
+    }
+  }
+  return moved;
+}
+
+// The same model with no wrinkles at all: every target's texture the neutral's, moved likewise. Its
+// strips carry the skin that the moved model's strips carry (the neutral's under the unmoved axes)
+// to the same interpolated axes, so the difference of the two blends is what the targets add there.
+Model wrinkle_free_moved(const Model& truth) {
+  Model blank = truth;
+  for (Face& face : blank.targets) face.texture = truth.neutral.texture;
+  return with_targets_moved(blank);
+}
+
+// Each wrinkle's dark ridge lies on the weight-interpolated polyline of the moved targets, within
+// 1 px (the bound), and at least half as dark as the diff rule makes it where the truth
+// model's targets draw it (the template is resampled twice, bilinearly, which flattens a ~1 px
+// groove a little). The ridge is looked for in the blend against the wrinkle-free blend, not
+// against the neutral: a moved strip carries skin from a few pixels away, and next to an eye corner
+// or the side of the nose that skin alone is a dark edge that is no wrinkle. The stations left out
+// are those truth_model_test.cpp leaves out, for its reasons (the lower lids' lines, which the eyes'
+// repainting shifts; stations within 4 px of another axis, where two grooves overlap; and stations
+// the blend barely darkens), and those where the targets darken the skin beside the line too.
 TEST(WrinkleRule, EachWrinkleLandsOnTheInterpolatedPolyline) {
-  const Model& model = head();
-  const cv::Mat yn = luminance_image(model.neutral.texture);
+  const Model& model = truth();
+  const Model moved = with_targets_moved(model), blank = wrinkle_free_moved(model);
+  const cv::Mat yn = test::luminance_image(model.neutral.texture);
+  std::vector<cv::Mat> yt;
+  for (const Face& f : model.targets) yt.push_back(test::luminance_image(f.texture));
   TextureBlendOptions o;
   o.method = TextureMethod::wrinkle;
   int checked = 0;
-  for (const Case& c : kCases) {
+  double worst = 0, apart = 0;
+  for (const Weights& c : kCases) {
     const std::vector<float> w = weights_of(model, c);
-    const cv::Mat y = luminance_image(blend_texture(model, w, o));
-    for (const WrinkleRegion& r : model.wrinkles.regions) {
-      const Polyline axis = truth_axis(model, r, w);
-      if (axis.empty()) continue;
-      double worst = 0, shallowest = -std::numeric_limits<double>::infinity();
-      for (const auto& [p, n] : test::axis_stations(axis, 9, 0.25f, 0.75f)) {
-        // The darkest point of (blend - neutral) across the axis, refined by a parabola.
+    const cv::Mat y = test::luminance_image(blend_texture(moved, w, o));
+    const cv::Mat y_skin = test::luminance_image(blend_texture(blank, w, o));
+    std::vector<Polyline> axes, rest_axes;
+    for (std::size_t a = 0; a < moved.wrinkles.regions.size(); ++a) {
+      axes.push_back(test::weighted_axis(moved, moved.wrinkles.regions[a], w));
+      rest_axes.push_back(test::weighted_axis(model, model.wrinkles.regions[a], w));
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const std::string& name = moved.wrinkles.regions[a].name;
+      if (axes[a].empty() || name.rfind("lower_lid", 0) == 0) continue;
+      const auto stations = test::axis_stations(axes[a], 7, 0.25f, 0.75f);
+      const auto rest_stations = test::axis_stations(rest_axes[a], 7, 0.25f, 0.75f);
+      for (std::size_t k = 0; k < stations.size(); ++k) {
+        const auto& [p, n] = stations[k];
+        bool crowded = false;
+        for (std::size_t b = 0; b < axes.size(); ++b)
+          if (b != a && !axes[b].empty() && test::distance_to_polyline(p, axes[b]) < 4.0) crowded = true;
+        if (crowded) continue;
+        // The diff rule's darkening where the unmoved targets draw this point of the wrinkle.
+        const auto darkening = [&](cv::Point2f at) {
+          double sum = 0;
+          for (std::size_t i = 0; i < w.size(); ++i)
+            if (w[i] > 0) sum += w[i] * (test::sample_at(yt[i], at) - test::sample_at(yn, at));
+          return sum;
+        };
+        const cv::Point2f q = rest_stations[k].first;
+        const double expected = darkening(q);
+        if (expected > -6.0) continue;
+        // A groove alone is less than a third as dark 2 px beside its axis; where the targets darken
+        // the skin there by half the axis's darkening or more (the closing or narrowing eye beside the
+        // first crow's-foot lines), the darkening has a flat floor and no ridge to locate.
+        if (std::min(darkening(q + 2 * n), darkening(q - 2 * n)) < 0.5 * expected) continue;
         float depth = 0;
-        const float offset = test::ridge_offset(y, yn, p, n, 6.0f, &depth);
+        const float offset = test::ridge_offset(y, y_skin, p, n, 2.0f, &depth);
+        EXPECT_LE(std::abs(offset), 1.0f) << name << " under " << c[0].first << " at (" << p.x << ", " << p.y << ")";
+        EXPECT_LT(depth, 0.5 * expected) << name << " under " << c[0].first;
         worst = std::max(worst, static_cast<double>(std::abs(offset)));
-        shallowest = std::max(shallowest, static_cast<double>(depth));
+        apart += std::abs((p - q).dot(n));
         ++checked;
       }
-      EXPECT_LE(worst, 1.0) << r.name << " with " << c.weights[0].first;
-      // The wrinkle is really there: at least a third of the painted depth darker than the neutral
-      // (the smallest total weight in these cases is 0.5).
-      EXPECT_LT(shallowest, -test::kWrinkleDepth / 3) << r.name << " with " << c.weights[0].first;
     }
   }
-  EXPECT_GE(checked, 9 * 10);
+  std::cout << "wrinkle ridges: " << checked << " stations, worst offset " << worst << " px; the interpolated axes lie "
+            << apart / std::max(checked, 1) << " px across from the unmoved ones on average\n";
+  EXPECT_GE(checked, 100);
+  // The check tells the interpolated axis from the unmoved one: a rule that pasted every wrinkle
+  // where the truth model draws it would be off by more than the 1 px allowed.
+  EXPECT_GT(apart / std::max(checked, 1), 2.0);
 }
 
+// A flush the subject does not draw: every target warmer all over by these levels (BGR), about 5.6
+// levels of luminance. Its size balances the two checks below: the measure sees the hard edge's
+// step whole and the feathered edge's ramp at about a third of it, both against the skin's own
+// gradient (with 9 red levels the hard edge is 1 % above the skin, with 12 the feathered one 2 %
+// below it).
+const cv::Scalar kFlush(2, 4, 10);
+
+Model with_targets_flushed(const Model& truth) {
+  Model flushed = truth;
+  for (Face& face : flushed.targets) face.texture = face.texture + kFlush;  // a new, saturated buffer
+  return flushed;
+}
+
+// The seam measure of blend_checks.h on the flushed targets: a strip keeps the flush inside and the
+// neutral's colour outside, so its edge steps. Feathered, the step is spread over the strip's outer
+// 2.5 px and the edge shows no more gradient than the skin next to it; pasted with hard edges, the
+// same measure sees it. Stations are those of truth_model_test.cpp's seam test (isolated from other
+// wrinkles, the skin next to the strip changed by no more than the flush and 2 levels).
 TEST(WrinkleRule, LeavesNoSeamAtTheStripEdges) {
-  const test::SeamFigures soft = test::seam_figures(head(), case_weights(), TextureBlendOptions{}.feather);
-  const test::SeamFigures hard = test::seam_figures(head(), case_weights(), 0.0);
+  const Model flushed = with_targets_flushed(truth());
+  const double isolation = TextureBlendOptions{}.strip_width_px / 2 + 4 + 3;
+  const double flush_luminance = 0.114 * kFlush[0] + 0.587 * kFlush[1] + 0.299 * kFlush[2];
+  const double skin_change = flush_luminance + 2.0;
+  const test::SeamFigures soft = test::seam_figures(flushed, case_weights(), TextureBlendOptions{}.feather, isolation, skin_change);
+  const test::SeamFigures hard = test::seam_figures(flushed, case_weights(), 0.0, isolation, skin_change);
   std::cout << "seam: feathered edge " << soft.edge << " vs skin " << soft.skin << "; hard edge " << hard.edge << " vs skin "
             << hard.skin << " (sums of mean levels/px over the blends)\n";
   EXPECT_LE(soft.edge, soft.skin);
   // The same measure sees the seam of a strip pasted with hard edges, so it can fail.
   EXPECT_GT(hard.edge, hard.skin);
-}
-
-TEST(WrinkleRule, ZeroWeightsGiveTheNeutralExactly) {
-  const Model& model = head();
-  TextureBlendOptions o;
-  o.method = TextureMethod::wrinkle;
-  const cv::Mat out = blend_texture(model, std::vector<float>(model.targets.size(), 0.0f), o);
-  EXPECT_EQ(cv::norm(out, model.neutral.texture, cv::NORM_INF), 0.0);
-}
-
-// Away from every strip the face stays the neutral's.
-TEST(WrinkleRule, TheRestOfTheFaceStaysTheNeutrals) {
-  const Model& model = head();
-  TextureBlendOptions o;
-  o.method = TextureMethod::wrinkle;
-  std::vector<float> w(model.targets.size(), 1.0f);
-  const cv::Mat out = blend_texture(model, w, o);
-  cv::Mat near(out.size(), CV_8U, cv::Scalar(0));
-  for (const WrinkleRegion& r : model.wrinkles.regions) {
-    const Polyline axis = truth_axis(model, r, w);
-    std::vector<cv::Point> pts;
-    for (const auto& p : axis) pts.emplace_back(cvRound(p.x), cvRound(p.y));
-    cv::polylines(near, pts, false, cv::Scalar(255), 2 * static_cast<int>(o.strip_width_px / 2) + 5);
-  }
-  cv::Mat diff;
-  cv::absdiff(out, model.neutral.texture, diff);
-  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
-  diff.setTo(0, near);
-  EXPECT_EQ(cv::countNonZero(diff), 0);
-  cv::Mat inside;
-  cv::absdiff(out, model.neutral.texture, inside);
-  EXPECT_GT(cv::norm(inside, cv::NORM_INF), 50.0);  // and the strips did change
 }
 
 // What a caller can get wrong is refused by kind (exit 3), not by an OpenCV assertion (exit 70).

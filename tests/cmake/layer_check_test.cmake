@@ -35,7 +35,7 @@ endforeach()
 # The floors docs/architecture.md gives these targets: a sub-library is on its layer's floor, and
 # what is not a layer's library is on the top floor.
 foreach(pair facecap_structured_light:structured_light facecap_structured_light_pcl:structured_light
-             facecap_fusion:fusion facecap_cli:app facecap_test_support:app facecap_head_model:app facecap:app)
+             facecap_fusion:fusion facecap_cli:app facecap_test_support:app facecap_test_support_blend:app facecap:app)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 target)
   list(GET pair 1 expected_layer)
