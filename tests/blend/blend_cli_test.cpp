@@ -23,7 +23,8 @@ class BlendCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::ScratchDir("blend-cli");
-    model_ = &test::cached_truth_model(test::kSmallTextureSize);
+    // The base faces only: every command reads the whole model, a mesh per face.
+    model_ = &test::cached_truth_model(test::kSmallTextureSize, /*with_visemes=*/false);
     write_model_dir(*model_, model_dir());
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -52,7 +53,7 @@ TEST_F(BlendCli, TextureOutputIsTheLibrarysBlendForEveryMethod) {
 
 TEST_F(BlendCli, MeshOutputIsTheBlendedGeometryWithItsTexture) {
   const fs::path obj = out("mesh/open.obj");
-  const auto r = run_facecap({"blend", "--model", model_dir().string(), "--weights", "mouth_open_wide=1,viseme_aa=0.5", "--method", "diff",
+  const auto r = run_facecap({"blend", "--model", model_dir().string(), "--weights", "mouth_open_wide=1,eyes_close=0.5", "--method", "diff",
                               "--mesh", obj.string(), "--out", out("open-view.png").string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -61,7 +62,7 @@ TEST_F(BlendCli, MeshOutputIsTheBlendedGeometryWithItsTexture) {
   const Mesh back = read_obj(obj);
   std::vector<float> w(model_->targets.size(), 0.0f);
   w[static_cast<std::size_t>(model_->find("mouth_open_wide"))] = 1.0f;
-  w[static_cast<std::size_t>(model_->find("viseme_aa"))] = 0.5f;
+  w[static_cast<std::size_t>(model_->find("eyes_close"))] = 0.5f;
   const Mesh expected = GeometryBlender(*model_).blend(w);
   EXPECT_LT((back.positions - expected.positions).cwiseAbs().maxCoeff(), 1e-7f);
   EXPECT_TRUE(fs::exists(out("mesh/open.png")));

@@ -17,7 +17,11 @@ namespace facecap::blend {
 namespace {
 namespace fs = std::filesystem;
 
-const Model& small_model() { return test::cached_truth_model(test::kSmallTextureSize); }
+// Every kind of target, for the round trip.
+const Model& full_model() { return test::cached_truth_model(test::kSmallTextureSize); }
+// The base faces only, for the tests that write a model to damage it or to read one file back:
+// 12 faces' files to write instead of 27 (each face's OBJ holds the subject's whole coarse mesh).
+const Model& base_face_model() { return test::cached_truth_model(test::kSmallTextureSize, /*with_visemes=*/false); }
 
 ErrorKind read_error(const fs::path& dir, std::string* message) {
   try {
@@ -31,7 +35,7 @@ ErrorKind read_error(const fs::path& dir, std::string* message) {
 
 TEST(ModelIo, WriteThenReadGivesTheSameModel) {
   test::ScratchDir dir("model-roundtrip");
-  const Model& model = small_model();
+  const Model& model = full_model();
   write_model_dir(model, dir.path());
   const Model back = read_model_dir(dir.path());
   ASSERT_EQ(back.targets.size(), model.targets.size());
@@ -59,7 +63,7 @@ TEST(ModelIo, WriteThenReadGivesTheSameModel) {
 // each morph target exactly the target's displacement.
 TEST(ModelIo, BasefacesGlbHoldsOneMorphTargetPerTarget) {
   test::ScratchDir dir("model-glb");
-  const Model& model = small_model();
+  const Model& model = base_face_model();
   write_model_dir(model, dir.path());
   const GltfMesh g = read_glb_mesh(dir / "basefaces.glb");
   ASSERT_EQ(g.target_names.size(), model.targets.size());
@@ -76,7 +80,7 @@ TEST(ModelIo, BasefacesGlbHoldsOneMorphTargetPerTarget) {
 
 TEST(ModelIo, TexturesOfTwoSizesAreRefusedNamingTheFile) {
   test::ScratchDir dir("model-sizes");
-  write_model_dir(small_model(), dir.path());
+  write_model_dir(base_face_model(), dir.path());
   cv::Mat t = read_image(dir / "textures" / "brow_raise.png");
   cv::resize(t, t, {64, 64});
   write_image(dir / "textures" / "brow_raise.png", t);
@@ -88,7 +92,7 @@ TEST(ModelIo, TexturesOfTwoSizesAreRefusedNamingTheFile) {
 
 TEST(ModelIo, AMeshOfAnotherTopologyIsRefused) {
   test::ScratchDir dir("model-topology");
-  write_model_dir(small_model(), dir.path());
+  write_model_dir(base_face_model(), dir.path());
   // Drop the last triangle of one target's OBJ.
   std::string obj = read_file(dir / "meshes" / "eyes_close.obj");
   obj.erase(obj.rfind("\nf ") + 1);
@@ -100,7 +104,7 @@ TEST(ModelIo, AMeshOfAnotherTopologyIsRefused) {
 
 TEST(ModelIo, ManifestProblemsAreRefused) {
   test::ScratchDir dir("model-manifest");
-  write_model_dir(small_model(), dir.path());
+  write_model_dir(base_face_model(), dir.path());
   const std::string good = read_file(dir / "model.json");
   auto with = [&](const std::function<void(nlohmann::json&)>& edit) {
     auto j = nlohmann::json::parse(good);
@@ -123,11 +127,11 @@ TEST(ModelIo, ManifestProblemsAreRefused) {
 }
 
 TEST(ModelIo, WrinklesNamingAnUnknownTargetAreRefused) {
-  Model model = small_model();
+  Model model = base_face_model();
   ASSERT_GE(model.wrinkles.regions.size(), 2u);
   model.wrinkles.regions[0].targets["frown_extreme"] = model.wrinkles.regions[0].neutral;
   EXPECT_NE(model.validate().find("frown_extreme"), std::string::npos);
-  Model off = small_model();
+  Model off = base_face_model();
   off.wrinkles.regions[1].neutral[0].x = 1e30f;  // would make a template of absurd size
   EXPECT_NE(off.validate().find("leaves the texture"), std::string::npos);
   test::ScratchDir dir("model-wrinkles");
