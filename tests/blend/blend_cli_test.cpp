@@ -11,7 +11,7 @@
 #include "facecap/blend/texture.h"
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
-#include "head_model.h"
+#include "truth_model_cache.h"
 #include "test_support.h"
 
 namespace facecap::blend {
@@ -23,20 +23,18 @@ class BlendCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::ScratchDir("blend-cli");
-    model_ = new Model(test::make_head_model({.texture_size = 128, .with_visemes = true}));
+    // The base faces only: every command reads the whole model, a mesh per face.
+    model_ = &test::cached_truth_model(test::kSmallTextureSize, /*with_visemes=*/false);
     write_model_dir(*model_, model_dir());
   }
-  static void TearDownTestSuite() {
-    delete model_;
-    delete dir_;
-  }
+  static void TearDownTestSuite() { delete dir_; }
   static fs::path model_dir() { return dir_->path() / "model"; }
   static fs::path out(const std::string& name) { return dir_->path() / name; }
   static test::ScratchDir* dir_;
-  static Model* model_;
+  static const Model* model_;
 };
 test::ScratchDir* BlendCli::dir_ = nullptr;
-Model* BlendCli::model_ = nullptr;
+const Model* BlendCli::model_ = nullptr;
 
 TEST_F(BlendCli, TextureOutputIsTheLibrarysBlendForEveryMethod) {
   std::vector<float> w(model_->targets.size(), 0.0f);
@@ -55,16 +53,16 @@ TEST_F(BlendCli, TextureOutputIsTheLibrarysBlendForEveryMethod) {
 
 TEST_F(BlendCli, MeshOutputIsTheBlendedGeometryWithItsTexture) {
   const fs::path obj = out("mesh/open.obj");
-  const auto r = run_facecap({"blend", "--model", model_dir().string(), "--weights", "mouth_open_wide=1,viseme_aa=0.5", "--method", "diff",
+  const auto r = run_facecap({"blend", "--model", model_dir().string(), "--weights", "mouth_open_wide=1,eyes_close=0.5", "--method", "diff",
                               "--mesh", obj.string(), "--out", out("open-view.png").string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["weights"]["mouth_open_wide"], 1.0);
-  EXPECT_EQ(j["mesh"]["vertices"], 9279);
+  EXPECT_EQ(j["mesh"]["vertices"], model_->topology.vertex_count());
   const Mesh back = read_obj(obj);
   std::vector<float> w(model_->targets.size(), 0.0f);
   w[static_cast<std::size_t>(model_->find("mouth_open_wide"))] = 1.0f;
-  w[static_cast<std::size_t>(model_->find("viseme_aa"))] = 0.5f;
+  w[static_cast<std::size_t>(model_->find("eyes_close"))] = 0.5f;
   const Mesh expected = GeometryBlender(*model_).blend(w);
   EXPECT_LT((back.positions - expected.positions).cwiseAbs().maxCoeff(), 1e-7f);
   EXPECT_TRUE(fs::exists(out("mesh/open.png")));
