@@ -1,6 +1,7 @@
 # capture: capture plans, sessions on disk, takes, QA, the operator's flow.
 facecap_layer(capture
   SOURCES
+    src/photo_and_scan.cpp
     src/plan.cpp
     src/session.cpp
     src/take_recorder.cpp

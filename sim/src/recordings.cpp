@@ -137,7 +137,7 @@ namespace {
 // The recorder's hooks in a session of the virtual subject: each take's face is staged in front of
 // the devices at the photo's and the scan's instants (the head sways in between, as a person's
 // does), and once the take is committed its ground truth is written beside the session.
-class SessionStaging final : public capture::TakeHooks {
+class SessionStaging final : public capture::CaptureHooks {
  public:
   SessionStaging(VirtualRig& rig, SimWorld& world, fs::path truth) : rig_(rig), world_(world), truth_(std::move(truth)) {}
 
@@ -185,7 +185,7 @@ RecordingSummary record_session(VirtualRig& rig, const fs::path& dir) {
   const std::vector<std::string> remaining = recorder.remaining();
   Progress progress("session takes", remaining.size());
   for (const std::string& name : remaining) {
-    const capture::TakeSummary take = recorder.record(name);
+    const capture::CaptureSummary take = recorder.record(name);
     sum.takes += 1;
     sum.photos += 1;
     sum.scan_frames += take.scan_frames;

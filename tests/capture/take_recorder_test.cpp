@@ -5,59 +5,31 @@
 #include "facecap/capture/session.h"
 #include "facecap/capture/take_recorder.h"
 #include "facecap/core/error.h"
-#include "facecap/core/image_io.h"
-#include "facecap/devices/backend.h"
-#include "facecap/devices/hardware.h"
-#include "facecap/sim/backend.h"
-#include "facecap/structured_light/replay.h"
-#include "facecap/structured_light/scan_frames.h"
+#include "recorder_rigs.h"
 #include "test_support.h"
 
 namespace facecap::capture {
 namespace {
 namespace fs = std::filesystem;
 namespace sl = structured_light;
+using rigs::RecorderRig;
 
-// A plane, small frames and OpenCV's 42-frame layout keep a take to a second or so.
+// A plane and small frames (and small_sequence()) keep a take to a second or so.
 const std::string kSimUri = "sim://rig?size=160x128&seed=7&target=plane";
 
-struct Rig {
-  std::unique_ptr<devices::Camera> photo;
-  devices::RangeFinderDevices range;
-  TakeDevices take_devices() const { return {photo.get(), range.camera.get(), range.projector.get()}; }
-};
+RecorderRig open_sim_rig() { return rigs::open_sim_rig(kSimUri); }
 
-Rig open_sim_rig() { return {devices::open_camera(kSimUri), devices::open_range_finder(kSimUri)}; }
+using rigs::small_sequence;
 
-// A take's folder as the replay backends open it: the photo as a plain folder of frames, the
-// scan as a raw scan folder.
-Rig open_replay_rig(const fs::path& take) {
-  return {devices::open_camera("replay://" + take.string()), sl::open_scan_range_finder("replay://" + (take / "scan").string())};
-}
-
-sl::PatternSequence small_sequence() { return sl::opencv_graycode_layout(1024, 768); }
-
-void expect_same_pixels(const cv::Mat& a, const cv::Mat& b, const std::string& what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  ASSERT_EQ(a.type(), b.type()) << what;
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0) << what;
-}
-
-class TakeRecorderTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    devices::register_hardware_backends();
-    sim::register_sim_backend();
-  }
-};
+class TakeRecorderTest : public rigs::RecorderTest {};
 
 TEST_F(TakeRecorderTest, SimRigAndReplayRecordTheSameTakeThroughOneCodePath) {
   test::ScratchDir live("take_recorder_live"), replayed("take_recorder_replayed");
   {
     SessionWriter writer(live.path(), "s", {"neutral", "brow_raise"});
-    const Rig rig = open_sim_rig();
-    TakeRecorder recorder(writer, rig.take_devices(), small_sequence());
-    const TakeSummary t = recorder.record("neutral");
+    const RecorderRig rig = open_sim_rig();
+    TakeRecorder recorder(writer, rig.devices(), small_sequence());
+    const CaptureSummary t = recorder.record("neutral");
     EXPECT_EQ(t.index, 0);
     EXPECT_EQ(t.photo_size, cv::Size(160, 128));
     EXPECT_EQ(t.scan_size, cv::Size(160, 128));
@@ -70,43 +42,20 @@ TEST_F(TakeRecorderTest, SimRigAndReplayRecordTheSameTakeThroughOneCodePath) {
   // The recorded take, replayed through the same recorder into another session.
   {
     SessionWriter writer(replayed.path(), "s", {"neutral"});
-    const Rig rig = open_replay_rig(live_take);
-    TakeRecorder recorder(writer, rig.take_devices(), sl::read_scan_frames(live_take / "scan").sequence);
+    const RecorderRig rig = rigs::open_replay_rig(live_take, "scan");
+    TakeRecorder recorder(writer, rig.devices(), sl::read_scan_frames(live_take / "scan").sequence);
     recorder.record("neutral");
   }
   EXPECT_TRUE(verify_session(replayed.path()).empty());
-  const fs::path replayed_take = replayed.path() / "takes" / "neutral";
-  expect_same_pixels(read_image(live_take / "photo.png"), read_image(replayed_take / "photo.png"), "photo");
-  const sl::ScanFrames a = sl::read_scan_frames(live_take / "scan"), b = sl::read_scan_frames(replayed_take / "scan");
-  ASSERT_EQ(a.images.size(), b.images.size());
-  for (std::size_t i = 0; i < a.images.size(); ++i) expect_same_pixels(a.images[i], b.images[i], "frame " + std::to_string(i));
+  rigs::expect_same_recording(live_take, replayed.path() / "takes" / "neutral", "scan");
 }
-
-// Records what the recorder tells its hooks, and can fail at one of them.
-class LoggingHooks : public TakeHooks {
- public:
-  std::vector<std::string> calls;
-  bool fail_before_scan = false;
-  const SessionWriter* writer = nullptr;
-  void before_photo(const std::string& take, int index) override { calls.push_back("photo " + take + " " + std::to_string(index)); }
-  void before_scan(const std::string& take, int index) override {
-    calls.push_back("scan " + take + " " + std::to_string(index));
-    if (fail_before_scan) throw Error(ErrorKind::disconnected, "test", "the range finder went away");
-  }
-  void after_commit(const std::string& take, int index, const fs::path& dir) override {
-    calls.push_back("commit " + take + " " + std::to_string(index));
-    EXPECT_NE(writer->manifest().find(take), nullptr) << "after_commit runs once the take is committed";
-    EXPECT_TRUE(fs::exists(dir / "photo.png"));
-  }
-};
 
 TEST_F(TakeRecorderTest, HooksRunAtTheTakesInstantsAndAFailureCommitsNothing) {
   test::ScratchDir dir("take_recorder_hooks");
   SessionWriter writer(dir.path(), "s", {"neutral", "brow_raise"});
-  const Rig rig = open_sim_rig();
-  LoggingHooks hooks;
-  hooks.writer = &writer;
-  TakeRecorder recorder(writer, rig.take_devices(), small_sequence(), {}, &hooks);
+  const RecorderRig rig = open_sim_rig();
+  rigs::LoggingHooks hooks([&](const std::string& take) { return writer.manifest().find(take) != nullptr; });
+  TakeRecorder recorder(writer, rig.devices(), small_sequence(), {}, &hooks);
   recorder.record("brow_raise");
   EXPECT_EQ(hooks.calls, (std::vector<std::string>{"photo brow_raise 1", "scan brow_raise 1", "commit brow_raise 1"}));
 
@@ -130,7 +79,7 @@ TEST_F(TakeRecorderTest, HooksRunAtTheTakesInstantsAndAFailureCommitsNothing) {
 TEST_F(TakeRecorderTest, MisuseIsRefusedWithTheRightKind) {
   test::ScratchDir dir("take_recorder_misuse");
   SessionWriter writer(dir.path(), "s", {"neutral"});
-  const Rig rig = open_sim_rig();
+  const RecorderRig rig = open_sim_rig();
   auto kind_of = [](const std::function<void()>& f) {
     try {
       f();
@@ -141,9 +90,9 @@ TEST_F(TakeRecorderTest, MisuseIsRefusedWithTheRightKind) {
   };
   EXPECT_EQ(kind_of([&] { TakeRecorder(writer, {rig.photo.get(), nullptr, rig.range.projector.get()}, small_sequence()); }),
             ErrorKind::usage);
-  EXPECT_EQ(kind_of([&] { TakeRecorder(writer, rig.take_devices(), sl::opencv_graycode_layout(640, 480)); }),
+  EXPECT_EQ(kind_of([&] { TakeRecorder(writer, rig.devices(), sl::opencv_graycode_layout(640, 480)); }),
             ErrorKind::inconsistent);
-  TakeRecorder recorder(writer, rig.take_devices(), small_sequence());
+  TakeRecorder recorder(writer, rig.devices(), small_sequence());
   EXPECT_EQ(kind_of([&] { recorder.record("brow_raise"); }), ErrorKind::usage);
   recorder.record("neutral");
   EXPECT_EQ(kind_of([&] { recorder.record("neutral"); }), ErrorKind::inconsistent);
