@@ -66,10 +66,10 @@ class SimCamera : public Camera {
       --triggers_;
     }
     Frame f;
-    const std::uint64_t seed = mix_seed(mix_seed(world_->rig().options().seed, range_ ? 11 : 12), sequence_);
-    const double scale = exposure_us_ / 10000.0 * std::pow(10.0, gain_db_ / 20.0);
+    const std::uint64_t seed = world_->next_noise_seed(range_ ? SimSensor::range : SimSensor::photo);
+    const double scale = exposure_us_ / kSimCameraExposureUs * std::pow(10.0, gain_db_ / 20.0);
     if (range_) {
-      cv::Mat img = world_->range(seed);
+      cv::Mat img = world_->range(seed, scale);
       if (format_ == PixelFormat::mono16) img.convertTo(img, CV_16U, 257.0);
       f.image = img;
     } else {
@@ -96,7 +96,7 @@ class SimCamera : public Camera {
   bool range_;
   PixelFormat format_;
   TriggerSource trigger_ = TriggerSource::free_run;
-  double exposure_us_ = 10000, gain_db_ = 0;
+  double exposure_us_ = kSimCameraExposureUs, gain_db_ = 0;
   int triggers_ = 0;
   std::uint64_t sequence_ = 0;
 };

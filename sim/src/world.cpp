@@ -1,12 +1,15 @@
 #include "facecap/sim/world.h"
 
 #include "facecap/core/error.h"
+#include "seeds.h"
 
 namespace facecap::sim {
 
 SimWorld::SimWorld(VirtualRig& rig, std::string uri) : rig_(&rig), uri_(std::move(uri)) {
   const CameraModel& p = rig_->rig().require("range_projector").model;
   pattern_ = cv::Mat(p.height(), p.width(), CV_8U, cv::Scalar(0));
+  restart_noise(SimSensor::photo, mix_seed(rig_->options().seed, kPhotoFrames));
+  restart_noise(SimSensor::range, mix_seed(rig_->options().seed, kRangeFrames));
 }
 
 SimWorld::SimWorld(std::unique_ptr<VirtualRig> rig, std::string uri) : SimWorld(*rig, std::move(uri)) {
@@ -25,6 +28,15 @@ const Surface& SimWorld::staged_surface() const {
   return surface_;
 }
 
+void SimWorld::restart_noise(SimSensor sensor, std::uint64_t stream, std::uint64_t first_frame) {
+  noise_[static_cast<int>(sensor)] = {stream, first_frame};
+}
+
+std::uint64_t SimWorld::next_noise_seed(SimSensor sensor) {
+  NoiseStream& s = noise_[static_cast<int>(sensor)];
+  return mix_seed(s.seed, s.next_frame++);
+}
+
 cv::Mat SimWorld::photo(std::uint64_t seed, bool colour, double exposure_scale) {
   PhotoOptions po = rig_->options().photo;
   po.colour = colour;
@@ -32,8 +44,11 @@ cv::Mat SimWorld::photo(std::uint64_t seed, bool colour, double exposure_scale) 
   return render_photo(rig_->photo_view(), rig_->rig().require("photo").rig_from_device, staged_surface(), po, seed);
 }
 
-cv::Mat SimWorld::range(std::uint64_t seed) {
-  if (!scan_) scan_ = std::make_unique<ProjectedScan>(rig_->projected_scan(staged_surface()));
+cv::Mat SimWorld::range(std::uint64_t seed, double exposure_scale) {
+  if (!scan_ || scan_exposure_ != exposure_scale) {
+    scan_ = std::make_unique<ProjectedScan>(rig_->projected_scan(staged_surface(), exposure_scale));
+    scan_exposure_ = exposure_scale;
+  }
   return scan_->frame(pattern_, seed);
 }
 

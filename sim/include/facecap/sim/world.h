@@ -7,6 +7,7 @@
 //
 // Threads: a world and its devices are used from one thread at a time (as every Camera is).
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -15,6 +16,13 @@
 #include "facecap/sim/virtual_rig.h"
 
 namespace facecap::sim {
+
+// The cameras' exposure at which they render the rig's own (SimOptions' photo and scan exposure);
+// another exposure scales the light they collect in proportion.
+constexpr double kSimCameraExposureUs = 10000;
+
+// The world's two cameras, for their sensor noise.
+enum class SimSensor { photo, range };
 
 class SimWorld {
  public:
@@ -32,10 +40,20 @@ class SimWorld {
   void stage(Surface surface);
   bool staged() const { return !surface_.positions.empty(); }
 
+  // Sensor noise: each camera draws the noise of frame n of its stream from mix_seed(stream, n).
+  // By default a stream is the rig seed's own for that camera and n counts the camera's frames,
+  // so a world gives the same frames every time. A recording that records captures side by side
+  // on several worlds restarts the streams at each staging, so that a capture's noise does not
+  // depend on which world recorded it or what that world recorded before.
+  void restart_noise(SimSensor sensor, std::uint64_t stream, std::uint64_t first_frame = 0);
+  // The seed of the camera's next frame; advances its stream.
+  std::uint64_t next_noise_seed(SimSensor sensor);
+
   // The still camera's frame of the staged surface (`exposure_scale` 1: the rig's exposure).
   cv::Mat photo(std::uint64_t seed, bool colour, double exposure_scale);
-  // The range camera's frame of the staged surface under the lit pattern.
-  cv::Mat range(std::uint64_t seed);
+  // The range camera's frame of the staged surface under the lit pattern (`exposure_scale` 1:
+  // the rig's exposure).
+  cv::Mat range(std::uint64_t seed, double exposure_scale);
 
   // The projector. Throws facecap::Error (unsupported_setting) for a pattern not of its size/type.
   void show(const cv::Mat& pattern, int index);
@@ -50,6 +68,12 @@ class SimWorld {
   std::string uri_;
   Surface surface_;
   std::unique_ptr<ProjectedScan> scan_;  // of surface_, made on the first range frame
+  double scan_exposure_ = 1.0;           // scan_'s exposure scale
+  struct NoiseStream {
+    std::uint64_t seed = 0;
+    std::uint64_t next_frame = 0;
+  };
+  NoiseStream noise_[2];  // by SimSensor
   cv::Mat pattern_;
   int pattern_index_ = -1;
 };
