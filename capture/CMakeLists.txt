@@ -1,6 +1,8 @@
 # capture: capture plans, sessions on disk, takes, QA, the operator's flow.
 facecap_layer(capture
   SOURCES
+    src/calibration_captures.cpp
+    src/calibration_recorder.cpp
     src/photo_and_scan.cpp
     src/plan.cpp
     src/session.cpp
@@ -9,6 +11,7 @@ facecap_layer(capture
     facecap::core
     facecap::devices
     facecap::structured_light
+    facecap::calib
   PRIVATE_DEPENDS
     facecap::blend
     nlohmann_json::nlohmann_json
