@@ -3,11 +3,10 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <sstream>
 
-#include "facecap/calib/board.h"
+#include "facecap/capture/calibration_recorder.h"
 #include "facecap/capture/plan.h"
 #include "facecap/capture/session.h"
 #include "facecap/capture/take_recorder.h"
@@ -23,7 +22,6 @@
 
 namespace facecap::sim {
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 std::string RecordingSummary::to_string() const {
   std::ostringstream out;
@@ -60,51 +58,91 @@ namespace {
 // this keeps the nearest pose's white paper at ~0.9 of full scale.
 constexpr double kBoardScanExposure = 0.45;
 
+// The recorder's hooks for one calibration pose of the virtual rig: the board is staged in front
+// of the devices before the photo (and holds still for the scan), with the pose's own noise
+// streams, so that poses recorded side by side on their own worlds draw the noise they would in
+// any order; once the pose is committed its ground truth is written beside the captures.
+class BoardStaging final : public capture::CaptureHooks {
+ public:
+  BoardStaging(VirtualRig& rig, SimWorld& world, const std::vector<Rigid3d>& poses, std::uint64_t seed, fs::path truth)
+      : rig_(rig), world_(world), poses_(poses), seed_(seed), truth_(std::move(truth)) {}
+
+  void before_photo(const std::string&, int index) override {
+    const auto i = static_cast<std::size_t>(index);
+    // A real board bends a little when held by its edge: up to a millimetre at the centre.
+    const double flex = 0.0005 * double((i * 37) % 3);
+    world_.stage(rig_.board_surface(poses_.at(i), flex));
+    // Pose i's photo is frame i of the board photos' stream; its scan is a stream of its own,
+    // frame k under pattern k.
+    world_.restart_noise(SimSensor::photo, mix_seed(seed_, kBoardPhoto), i);
+    world_.restart_noise(SimSensor::range, seed_for(seed_, kBoardScan, i));
+  }
+  void after_commit(const std::string& pose, int index, const fs::path&) override {
+    write_file_atomic(truth_ / "poses" / pose / "board_pose.yaml", format_board_pose(poses_.at(std::size_t(index))));
+    write_rig_file(rig_.rig(), truth_ / "rig.yaml");
+  }
+
+ private:
+  VirtualRig& rig_;
+  SimWorld& world_;
+  const std::vector<Rigid3d>& poses_;
+  std::uint64_t seed_;
+  fs::path truth_;
+};
+
+// Records pose `index` through devices of its own on a world of its own over `vr`.
+capture::CaptureSummary record_board_pose(VirtualRig& vr, capture::CalibrationCapturesWriter& writer,
+                                          const std::vector<Rigid3d>& poses, std::uint64_t seed, const fs::path& truth,
+                                          int index) {
+  auto world = std::make_shared<SimWorld>(vr, "sim://rig");
+  const auto photo = open_sim_photo_camera(world);
+  const auto range = open_sim_range_finder(world);
+  BoardStaging staging(vr, *world, poses, seed, truth);
+  capture::PhotoAndScanOptions options;
+  options.range_exposure_us = kBoardScanExposure * kSimCameraExposureUs;
+  capture::CalibrationRecorder recorder(writer, {photo.get(), range.camera.get(), range.projector.get()}, vr.sequence(),
+                                        options, &staging);
+  return recorder.record(index);
+}
+
 void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path& truth, std::uint64_t seed,
                              RecordingSummary& sum) {
   const auto poses = vr.board_poses();
-  ensure_directory(dir);
-  write_file_atomic(dir / "board.yaml", calib::format_board(vr.options().board));
-  Progress progress("calibration poses", poses.size());
-  std::vector<std::string> names(poses.size());
-  std::vector<int> frame_counts(poses.size(), 0);
-  auto record_pose = [&](std::size_t i) {
-    char name[24];
-    std::snprintf(name, sizeof name, "%03zu", i);
-    // A real board bends a little when held by its edge: up to a millimetre at the centre.
-    const double flex = 0.0005 * double((i * 37) % 3);
-    const Surface board = vr.board_surface(poses[i], flex);
-    write_image(dir / "poses" / name / "photo.png", vr.photo(board, seed_for(seed, kBoardPhoto, i)));
-    const auto frames = vr.scan(board, seed_for(seed, kBoardScan, i), nullptr, kBoardScanExposure);
-    structured_light::write_scan_frames(dir / "poses" / name / "range", vr.sequence(), frames);
-    write_file_atomic(truth / "poses" / name / "board_pose.yaml", format_board_pose(poses[i]));
-    names[i] = name;
-    frame_counts[i] = int(frames.size());
+  capture::CalibrationCapturesWriter writer(dir, vr.options().board);
+  std::vector<int> remaining;
+  for (int i = 0; i < int(poses.size()); ++i)
+    if (!writer.committed(capture::calibration_pose_name(i))) remaining.push_back(i);
+  Progress progress("calibration poses", remaining.size());
+  std::vector<int> frame_counts(remaining.size(), 0);
+  auto record_pose = [&](std::size_t k) {
+    frame_counts[k] = record_board_pose(vr, writer, poses, seed, truth, remaining[k]).scan_frames;
     progress.step();
   };
-  if (poses.size() < 2) {
-    for (std::size_t i = 0; i < poses.size(); ++i) record_pose(i);  // each frame's passes in parallel
+  if (remaining.size() < 2) {
+    for (std::size_t k = 0; k < remaining.size(); ++k) record_pose(k);  // each frame's passes in parallel
   } else {
     // Poses are independent (each has its own seeds), so two or more are rendered and written side
     // by side, each on one thread: that also overlaps one pose's PNG encoding and file syncs with
     // another's rendering, which parallelism inside a frame cannot. The nested parallel_for_ calls
     // run serially. The board's texture is made first: board_surface() caches it.
     vr.board_surface(poses.front(), 0.0);
-    ensure_directory(dir / "poses");
     ensure_directory(truth / "poses");
     std::mutex failure_mutex;
     std::exception_ptr failure;
     cv::parallel_for_(
-        cv::Range(0, int(poses.size())),
+        cv::Range(0, int(remaining.size())),
         [&](const cv::Range& r) {
+          // Each pose's scan has a progress of its own; only the poses' is shown.
+          TerminalProgressSink quiet(ProgressStyle::none);
+          const ProgressScope scope(quiet);
           try {
-            for (int i = r.start; i < r.end; ++i) record_pose(std::size_t(i));
+            for (int k = r.start; k < r.end; ++k) record_pose(std::size_t(k));
           } catch (...) {  // parallel_for_ would turn it into a cv::Exception and lose its kind
             const std::lock_guard<std::mutex> lock(failure_mutex);
             if (!failure) failure = std::current_exception();
           }
         },
-        double(poses.size()));
+        double(remaining.size()));
     if (failure) std::rethrow_exception(failure);
   }
   for (const int n : frame_counts) {
@@ -112,9 +150,6 @@ void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path
     sum.scan_frames += n;
   }
   progress.done();
-  const json manifest = {{"format", "facecap-calib-captures"}, {"version", 1}, {"board", "board.yaml"}, {"poses", json(names)}};
-  write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
-  write_rig_file(vr.rig(), truth / "rig.yaml");
 }
 
 }  // namespace
