@@ -4,6 +4,7 @@ facecap_layer(core
   SOURCES
     src/assets.cpp
     src/camera_model.cpp
+    src/cpu_features.cpp
     src/error.cpp
     src/file_io.cpp
     src/image_size.cpp

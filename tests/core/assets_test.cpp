@@ -1,37 +1,17 @@
 // Finding the shipped run-time assets (core/assets.h).
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <optional>
 #include <string>
 
 #include "facecap/core/assets.h"
 #include "facecap/core/error.h"
+#include "scoped_env.h"
 #include "test_support.h"
 
 namespace facecap {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Sets an environment variable for one test and puts back what was there.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (old_) ::setenv(name_, old_->c_str(), 1);
-    else ::unsetenv(name_);
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
 
 TEST(Assets, TheVirtualSubjectsFilesAreFoundFromABuildTree) {
   ScopedEnv none("FACECAP_ASSETS", "");
