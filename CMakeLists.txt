@@ -32,6 +32,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(FacecapTargets)
+include(FacecapSimd)
 include(FacecapDependencies)
 include(FacecapLayerCheck)
 

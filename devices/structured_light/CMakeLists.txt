@@ -23,6 +23,11 @@ set_target_properties(facecap_structured_light PROPERTIES POSITION_INDEPENDENT_C
 # The decoder's pixel loops are written for the auto-vectoriser: -O3 lets it use its full cost model,
 # and -fno-trapping-math lets it turn float selects into vector blends (nothing here reads FP traps).
 set_source_files_properties(src/decode.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-trapping-math")
+# Its kernels, one version per instruction-set level (core/cpu_features.h), the same flags, and no
+# contraction of a * b + c into FMA, which the wider levels have and the baseline has not: every
+# version then rounds as the baseline does, and their outputs are bit-identical.
+facecap_simd_kernel(facecap_structured_light src/decode_kernels.simd.cpp LEVELS baseline avx2 avx512
+  OPTIONS -O3 -fno-trapping-math -ffp-contract=off)
 
 # The scan as a PCL cloud, apart so that only code that wants PCL pays for its headers.
 add_library(facecap_structured_light_pcl STATIC src/pcl_adapter.cpp)

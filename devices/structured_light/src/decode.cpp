@@ -2,7 +2,7 @@
 #include "facecap/structured_light/decode.h"
 
 #include <algorithm>
-#include <bit>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -15,14 +15,14 @@
 #include <sstream>
 #include <utility>
 
+#include "decode_kernels.h"
+#include "facecap/core/cpu_features.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/structured_light/consistency.h"
 
 namespace facecap::structured_light {
 namespace {
-
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // Frame indices of one direction's Gray planes, most significant first, and of its phase steps.
 struct Direction {
@@ -54,148 +54,49 @@ Direction direction_of(const PatternSequence& s, bool columns) {
   return d;
 }
 
-// The kernels. The frames are decoded a band of a few camera rows at a time (fuse_band): a handful
-// of passes over the band, each reading a few frames' rows of the band (one direction's next Gray
-// planes and inverses, say) and keeping the per-pixel state of the rule (code, certainty, faint-bit
-// count, weakest contrast) in the band's buffers, a few KB that stay in L1/L2, between passes. Short
-// row passes then turn codes into positions and write the float outputs (with phase).
-//
-// Why bands of few streams: the frames are separate allocations, and reading all 40-odd of them at
-// once, a register of pixels at a time, asks the hardware prefetchers to follow more streams than
-// they track; that reads the same bytes at about half the speed of reading them frame after frame.
-// So each pass reads a dozen frames' rows of the band, and prefetches the same rows of the next
-// band as it goes: by the time a pass reaches a band, its rows wait in L2. Without phase, the last
-// pass also writes the outputs (non-temporal stores: no read of the lines they overwrite).
+using detail::BandPlan;
+using detail::kBandPixels;
+using detail::Kernels;
+using detail::kNaN;
 
-// Frames one pass reads together. Each pass prefetches its frames' rows of the next band, so the
-// band's frame rows come from L2; more frames a pass means less per-pixel state loaded and stored
-// between passes, but they share the L1's ways (frames are page-aligned allocations, so their rows
-// lie at the same offsets modulo 4 KB), and more than a dozen or so thrash it.
-constexpr int kGroupStreams = 12;
-// Pixels per band: the band's state (about 16 buffers of one value per pixel) then fits in L2, and a
-// pass reads a few KB of each frame in a row.
-constexpr int kBandPixels = 4096;
+// The level a DecodeKernels names; automatic: the level kernels run at (core/cpu_features.h).
+CpuLevel level_of(DecodeKernels k) {
+  switch (k) {
+    case DecodeKernels::avx512:
+      return CpuLevel::avx512;
+    case DecodeKernels::avx2:
+      return CpuLevel::avx2;
+    case DecodeKernels::sse2:
+      return CpuLevel::baseline;
+    default:
+      return widest_supported();
+  }
+}
 
-// One band's frame rows and buffers, for fuse_band. Frame rows are named by their index in
-// `streams`. Buffers hold one value per band pixel (row-major, rows * w) in the frames' type `Acc`.
-template <typename Acc>
-struct BandPlan {
-  static constexpr int kMaxBits = 16;  // projectors up to 65536 px (sequences allow 16384)
-  static constexpr int kMaxStreams = 4 * kMaxBits + 2;
-  const Acc* streams[kMaxStreams] = {};  // white, black, then each direction's planes and inverses
-  std::ptrdiff_t steps[kMaxStreams] = {};  // elements from one row of a stream to the next
-  int n_streams = 0;
-  static constexpr int kWhite = 0, kBlack = 1;
-  int hf[4 * kMaxBits] = {};  // the planes that estimate direct and global light
-  int n_hf = 0;
-  // Set when the caller filled d, g, strong and lit (projector black b > 0 needs the float
-  // separation); else fuse_band does it in integers, which is exact for b = 0.
-  bool light_given = false;
-  int next_rows = 0;  // rows of the next band (0: none), whose frame rows the passes prefetch
-  bool white_black_built = false;  // white and black are band buffers (no such frames), not frame rows
-  Acc min_direct = 0, min_white_black = 0, min_contrast = 1;
-  struct Dir {
-    int p[kMaxBits] = {};  // [k]: plane bits-1-k and its inverse
-    int q[kMaxBits] = {};
-    int bits = 0;       // 0: direction absent
-    int strict = 0;     // planes k < strict decide certainty; the rest (lenient) give only their bit
-    int hi_planes = 0;  // planes k < hi_planes go to code_hi, the rest to code_lo
-    Acc extent_hi = 0, extent_lo = 0;  // the projector's extent as a position: hi * 256 + lo (8-bit), lo
-    Acc* pos_hi = nullptr;  // out: the binary position, in two parts for 8-bit lanes as code_hi, code_lo
-    Acc* pos_lo = nullptr;
-    Acc* ok = nullptr;     // out: 0/1, lit, every strict bit certain, at most one faint, within the projector
-    Acc* faint = nullptr;  // scratch: faint bits so far, plus a flag once the pixel failed (unlit, uncertain)
-  } dir[2];
-  Acc* ok_all = nullptr;  // out: 0/1, lit and ok in every direction present
-  Acc* beyond = nullptr;  // out: 0/1, decodes in some direction to a code beyond the projector
-  Acc* margin = nullptr;  // out: weakest |p - q| over the strict planes of both directions
-  Acc* d = nullptr;       // out (in when light_given): direct light + ambient (the separation's d, clamped)
-  Acc* g = nullptr;       // likewise global light + ambient
-  Acc* strong = nullptr;  // likewise 0/1, more direct than global light
-  Acc* lit = nullptr;     // likewise 0/1, enough direct light and white-black
-  // Out (from the light, in fuse_band): the bounds the plane passes test (decode_kernels.inc).
-  Acc* lo_bound = nullptr;
-  Acc* hi_bound = nullptr;
-  Acc* faint_below = nullptr;
-  // Without phase, the last plane pass writes the band's outputs itself (no row pass after it):
-  // row r of each map at out_* + r * out_*_step elements. Null: the caller finishes the rows.
-  float* out_col = nullptr;
-  float* out_row = nullptr;
-  float* out_conf = nullptr;
-  std::uint8_t* out_mask = nullptr;
-  std::ptrdiff_t out_col_step = 0, out_row_step = 0, out_conf_step = 0, out_mask_step = 0;
-  Acc* hi = nullptr;      // scratch: brightest and darkest of the direct-light planes
-  Acc* lo = nullptr;
-};
-
-// One instruction set's versions of the kernels.
-template <typename Acc>
-struct Kernels {
-  void (*fuse_band)(const BandPlan<Acc>& r, int w, int rows);
-  void (*max_min)(const Acc* p, Acc* hi, Acc* lo, int w);
-  void (*separate)(const Acc* hi, const Acc* lo, const Acc* wh, const Acc* amb, float b, Acc md, Acc mwb, Acc* d,
-                   Acc* g, Acc* strong, Acc* lit, int w);
-  void (*positions)(const Acc* hi, const Acc* lo, const Acc* ok, float* dst, int w);
-  void (*finish_row)(const Acc* ok, const Acc* margin, const Acc* d, const Acc* amb, std::uint8_t* mask, float* conf,
-                     float* col, float* row, int w);
-  void (*bit_and)(Acc* a, const Acc* b, int w);
-  void (*count)(const Acc* a, const Acc* b, const Acc* c, int w, int* na, int* nb, int* nc);
-};
-
-#define FACECAP_INLINE [[gnu::always_inline]] inline
-// Vectors pass by value only between the inlined helpers of one instruction set, so GCC's note that
-// vector arguments wider than the baseline's registers change the ABI does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
-#pragma GCC push_options
-#pragma GCC target("arch=x86-64-v4")
-#define FACECAP_LANES_BYTES 64
-namespace avx512 {
-#include "decode_kernels.inc"
-}  // namespace avx512
-#undef FACECAP_LANES_BYTES
-#pragma GCC pop_options
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#define FACECAP_LANES_BYTES 32
-namespace avx2 {
-#include "decode_kernels.inc"
-}  // namespace avx2
-#undef FACECAP_LANES_BYTES
-#pragma GCC pop_options
-#define FACECAP_LANES_BYTES 16
-namespace sse2 {
-#include "decode_kernels.inc"
-}  // namespace sse2
-#undef FACECAP_LANES_BYTES
-
-// The widest instruction set the CPU has (x86-64-v4: AVX-512 F, BW, CD, DQ and VL, which the AVX-512
-// version is compiled for).
-DecodeKernels widest_kernels() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("x86-64-v4")) return DecodeKernels::avx512;
-  if (__builtin_cpu_supports("avx2")) return DecodeKernels::avx2;
-  return DecodeKernels::sse2;
+// The kernels' versions this build has, by level (decode_kernels.simd.cpp).
+std::array<const detail::KernelSet*, kCpuLevelCount> built_kernel_sets() {
+  std::array<const detail::KernelSet*, kCpuLevelCount> built{&detail::simd_baseline::kernel_set};
+#if FACECAP_SIMD_DECODE_KERNELS_AVX2
+  built[static_cast<std::size_t>(CpuLevel::avx2)] = &detail::simd_avx2::kernel_set;
+#endif
+#if FACECAP_SIMD_DECODE_KERNELS_AVX512
+  built[static_cast<std::size_t>(CpuLevel::avx512)] = &detail::simd_avx512::kernel_set;
+#endif
+  return built;
 }
 
 template <typename Acc>
 const Kernels<Acc>& kernels_of(DecodeKernels k) {
-  if (k == DecodeKernels::automatic) k = widest_kernels();
-  switch (k) {
-    case DecodeKernels::avx512:
-      return avx512::kernels<Acc>;
-    case DecodeKernels::avx2:
-      return avx2::kernels<Acc>;
-    default:
-      return sse2::kernels<Acc>;
-  }
+  return widest_built(built_kernel_sets(), level_of(k))->template of<Acc>();
 }
 
 // Decodes bands of rows; one per thread, its band buffers reused from band to band.
 template <typename Acc>
 class BandDecoder {
  public:
-  BandDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o, Decoded& out)
-      : frames_(frames), out_(out), k_(kernels_of<Acc>(o.kernels)), w_(frames.front().cols) {
+  BandDecoder(const PatternSequence& s, const std::vector<cv::Mat>& frames, const DecodeOptions& o,
+              const Kernels<Acc>& kernels, Decoded& out)
+      : frames_(frames), out_(out), k_(kernels), w_(frames.front().cols) {
     band_rows_ = std::max(1, kBandPixels / w_);
     const auto n = static_cast<std::size_t>(band_rows_) * static_cast<std::size_t>(w_);
     for (auto* v : {&hi_, &lo_, &wh_, &amb_, &d_, &g_, &strong_, &lit_, &lo_bound_, &hi_bound_, &faint_below_,
@@ -462,10 +363,11 @@ void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, co
   // many threads; 1 keeps it on the calling thread), each stripe with its own band buffers and counts.
   std::mutex merge;
   const int rows = frames.front().rows;
+  const Kernels<Acc>& kernels = kernels_of<Acc>(o.kernels);
   cv::parallel_for_(
       cv::Range(0, rows),
       [&](const cv::Range& stripe) {
-        BandDecoder<Acc> decoder(s, frames, o, out);
+        BandDecoder<Acc> decoder(s, frames, o, kernels, out);
         for (int y = stripe.start; y < stripe.end; y += decoder.band_rows())
           decoder.run_band(y, std::min(decoder.band_rows(), stripe.end - y),
                            std::max(0, std::min(decoder.band_rows(), stripe.end - y - decoder.band_rows())));
@@ -483,14 +385,9 @@ void decode_all(const PatternSequence& s, const std::vector<cv::Mat>& frames, co
 }  // namespace
 
 bool kernels_supported(DecodeKernels kernels) {
-  switch (kernels) {
-    case DecodeKernels::avx512:
-      return widest_kernels() == DecodeKernels::avx512;
-    case DecodeKernels::avx2:
-      return widest_kernels() != DecodeKernels::sse2;
-    default:
-      return true;
-  }
+  if (kernels == DecodeKernels::automatic) return true;
+  const CpuLevel level = level_of(kernels);
+  return cpu_supports(level) && built_kernel_sets()[static_cast<std::size_t>(level)] != nullptr;
 }
 
 bool DecodeOptions::IsValid(std::string* error) const {
@@ -508,7 +405,8 @@ bool DecodeOptions::IsValid(std::string* error) const {
     return fail("max_phase_gray_gap must be in 0 (automatic) .. 64");
   if (!(max_neighbour_jump_periods >= 0 && max_neighbour_jump_periods <= 64))
     return fail("max_neighbour_jump_periods must be in 0 (off) .. 64");
-  if (!kernels_supported(kernels)) return fail("this CPU lacks the instruction set of the decoder kernels asked for");
+  if (!kernels_supported(kernels))
+    return fail("this CPU or build lacks the instruction set of the decoder kernels asked for");
   return true;
 }
 

@@ -21,8 +21,8 @@
 // every bit plane of both directions, Gray to binary and the range check, a register of pixels at a
 // time (integer arithmetic, exact for projector black 0; a float pass separates the light first
 // otherwise). Branch-free per pixel, in 8- or 16-bit lanes, compiled for AVX-512, AVX2 and SSE2 and
-// picked for the CPU at run time (src/decode_kernels.inc; DecodeOptions::kernels names one, for
-// tests). The float maps go out as non-temporal stores (they are most of the memory traffic), from
+// picked for the CPU at run time (src/decode_kernels.simd.cpp, one build per level of
+// core/cpu_features.h; DecodeOptions::kernels names one, for tests). The float maps go out as non-temporal stores (they are most of the memory traffic), from
 // the last pass without phase, from short row passes with it. Threads: stripes of rows run on
 // OpenCV's thread pool (cv::setNumThreads; with 1, on the calling thread only); decode() of
 // different outputs may run concurrently.
@@ -47,10 +47,11 @@
 
 namespace facecap::structured_light {
 
-// The instruction set of the decoder's kernels: automatic is the widest the CPU has; the others
-// name one version, so that tests check each on a machine that has it.
+// The instruction set of the decoder's kernels: automatic is the level kernels run at
+// (widest_supported(), core/cpu_features.h); the others name one version (sse2: the baseline level),
+// so that tests check each on a machine that has it.
 enum class DecodeKernels { automatic, avx512, avx2, sse2 };
-// Whether this CPU runs that version (automatic: always).
+// Whether this CPU runs that version and this build has it (automatic: always).
 bool kernels_supported(DecodeKernels kernels);
 
 struct DecodeOptions {
