@@ -8,7 +8,7 @@ facecap_layer(blend
     src/mesh.cpp
     src/model.cpp
     src/texture.cpp
-    src/texture_kernel_baseline.cpp
+    src/texture_kernel.cpp
     src/weights.cpp
     src/wrinkle.cpp
     src/wrinkles.cpp
@@ -27,13 +27,10 @@ facecap_layer(blend
     TinyGLTF::TinyGLTF
 )
 
-# The texture kernel's AVX2 + FMA build, chosen at run time on CPUs that have it (texture_kernel.h).
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag("-mavx2 -mfma" FACECAP_COMPILER_HAS_AVX2)
-if(FACECAP_COMPILER_HAS_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(facecap_blend PRIVATE src/texture_kernel_avx2.cpp)
-  set_source_files_properties(src/texture_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(src/texture_kernel_baseline.cpp PROPERTIES COMPILE_DEFINITIONS FACECAP_HAVE_AVX2_KERNEL)
+# The texture kernel (texture_kernel.h) for the baseline and, where the build has it, AVX2 + FMA;
+# tests/blend compares the two versions where both are built.
+facecap_simd_kernel(facecap_blend src/texture_kernel.simd.cpp LEVELS baseline avx2)
+if("avx2" IN_LIST FACECAP_SIMD_LEVELS)
   set(FACECAP_AVX2_KERNEL ON CACHE INTERNAL "blend has an AVX2 texture kernel")
 else()
   set(FACECAP_AVX2_KERNEL OFF CACHE INTERNAL "blend has an AVX2 texture kernel")
