@@ -69,7 +69,7 @@ struct BandPlan {
   Acc* g = nullptr;       // likewise global light + ambient
   Acc* strong = nullptr;  // likewise 0/1, more direct than global light
   Acc* lit = nullptr;     // likewise 0/1, enough direct light and white-black
-  // Out (from the light, in fuse_band): the bounds the plane passes test (decode_kernels.inc).
+  // Out (from the light, in fuse_band): the bounds the plane passes test (decode_kernels.simd.cpp).
   Acc* lo_bound = nullptr;
   Acc* hi_bound = nullptr;
   Acc* faint_below = nullptr;
