@@ -1,12 +1,33 @@
-// The kernels of decode.cpp, included there once per instruction set, each time
-// inside
-// `#pragma GCC target` and a namespace of its own, with FACECAP_LANES_BYTES the
-// register width (64 AVX-512, 32 AVX2, 16 SSE2). The vector code has to be
-// compiled for its target from the start: GCC lowers vector operations wider
-// than the target's registers, or helpers compiled for the baseline and inlined
-// later, to scalar code. Each inclusion ends in `kernels<Acc>`, the table of
-// its versions that decode.cpp picks from. No include guard: it is meant to be
-// included repeatedly.
+// The decoder's kernels (decode.cpp), written once and compiled once per instruction-set level by
+// facecap_simd_kernel() (devices/structured_light/CMakeLists.txt; the scheme: core/cpu_features.h),
+// never on its own. The vector code has to be compiled for its level from the start: GCC lowers
+// vector operations wider than the target's registers, or helpers compiled for the baseline and
+// inlined later, to scalar code. Each build ends in `kernel_set`, the table of its versions that
+// decode.cpp picks from.
+#include <immintrin.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <initializer_list>
+#include <type_traits>
+#include <utility>
+
+#include "decode_kernels.h"
+
+// The register width of the level this file is built for, from its -march.
+#if defined(__AVX512BW__)
+#define FACECAP_LANES_BYTES 64
+#elif defined(__AVX2__)
+#define FACECAP_LANES_BYTES 32
+#else
+#define FACECAP_LANES_BYTES 16
+#endif
+#define FACECAP_INLINE [[gnu::always_inline]] inline
+
+namespace facecap::structured_light::detail::FACECAP_SIMD_NAMESPACE {
+
 
 // GCC vector extensions, one register of lanes. Comparisons give lanes of all
 // ones or zero (Mask), so every select is branch-free.
@@ -625,3 +646,7 @@ void bit_and(Acc* __restrict a, const Acc* __restrict b, int w) {
 template <typename Acc>
 constexpr Kernels<Acc> kernels{&fuse_band<Acc>,   &max_min<Acc>, &separate<Acc>, &positions<Acc>,
                                &finish_row<Acc>, &bit_and<Acc>, &count<Acc>};
+
+const KernelSet kernel_set{kernels<std::uint8_t>, kernels<std::uint16_t>};
+
+}  // namespace facecap::structured_light::detail::FACECAP_SIMD_NAMESPACE
