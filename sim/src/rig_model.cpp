@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "facecap/core/error.h"
+#include "facecap/core/look_at.h"
 
 namespace facecap::sim {
 
@@ -28,16 +29,6 @@ void SimRigOptions::set_camera_size(int width, int height) {
 }
 
 namespace {
-
-// A device at `position` (rig frame) whose optical axis points at `target`, image y roughly down.
-Rigid3d looking_at(const Eigen::Vector3d& position, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - position).normalized();
-  const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r.col(0) = x, r.col(1) = y, r.col(2) = z;
-  return Rigid3d(Eigen::Quaterniond(r), position);
-}
 
 CameraModel model(int w, int h, double f, double cx_off, double cy_off, double k1, double k2, double p1, double p2,
                   double k3) {

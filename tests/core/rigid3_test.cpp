@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "facecap/core/look_at.h"
+
 namespace facecap {
 namespace {
 
@@ -41,6 +43,24 @@ TEST(Rigid3d, CompositionIsAssociative) {
   const Rigid3d left = (a * b) * c, right = a * (b * c);
   EXPECT_NEAR(rotation_error(left, right), 0, 1e-9);
   EXPECT_NEAR(translation_error(left, right), 0, 1e-12);
+}
+
+// A device toed in from the left towards a point ahead: its optical axis reaches the target, its
+// x axis stays level (no roll) and points right, its y axis points down like the rig's.
+TEST(LookingAt, PointsTheOpticalAxisAtTheTargetWithoutRoll) {
+  const Eigen::Vector3d position(-0.12, 0.03, 0), target(0.05, 0, 0.7);
+  const Rigid3d rig_from_device = looking_at(position, target);
+  EXPECT_NEAR((rig_from_device.translation - position).norm(), 0, 1e-15);
+  const Eigen::Vector3d target_in_device = rig_from_device.inverse() * target;
+  EXPECT_NEAR(target_in_device.x(), 0, 1e-12);
+  EXPECT_NEAR(target_in_device.y(), 0, 1e-12);
+  EXPECT_NEAR(target_in_device.z(), (target - position).norm(), 1e-12);
+  const Eigen::Matrix3d axes = rig_from_device.rotation.toRotationMatrix();
+  EXPECT_NEAR(axes.col(0).y(), 0, 1e-12);  // no roll
+  EXPECT_GT(axes.col(0).x(), 0.9);         // right
+  EXPECT_GT(axes.col(1).y(), 0.9);         // down
+  // Straight ahead from the origin is the identity.
+  EXPECT_LT(rotation_error(looking_at(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 2)), Rigid3d()), 1e-12);
 }
 
 TEST(Rigid3d, MatrixRoundTrip) {

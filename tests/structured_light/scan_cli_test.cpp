@@ -11,6 +11,7 @@
 #include <pcl/point_types.h>
 
 #include "facecap/core/image_io.h"
+#include "facecap/core/look_at.h"
 #include "facecap/core/rig.h"
 #include "facecap/structured_light/scan_frames.h"
 #include "facecap/structured_light/scanner.h"
@@ -24,15 +25,7 @@ using facecap::Rigid3d;
 namespace {
 
 facecap::Rig test_rig() {
-  auto toward = [](const Eigen::Vector3d& position) {
-    const Eigen::Vector3d z = (Eigen::Vector3d(0, 0, 0.7) - position).normalized();
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-    Eigen::Matrix3d r;
-    r.col(0) = x;
-    r.col(1) = z.cross(x);
-    r.col(2) = z;
-    return Rigid3d(Eigen::Quaterniond(r), position);
-  };
+  auto toward = [](const Eigen::Vector3d& position) { return facecap::looking_at(position, {0, 0, 0.7}); };
   facecap::Rig rig;
   rig.devices.push_back({"range_camera", facecap::DeviceKind::camera,
                          CameraModel(320, 256, {560, 560, 160.3, 127.8, -0.1, 0.15, 0.0005, -0.0003, 0}),

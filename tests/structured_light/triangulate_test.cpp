@@ -8,7 +8,7 @@
 #include <pcl/io/ply_io.h>
 
 #include "facecap/core/error.h"
-
+#include "facecap/core/look_at.h"
 #include "facecap/structured_light/pcl_adapter.h"
 #include "facecap/structured_light/triangulate.h"
 #include "test_support.h"
@@ -25,15 +25,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // A rig like a face rig: range camera 0.12 m left of the rig origin, projector 0.13 m right, both
 // toed in towards 0.7 m, with real-looking lens distortion on both.
 sl::RangeGeometry test_geometry() {
-  auto toward = [](const Eigen::Vector3d& position) {
-    const Eigen::Vector3d z = (Eigen::Vector3d(0, 0, 0.7) - position).normalized();
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-    Eigen::Matrix3d r;
-    r.col(0) = x;
-    r.col(1) = z.cross(x);
-    r.col(2) = z;
-    return Rigid3d(Eigen::Quaterniond(r), position);
-  };
+  auto toward = [](const Eigen::Vector3d& position) { return facecap::looking_at(position, {0, 0, 0.7}); };
   return {CameraModel(320, 256, {550, 550, 160.3, 127.8, -0.1, 0.15, 0.0005, -0.0003, 0}),
           CameraModel(1024, 768, {1900, 1900, 511.5, 700.0, 0.02, -0.01, 0, 0, 0}), toward({-0.12, 0, 0}),
           toward({0.13, 0.02, 0})};
