@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "facecap/core/error.h"
+#include "internal/board_corner_index.h"
 #include "internal/reprojection.h"
+#include "internal/robust_spread.h"
 #include "internal/solver_options.h"
 
 namespace facecap::calib {
@@ -21,12 +23,9 @@ namespace {
 
 using detail::PoseParams;
 
-// One corner in the solver: which view, where on the board, where in the image.
-struct Corner {
+// One corner in the solver: which view saw it.
+struct Corner : detail::SeenCorner {
   int view = 0;
-  int id = 0;
-  Eigen::Vector3d board;
-  Eigen::Vector2d pixel;
 };
 
 struct Solution {
@@ -56,16 +55,9 @@ Solution solve(const std::vector<Corner>& corners, const std::vector<bool>& use,
                              s.poses[static_cast<size_t>(c.view)].data());
     ++used;
   }
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_SCHUR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-12;
-  solver.parameter_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-14;
-  solver.num_threads = 1;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  s.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
+  ceres::Solve(detail::calibration_solver_options(options.max_iterations), &problem, &summary);
+  s.converged = detail::converged(summary);
   s.iterations = static_cast<int>(summary.iterations.size());
   s.cost = summary.final_cost;
   if (!s.converged) s.report = summary.message;
@@ -108,12 +100,6 @@ Eigen::Vector2d residual_of(const Corner& c, const Solution& s) {
   double r[2] = {1e9, 1e9};
   f(s.intrinsics.data(), s.poses[static_cast<size_t>(c.view)].data(), r);
   return Eigen::Vector2d(r[0], r[1]);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 // OpenCV's closed-form start (Zhang), with the higher distortion terms held at zero so that a
@@ -184,11 +170,7 @@ struct RotatedRayProjection {
     ceres::AngleAxisRotatePoint(rotation, in, turned);
     T p[CameraModel::kNumParams];
     for (int i = 0; i < CameraModel::kNumParams; ++i) p[i] = T(params[static_cast<size_t>(i)]);
-    T projected[2];
-    if (!CameraModel::project(p, turned, projected)) return false;
-    residual[0] = projected[0] - T(pixel.x());
-    residual[1] = projected[1] - T(pixel.y());
-    return true;
+    return detail::pixel_residual(p, turned, pixel, residual);
   }
   Eigen::Vector3d ray;
   Eigen::Vector2d pixel;
@@ -257,8 +239,7 @@ struct UsedCorners {
 
 UsedCorners collect_corners(const BoardSpec& board, const std::vector<CalibrationView>& views, int width, int height,
                             const CameraCalibrationOptions& options, CameraCalibrationSummary* out) {
-  std::map<int, Eigen::Vector3d> board_points;
-  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+  const detail::BoardCornerIndex board_index(board);
   UsedCorners used;
   for (size_t v = 0; v < views.size(); ++v) {
     const BoardObservation& obs = views[v].observation;
@@ -272,11 +253,7 @@ UsedCorners collect_corners(const BoardSpec& board, const std::vector<Calibratio
     }
     const int index = static_cast<int>(used.views.size());
     used.views.push_back(static_cast<int>(v));
-    for (size_t i = 0; i < obs.size(); ++i) {
-      const auto it = board_points.find(obs.ids[i]);
-      if (it == board_points.end()) continue;
-      used.corners.push_back({index, obs.ids[i], it->second, obs.pixels[i]});
-    }
+    for (const detail::SeenCorner& seen : board_index.seen_in(obs)) used.corners.push_back({seen, index});
   }
   return used;
 }
@@ -288,9 +265,7 @@ std::vector<Corner> reject_outliers(const UsedCorners& used, const Solution& rob
                                     std::vector<int>* view_outliers, CameraCalibrationSummary* out) {
   std::vector<double> norms;
   for (const Corner& c : used.corners) norms.push_back(residual_of(c, robust).norm());
-  // For 2-D Gaussian residuals the median of |r| is 1.1774 sigma (Rayleigh distribution).
-  const double sigma = median(norms) / 1.1774;
-  const double threshold = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
+  const double threshold = detail::outlier_threshold(norms, options.outlier_sigmas, options.min_outlier_px);
   std::vector<Corner> inliers;
   view_outliers->assign(used.views.size(), 0);
   for (size_t i = 0; i < used.corners.size(); ++i) {
@@ -356,7 +331,7 @@ void judge_views(const std::vector<Corner>& inliers, const Solution& solution, c
   const std::vector<bool> all(static_cast<size_t>(nviews), true);
   std::vector<double> rms;
   for (const ViewReport& r : *views) rms.push_back(r.rms_px);
-  const double median_rms = median(rms);
+  const double median_rms = detail::median(rms);
   for (int v = 0; v < nviews; ++v) {
     ViewReport& report = (*views)[static_cast<size_t>(v)];
     if (report.rms_px > 3 * median_rms && report.rms_px > 0.3) {

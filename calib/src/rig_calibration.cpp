@@ -10,7 +10,9 @@
 #include <sstream>
 
 #include "facecap/core/error.h"
+#include "internal/board_corner_index.h"
 #include "internal/reprojection.h"
+#include "internal/robust_spread.h"
 #include "internal/solver_options.h"
 
 namespace facecap::calib {
@@ -18,12 +20,10 @@ namespace {
 
 using detail::PoseParams;
 
-struct RigCorner {
+// One corner in the joint solve: which device saw it at which pose.
+struct RigCorner : detail::SeenCorner {
   int device = 0;
   int pose = 0;
-  int id = 0;
-  Eigen::Vector3d board;
-  Eigen::Vector2d pixel;
 };
 
 struct RigState {
@@ -55,12 +55,6 @@ Rigid3d mean_transform(const std::vector<Rigid3d>& ts) {
   Eigen::Quaterniond mean;
   mean.coeffs() = q.normalized();
   return Rigid3d(mean, t / static_cast<double>(ts.size()));
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 using detail::fmt;
@@ -160,18 +154,13 @@ bool seed_state(const BoardSpec& board, const std::vector<RigDeviceInput>& devic
 // Every corner of a used pose that is on the board, device by device.
 std::vector<RigCorner> collect_rig_corners(const BoardSpec& board, const std::vector<RigDeviceInput>& devices,
                                            const std::vector<bool>& pose_used) {
-  std::map<int, Eigen::Vector3d> board_points;
-  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+  const detail::BoardCornerIndex board_index(board);
   std::vector<RigCorner> corners;
   for (size_t d = 0; d < devices.size(); ++d)
     for (size_t p = 0; p < pose_used.size(); ++p) {
       if (!pose_used[p]) continue;
-      const BoardObservation& obs = devices[d].poses[p];
-      for (size_t i = 0; i < obs.size(); ++i) {
-        const auto it = board_points.find(obs.ids[i]);
-        if (it != board_points.end())
-          corners.push_back({static_cast<int>(d), static_cast<int>(p), obs.ids[i], it->second, obs.pixels[i]});
-      }
+      for (const detail::SeenCorner& seen : board_index.seen_in(devices[d].poses[p]))
+        corners.push_back({seen, static_cast<int>(d), static_cast<int>(p)});
     }
   return corners;
 }
@@ -237,13 +226,7 @@ struct JointSolve {
           state.rig_from_device[d].data(), state.rig_from_board[static_cast<size_t>(c.pose)].data(),
           state.board_bow[static_cast<size_t>(c.pose)].data());
     }
-    ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::SPARSE_SCHUR;
-    solver.max_num_iterations = options.max_iterations;
-    solver.function_tolerance = 1e-12;
-    solver.parameter_tolerance = 1e-12;
-    solver.gradient_tolerance = 1e-14;
-    ceres::Solve(solver, problem, summary);
+    ceres::Solve(detail::calibration_solver_options(options.max_iterations), problem, summary);
     for (size_t d = 0; d < ndev; ++d)
       if (devices[d].intrinsics.same_focal) state.intrinsics[d][CameraModel::kFy] = state.intrinsics[d][CameraModel::kFx];
   }
@@ -280,7 +263,7 @@ std::vector<RigCorner> reject_rig_outliers(const std::vector<RigCorner>& corners
   }
   std::vector<double> threshold(ndev);
   for (size_t d = 0; d < ndev; ++d)
-    threshold[d] = std::max(joint.options.min_outlier_px, joint.options.outlier_sigmas * median(norms[d]) / 1.1774);
+    threshold[d] = detail::outlier_threshold(norms[d], joint.options.outlier_sigmas, joint.options.min_outlier_px);
   std::vector<RigCorner> inliers;
   for (size_t i = 0; i < corners.size(); ++i) {
     const size_t d = static_cast<size_t>(corners[i].device);
@@ -367,7 +350,7 @@ RigCalibrationSummary calibrate_rig(const BoardSpec& board, const std::vector<Ri
   ceres::Solver::Summary summary;
   joint.run(inliers, false, state, &problem, &summary);
   out.iterations += static_cast<int>(summary.iterations.size());
-  if (!summary.IsSolutionUsable() || summary.termination_type != ceres::CONVERGENCE) {
+  if (!detail::converged(summary)) {
     // The solve ran: a result that fails its own check, not bad input (docs/errors.md).
     out.failure = ErrorKind::check_failed;
     out.message = "the joint solve did not converge after " + std::to_string(summary.iterations.size()) +

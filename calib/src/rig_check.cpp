@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "facecap/core/error.h"
+#include "internal/board_corner_index.h"
 
 namespace facecap::calib {
 namespace {
@@ -38,7 +39,7 @@ bool RigCheckOptions::IsValid(std::string* error) const {
 
 namespace {
 
-using BoardPoints = std::map<int, Eigen::Vector3d>;
+using detail::BoardCornerIndex;
 
 // Every observation a device made must be of the rig's size for that device. Throws
 // facecap::Error (inconsistent).
@@ -57,14 +58,12 @@ void check_observation_sizes(const std::string& pose_name, const BoardObservatio
 // The board's pose from the photo's corners alone (PnP with the rig's photo intrinsics), or
 // nothing when the photo saw fewer than 6 corners or PnP fails.
 std::optional<Rigid3d> photo_from_board(const BoardObservation& photo, const CameraModel& model,
-                                        const BoardPoints& board_points) {
+                                        const BoardCornerIndex& board_index) {
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
-  for (size_t i = 0; i < photo.size(); ++i) {
-    const auto it = board_points.find(photo.ids[i]);
-    if (it == board_points.end()) continue;
-    object.emplace_back(static_cast<float>(it->second.x()), static_cast<float>(it->second.y()), 0.f);
-    image.emplace_back(static_cast<float>(photo.pixels[i].x()), static_cast<float>(photo.pixels[i].y()));
+  for (const detail::SeenCorner& c : board_index.seen_in(photo)) {
+    object.emplace_back(static_cast<float>(c.board.x()), static_cast<float>(c.board.y()), 0.f);
+    image.emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
   }
   cv::Mat rvec, tvec;
   if (!(object.size() >= 6 && cv::solvePnP(object, image, camera_matrix(model), distortion(model), rvec, tvec)))
@@ -80,17 +79,15 @@ std::optional<Rigid3d> photo_from_board(const BoardObservation& photo, const Cam
 // One device's corners at one pose predicted through the rig and compared with what it saw;
 // returns their RMS (NaN when it saw none).
 double check_reprojection(const BoardObservation& obs, const RigDevice& device, const Rigid3d& rig_from_board,
-                          const BoardPoints& board_points, int pose, DeviceCheck* out) {
+                          const BoardCornerIndex& board_index, int pose, DeviceCheck* out) {
   const Rigid3d device_from_board = device.rig_from_device.inverse() * rig_from_board;
   double sum = 0;
   int n = 0;
-  for (size_t i = 0; i < obs.size(); ++i) {
-    const auto it = board_points.find(obs.ids[i]);
-    if (it == board_points.end()) continue;
-    const auto predicted = device.model.project(device_from_board * it->second);
+  for (const detail::SeenCorner& c : board_index.seen_in(obs)) {
+    const auto predicted = device.model.project(device_from_board * c.board);
     if (!predicted) continue;
-    const Eigen::Vector2d res = obs.pixels[i] - *predicted;
-    out->residuals.push_back({pose, obs.pixels[i], res});
+    const Eigen::Vector2d res = c.pixel - *predicted;
+    out->residuals.push_back({pose, c.pixel, res});
     sum += res.squaredNorm();
     ++n;
   }
@@ -100,14 +97,14 @@ double check_reprojection(const BoardObservation& obs, const RigDevice& device, 
 // Range finder triangulation: closest point of the range camera's and the projector's rays, for
 // every corner both saw, against the corner posed from the photo (mm).
 void check_range(const BoardObservation& camera_obs, const BoardObservation& projector_obs, const RigDevice& camera,
-                 const RigDevice& projector, const Rigid3d& rig_from_board, const BoardPoints& board_points,
+                 const RigDevice& projector, const Rigid3d& rig_from_board, const BoardCornerIndex& board_index,
                  std::vector<double>* errors_mm) {
   std::map<int, Eigen::Vector2d> projector_pixel;
   for (size_t i = 0; i < projector_obs.size(); ++i) projector_pixel[projector_obs.ids[i]] = projector_obs.pixels[i];
   for (size_t i = 0; i < camera_obs.size(); ++i) {
     const auto pp = projector_pixel.find(camera_obs.ids[i]);
-    const auto bp = board_points.find(camera_obs.ids[i]);
-    if (pp == projector_pixel.end() || bp == board_points.end()) continue;
+    const Eigen::Vector3d* board_point = board_index.find(camera_obs.ids[i]);
+    if (pp == projector_pixel.end() || !board_point) continue;
     const auto rc = camera.model.unproject(camera_obs.pixels[i]);
     const auto rp = projector.model.unproject(pp->second);
     if (!rc || !rp) continue;
@@ -119,7 +116,7 @@ void check_range(const BoardObservation& camera_obs, const BoardObservation& pro
     if (denom < 1e-9) continue;  // parallel rays
     const double s1 = (b * e - dd) / denom, s2 = (e - b * dd) / denom;
     const Eigen::Vector3d x = 0.5 * ((o1 + s1 * d1) + (o2 + s2 * d2));
-    errors_mm->push_back((x - rig_from_board * bp->second).norm() * 1000);
+    errors_mm->push_back((x - rig_from_board * *board_point).norm() * 1000);
   }
 }
 
@@ -170,8 +167,7 @@ RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vec
     throw Error(ErrorKind::inconsistent, "rig check", std::to_string(pose_names.size()) + " pose names for " +
                                                           std::to_string(poses.size()) + " poses");
   const RigDevice* devices[3] = {&rig.require("photo"), &rig.require("range_camera"), &rig.require("range_projector")};
-  BoardPoints board_points;
-  for (const BoardPoint& p : board_corners(board)) board_points[p.id] = p.position;
+  const BoardCornerIndex board_index(board);
 
   RigCheckSummary out;
   out.pose_names = pose_names;
@@ -181,7 +177,7 @@ RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vec
   for (size_t p = 0; p < poses.size(); ++p) {
     const BoardObservation* obs[3] = {&poses[p].photo, &poses[p].range_camera, &poses[p].range_projector};
     check_observation_sizes(pose_names[p], obs, devices);
-    const std::optional<Rigid3d> posed = photo_from_board(*obs[0], devices[0]->model, board_points);
+    const std::optional<Rigid3d> posed = photo_from_board(*obs[0], devices[0]->model, board_index);
     out.pose_checked.push_back(posed.has_value());
     if (!posed) {
       for (auto& d : out.devices) d.pose_rms_px.push_back(nan);
@@ -190,8 +186,8 @@ RigCheckSummary check_rig(const BoardSpec& board, const Rig& rig, const std::vec
     const Rigid3d rig_from_board = devices[0]->rig_from_device * *posed;
     for (int d = 0; d < 3; ++d)
       out.devices[static_cast<size_t>(d)].pose_rms_px.push_back(check_reprojection(
-          *obs[d], *devices[d], rig_from_board, board_points, static_cast<int>(p), &out.devices[static_cast<size_t>(d)]));
-    check_range(*obs[1], *obs[2], *devices[1], *devices[2], rig_from_board, board_points, &out.range_errors_mm);
+          *obs[d], *devices[d], rig_from_board, board_index, static_cast<int>(p), &out.devices[static_cast<size_t>(d)]));
+    check_range(*obs[1], *obs[2], *devices[1], *devices[2], rig_from_board, board_index, &out.range_errors_mm);
   }
   summarise(options, out);
   return out;

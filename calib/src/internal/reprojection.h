@@ -30,6 +30,17 @@ inline Rigid3d from_params(const PoseParams& p) {
   return Rigid3d(q, Eigen::Vector3d(p[3], p[4], p[5]));
 }
 
+// Where `intrinsics` project a point given in the device frame, less the pixel it was seen at;
+// false for a point at or behind the lens plane, which has no pixel.
+template <typename T>
+bool pixel_residual(const T* intrinsics, const T* point_in_device, const Eigen::Vector2d& observed, T* residual) {
+  T projected[2];
+  if (!CameraModel::project(intrinsics, point_in_device, projected)) return false;
+  residual[0] = projected[0] - T(observed.x());
+  residual[1] = projected[1] - T(observed.y());
+  return true;
+}
+
 // Pixel residual of one board point seen by a device at pose device_from_board.
 // With `same_focal`, fy is taken equal to fx (square pixels) and the fy parameter is unused.
 struct BoardPointReprojection {
@@ -51,11 +62,7 @@ struct BoardPointReprojection {
     q[0] += pose[3];
     q[1] += pose[4];
     q[2] += pose[5];
-    T projected[2];
-    if (!CameraModel::project(intrinsics, q, projected)) return false;
-    residual[0] = projected[0] - T(pixel.x());
-    residual[1] = projected[1] - T(pixel.y());
-    return true;
+    return pixel_residual(intrinsics, q, pixel, residual);
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed,
@@ -106,11 +113,7 @@ struct RigPointReprojection {
     for (int i = 0; i < 3; ++i) in_rig[i] += rig_from_board[3 + i] - rig_from_device[3 + i];
     const T inverse_rotation[3] = {-rig_from_device[0], -rig_from_device[1], -rig_from_device[2]};
     ceres::AngleAxisRotatePoint(inverse_rotation, in_rig, in_device);
-    T projected[2];
-    if (!CameraModel::project(intrinsics, in_device, projected)) return false;
-    residual[0] = projected[0] - T(pixel.x());
-    residual[1] = projected[1] - T(pixel.y());
-    return true;
+    return pixel_residual(intrinsics, in_device, pixel, residual);
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& board_point, const Eigen::Vector2d& observed,
