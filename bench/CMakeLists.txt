@@ -20,8 +20,11 @@ if(TARGET facecap_head_model)
 endif()
 facecap_benchmark(bench_calib SOURCES calib_bench.cpp DEPENDS facecap::calib)
 facecap_benchmark(bench_sim SOURCES sim_bench.cpp DEPENDS facecap::sim)
-facecap_benchmark(bench_structured_light SOURCES structured_light_bench.cpp
-  DEPENDS facecap::structured_light opencv_structured_light)
+# The decoding benchmark times OpenCV's decoding as the decode test sets it up (tests' helper).
+if(TARGET facecap_opencv_graycode_reference)
+  facecap_benchmark(bench_structured_light SOURCES structured_light_bench.cpp
+    DEPENDS facecap::structured_light facecap_opencv_graycode_reference)
+endif()
 
 set(run_commands)
 foreach(b ${FACECAP_BENCHMARKS})

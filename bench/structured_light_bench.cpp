@@ -11,10 +11,10 @@
 #include <map>
 #include <set>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/structured_light.hpp>
 
 #include "facecap/structured_light/decode.h"
 #include "facecap/structured_light/scan_frames.h"
+#include "opencv_graycode_reference.h"
 
 namespace sl = facecap::structured_light;
 
@@ -94,23 +94,12 @@ BENCHMARK(BM_FacecapDecodeTwoThreads)->Unit(benchmark::kMillisecond)->MinTime(1.
 // its shadow mask from white and black, then getProjPixel where lit.
 void BM_OpenCvGetProjPixel(benchmark::State& state) {
   const auto& scan = capture();
-  cv::structured_light::GrayCodePattern::Params params;
-  params.width = 1024;
-  params.height = 768;
-  auto graycode = cv::structured_light::GrayCodePattern::create(params);
-  graycode->setBlackThreshold(40);
-  graycode->setWhiteThreshold(5);
-  std::vector<cv::Mat> patterns(scan.images.begin(), scan.images.end() - 2);
-  const cv::Mat& white = scan.images[40];
-  const cv::Mat& black = scan.images[41];
+  const facecap::test::OpenCvGrayCodeReference opencv(scan, cv::Size(1024, 768));
+  const cv::Size camera = opencv.camera_size();
   for (auto _ : state) {
     long decoded = 0;
-    for (int y = 0; y < white.rows; ++y)
-      for (int x = 0; x < white.cols; ++x) {
-        if (std::abs(int(white.at<uchar>(y, x)) - int(black.at<uchar>(y, x))) <= 40) continue;
-        cv::Point p;
-        decoded += !graycode->getProjPixel(patterns, x, y, p);
-      }
+    for (int y = 0; y < camera.height; ++y)
+      for (int x = 0; x < camera.width; ++x) decoded += opencv.projector_pixel(x, y).has_value();
     benchmark::DoNotOptimize(decoded);
   }
 }

@@ -1,10 +1,17 @@
+# OpenCV's own Gray-code decoding set up as the reference: the decode test and the decoding
+# benchmark (bench/) compare with the same one.
+add_library(facecap_opencv_graycode_reference STATIC opencv_graycode_reference.cpp)
+target_include_directories(facecap_opencv_graycode_reference PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(facecap_opencv_graycode_reference PUBLIC facecap::structured_light opencv_structured_light)
+target_compile_options(facecap_opencv_graycode_reference PRIVATE ${FACECAP_WARNINGS})
+
 facecap_test(structured_light_sequence_test
   SOURCES sequence_test.cpp
   DEPENDS facecap::structured_light opencv_structured_light opencv_imgcodecs
   LABELS quick)
 facecap_test(structured_light_decode_test
   SOURCES decode_test.cpp
-  DEPENDS facecap::structured_light opencv_structured_light opencv_imgproc
+  DEPENDS facecap::structured_light facecap_opencv_graycode_reference opencv_imgproc
   LABELS quick)
 facecap_test(structured_light_consistency_test
   SOURCES consistency_test.cpp

@@ -5,11 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/structured_light.hpp>
+#include <optional>
 
 #include "facecap/core/error.h"
 #include "facecap/structured_light/decode.h"
 #include "facecap/structured_light/scan_frames.h"
+#include "opencv_graycode_reference.h"
 #include "test_support.h"
 
 namespace sl = facecap::structured_light;
@@ -327,31 +328,22 @@ TEST(Decode, RealCaptureMatchesOpenCvGetProjPixel) {
   const sl::ScanFrames scan = sl::read_scan_frames(dir, cv::Size(1024, 768));
   const sl::Decoded dec = sl::decode(scan.sequence, scan.images);
 
-  cv::structured_light::GrayCodePattern::Params params;
-  params.width = 1024;
-  params.height = 768;
-  auto graycode = cv::structured_light::GrayCodePattern::create(params);
-  graycode->setBlackThreshold(40);
-  graycode->setWhiteThreshold(5);
-  std::vector<cv::Mat> patterns(scan.images.begin(), scan.images.end() - 2);
-  const cv::Mat& white = scan.images[40];
-  const cv::Mat& black = scan.images[41];
+  const facecap::test::OpenCvGrayCodeReference opencv(scan, cv::Size(1024, 768));
   long theirs = 0, both = 0, agree = 0;
   // Every 2nd pixel each way keeps the per-pixel OpenCV loop to a second or two.
-  for (int y = 0; y < white.rows; y += 2)
-    for (int x = 0; x < white.cols; x += 2) {
-      if (std::abs(int(white.at<uchar>(y, x)) - int(black.at<uchar>(y, x))) <= 40) continue;  // OpenCV's shadow mask
-      cv::Point p;
-      if (graycode->getProjPixel(patterns, x, y, p)) continue;  // true = error
+  for (int y = 0; y < opencv.camera_size().height; y += 2)
+    for (int x = 0; x < opencv.camera_size().width; x += 2) {
+      const std::optional<cv::Point> p = opencv.projector_pixel(x, y);
+      if (!p) continue;
       ++theirs;
       const float c = dec.column.at<float>(y, x), r = dec.row.at<float>(y, x);
       if (std::isnan(c)) continue;
       ++both;
-      agree += std::abs(c - p.x) <= 1.0f && std::abs(r - p.y) <= 1.0f;
+      agree += std::abs(c - p->x) <= 1.0f && std::abs(r - p->y) <= 1.0f;
     }
   long ours = 0;
-  for (int y = 0; y < white.rows; y += 2)
-    for (int x = 0; x < white.cols; x += 2) ours += dec.mask.at<uchar>(y, x) != 0;
+  for (int y = 0; y < dec.mask.rows; y += 2)
+    for (int x = 0; x < dec.mask.cols; x += 2) ours += dec.mask.at<uchar>(y, x) != 0;
   RecordProperty("ours", std::to_string(ours));
   RecordProperty("opencv", std::to_string(theirs));
   std::cout << "decoded (every 2nd px): ours " << ours << ", OpenCV " << theirs << ", both " << both << ", agree "
