@@ -19,6 +19,7 @@
 #include "facecap/structured_light/acquire.h"
 #include "facecap/structured_light/decode.h"
 #include "facecap/structured_light/triangulate.h"
+#include "projector_sight.h"
 
 namespace facecap {
 namespace {
@@ -45,19 +46,11 @@ bool wait_listed(devices::Backend& backend, const std::string& uri) {
 // The true-depth pixels the projector lights (their surface point projects into its image, true
 // rig): only those can be decoded. On a plane nothing shadows the light, so no visibility test.
 cv::Mat lit_by_projector(const cv::Mat& truth, const Rig& rig) {
-  const auto& cam = rig.require("range_camera");
-  const auto& proj = rig.require("range_projector");
-  const Rigid3d projector_from_camera = proj.rig_from_device.inverse() * cam.rig_from_device;
+  const test::RangeProjectorSight sight(rig);
   cv::Mat lit(truth.size(), CV_8UC1, cv::Scalar(0));
   for (int y = 0; y < truth.rows; ++y)
-    for (int x = 0; x < truth.cols; ++x) {
-      const float z = truth.at<float>(y, x);
-      if (std::isnan(z)) continue;
-      const auto ray = cam.model.unproject({double(x), double(y)});
-      if (!ray) continue;
-      const auto q = proj.model.project(projector_from_camera * (*ray * (z / ray->z())));
-      if (q && proj.model.in_image(*q)) lit.at<uchar>(y, x) = 255;
-    }
+    for (int x = 0; x < truth.cols; ++x)
+      if (sight.at(x, y, truth.at<float>(y, x))) lit.at<uchar>(y, x) = 255;
   return lit;
 }
 

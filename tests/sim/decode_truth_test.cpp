@@ -9,6 +9,7 @@
 #include "facecap/sim/recordings.h"
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/structured_light/decode.h"
+#include "projector_sight.h"
 
 namespace facecap::sim {
 namespace {
@@ -27,24 +28,19 @@ void check(ScanTarget target, double min_decoded_share, double max_p95_px) {
   cv::Mat depth;
   const auto frames = vr.scan(surface, 5, &depth);
   const auto decoded = structured_light::decode(vr.sequence(), frames);
-  const RigDevice& cam = vr.rig().require("range_camera");
-  const RigDevice& proj = vr.rig().require("range_projector");
-  const Rigid3d projector_from_camera = proj.rig_from_device.inverse() * cam.rig_from_device;
+  const test::RangeProjectorSight sight(vr.rig());
   std::vector<double> col_err, row_err;
   int surface_pixels = 0;
   for (int v = 0; v < depth.rows; ++v)
     for (int u = 0; u < depth.cols; ++u) {
-      const float z = depth.at<float>(v, u);
-      if (!std::isfinite(z)) continue;
-      const auto ray = cam.model.unproject({double(u), double(v)});
-      if (!ray) continue;
-      const auto p = proj.model.project(projector_from_camera * (*ray * double(z)));
-      if (!p || !proj.model.in_image(*p)) continue;
+      const auto lit = sight.at(u, v, depth.at<float>(v, u));
+      if (!lit) continue;
+      const Eigen::Vector2d& p = lit->pixel;
       ++surface_pixels;
       const float c = decoded.column.at<float>(v, u), r = decoded.row.at<float>(v, u);
       if (!std::isfinite(c) || !std::isfinite(r)) continue;
-      col_err.push_back(std::abs(c - p->x()));
-      row_err.push_back(std::abs(r - p->y()));
+      col_err.push_back(std::abs(c - p.x()));
+      row_err.push_back(std::abs(r - p.y()));
     }
   ASSERT_GT(surface_pixels, 1000);
   const double share = double(col_err.size()) / surface_pixels;

@@ -11,6 +11,7 @@
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
 #include "facecap/structured_light/scan_frames.h"
+#include "projector_sight.h"
 #include "test_support.h"
 
 namespace facecap {
@@ -86,26 +87,20 @@ TEST(SimRecording, PhaseFramesFollowTheSinusoidAtTheTrueProjectorColumn) {
   }
   // The true projector column of every camera pixel on the card, from the true depth and rig.
   const Rig rig = read_rig_file(dir / "ground_truth/rig.yaml");
-  const RigDevice& cam = rig.require("range_camera");
-  const RigDevice& proj = rig.require("range_projector");
-  const Rigid3d proj_from_cam = proj.rig_from_device.inverse() * cam.rig_from_device;
+  const test::RangeProjectorSight sight(rig);
   const cv::Mat depth = read_image(dir / "ground_truth/depth.tiff");
   std::vector<double> phase_error;
   for (int y = 8; y < depth.rows - 8; y += 2)
     for (int x = 8; x < depth.cols - 8; x += 2) {
-      const float z = depth.at<float>(y, x);
-      if (!std::isfinite(z)) continue;
-      const auto ray = cam.model.unproject({double(x), double(y)});
-      if (!ray) continue;
-      const auto column = proj.model.project(proj_from_cam * (*ray * double(z)));
-      if (!column || !proj.model.in_image(*column)) continue;
+      const auto lit = sight.at(x, y, depth.at<float>(y, x));
+      if (!lit) continue;
       // Step n shows 127.5 + 127.5 cos(phi - 2 pi n / 4): the four samples give phi by atan2.
       const double i0 = steps[0].at<double>(y, x), i1 = steps[1].at<double>(y, x);
       const double i2 = steps[2].at<double>(y, x), i3 = steps[3].at<double>(y, x);
       const double amplitude = 0.5 * std::hypot(i0 - i2, i1 - i3);
       if (amplitude < 10) continue;  // in the projector's shadow or off its field
       const double measured = std::atan2(i1 - i3, i0 - i2);
-      const double truth = 2 * M_PI * column->x() / period;
+      const double truth = 2 * M_PI * lit->pixel.x() / period;
       phase_error.push_back(std::abs(std::remainder(measured - truth, 2 * M_PI)));
     }
   ASSERT_GT(phase_error.size(), 2000u);  // the card fills most of the view

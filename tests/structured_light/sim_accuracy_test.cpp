@@ -14,6 +14,7 @@
 
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
+#include "projector_sight.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -26,22 +27,17 @@ namespace {
 // projector resolution, 3x3 splats, 3 mm tolerance). The ground truth covers every surface pixel the
 // camera sees; only these can be decoded.
 cv::Mat projector_sees(const cv::Mat& truth, const facecap::Rig& rig) {
-  const auto& cam = rig.require("range_camera");
-  const auto& proj = rig.require("range_projector");
-  const facecap::Rigid3d projector_from_camera = proj.rig_from_device.inverse() * cam.rig_from_device;
-  cv::Mat zbuf(proj.model.height(), proj.model.width(), CV_32FC1, cv::Scalar(1e9));
+  const facecap::test::RangeProjectorSight sight(rig);
+  cv::Mat zbuf(sight.projector().height(), sight.projector().width(), CV_32FC1, cv::Scalar(1e9));
   cv::Mat pix(truth.size(), CV_32FC3, cv::Scalar(-1, -1, 0));
   for (int y = 0; y < truth.rows; ++y)
     for (int x = 0; x < truth.cols; ++x) {
-      const float z = truth.at<float>(y, x);
-      if (std::isnan(z)) continue;
-      const auto ray = cam.model.unproject({double(x), double(y)});
-      if (!ray) continue;
-      const Eigen::Vector3d p = projector_from_camera * (*ray * (z / ray->z()));
-      const auto q = proj.model.project(p);
-      if (!q || !proj.model.in_image(*q)) continue;
-      pix.at<cv::Vec3f>(y, x) = cv::Vec3f(float(q->x()), float(q->y()), float(p.z()));
-      const int u = int(std::lround(q->x())), v = int(std::lround(q->y()));
+      const auto lit = sight.at(x, y, truth.at<float>(y, x));
+      if (!lit) continue;
+      const Eigen::Vector3d& p = lit->point;
+      const Eigen::Vector2d& q = lit->pixel;
+      pix.at<cv::Vec3f>(y, x) = cv::Vec3f(float(q.x()), float(q.y()), float(p.z()));
+      const int u = int(std::lround(q.x())), v = int(std::lround(q.y()));
       for (int dv = -1; dv <= 1; ++dv)
         for (int du = -1; du <= 1; ++du) {
           const int uu = u + du, vv = v + dv;
