@@ -13,6 +13,15 @@
 namespace facecap::sim {
 namespace {
 
+// Which triangle covers each texel of a `texels`-square texture, and where in it: the mesh
+// rasterised in texture space, for attributes interpolated per texel.
+GBuffer rasterized_in_texture(const TriMesh& mesh, int texels) {
+  std::vector<Eigen::Vector3f> in_texture(mesh.positions.size());
+  for (std::size_t v = 0; v < in_texture.size(); ++v)
+    in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * texels - 0.5f, mesh.uvs[v].y() * texels - 0.5f, 1.f);
+  return rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, texels, texels});
+}
+
 TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
   SimOptions o;
   o.set_noise(false);
@@ -33,10 +42,7 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
   // texels across, or its texel staircase moves its centroid by a good part of a pixel.
   const int tex = 4096;
   const TriMesh& mesh = subject.rest_mesh();
-  std::vector<Eigen::Vector3f> in_texture(mesh.positions.size());
-  for (std::size_t v = 0; v < in_texture.size(); ++v)
-    in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * tex - 0.5f, mesh.uvs[v].y() * tex - 0.5f, 1.f);
-  const GBuffer uv_raster = rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, tex, tex});
+  const GBuffer uv_raster = rasterized_in_texture(mesh, tex);
   const cv::Mat texel_position = interpolate(uv_raster, mesh.triangles, mesh.positions);
   const cv::Mat texel_triangle = uv_raster.triangle;
   auto rest_point = [&](const SurfacePoint& sp) {
@@ -136,10 +142,7 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
 
   const int tex = 4096;
   const TriMesh& mesh = subject.rest_mesh();
-  std::vector<Eigen::Vector3f> in_texture(mesh.positions.size());
-  for (std::size_t v = 0; v < in_texture.size(); ++v)
-    in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * tex - 0.5f, mesh.uvs[v].y() * tex - 0.5f, 1.f);
-  const GBuffer uv_raster = rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, tex, tex});
+  const GBuffer uv_raster = rasterized_in_texture(mesh, tex);
   const cv::Mat texel_rest = interpolate(uv_raster, mesh.triangles, mesh.positions);
   const cv::Mat texel_moved = interpolate(uv_raster, mesh.triangles, face.positions);
   const cv::Mat texel_normal = interpolate(uv_raster, mesh.triangles, face.normals);
