@@ -154,36 +154,46 @@ class AravisCamera final : public Camera {
   }
 
  private:
-  void set_exposure_us_device(double exposure_us) override {
+  // A setting the camera states bounds for, and the Aravis calls that read and write it.
+  struct BoundedSetting {
+    const char* feature;  // in "... is not available", "cannot set ..."
+    const char* name;     // in "... X is outside [lo, hi]"
+    const char* unit;     // after each number of that message
+    void (*bounds)(ArvCamera*, double*, double*, GError**);
+    void (*set)(ArvCamera*, double, GError**);
+    double (*get)(ArvCamera*, GError**);
+  };
+
+  // Sets `value` after checking it against the camera's bounds, and returns what the camera
+  // took (it may round). Throws facecap::Error (unsupported_setting) naming the bounds.
+  double set_bounded(const BoundedSetting& setting, double value) {
     GError* error = nullptr;
     double lo = 0, hi = 0;
-    arv_camera_get_exposure_time_bounds(camera_, &lo, &hi, &error);
-    check(error, subject_, "exposure time is not available", ErrorKind::unsupported_setting);
-    if (!(exposure_us >= lo && exposure_us <= hi)) {
+    setting.bounds(camera_, &lo, &hi, &error);
+    check(error, subject_, std::string(setting.feature) + " is not available", ErrorKind::unsupported_setting);
+    if (!(value >= lo && value <= hi)) {
+      const std::string unit = setting.unit;
       throw Error(ErrorKind::unsupported_setting, subject_,
-                  "exposure " + std::to_string(exposure_us) + " us is outside [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "] us");
+                  std::string(setting.name) + " " + std::to_string(value) + unit + " is outside [" + std::to_string(lo) +
+                      ", " + std::to_string(hi) + "]" + unit);
     }
-    arv_camera_set_exposure_time(camera_, exposure_us, &error);
-    check(error, subject_, "cannot set exposure time", ErrorKind::unsupported_setting);
-    exposure_us_ = arv_camera_get_exposure_time(camera_, &error);
+    setting.set(camera_, value, &error);
+    check(error, subject_, std::string("cannot set ") + setting.feature, ErrorKind::unsupported_setting);
+    const double taken = setting.get(camera_, &error);
     g_clear_error(&error);
+    return taken;
+  }
+
+  void set_exposure_us_device(double exposure_us) override {
+    static constexpr BoundedSetting kExposure{"exposure time", "exposure", " us", arv_camera_get_exposure_time_bounds,
+                                              arv_camera_set_exposure_time, arv_camera_get_exposure_time};
+    exposure_us_ = set_bounded(kExposure, exposure_us);
   }
 
   void set_gain_db_device(double gain_db) override {
-    GError* error = nullptr;
-    double lo = 0, hi = 0;
-    arv_camera_get_gain_bounds(camera_, &lo, &hi, &error);
-    check(error, subject_, "gain is not available", ErrorKind::unsupported_setting);
-    if (!(gain_db >= lo && gain_db <= hi)) {
-      throw Error(ErrorKind::unsupported_setting, subject_,
-                  "gain " + std::to_string(gain_db) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                      "]");
-    }
-    arv_camera_set_gain(camera_, gain_db, &error);
-    check(error, subject_, "cannot set gain", ErrorKind::unsupported_setting);
-    gain_db_ = arv_camera_get_gain(camera_, &error);
-    g_clear_error(&error);
+    static constexpr BoundedSetting kGain{"gain", "gain", "", arv_camera_get_gain_bounds, arv_camera_set_gain,
+                                          arv_camera_get_gain};
+    gain_db_ = set_bounded(kGain, gain_db);
   }
 
   void set_pixel_format_device(PixelFormat format) override {
