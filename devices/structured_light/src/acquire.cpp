@@ -10,19 +10,23 @@
 namespace facecap::structured_light {
 namespace {
 
+// Runs `step` of a scan's cleanup, which must not throw: a device already gone has nothing left
+// to stop.
+template <typename Step>
+void quietly(Step&& step) noexcept {
+  try {
+    step();
+  } catch (...) {
+  }
+}
+
 // Stops the camera and blanks the projector however the scan ends.
 struct Cleanup {
   devices::Camera& camera;
   devices::Projector& projector;
   ~Cleanup() {
-    try {
-      camera.stop();
-    } catch (...) {  // a device already gone has nothing left to stop
-    }
-    try {
-      projector.blank();
-    } catch (...) {
-    }
+    quietly([&] { camera.stop(); });
+    quietly([&] { projector.blank(); });
   }
 };
 
@@ -101,14 +105,8 @@ struct TriggeredCleanup {
   devices::Camera& camera;
   TriggeringProjector& projector;
   ~TriggeredCleanup() {
-    try {
-      projector.stop();
-    } catch (...) {  // a device already gone has nothing left to stop
-    }
-    try {
-      camera.stop();
-    } catch (...) {
-    }
+    quietly([&] { projector.stop(); });
+    quietly([&] { camera.stop(); });
   }
 };
 
