@@ -3,13 +3,19 @@ facecap_test(devices_test
   DEPENDS facecap::devices
   LABELS quick)
 
-# Against Aravis's own fake GigE Vision camera on 127.0.0.1 (aravis-tools); they need the GVCP port.
-facecap_test(devices_aravis_gige_test
+# A test that talks GigE Vision over 127.0.0.1: slow, and one at a time, since every camera on the
+# loopback answers on the one GVCP port.
+function(facecap_gige_loopback_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS" ${ARGN})
+  facecap_test(${name} SOURCES ${ARG_SOURCES} DEPENDS ${ARG_DEPENDS} LABELS slow TIMEOUT ${ARG_TIMEOUT}
+    RESOURCE_LOCK gige_loopback)
+endfunction()
+
+# Against Aravis's own fake GigE Vision camera (aravis-tools).
+facecap_gige_loopback_test(devices_aravis_gige_test
   SOURCES aravis_gige_test.cpp
   DEPENDS facecap::devices nlohmann_json::nlohmann_json
-  LABELS slow
-  TIMEOUT 120
-  RESOURCE_LOCK gige_loopback)
+  TIMEOUT 120)
 target_compile_definitions(devices_aravis_gige_test PRIVATE FACECAP_ARV_FAKE_GV_CAMERA="${ARV_FAKE_GV_CAMERA}")
 add_dependencies(devices_aravis_gige_test facecap)
 
@@ -45,12 +51,10 @@ facecap_test(devices_libcamera_test
   DEPENDS facecap::devices
   LABELS quick)
 
-facecap_test(devices_fake_gige_server_test
+facecap_gige_loopback_test(devices_fake_gige_server_test
   SOURCES fake_gige_server_test.cpp
   DEPENDS facecap::devices nlohmann_json::nlohmann_json
-  LABELS slow
-  TIMEOUT 120
-  RESOURCE_LOCK gige_loopback)
+  TIMEOUT 120)
 target_compile_definitions(devices_fake_gige_server_test PRIVATE FACECAP_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(devices_fake_gige_server_test facecap facecap-fake-gige)
 
@@ -61,9 +65,7 @@ facecap_test(devices_cli_test
 add_dependencies(devices_cli_test facecap)
 
 # The virtual rig served over GigE Vision (sim/gige_source.h) and scanned through aravis://.
-facecap_test(devices_sim_gige_test
+facecap_gige_loopback_test(devices_sim_gige_test
   SOURCES sim_gige_test.cpp
   DEPENDS facecap::devices facecap::sim facecap::structured_light
-  LABELS slow
-  TIMEOUT 180
-  RESOURCE_LOCK gige_loopback)
+  TIMEOUT 180)

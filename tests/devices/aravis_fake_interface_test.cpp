@@ -5,11 +5,13 @@
 #include "facecap/core/error.h"
 #include "facecap/devices/aravis.h"
 #include "fake_pattern.h"
+#include "test_support.h"
 
 namespace facecap::devices {
 namespace {
 
 using namespace std::chrono_literals;
+using facecap::test::thrown_kind;
 
 std::unique_ptr<Backend> fake_backend() { return make_aravis_backend({.enable_fake_interface = true}); }
 
@@ -47,30 +49,17 @@ TEST(AravisFakeInterface, SoftwareTriggerGivesOneFramePerTrigger) {
 
 TEST(AravisFakeInterface, ExposureOutsideTheCamerasRangeIsAnUnsupportedSetting) {
   auto camera = fake_backend()->open_camera(parse_device_uri("aravis://Fake_1"));
-  try {
-    camera->set_exposure_us(1e12);
-    FAIL() << "accepted a 11-day exposure";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::unsupported_setting) << e.what();
-  }
+  EXPECT_EQ(thrown_kind([&] { camera->set_exposure_us(1e12); }), ErrorKind::unsupported_setting);
   camera->set_exposure_us(20000);
   camera->start(2);
   EXPECT_DOUBLE_EQ(camera->next_frame(2000ms).meta.exposure_us, 20000);
 }
 
 TEST(AravisFakeInterface, UnknownIdIsNotFoundAndBadParametersAreUsage) {
-  try {
-    fake_backend()->open_camera(parse_device_uri("aravis://No-Such-Camera"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::device_not_found) << e.what();
-  }
-  try {
-    fake_backend()->open_camera(parse_device_uri("aravis://Fake_1?resend=maybe"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::usage) << e.what();
-  }
+  EXPECT_EQ(thrown_kind([&] { fake_backend()->open_camera(parse_device_uri("aravis://No-Such-Camera")); }),
+            ErrorKind::device_not_found);
+  EXPECT_EQ(thrown_kind([&] { fake_backend()->open_camera(parse_device_uri("aravis://Fake_1?resend=maybe")); }),
+            ErrorKind::usage);
 }
 
 }  // namespace

@@ -4,11 +4,13 @@
 
 #include "facecap/core/error.h"
 #include "facecap/devices/libcamera_backend.h"
+#include "test_support.h"
 
 namespace facecap::devices {
 namespace {
 
 using namespace std::chrono_literals;
+using facecap::test::thrown_kind;
 
 TEST(Libcamera, EnumeratesWithoutErrorWithinTheManagersStartBound) {
   auto backend = make_libcamera_backend();
@@ -21,12 +23,10 @@ TEST(Libcamera, EnumeratesWithoutErrorWithinTheManagersStartBound) {
 }
 
 TEST(Libcamera, UnknownIdIsNotFound) {
-  try {
-    make_libcamera_backend()->open_camera(parse_device_uri("libcamera:///base/no/such/camera"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::device_not_found) << e.what();
-  }
+  EXPECT_EQ(thrown_kind([&] {
+              make_libcamera_backend()->open_camera(parse_device_uri("libcamera:///base/no/such/camera"));
+            }),
+            ErrorKind::device_not_found);
 }
 
 TEST(LibcameraHardware, CapturesAStillFromTheFirstCamera) {

@@ -55,6 +55,14 @@ class FixedProjector final : public Projector {
   int index_ = -1;
 };
 
+// The scripted camera paired with a fixed projector, streaming on software triggers.
+RangeFinderDevices streaming_on_software_trigger(Script& script) {
+  auto rf = pair_range_finder(std::make_unique<ScriptedCamera>(&script), std::make_unique<FixedProjector>());
+  rf.camera->set_trigger(TriggerSource::software);
+  rf.camera->start(2);
+  return rf;
+}
+
 int shown_and_taken(RangeFinderDevices& rf, int index) {
   rf.projector->show(cv::Mat(), index);
   rf.camera->trigger_software();
@@ -63,9 +71,7 @@ int shown_and_taken(RangeFinderDevices& rf, int index) {
 
 TEST(PairedRangeFinder, EachFrameCarriesThePatternLitAtItsTrigger) {
   Script script{{65534, 65535, 65536}, 0, 0};
-  auto rf = pair_range_finder(std::make_unique<ScriptedCamera>(&script), std::make_unique<FixedProjector>());
-  rf.camera->set_trigger(TriggerSource::software);
-  rf.camera->start(2);
+  auto rf = streaming_on_software_trigger(script);
   EXPECT_EQ(shown_and_taken(rf, 4), 4);
   EXPECT_EQ(shown_and_taken(rf, 9), 9);
   EXPECT_EQ(shown_and_taken(rf, 2), 2);
@@ -76,9 +82,7 @@ TEST(PairedRangeFinder, AFrameCounterThatSkipsGivesTheLaterTriggersPattern) {
   // The frame of the first trigger was damaged (counted, not delivered): the first good frame
   // answers the second trigger.
   Script script{{11}, 1, 0};
-  auto rf = pair_range_finder(std::make_unique<ScriptedCamera>(&script), std::make_unique<FixedProjector>());
-  rf.camera->set_trigger(TriggerSource::software);
-  rf.camera->start(2);
+  auto rf = streaming_on_software_trigger(script);
   rf.projector->show(cv::Mat(), 5);
   rf.camera->trigger_software();
   rf.projector->show(cv::Mat(), 6);
@@ -88,9 +92,7 @@ TEST(PairedRangeFinder, AFrameCounterThatSkipsGivesTheLaterTriggersPattern) {
 
 TEST(PairedRangeFinder, AFrameWithoutATriggerOrWithoutSoftwareTriggerCarriesNoPattern) {
   Script script{{1, 2, 3}, 0, 0};
-  auto rf = pair_range_finder(std::make_unique<ScriptedCamera>(&script), std::make_unique<FixedProjector>());
-  rf.camera->set_trigger(TriggerSource::software);
-  rf.camera->start(2);
+  auto rf = streaming_on_software_trigger(script);
   EXPECT_EQ(shown_and_taken(rf, 1), 1);
   rf.projector->show(cv::Mat(), 2);
   EXPECT_EQ(rf.camera->next_frame(100ms).meta.pattern_index, -1);  // frame 2: nobody triggered it
