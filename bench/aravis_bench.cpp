@@ -31,6 +31,34 @@ std::unique_ptr<Camera> open_listed_camera(const std::string& uri) {
   return camera;
 }
 
+// What `serve` starts, or null with the benchmark skipped for the reason it could not start (no
+// loopback interface, the GVCP port taken).
+template <typename Serve>
+auto served_or_skipped(benchmark::State& state, Serve&& serve) -> decltype(serve()) {
+  try {
+    return serve();
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
+// open_listed_camera, or null with the benchmark skipped for `why_not` when it was never listed.
+std::unique_ptr<Camera> listed_or_skipped(benchmark::State& state, const std::string& uri, const char* why_not) {
+  std::unique_ptr<Camera> camera = open_listed_camera(uri);
+  if (!camera) state.SkipWithError(why_not);
+  return camera;
+}
+
+// The receive path's figures between two snapshots of the stream; returns the frames delivered.
+double report_stream(benchmark::State& state, const StreamStats& before, const StreamStats& after) {
+  const double frames = static_cast<double>(after.frames_delivered - before.frames_delivered);
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["copies_per_frame"] = static_cast<double>(after.image_copies - before.image_copies) / frames;
+  state.counters["incomplete"] = static_cast<double>(after.frames_incomplete - before.frames_incomplete);
+  return frames;
+}
+
 void BM_AravisLoopback(benchmark::State& state) {
   FakeGigeOptions options;
   options.serial = "FCBENCH";
@@ -39,28 +67,18 @@ void BM_AravisLoopback(benchmark::State& state) {
   options.frame_rate_hz = static_cast<double>(state.range(2));
   cv::Mat image(options.height, options.width, CV_8UC1);
   cv::randu(image, 0, 255);
-  std::unique_ptr<FakeGigeServer> server;
-  try {
-    server = std::make_unique<FakeGigeServer>(options, [&](const FakeGigeRequest&) { return image; });
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  std::unique_ptr<Camera> camera = open_listed_camera(server->uri());
-  if (!camera) {
-    state.SkipWithError("the fake camera was never listed");
-    return;
-  }
+  const auto server = served_or_skipped(
+      state, [&] { return std::make_unique<FakeGigeServer>(options, [&](const FakeGigeRequest&) { return image; }); });
+  if (!server) return;
+  std::unique_ptr<Camera> camera = listed_or_skipped(state, server->uri(), "the fake camera was never listed");
+  if (!camera) return;
   camera->start(8);
   camera->next_frame(std::chrono::milliseconds(3000));  // the first frame includes stream set-up
   const StreamStats before = camera->stream_stats();
   for (auto _ : state) benchmark::DoNotOptimize(camera->next_frame(std::chrono::milliseconds(3000)));
   const StreamStats after = camera->stream_stats();
   camera->stop();
-  const double frames = static_cast<double>(after.frames_delivered - before.frames_delivered);
-  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
-  state.counters["copies_per_frame"] = static_cast<double>(after.image_copies - before.image_copies) / frames;
-  state.counters["incomplete"] = static_cast<double>(after.frames_incomplete - before.frames_incomplete);
+  const double frames = report_stream(state, before, after);
   state.counters["MB_per_s"] = benchmark::Counter(frames * options.width * options.height / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_AravisLoopback)
@@ -77,18 +95,12 @@ void BM_SimRigOverGige(benchmark::State& state) {
   FakeGigeOptions options;
   options.serial = "FCBENCHSIM";
   options.frame_rate_hz = 200;  // how often the fake camera looks for a software trigger
-  std::unique_ptr<facecap::sim::GigeServedRig> served;
-  try {
-    served = std::make_unique<facecap::sim::GigeServedRig>(uri, facecap::sim::ServedCamera::range, options);
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  std::unique_ptr<Camera> camera = open_listed_camera(served->camera_uri());
-  if (!camera) {
-    state.SkipWithError("the sim-fed camera was never listed");
-    return;
-  }
+  const auto served = served_or_skipped(state, [&] {
+    return std::make_unique<facecap::sim::GigeServedRig>(uri, facecap::sim::ServedCamera::range, options);
+  });
+  if (!served) return;
+  std::unique_ptr<Camera> camera = listed_or_skipped(state, served->camera_uri(), "the sim-fed camera was never listed");
+  if (!camera) return;
   auto rf = pair_range_finder(std::move(camera), served->projector());
   const ProjectorInfo p = rf.projector->info();
   const cv::Mat white(p.height, p.width, CV_8UC1, cv::Scalar(255));
@@ -118,10 +130,7 @@ void BM_SimRigOverGige(benchmark::State& state) {
   }
   const StreamStats after = rf.camera->stream_stats();
   rf.camera->stop();
-  const double frames = static_cast<double>(after.frames_delivered - before.frames_delivered);
-  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
-  state.counters["copies_per_frame"] = static_cast<double>(after.image_copies - before.image_copies) / frames;
-  state.counters["incomplete"] = static_cast<double>(after.frames_incomplete - before.frames_incomplete);
+  report_stream(state, before, after);
   state.counters["retriggers"] = retriggers;
 }
 BENCHMARK(BM_SimRigOverGige)->Args({320, 256})->Args({640, 512})->Iterations(40)->Unit(benchmark::kMillisecond)->UseRealTime();
