@@ -1,7 +1,9 @@
 #include "facecap/blend/mesh.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <string_view>
 #include <vector>
 
@@ -63,6 +65,39 @@ void compute_normals(const Eigen::Ref<const Eigen::Matrix3Xf>& positions, const 
     const float len = normals->col(v).norm();
     if (len > 0) normals->col(v) /= len;
   }
+}
+
+Mesh subdivided(const Mesh& mesh) {
+  // Each edge's midpoint index, given the first time a triangle reaches the edge.
+  std::map<std::pair<int, int>, int> midpoint;
+  std::vector<std::pair<int, int>> edges;  // by midpoint, in index order
+  auto mid = [&](int a, int b) {
+    const auto [it, added] = midpoint.try_emplace(std::minmax(a, b), mesh.vertex_count() + static_cast<int>(edges.size()));
+    if (added) edges.push_back(it->first);
+    return it->second;
+  };
+  Mesh out;
+  out.triangles.resize(3, 4 * mesh.triangles.cols());
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t) {
+    const int a = mesh.triangles(0, t), b = mesh.triangles(1, t), c = mesh.triangles(2, t);
+    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.triangles.col(4 * t) << a, ab, ca;
+    out.triangles.col(4 * t + 1) << ab, b, bc;
+    out.triangles.col(4 * t + 2) << ca, bc, c;
+    out.triangles.col(4 * t + 3) << ab, bc, ca;
+  }
+  const Eigen::Index n = mesh.positions.cols(), added = static_cast<Eigen::Index>(edges.size());
+  out.positions.resize(3, n + added);
+  out.positions.leftCols(n) = mesh.positions;
+  out.uvs.resize(2, mesh.uvs.cols() == n ? n + added : 0);
+  if (out.uvs.cols()) out.uvs.leftCols(n) = mesh.uvs;
+  for (Eigen::Index e = 0; e < added; ++e) {
+    const auto [a, b] = edges[static_cast<std::size_t>(e)];
+    out.positions.col(n + e) = 0.5f * (mesh.positions.col(a) + mesh.positions.col(b));
+    if (out.uvs.cols()) out.uvs.col(n + e) = 0.5f * (mesh.uvs.col(a) + mesh.uvs.col(b));
+  }
+  if (mesh.normals.cols()) compute_normals(out.positions, out.triangles, &out.normals);
+  return out;
 }
 
 Mesh parse_obj(const std::string& text, const std::string& source_name) {

@@ -1,6 +1,8 @@
 #pragma once
 // A triangle mesh with one texture coordinate per vertex: the shape every target of a base-face
-// model shares (one topology), plus OBJ reading and writing and normal recomputation.
+// model shares (one topology), and the one mesh type of the project (the virtual rig draws its
+// subject and boards as this Mesh too); plus OBJ reading and writing, normal recomputation and
+// midpoint subdivision.
 //
 // Positions are in metres in the rig frame (the photo camera's frame: x right, y down, z forward).
 // Texture coordinates follow glTF: u to the right, v downwards, (0, 0) the top-left corner of the
@@ -29,12 +31,18 @@ struct Mesh {
 };
 
 // Area-weighted vertex normals from the triangles (a vertex no triangle touches gets (0, 0, 0)):
-// the project's one normal computation, for this Mesh and for the virtual rig's meshes alike
-// (which pass their vertex arrays mapped, without a copy). `normals` is resized to match
-// `positions`. Runs in O(vertices + triangles), no allocation when `normals` already has the
-// right size.
+// the project's one normal computation. `normals` is resized to match `positions`. Runs in
+// O(vertices + triangles), no allocation when `normals` already has the right size.
 void compute_normals(const Eigen::Ref<const Eigen::Matrix3Xf>& positions, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
                      Eigen::Matrix3Xf* normals);
+
+// Midpoint subdivision: every triangle becomes four; positions and uvs interpolate linearly, so a
+// point given by barycentric coordinates on `mesh` lies on the result unchanged. The vertices of
+// `mesh` keep their indices (its triangles index the result's first vertices directly) and the edge
+// midpoints follow, in the order the triangles first reach each edge. Triangle t becomes triangles
+// 4t..4t+3: the corner triangles (a, ab, ca), (ab, b, bc), (ca, bc, c), then the middle one
+// (ab, bc, ca). Normals are recomputed when `mesh` has them.
+Mesh subdivided(const Mesh& mesh);
 
 // Reads the OBJ subset write_obj writes: `v x y z`, `vt u v`, `vn x y z`, triangles `f a/a/a`
 // with one index per vertex for position and texture coordinate (what a shared topology needs).
