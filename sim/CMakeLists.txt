@@ -8,7 +8,6 @@ facecap_layer(sim
     src/gige_source.cpp
     src/ground_truth.cpp
     src/lens.cpp
-    src/mesh.cpp
     src/raster.cpp
     src/recordings.cpp
     src/rig_model.cpp

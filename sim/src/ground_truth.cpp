@@ -24,17 +24,20 @@ json pixel_json(const CameraModel& model, const Rigid3d& device_from_rig, const 
 // The skin one subdivision level down from the rendered one, and the mouth's inside (the
 // Surface's last vertices), with the triangles that index them.
 struct TruthMesh {
-  int coarse_vertices = 0;
-  std::size_t skin_vertices = 0;
-  std::vector<Eigen::Vector3i> triangles;
+  int coarse_vertices = 0, skin_vertices = 0;
+  Eigen::Matrix3Xi triangles;
 
-  explicit TruthMesh(const Subject& s) : skin_vertices(s.rest_mesh().positions.size()), triangles(s.coarse_triangles()) {
-    for (const auto& t : triangles) coarse_vertices = std::max(coarse_vertices, t.maxCoeff() + 1);
-    for (const auto& t : s.mouth_mesh().triangles) triangles.push_back(t + Eigen::Vector3i::Constant(coarse_vertices));
+  explicit TruthMesh(const Subject& s) : skin_vertices(s.rest_mesh().vertex_count()) {
+    const Eigen::Matrix3Xi& coarse = s.coarse_triangles();
+    const Eigen::Matrix3Xi& mouth = s.mouth_mesh().triangles;
+    coarse_vertices = coarse.maxCoeff() + 1;
+    triangles.resize(3, coarse.cols() + mouth.cols());
+    triangles << coarse, (mouth.array() + coarse_vertices).matrix();
   }
-  std::vector<Eigen::Vector3f> points(const Surface& surface) const {
-    std::vector<Eigen::Vector3f> pts(surface.positions.begin(), surface.positions.begin() + coarse_vertices);
-    pts.insert(pts.end(), surface.positions.begin() + long(skin_vertices), surface.positions.end());
+  Eigen::Matrix3Xf points(const Surface& surface) const {
+    const Eigen::Matrix3Xf& all = surface.mesh.positions;
+    Eigen::Matrix3Xf pts(3, coarse_vertices + all.cols() - skin_vertices);
+    pts << all.leftCols(coarse_vertices), all.rightCols(all.cols() - skin_vertices);
     return pts;
   }
 };
@@ -83,23 +86,20 @@ json wrinkles_json(VirtualRig& rig, const FaceState& face, const Rigid3d& at_pho
 
 }  // namespace
 
-void write_surface_ply(const fs::path& path, const std::vector<Eigen::Vector3f>& pts,
-                       const std::vector<Eigen::Vector3i>& tris) {
+void write_surface_ply(const fs::path& path, const Eigen::Matrix3Xf& pts, const Eigen::Matrix3Xi& tris) {
   std::ostringstream header;
   header << "ply\nformat binary_little_endian 1.0\ncomment facecap virtual rig ground truth, rig frame, metres\n"
-         << "element vertex " << pts.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-         << "element face " << tris.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+         << "element vertex " << pts.cols() << "\nproperty float x\nproperty float y\nproperty float z\n"
+         << "element face " << tris.cols() << "\nproperty list uchar int vertex_indices\nend_header\n";
   std::string bytes = header.str();
-  const std::size_t start = bytes.size();
-  bytes.resize(start + pts.size() * 12 + tris.size() * 13);
+  const std::size_t start = bytes.size(), vertex_bytes = static_cast<std::size_t>(pts.cols()) * 12;
+  bytes.resize(start + vertex_bytes + static_cast<std::size_t>(tris.cols()) * 13);
   char* p = bytes.data() + start;
-  for (const auto& v : pts) {
-    std::memcpy(p, v.data(), 12);  // x86-64 and aarch64 are little-endian
-    p += 12;
-  }
-  for (const auto& t : tris) {
+  std::memcpy(p, pts.data(), vertex_bytes);  // x, y, z per vertex; x86-64 and aarch64 are little-endian
+  p += vertex_bytes;
+  for (Eigen::Index t = 0; t < tris.cols(); ++t) {
     *p++ = 3;
-    std::memcpy(p, t.data(), 12);
+    std::memcpy(p, tris.col(t).data(), 12);
     p += 12;
   }
   write_file_atomic(path, bytes);

@@ -19,18 +19,16 @@ namespace {
 
 constexpr float kNoPixel = -1000.f;
 
-std::vector<Eigen::Vector3f> to_frame(const Rigid3d& frame_from_rig, const std::vector<Eigen::Vector3f>& pts) {
-  const Eigen::Matrix3f r = frame_from_rig.rotation.toRotationMatrix().cast<float>();
-  const Eigen::Vector3f t = frame_from_rig.translation.cast<float>();
-  std::vector<Eigen::Vector3f> out(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = r * pts[i] + t;
-  return out;
+// Empty when `s` can be drawn.
+std::string surface_problem(const Surface& s) {
+  if (const std::string why = s.mesh.validate(); !why.empty()) return "mesh " + why;
+  if (s.mesh.normals.cols() != s.mesh.positions.cols()) return "needs one normal per vertex";
+  if (s.albedo.type() != CV_32FC3 || s.albedo.empty()) return "needs a CV_32FC3 albedo";
+  return {};
 }
 
 void check_surface(const Surface& s) {
-  if (s.positions.size() != s.normals.size() || s.positions.size() != s.uvs.size() || s.albedo.type() != CV_32FC3 ||
-      s.albedo.empty())
-    throw Error(ErrorKind::internal, "sim surface", "positions, normals, uvs and albedo disagree");
+  if (const std::string why = surface_problem(s); !why.empty()) throw Error(ErrorKind::internal, "sim surface", why);
 }
 
 // Working images that are needed only while one image is rendered, kept per thread between
@@ -50,6 +48,8 @@ RenderScratch& render_scratch() {
 void sample_albedo(const GBuffer& g, const Surface& s, double background, cv::Mat& map, cv::Mat& albedo) {
   map.create(g.triangle.size(), CV_32FC2);
   const float w = static_cast<float>(s.albedo.cols), h = static_cast<float>(s.albedo.rows);
+  const Eigen::Matrix3Xi& triangles = s.mesh.triangles;
+  const Eigen::Matrix2Xf& uvs = s.mesh.uvs;
   cv::parallel_for_(cv::Range(0, map.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       cv::Vec2f* out = map.ptr<cv::Vec2f>(y);
@@ -61,8 +61,8 @@ void sample_albedo(const GBuffer& g, const Surface& s, double background, cv::Ma
           continue;
         }
         // The uv of interpolate(), computed in place rather than into a full-size image first.
-        const Eigen::Vector3i& t = s.triangles[tri[x]];
-        const Eigen::Vector2f uv = b[x][0] * s.uvs[t[0]] + b[x][1] * s.uvs[t[1]] + b[x][2] * s.uvs[t[2]];
+        const auto t = triangles.col(tri[x]);
+        const Eigen::Vector2f uv = b[x][0] * uvs.col(t[0]) + b[x][1] * uvs.col(t[1]) + b[x][2] * uvs.col(t[2]);
         out[x] = cv::Vec2f(uv[0] * w - 0.5f, uv[1] * h - 0.5f);
       }
     }
@@ -405,7 +405,8 @@ cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_came
                             const PhotoOptions& o, cv::Mat* depth_out) {
   check_surface(surface);
   const Rigid3d camera_from_rig = rig_from_camera.inverse();
-  const GBuffer g = rasterize(to_frame(camera_from_rig, surface.positions), surface.triangles, camera.pinhole);
+  const blend::Mesh& mesh = surface.mesh;
+  const GBuffer g = rasterize(to_frame(camera_from_rig, mesh.positions), mesh.triangles, camera.pinhole);
   // Studio lights in the rig frame: a key light above-left of the camera and a weaker fill to the
   // right, both broad (no hard shadows), plus ambient.
   const Eigen::Vector3f camera_centre = rig_from_camera.translation.cast<float>();
@@ -425,11 +426,11 @@ cv::Mat shade_photo_pinhole(const LensView& camera, const Rigid3d& rig_from_came
           dst[x] = background;
           continue;
         }
-        const Eigen::Vector3i& t = surface.triangles[tri[x]];
+        const auto t = mesh.triangles.col(tri[x]);
         const float b0 = bary[x][0], b1 = bary[x][1], b2 = bary[x][2];
-        const Eigen::Vector2f uv = b0 * surface.uvs[t[0]] + b1 * surface.uvs[t[1]] + b2 * surface.uvs[t[2]];
-        Eigen::Vector3f nn = b0 * surface.normals[t[0]] + b1 * surface.normals[t[1]] + b2 * surface.normals[t[2]];
-        const Eigen::Vector3f p = b0 * surface.positions[t[0]] + b1 * surface.positions[t[1]] + b2 * surface.positions[t[2]];
+        const Eigen::Vector2f uv = b0 * mesh.uvs.col(t[0]) + b1 * mesh.uvs.col(t[1]) + b2 * mesh.uvs.col(t[2]);
+        Eigen::Vector3f nn = b0 * mesh.normals.col(t[0]) + b1 * mesh.normals.col(t[1]) + b2 * mesh.normals.col(t[2]);
+        const Eigen::Vector3f p = b0 * mesh.positions.col(t[0]) + b1 * mesh.positions.col(t[1]) + b2 * mesh.positions.col(t[2]);
         nn.normalize();
         if (nn.dot(camera_centre - p) < 0) nn = -nn;  // we see the side that faces us
         const float e = ambient + direct * (0.7f * std::max(0.f, nn.dot(key)) + 0.45f * std::max(0.f, nn.dot(fill)));
@@ -456,95 +457,116 @@ cv::Mat render_photo(const LensView& camera, const Rigid3d& rig_from_camera, con
   return expose(sensor, o.sensor, seed);
 }
 
-ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
-                             const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options)
-    : camera_(camera), options_(options), projector_width_(projector.width()), projector_height_(projector.height()) {
-  std::string why;
-  if (!check_options(options.optics, &why) || !options.sensor.IsValid(&why))
-    throw Error(ErrorKind::usage, "sim scan", why);
-  check_surface(surface);
-  const Rigid3d camera_from_rig = rig_from_camera.inverse();
-  const Rigid3d projector_from_rig = rig_from_projector.inverse();
-  const std::vector<Eigen::Vector3f> in_camera = to_frame(camera_from_rig, surface.positions);
-  const GBuffer g = rasterize(in_camera, surface.triangles, camera.pinhole);
-  // The projector's shadow map: what it lights first along each of its rays, drawn through its
-  // ideal pinhole with a margin for the distortion.
-  Pinhole pp;
-  const int margin_x = projector.width() / 8, margin_y = projector.height() / 8;
-  pp.fx = projector.fx(), pp.fy = projector.fy();
-  pp.cx = projector.cx() + margin_x, pp.cy = projector.cy() + margin_y;
-  pp.width = projector.width() + 2 * margin_x, pp.height = projector.height() + 2 * margin_y;
-  const std::vector<Eigen::Vector3f> in_projector = to_frame(projector_from_rig, surface.positions);
-  const GBuffer shadow = rasterize(in_projector, surface.triangles, pp);
+namespace {
 
-  RenderScratch& scratch = render_scratch();
-  sample_albedo(g, surface, options.optics.background, scratch.albedo_map, scratch.albedo);
-  cv::cvtColor(scratch.albedo, albedo_, cv::COLOR_BGR2GRAY);
-  // Position and normal are interpolated per pixel in the loop below (the arithmetic of
-  // interpolate(), without two full-size 3-channel images to allocate, fill and read back).
-  auto at_pixel = [&](const std::vector<Eigen::Vector3f>& attr, const Eigen::Vector3i& t, const cv::Vec3f& b) {
-    const Eigen::Vector3f v = b[0] * attr[t[0]] + b[1] * attr[t[1]] + b[2] * attr[t[2]];
-    return v;
-  };
-  proj_x_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel));
-  proj_y_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel));
-  gain_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0));
-  skin_ = cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0));
+// The projector's shadow map: the depth of what it lights first along each of its rays, drawn
+// through its ideal pinhole with a margin for the distortion.
+struct ShadowMap {
+  Pinhole pinhole;
+  GBuffer g;
+
+  ShadowMap(const CameraModel& projector, const Eigen::Matrix3Xf& in_projector, const Eigen::Matrix3Xi& triangles) {
+    const int margin_x = projector.width() / 8, margin_y = projector.height() / 8;
+    pinhole.fx = projector.fx(), pinhole.fy = projector.fy();
+    pinhole.cx = projector.cx() + margin_x, pinhole.cy = projector.cy() + margin_y;
+    pinhole.width = projector.width() + 2 * margin_x, pinhole.height = projector.height() + 2 * margin_y;
+    g = rasterize(in_projector, triangles, pinhole);
+  }
+
+  // Whether `pj` (in the projector's frame) is the first thing the projector lights along its ray.
+  bool lights(const Eigen::Vector3d& pj) const {
+    const int sx = static_cast<int>(std::lround(pinhole.fx * pj.x() / pj.z() + pinhole.cx));
+    const int sy = static_cast<int>(std::lround(pinhole.fy * pj.y() / pj.z() + pinhole.cy));
+    if (sx < 0 || sy < 0 || sx >= pinhole.width || sy >= pinhole.height) return false;
+    const float first = g.depth.at<float>(sy, sx);
+    return !(pj.z() > first + 0.0015 + 0.004 * first);  // tolerance for the map's sampling
+  }
+};
+
+// What the projector's light does at every camera sub-pixel `g` sees: the projector pixel that
+// lights it (kNoPixel where none does: outside the projector's image, in its shadow, or on the
+// surface's far side), the light's cosine and distance falloff, and whether the surface is skin.
+struct ProjectorLight {
+  cv::Mat x, y, gain, skin;  // CV_32F each
+};
+
+ProjectorLight light_from_projector(const GBuffer& g, const Surface& surface, const Rigid3d& rig_from_camera,
+                                    const CameraModel& projector, const Rigid3d& rig_from_projector, double focus) {
+  const Rigid3d projector_from_rig = rig_from_projector.inverse();
+  const blend::Mesh& mesh = surface.mesh;
+  const ShadowMap shadow(projector, to_frame(projector_from_rig, mesh.positions), mesh.triangles);
+  ProjectorLight out{cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel)), cv::Mat(g.depth.size(), CV_32F, cv::Scalar(kNoPixel)),
+                     cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0)), cv::Mat(g.depth.size(), CV_32F, cv::Scalar(0))};
   const Eigen::Matrix3d r = projector_from_rig.rotation.toRotationMatrix();
   const Eigen::Vector3d t = projector_from_rig.translation;
   const Eigen::Vector3d projector_centre = rig_from_projector.translation;
   const Eigen::Vector3d camera_centre = rig_from_camera.translation;
-  const double focus = options.optics.focus_distance_m;
-  const bool skin = surface.skin;
+  // Position and normal are interpolated per pixel here (the arithmetic of interpolate(), without
+  // two full-size 3-channel images to allocate, fill and read back).
+  auto at_pixel = [](const Eigen::Matrix3Xf& attr, const auto& corners, const cv::Vec3f& b) {
+    return Eigen::Vector3f(b[0] * attr.col(corners[0]) + b[1] * attr.col(corners[1]) + b[2] * attr.col(corners[2]));
+  };
   cv::parallel_for_(cv::Range(0, g.depth.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const int* tri = g.triangle.ptr<int>(y);
       const cv::Vec3f* bary = g.bary.ptr<cv::Vec3f>(y);
       for (int x = 0; x < g.depth.cols; ++x) {
         if (tri[x] < 0) continue;
-        if (skin) skin_.at<float>(y, x) = 1.f;
-        const Eigen::Vector3i& corners = surface.triangles[tri[x]];
-        const Eigen::Vector3d pr = at_pixel(surface.positions, corners, bary[x]).cast<double>();
+        if (surface.skin) out.skin.at<float>(y, x) = 1.f;
+        const auto corners = mesh.triangles.col(tri[x]);
+        const Eigen::Vector3d pr = at_pixel(mesh.positions, corners, bary[x]).cast<double>();
         const Eigen::Vector3d pj = r * pr + t;
         Eigen::Vector2d pix;
         if (!CameraModel::project(projector.params().data(), pj.data(), pix.data())) continue;
-        if (!projector.in_image(pix)) continue;
-        // Shadow test: the projector must see this point first along its ray.
-        const int sx = static_cast<int>(std::lround(pp.fx * pj.x() / pj.z() + pp.cx));
-        const int sy = static_cast<int>(std::lround(pp.fy * pj.y() / pj.z() + pp.cy));
-        if (sx < 0 || sy < 0 || sx >= pp.width || sy >= pp.height) continue;
-        const float first = shadow.depth.at<float>(sy, sx);
-        if (pj.z() > first + 0.0015 + 0.004 * first) continue;  // tolerance for the map's sampling
-        Eigen::Vector3d nn = at_pixel(surface.normals, corners, bary[x]).cast<double>().normalized();
+        if (!projector.in_image(pix) || !shadow.lights(pj)) continue;
+        Eigen::Vector3d nn = at_pixel(mesh.normals, corners, bary[x]).cast<double>().normalized();
         if (nn.dot(camera_centre - pr) < 0) nn = -nn;
         const Eigen::Vector3d to_projector = projector_centre - pr;
         const double dist = to_projector.norm();
         const double cosine = nn.dot(to_projector) / dist;
         if (cosine <= 0) continue;
-        proj_x_.at<float>(y, x) = static_cast<float>(pix.x());
-        proj_y_.at<float>(y, x) = static_cast<float>(pix.y());
-        gain_.at<float>(y, x) = static_cast<float>(cosine * (focus * focus) / (dist * dist));
+        out.x.at<float>(y, x) = static_cast<float>(pix.x());
+        out.y.at<float>(y, x) = static_cast<float>(pix.y());
+        out.gain.at<float>(y, x) = static_cast<float>(cosine * (focus * focus) / (dist * dist));
       }
     }
   });
-  const Blur blur = blur_from_depth(g.depth, camera, options.optics);
-  blur_weight_ = blur.weight;
-  sigma_near_ = blur.sigma_a, sigma_far_ = blur.sigma_b;
-  // The spread in pinhole pixels on skin facing the camera at the focus distance: below a third
-  // of a pixel it is lost in the optics' blur.
-  const double subsurface_px = options.subsurface_mm * 1e-3 * camera.pinhole.fx / focus;
-  if (skin && subsurface_px > 0.3)
-    spread_ = std::make_shared<SkinSpread>(g, interpolate(g, surface.triangles, in_camera), camera.pinhole,
-                                           options.subsurface_mm, subsurface_px, options.optics.backdrop_m);
-  lut_.create(1, 256, CV_32F);
-  for (int i = 0; i < 256; ++i) lut_.at<float>(i) = static_cast<float>(std::pow(i / 255.0, options.projector_gamma));
-  cv::convertMaps(proj_x_, proj_y_, proj_map_xy_, proj_map_frac_, CV_16SC2);
-  cv::convertMaps(camera.map_x, camera.map_y, lens_map_xy_, lens_map_frac_, CV_16SC2);
+  return out;
+}
 
-  // True depth at each sensor pixel centre, through the lens; NaN where the four pinhole pixels
-  // around it do not all see the surface (silhouette edges have no single depth).
+// The surface's grey reflectance at every camera sub-pixel `g` sees, the backdrop's elsewhere.
+cv::Mat grey_albedo(const GBuffer& g, const Surface& surface, double background) {
+  RenderScratch& scratch = render_scratch();
+  sample_albedo(g, surface, background, scratch.albedo_map, scratch.albedo);
+  cv::Mat grey;
+  cv::cvtColor(scratch.albedo, grey, cv::COLOR_BGR2GRAY);
+  return grey;
+}
+
+// The skin's spread of the light for this view, or null when the surface is not skin or the
+// spread is too small to matter: in pinhole pixels on skin facing the camera at the focus
+// distance, below a third of a pixel it is lost in the optics' blur.
+std::shared_ptr<SkinSpread> skin_spread(const GBuffer& g, const Surface& surface, const Eigen::Matrix3Xf& in_camera,
+                                        const LensView& camera, const ScanOptions& options) {
+  const double subsurface_px = options.subsurface_mm * 1e-3 * camera.pinhole.fx / options.optics.focus_distance_m;
+  if (!surface.skin || subsurface_px <= 0.3) return nullptr;
+  return std::make_shared<SkinSpread>(g, interpolate(g, surface.mesh.triangles, in_camera), camera.pinhole,
+                                      options.subsurface_mm, subsurface_px, options.optics.backdrop_m);
+}
+
+// The projector's pattern value -> light curve: CV_32F 1x256, (v / 255)^gamma.
+cv::Mat projector_response(double gamma) {
+  cv::Mat lut(1, 256, CV_32F);
+  for (int i = 0; i < 256; ++i) lut.at<float>(i) = static_cast<float>(std::pow(i / 255.0, gamma));
+  return lut;
+}
+
+// The true z-depth at each sensor pixel centre, through the lens, from the pinhole's depth; NaN
+// where the four pinhole pixels around it do not all see the surface (silhouette edges have no
+// single depth).
+cv::Mat true_depth_through_lens(const LensView& camera, const cv::Mat& depth) {
   const CameraModel& m = camera.model;
-  true_depth_ = cv::Mat(m.height(), m.width(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  cv::Mat out(m.height(), m.width(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   cv::parallel_for_(cv::Range(0, m.height()), [&](const cv::Range& range) {
     for (int v = range.start; v < range.end; ++v)
       for (int u = 0; u < m.width(); ++u) {
@@ -552,14 +574,40 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
         if (!nrm) continue;
         const cv::Point2d q = camera.pinhole_pixel(nrm->x(), nrm->y());
         const int x0 = static_cast<int>(std::floor(q.x)), y0 = static_cast<int>(std::floor(q.y));
-        if (x0 < 0 || y0 < 0 || x0 + 1 >= g.depth.cols || y0 + 1 >= g.depth.rows) continue;
-        const float a = g.depth.at<float>(y0, x0), b = g.depth.at<float>(y0, x0 + 1);
-        const float c = g.depth.at<float>(y0 + 1, x0), d = g.depth.at<float>(y0 + 1, x0 + 1);
+        if (x0 < 0 || y0 < 0 || x0 + 1 >= depth.cols || y0 + 1 >= depth.rows) continue;
+        const float a = depth.at<float>(y0, x0), b = depth.at<float>(y0, x0 + 1);
+        const float c = depth.at<float>(y0 + 1, x0), d = depth.at<float>(y0 + 1, x0 + 1);
         if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d)) continue;
         const float fx = static_cast<float>(q.x - x0), fy = static_cast<float>(q.y - y0);
-        true_depth_.at<float>(v, u) = (a * (1 - fx) + b * fx) * (1 - fy) + (c * (1 - fx) + d * fx) * fy;
+        out.at<float>(v, u) = (a * (1 - fx) + b * fx) * (1 - fy) + (c * (1 - fx) + d * fx) * fy;
       }
   });
+  return out;
+}
+
+}  // namespace
+
+ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_camera, const CameraModel& projector,
+                             const Rigid3d& rig_from_projector, const Surface& surface, const ScanOptions& options)
+    : camera_(camera), options_(options), projector_width_(projector.width()), projector_height_(projector.height()) {
+  std::string why;
+  if (!check_options(options.optics, &why) || !options.sensor.IsValid(&why))
+    throw Error(ErrorKind::usage, "sim scan", why);
+  check_surface(surface);
+  const Eigen::Matrix3Xf in_camera = to_frame(rig_from_camera.inverse(), surface.mesh.positions);
+  const GBuffer g = rasterize(in_camera, surface.mesh.triangles, camera.pinhole);
+  albedo_ = grey_albedo(g, surface, options.optics.background);
+  const ProjectorLight light =
+      light_from_projector(g, surface, rig_from_camera, projector, rig_from_projector, options.optics.focus_distance_m);
+  proj_x_ = light.x, proj_y_ = light.y, gain_ = light.gain, skin_ = light.skin;
+  const Blur blur = blur_from_depth(g.depth, camera, options.optics);
+  blur_weight_ = blur.weight;
+  sigma_near_ = blur.sigma_a, sigma_far_ = blur.sigma_b;
+  spread_ = skin_spread(g, surface, in_camera, camera, options);
+  lut_ = projector_response(options.projector_gamma);
+  cv::convertMaps(proj_x_, proj_y_, proj_map_xy_, proj_map_frac_, CV_16SC2);
+  cv::convertMaps(camera.map_x, camera.map_y, lens_map_xy_, lens_map_frac_, CV_16SC2);
+  true_depth_ = true_depth_through_lens(camera, g.depth);
 }
 
 // One set of working images per thread, for all scans: the scans of a recording are one after

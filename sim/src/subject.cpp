@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "facecap/blend/expressions.h"
+#include "facecap/blend/gltf.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
@@ -187,39 +188,43 @@ Subject::Subject(const SubjectOptions& options) {
 
 // The scan in the head frame, subdivided: the rest mesh before the identity morph.
 void Subject::load_scan(const SubjectOptions& options) {
-  TriMesh scan = load_glb_mesh(options.scan_dir / "LeePerrySmith.glb");
+  blend::Mesh scan = blend::read_glb_mesh(options.scan_dir / "LeePerrySmith.glb").mesh;
+  // Any normals the file holds are of its own frame and level: the rest mesh's are computed below.
+  scan.normals.resize(3, 0);
   // Scan frame (y up, face towards +z) to the head frame (y down, z into the head), metres,
   // tilted so the face looks at the camera, origin at the nose tip (the most forward vertex).
   const Eigen::Matrix3f tilt = Eigen::AngleAxisf(kTiltDeg * float(M_PI) / 180.f, V3::UnitX()).toRotationMatrix();
-  for (auto& p : scan.positions) p = tilt * V3(p.x(), -p.y(), -p.z()) * kScanScale;
+  for (int i = 0; i < scan.vertex_count(); ++i) {
+    const V3 p = scan.positions.col(i);
+    scan.positions.col(i) = tilt * V3(p.x(), -p.y(), -p.z()) * kScanScale;
+  }
   int tip = 0;
-  for (std::size_t i = 0; i < scan.positions.size(); ++i)
-    if (scan.positions[i].z() < scan.positions[tip].z() && std::abs(scan.positions[i].x()) < 0.02f) tip = int(i);
-  const V3 origin = scan.positions[tip];
-  for (auto& p : scan.positions) p -= origin;
+  for (int i = 0; i < scan.vertex_count(); ++i)
+    if (scan.positions(2, i) < scan.positions(2, tip) && std::abs(scan.positions(0, i)) < 0.02f) tip = i;
+  const V3 origin = scan.positions.col(tip);
+  scan.positions.colwise() -= origin;
   // This scan's TEXCOORD_0 counts v up from the bottom of Map-COL.jpg (the OBJ convention; three.js
   // loads the map with flipY for it), against glTF's v down from the top that the renderer and
   // every texture-space drawing here use. Read as glTF, the lips' colour lands on the chin.
-  for (auto& t : scan.uvs) t.y() = 1.f - t.y();
+  scan.uvs.row(1) = (1.f - scan.uvs.row(1).array()).matrix();
   for (int i = 0; i < options.subdivisions; ++i) {
     coarse_triangles_ = scan.triangles;
-    scan = scan.subdivided();
+    scan = blend::subdivided(scan);
   }
   if (options.subdivisions == 0) coarse_triangles_ = scan.triangles;
-  scan.compute_normals();
-  rest_ = scan;
+  blend::compute_normals(scan.positions, scan.triangles, &scan.normals);
+  rest_ = std::move(scan);
 }
 
 // The reference view (a frontal camera at kRefDistance) of the rest mesh: its G-buffer, which
 // casts reference pixels onto the skin, and each vertex's pixel there.
 void Subject::see_reference_view() {
-  std::vector<Eigen::Vector3f> cam(rest_.positions.size());
-  for (std::size_t i = 0; i < cam.size(); ++i) cam[i] = rest_.positions[i] + V3(0, 0, float(kRefDistance));
+  const Eigen::Matrix3Xf cam = rest_.positions.colwise() + V3(0, 0, float(kRefDistance));
   const GBuffer g = rasterize(cam, rest_.triangles, reference_pinhole());
   // Each vertex's pixel in the reference view, or (-1, -1) where it is hidden there (the back of
   // the head projects onto the face too).
-  reference_vertex_pixels_.reserve(cam.size());
-  for (const V3& c : cam) {
+  reference_vertex_pixels_.reserve(static_cast<std::size_t>(cam.cols()));
+  for (const auto c : cam.colwise()) {
     const cv::Point2f q(float(kRefFocal * c.x() / c.z() + kRefCx), float(kRefFocal * c.y() / c.z() + kRefCy));
     const int x = cvRound(q.x), y = cvRound(q.y);
     const bool seen = x >= 0 && y >= 0 && x < g.depth.cols && y < g.depth.rows && c.z() < g.depth.at<float>(y, x) + 0.002f;
@@ -271,10 +276,10 @@ void Subject::morph_identity() {
   both(identity, 2, 14, V3(-4.0f, 0, -1.0f), 24);
   both(identity, 40, 47, V3(0, 0, -1.5f), 18, V3(0, 12, 0));
   identity.push_back({{19, 24}, V3(0, -25, 0), 35, V3(0, 2.0f, -1.0f)});
-  std::vector<V3> morphed = displaced(identity, 0, 1.0);
-  for (auto& p : morphed) p = V3(p.x() * 1.04f, p.y() * 0.97f, p.z());
-  rest_.positions = morphed;
-  rest_.compute_normals();
+  rest_.positions = displaced(identity, 0, 1.0);
+  rest_.positions.row(0) *= 1.04f;
+  rest_.positions.row(1) *= 0.97f;
+  blend::compute_normals(rest_.positions, rest_.triangles, &rest_.normals);
   jaw_weight_ = jaw_weights();
 }
 
@@ -306,9 +311,9 @@ void Subject::build_mouth() {
   // spot is the centre of the widest unused disc of the atlas, found at 1024 texels so that it
   // is the same place at every texture size (the model command writes textures down to 64).
   constexpr int kAtlas = 1024;
-  std::vector<Eigen::Vector3f> in_texture(rest_.positions.size());
-  for (std::size_t v = 0; v < in_texture.size(); ++v)
-    in_texture[v] = V3(rest_.uvs[v].x() * kAtlas - 0.5f, rest_.uvs[v].y() * kAtlas - 0.5f, 1.f);
+  Eigen::Matrix3Xf in_texture(3, rest_.vertex_count());
+  in_texture.topRows(2) = (rest_.uvs.array() * float(kAtlas) - 0.5f).matrix();
+  in_texture.row(2).setOnes();
   const GBuffer used = rasterize(in_texture, rest_.triangles, {1, 1, 0, 0, kAtlas, kAtlas});
   cv::Mat free_texel = used.triangle < 0, clearance;
   cv::distanceTransform(free_texel, clearance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
@@ -329,11 +334,15 @@ void Subject::build_mouth() {
   const Eigen::Vector2f deep((spot.x + 0.5f - 0.5f * reach) / kAtlas, (spot.y + 0.5f) / kAtlas);
   const Eigen::Vector2f front((spot.x + 0.5f + 0.5f * reach) / kAtlas, (spot.y + 0.5f) / kAtlas);
 
-  mouth_ = TriMesh{};
   // Rings from the front pole (towards the face, -z) to the back pole.
+  const int vertex_count = 2 + (kRings - 1) * kSegments;
+  mouth_ = blend::Mesh{};
+  mouth_.positions.resize(3, vertex_count);
+  mouth_.uvs.resize(2, vertex_count);
+  int added = 0;
   auto add = [&](const V3& unit) {
-    mouth_.positions.push_back(centre + unit.cwiseProduct(axes));
-    mouth_.uvs.push_back(deep + (front - deep) * (smoothstep(unit.y() * 3 + 0.3f) * smoothstep(-unit.z() * 2)));  // the tongue
+    mouth_.positions.col(added) = centre + unit.cwiseProduct(axes);
+    mouth_.uvs.col(added++) = deep + (front - deep) * (smoothstep(unit.y() * 3 + 0.3f) * smoothstep(-unit.z() * 2));  // the tongue
     mouth_jaw_weight_.push_back(smoothstep(unit.y() * 2.5f + 0.5f));  // the lower half with the jaw
   };
   add(V3(0, 0, -1));
@@ -345,15 +354,18 @@ void Subject::build_mouth() {
     }
   }
   add(V3(0, 0, 1));
-  const int back = static_cast<int>(mouth_.positions.size()) - 1;
+  const int back = vertex_count - 1;
   auto at = [&](int ring, int seg) { return 1 + (ring - 1) * kSegments + (seg % kSegments); };
+  mouth_.triangles.resize(3, 2 * (kRings - 1) * kSegments);  // a fan at each pole, two per quad between rings
+  int triangles = 0;
+  auto triangle = [&](int a, int b, int c) { mouth_.triangles.col(triangles++) << a, b, c; };
   for (int seg = 0; seg < kSegments; ++seg) {
-    mouth_.triangles.emplace_back(0, at(1, seg + 1), at(1, seg));
+    triangle(0, at(1, seg + 1), at(1, seg));
     for (int ring = 1; ring + 1 < kRings; ++ring) {
-      mouth_.triangles.emplace_back(at(ring, seg), at(ring, seg + 1), at(ring + 1, seg));
-      mouth_.triangles.emplace_back(at(ring + 1, seg), at(ring, seg + 1), at(ring + 1, seg + 1));
+      triangle(at(ring, seg), at(ring, seg + 1), at(ring + 1, seg));
+      triangle(at(ring + 1, seg), at(ring, seg + 1), at(ring + 1, seg + 1));
     }
-    mouth_.triangles.emplace_back(back, at(kRings - 1, seg), at(kRings - 1, seg + 1));
+    triangle(back, at(kRings - 1, seg), at(kRings - 1, seg + 1));
   }
 }
 
@@ -369,22 +381,22 @@ SurfacePoint Subject::cast(const cv::Point2d& px) const {
 
 Eigen::Vector3f Subject::rest_landmark(int i) const {
   const SurfacePoint& s = landmarks_[i];
-  const auto& t = rest_.triangles[s.triangle];
-  return s.bary[0] * rest_.positions[t[0]] + s.bary[1] * rest_.positions[t[1]] + s.bary[2] * rest_.positions[t[2]];
+  const auto t = rest_.triangles.col(s.triangle);
+  return s.bary[0] * rest_.positions.col(t[0]) + s.bary[1] * rest_.positions.col(t[1]) + s.bary[2] * rest_.positions.col(t[2]);
 }
 
 Eigen::Vector3d Subject::point(const FaceState& f, const SurfacePoint& s) const {
-  const auto& t = rest_.triangles[s.triangle];
-  return (s.bary[0] * f.positions[t[0]] + s.bary[1] * f.positions[t[1]] + s.bary[2] * f.positions[t[2]]).cast<double>();
+  const auto t = rest_.triangles.col(s.triangle);
+  return (s.bary[0] * f.positions.col(t[0]) + s.bary[1] * f.positions.col(t[1]) + s.bary[2] * f.positions.col(t[2])).cast<double>();
 }
 
 Eigen::Vector2f Subject::uv(const SurfacePoint& s) const {
-  const auto& t = rest_.triangles[s.triangle];
-  return s.bary[0] * rest_.uvs[t[0]] + s.bary[1] * rest_.uvs[t[1]] + s.bary[2] * rest_.uvs[t[2]];
+  const auto t = rest_.triangles.col(s.triangle);
+  return s.bary[0] * rest_.uvs.col(t[0]) + s.bary[1] * rest_.uvs.col(t[1]) + s.bary[2] * rest_.uvs.col(t[2]);
 }
 
-std::vector<Eigen::Vector3f> Subject::displaced(const std::vector<Move>& moves, double jaw_deg, double strength) const {
-  std::vector<V3> out = rest_.positions;
+Eigen::Matrix3Xf Subject::displaced(const std::vector<Move>& moves, double jaw_deg, double strength) const {
+  Eigen::Matrix3Xf out = rest_.positions;
   for (const Move& mv : moves) {
     V3 c = V3::Zero();
     for (int i : mv.landmarks) c += rest_landmark(i);
@@ -392,21 +404,21 @@ std::vector<Eigen::Vector3f> Subject::displaced(const std::vector<Move>& moves, 
     const float r = mv.radius_mm * 1e-3f;
     const V3 d = mv.d_mm * 1e-3f * float(strength);
     const float inv = 1.f / (2 * r * r);
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      const float q = (rest_.positions[i] - c).squaredNorm() * inv;
-      if (q < 9.f) out[i] += d * std::exp(-q);
+    for (int i = 0; i < rest_.vertex_count(); ++i) {
+      const float q = (rest_.positions.col(i) - c).squaredNorm() * inv;
+      if (q < 9.f) out.col(i) += d * std::exp(-q);
     }
   }
   if (jaw_deg != 0) {
     // The jaw turns about the jaw joints (a line across the head ~8.5 cm behind the nose tip at
     // its height), carrying each vertex by its share of the jaw (jaw_weight_).
     const V3 pivot(0, 0, 0.085f);
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      const float w = jaw_weight_[i];
+    for (int i = 0; i < rest_.vertex_count(); ++i) {
+      const float w = jaw_weight_[static_cast<std::size_t>(i)];
       if (w <= 0) continue;
       const float a = static_cast<float>(jaw_deg * strength * M_PI / 180.0) * w;
       const Eigen::Matrix3f r = Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix();
-      out[i] = pivot + r * (out[i] - pivot);
+      out.col(i) = pivot + r * (out.col(i) - pivot);
     }
   }
   return out;
@@ -434,9 +446,9 @@ std::vector<float> Subject::jaw_weights() const {
     if (ax < corner_x) return mouth_y + (corner_y - mouth_y) * (ax - middle) / (corner_x - middle);
     return corner_y + 0.35f * (ax - corner_x);
   };
-  std::vector<float> w(rest_.positions.size(), 0.f);
+  std::vector<float> w(static_cast<std::size_t>(rest_.vertex_count()), 0.f);
   for (std::size_t i = 0; i < w.size(); ++i) {
-    const V3& p = rest_.positions[i];
+    const V3 p = rest_.positions.col(static_cast<Eigen::Index>(i));
     // Beside the mouth the skin stretches over the cheeks and the corners, a band ~8 mm high
     // (the lips' two sheets override this between the corners).
     float v = smoothstep((p.y() - lip_line(p.x())) / 0.008f + 0.5f);
@@ -448,16 +460,16 @@ std::vector<float> Subject::jaw_weights() const {
   // The two sheets, within 0.8 of the corners' half-width (where they do not yet join).
   const float half_width = 0.8f * corner_x;
   auto in_mouth = [&](int v) {
-    const V3& p = rest_.positions[v];
+    const V3 p = rest_.positions.col(v);
     return std::abs(p.x()) < half_width && std::abs(p.y() - mouth_y) < 0.013f && p.z() < 0.05f;
   };
-  std::vector<std::vector<int>> neighbours(rest_.positions.size());
-  for (const auto& t : rest_.triangles)
+  std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(rest_.vertex_count()));
+  for (const auto t : rest_.triangles.colwise())
     for (int k = 0; k < 3; ++k) {
       neighbours[t[k]].push_back(t[(k + 1) % 3]);
       neighbours[t[(k + 1) % 3]].push_back(t[k]);
     }
-  std::vector<int> sheet(rest_.positions.size(), 0);  // 1 upper lip, 2 lower lip
+  std::vector<int> sheet(static_cast<std::size_t>(rest_.vertex_count()), 0);  // 1 upper lip, 2 lower lip
   auto flood = [&](int from, int label) {
     if (sheet[from] != 0 || !in_mouth(from)) return false;
     std::vector<int> stack{from};
@@ -470,14 +482,14 @@ std::vector<float> Subject::jaw_weights() const {
     }
     return true;
   };
-  const bool apart = flood(rest_.triangles[landmarks_[62].triangle][0], 1) &&
-                     flood(rest_.triangles[landmarks_[66].triangle][0], 2);
+  const bool apart = flood(rest_.triangles(0, landmarks_[62].triangle), 1) &&
+                     flood(rest_.triangles(0, landmarks_[66].triangle), 2);
   if (!apart) throw Error(ErrorKind::internal, "sim subject", "the head scan's lips are not two sheets");
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (sheet[i] == 0) continue;
     // Full sheet membership in the middle, the height rule again towards the corners, where the
     // lips join and the corners stretch.
-    const float share = smoothstep((half_width - std::abs(rest_.positions[i].x())) / 0.006f);
+    const float share = smoothstep((half_width - std::abs(rest_.positions(0, static_cast<Eigen::Index>(i)))) / 0.006f);
     w[i] += share * ((sheet[i] == 2 ? 1.f : 0.f) - w[i]);
   }
   return w;
@@ -643,16 +655,16 @@ void Subject::FaceSteps::press_grooves(cv::Mat groove) const {
       if (g > 0) f.albedo.at<cv::Vec3f>(y, x) *= 1.f - 0.5f * g;
     }
   // Geometry: 0.45 mm deep at full depth, into the skin along the rest normal.
-  const TriMesh& rest = subject.rest_;
-  for (std::size_t i = 0; i < f.positions.size(); ++i) {
-    const Eigen::Vector2f t = rest.uvs[i];
+  const blend::Mesh& rest = subject.rest_;
+  for (int i = 0; i < rest.vertex_count(); ++i) {
+    const Eigen::Vector2f t = rest.uvs.col(i);
     const float gx = t.x() * tw - 0.5f, gy = t.y() * th - 0.5f;
     const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
     if (x0 < 0 || y0 < 0 || x0 + 1 >= tw || y0 + 1 >= th) continue;
     const float ax = gx - x0, ay = gy - y0;
     const float g = (groove.at<float>(y0, x0) * (1 - ax) + groove.at<float>(y0, x0 + 1) * ax) * (1 - ay) +
                     (groove.at<float>(y0 + 1, x0) * (1 - ax) + groove.at<float>(y0 + 1, x0 + 1) * ax) * ay;
-    if (g > 0) f.positions[i] -= rest.normals[i] * (0.00045f * std::min(1.f, g));
+    if (g > 0) f.positions.col(i) -= rest.normals.col(i) * (0.00045f * std::min(1.f, g));
   }
 }
 
@@ -661,9 +673,9 @@ void Subject::FaceSteps::turn_mouth_floor(double jaw_deg, double strength) const
   f.mouth_positions = subject.mouth_.positions;
   if (jaw_deg == 0) return;
   const V3 pivot(0, 0, 0.085f);
-  for (std::size_t i = 0; i < f.mouth_positions.size(); ++i) {
-    const float a = static_cast<float>(jaw_deg * strength * M_PI / 180.0) * subject.mouth_jaw_weight_[i];
-    f.mouth_positions[i] = pivot + Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix() * (f.mouth_positions[i] - pivot);
+  for (int i = 0; i < f.mouth_positions.cols(); ++i) {
+    const float a = static_cast<float>(jaw_deg * strength * M_PI / 180.0) * subject.mouth_jaw_weight_[static_cast<std::size_t>(i)];
+    f.mouth_positions.col(i) = pivot + Eigen::AngleAxisf(a, V3::UnitX()).toRotationMatrix() * (f.mouth_positions.col(i) - pivot);
   }
 }
 
@@ -708,12 +720,12 @@ void Subject::FaceSteps::open_eye(const std::array<cv::Point2d, 6>& lid) const {
   // Geometry: the eyeball 1 mm behind the lids' surface, reached within 0.6 mm of the margin
   // (the lid margin is about that thick).
   const cv::Rect2f box = cv::boundingRect(dense);
-  for (std::size_t i = 0; i < f.positions.size(); ++i) {
-    const cv::Point2f& q = subject.reference_vertex_pixels_[i];
+  for (int i = 0; i < f.positions.cols(); ++i) {
+    const cv::Point2f& q = subject.reference_vertex_pixels_[static_cast<std::size_t>(i)];
     if (!box.contains(q)) continue;
     const double inside_px = cv::pointPolygonTest(dense, q, true);
     if (inside_px <= 0) continue;
-    f.positions[i] += subject.rest_.normals[i] * (-0.001f * smoothstep(float(inside_px / (0.6 * kMmPx))));
+    f.positions.col(i) += subject.rest_.normals.col(i) * (-0.001f * smoothstep(float(inside_px / (0.6 * kMmPx))));
   }
   std::vector<cv::Point> texels;
   for (const auto& p : dense) {
@@ -757,11 +769,7 @@ void Subject::FaceSteps::paint_eye(const std::vector<cv::Point>& texels, const c
 }
 
 void Subject::FaceSteps::compute_normals() const {
-  TriMesh tmp;
-  tmp.positions = f.positions;
-  tmp.triangles = subject.rest_.triangles;
-  tmp.compute_normals();
-  f.normals = std::move(tmp.normals);
+  blend::compute_normals(f.positions, subject.rest_.triangles, &f.normals);
 }
 
 FaceState Subject::face(const std::string& expression, double strength) const {
@@ -795,29 +803,24 @@ FaceState Subject::face(const std::string& expression, double strength) const {
 }
 
 Surface Subject::surface(const FaceState& f, const Rigid3d& rig_from_head) const {
-  Surface s;
-  const Eigen::Matrix3f r = rig_from_head.rotation.toRotationMatrix().cast<float>();
-  const V3 t = rig_from_head.translation.cast<float>();
-  s.positions.resize(f.positions.size());
-  s.normals.resize(f.normals.size());
-  for (std::size_t i = 0; i < f.positions.size(); ++i) {
-    s.positions[i] = r * f.positions[i] + t;
-    s.normals[i] = r * f.normals[i];
-  }
-  s.uvs = rest_.uvs;
-  s.triangles = rest_.triangles;
   // The mouth's inside after the skin: skin triangle and vertex indices stay those of the rest
   // mesh (landmarks and wrinkles address them).
-  TriMesh mouth = mouth_;
-  mouth.positions = f.mouth_positions;
-  mouth.compute_normals();
-  const int base = static_cast<int>(s.positions.size());
-  for (std::size_t i = 0; i < mouth.positions.size(); ++i) {
-    s.positions.push_back(r * mouth.positions[i] + t);
-    s.normals.push_back(r * mouth.normals[i]);
-    s.uvs.push_back(mouth.uvs[i]);
-  }
-  for (const auto& tri : mouth.triangles) s.triangles.push_back(tri + Eigen::Vector3i::Constant(base));
+  Eigen::Matrix3Xf mouth_normals;
+  blend::compute_normals(f.mouth_positions, mouth_.triangles, &mouth_normals);
+  const Eigen::Index skin_vertices = f.positions.cols(), vertices = skin_vertices + f.mouth_positions.cols();
+  Surface s;
+  blend::Mesh& m = s.mesh;
+  Eigen::Matrix3Xf head(3, vertices);
+  head << f.positions, f.mouth_positions;
+  m.positions = to_frame(rig_from_head, head);
+  head << f.normals, mouth_normals;
+  const Eigen::Matrix3f r = rig_from_head.rotation.toRotationMatrix().cast<float>();
+  m.normals.resize(3, vertices);
+  for (Eigen::Index i = 0; i < vertices; ++i) m.normals.col(i) = r * head.col(i);
+  m.uvs.resize(2, vertices);
+  m.uvs << rest_.uvs, mouth_.uvs;
+  m.triangles.resize(3, rest_.triangle_count() + mouth_.triangle_count());
+  m.triangles << rest_.triangles, (mouth_.triangles.array() + static_cast<int>(skin_vertices)).matrix();
   s.albedo = f.albedo;
   s.skin = true;
   return s;

@@ -41,10 +41,9 @@ cv::Mat encode_albedo(const cv::Mat& linear_albedo) {
 blend::Model make_truth_model(const Subject& subject, const TruthModelOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "truth model", why);
-  const TriMesh& rest = subject.rest_mesh();
-  const auto& coarse = subject.coarse_triangles();
-  int vertex_count = 0;
-  for (const auto& t : coarse) vertex_count = std::max(vertex_count, t.maxCoeff() + 1);
+  const blend::Mesh& rest = subject.rest_mesh();
+  const Eigen::Matrix3Xi& coarse = subject.coarse_triangles();
+  const int vertex_count = coarse.maxCoeff() + 1;
   const Rigid3d rig_from_head = default_head_pose(options.subject_distance_m);
   const Eigen::Matrix3f rotation = rig_from_head.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f translation = rig_from_head.translation.cast<float>();
@@ -52,14 +51,12 @@ blend::Model make_truth_model(const Subject& subject, const TruthModelOptions& o
   blend::Model model;
   model.subject = "virtual subject, ground truth (seed " + std::to_string(options.seed) + ")";
   model.topology.positions.resize(3, vertex_count);
-  model.topology.uvs.resize(2, vertex_count);
-  model.topology.triangles.resize(3, static_cast<Eigen::Index>(coarse.size()));
-  for (int v = 0; v < vertex_count; ++v) model.topology.uvs.col(v) = rest.uvs[static_cast<std::size_t>(v)];
-  for (std::size_t t = 0; t < coarse.size(); ++t) model.topology.triangles.col(static_cast<Eigen::Index>(t)) = coarse[t];
+  model.topology.uvs = rest.uvs.leftCols(vertex_count);
+  model.topology.triangles = coarse;
 
   auto rig_positions = [&](const FaceState& face) {
     Eigen::Matrix3Xf p(3, vertex_count);
-    for (int v = 0; v < vertex_count; ++v) p.col(v) = rotation * face.positions[static_cast<std::size_t>(v)] + translation;
+    for (int v = 0; v < vertex_count; ++v) p.col(v) = rotation * face.positions.col(v) + translation;
     return p;
   };
 

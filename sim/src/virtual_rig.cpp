@@ -6,6 +6,7 @@
 
 #include "facecap/calib/board_render.h"
 #include "facecap/core/error.h"
+#include "facecap/sim/raster.h"
 #include "seeds.h"
 
 namespace facecap::sim {
@@ -20,6 +21,30 @@ Eigen::Quaterniond euler_deg(double pitch, double yaw, double roll) {
   const double d = M_PI / 180;
   return Eigen::AngleAxisd(roll * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(yaw * d, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(pitch * d, Eigen::Vector3d::UnitX());
+}
+
+// A flat grid of (nx + 1) x (ny + 1) vertices, two triangles per cell, with uv (a, b) running
+// 0..1 across it and each vertex at rig-frame point(a, b).
+template <typename PointAt>
+blend::Mesh grid_mesh(int nx, int ny, PointAt point) {
+  blend::Mesh m;
+  m.positions.resize(3, (nx + 1) * (ny + 1));
+  m.uvs.resize(2, m.positions.cols());
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double a = double(i) / nx, b = double(j) / ny;
+      const int v = j * (nx + 1) + i;
+      m.positions.col(v) = point(a, b).template cast<float>();
+      m.uvs.col(v) << float(a), float(b);
+    }
+  m.triangles.resize(3, 2 * nx * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int v = j * (nx + 1) + i, t = 2 * (j * nx + i);
+      m.triangles.col(t) << v, v + 1, v + nx + 2;
+      m.triangles.col(t + 1) << v, v + nx + 2, v + nx + 1;
+    }
+  return m;
 }
 
 }  // namespace
@@ -120,19 +145,8 @@ Surface VirtualRig::plane_surface() const {
   Surface s;
   const int n = 8;
   const Rigid3d rig_from_plane(euler_deg(8, -12, 0), Eigen::Vector3d(0, 0, options_.rig.subject_distance_m));
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const double a = double(i) / n, b = double(j) / n;
-      s.positions.push_back((rig_from_plane * Eigen::Vector3d((a - 0.5) * 0.5, (b - 0.5) * 0.4, 0)).cast<float>());
-      s.normals.push_back((rig_from_plane.rotation * Eigen::Vector3d(0, 0, -1)).cast<float>());
-      s.uvs.emplace_back(float(a), float(b));
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int v = j * (n + 1) + i;
-      s.triangles.emplace_back(v, v + 1, v + n + 2);
-      s.triangles.emplace_back(v, v + n + 2, v + n + 1);
-    }
+  s.mesh = grid_mesh(n, n, [&](double a, double b) { return rig_from_plane * Eigen::Vector3d((a - 0.5) * 0.5, (b - 0.5) * 0.4, 0); });
+  s.mesh.normals = ((rig_from_plane.rotation * Eigen::Vector3d(0, 0, -1)).cast<float>()).replicate(1, s.mesh.vertex_count());
   s.albedo = cv::Mat(4, 4, CV_32FC3, cv::Scalar::all(0.7));  // matte light-grey card
   return s;
 }
@@ -155,27 +169,13 @@ Surface VirtualRig::board_surface(const Rigid3d& rig_from_board, double flex_m) 
                      cv::BORDER_REPLICATE);
   }
   const double w = board_texture_.cols, h = board_texture_.rows;
-  const int nx = 24, ny = 20;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      const double a = double(i) / nx, b = double(j) / ny;
-      // Board frame: the texture's edges lie half a texel outside the first and last texel centres.
-      const double x = (a * w - board_margin_px_) / board_ppm_, y = (b * h - board_margin_px_) / board_ppm_;
-      const double bow = -flex_m * (1 - (2 * a - 1) * (2 * a - 1)) * (1 - (2 * b - 1) * (2 * b - 1));
-      s.positions.push_back((rig_from_board * Eigen::Vector3d(x, y, bow)).cast<float>());
-      s.uvs.emplace_back(float(a), float(b));
-    }
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int v = j * (nx + 1) + i;
-      s.triangles.emplace_back(v, v + 1, v + nx + 2);
-      s.triangles.emplace_back(v, v + nx + 2, v + nx + 1);
-    }
-  TriMesh m;
-  m.positions = s.positions;
-  m.triangles = s.triangles;
-  m.compute_normals();
-  s.normals = m.normals;
+  s.mesh = grid_mesh(24, 20, [&](double a, double b) {
+    // Board frame: the texture's edges lie half a texel outside the first and last texel centres.
+    const double x = (a * w - board_margin_px_) / board_ppm_, y = (b * h - board_margin_px_) / board_ppm_;
+    const double bow = -flex_m * (1 - (2 * a - 1) * (2 * a - 1)) * (1 - (2 * b - 1) * (2 * b - 1));
+    return rig_from_board * Eigen::Vector3d(x, y, bow);
+  });
+  blend::compute_normals(s.mesh.positions, s.mesh.triangles, &s.mesh.normals);
   s.albedo = board_texture_;
   return s;
 }
@@ -243,15 +243,14 @@ std::vector<bool> VirtualRig::sees(const std::string& device, const Surface& sur
   const Pinhole coarse{fine.fx / ss, fine.fy / ss, (fine.cx + 0.5) / ss - 0.5, (fine.cy + 0.5) / ss - 0.5,
                        std::max(1, fine.width / ss), std::max(1, fine.height / ss)};
   const Eigen::Matrix3f r = device_from_rig.rotation.toRotationMatrix().cast<float>();
-  const Eigen::Vector3f t = device_from_rig.translation.cast<float>();
-  std::vector<Eigen::Vector3f> in_device(surface.positions.size());
-  for (std::size_t i = 0; i < in_device.size(); ++i) in_device[i] = r * surface.positions[i] + t;
-  const GBuffer g = rasterize(in_device, surface.triangles, coarse);
+  const blend::Mesh& mesh = surface.mesh;
+  const Eigen::Matrix3Xf in_device = to_frame(device_from_rig, mesh.positions);
+  const GBuffer g = rasterize(in_device, mesh.triangles, coarse);
   std::vector<bool> out;
   for (const SurfacePoint& sp : points) {
-    const Eigen::Vector3i& tri = surface.triangles[sp.triangle];
+    const auto tri = mesh.triangles.col(sp.triangle);
     Eigen::Vector3f p = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
-    for (int k = 0; k < 3; ++k) p += sp.bary[k] * in_device[tri[k]], n += sp.bary[k] * (r * surface.normals[tri[k]]);
+    for (int k = 0; k < 3; ++k) p += sp.bary[k] * in_device.col(tri[k]), n += sp.bary[k] * (r * mesh.normals.col(tri[k]));
     const auto px = dev.model.project(p.cast<double>());
     bool seen = px && dev.model.in_image(*px) && p.z() > 0 && n.dot(-p) > 0;  // the camera is at the origin
     if (seen) {

@@ -32,17 +32,17 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
   // The marker texture is finer than the face's (4096 vs 1024 texels): a marker must be many
   // texels across, or its texel staircase moves its centroid by a good part of a pixel.
   const int tex = 4096;
-  const TriMesh& mesh = subject.rest_mesh();
-  std::vector<Eigen::Vector3f> in_texture(mesh.positions.size());
-  for (std::size_t v = 0; v < in_texture.size(); ++v)
-    in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * tex - 0.5f, mesh.uvs[v].y() * tex - 0.5f, 1.f);
+  const blend::Mesh& mesh = subject.rest_mesh();
+  Eigen::Matrix3Xf in_texture(3, mesh.vertex_count());
+  in_texture.topRows(2) = (mesh.uvs.array() * float(tex) - 0.5f).matrix();
+  in_texture.row(2).setOnes();
   const GBuffer uv_raster = rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, tex, tex});
   const cv::Mat texel_position = interpolate(uv_raster, mesh.triangles, mesh.positions);
   const cv::Mat texel_triangle = uv_raster.triangle;
   auto rest_point = [&](const SurfacePoint& sp) {
-    const Eigen::Vector3i& t = mesh.triangles[sp.triangle];
-    return Eigen::Vector3f(sp.bary[0] * mesh.positions[t[0]] + sp.bary[1] * mesh.positions[t[1]] +
-                           sp.bary[2] * mesh.positions[t[2]]);
+    const auto t = mesh.triangles.col(sp.triangle);
+    return Eigen::Vector3f(sp.bary[0] * mesh.positions.col(t[0]) + sp.bary[1] * mesh.positions.col(t[1]) +
+                           sp.bary[2] * mesh.positions.col(t[2]));
   };
   std::vector<double> firm, all;  // brows and nose (iBUG 17-35); the rest
   for (int group = 0; group < 3; ++group) {  // every third landmark at a time, so markers stay apart
@@ -135,17 +135,17 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
   const std::vector<bool> visible = vr.sees("photo", subject.surface(face, pose), face.landmarks);
 
   const int tex = 4096;
-  const TriMesh& mesh = subject.rest_mesh();
-  std::vector<Eigen::Vector3f> in_texture(mesh.positions.size());
-  for (std::size_t v = 0; v < in_texture.size(); ++v)
-    in_texture[v] = Eigen::Vector3f(mesh.uvs[v].x() * tex - 0.5f, mesh.uvs[v].y() * tex - 0.5f, 1.f);
+  const blend::Mesh& mesh = subject.rest_mesh();
+  Eigen::Matrix3Xf in_texture(3, mesh.vertex_count());
+  in_texture.topRows(2) = (mesh.uvs.array() * float(tex) - 0.5f).matrix();
+  in_texture.row(2).setOnes();
   const GBuffer uv_raster = rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, tex, tex});
   const cv::Mat texel_rest = interpolate(uv_raster, mesh.triangles, mesh.positions);
   const cv::Mat texel_moved = interpolate(uv_raster, mesh.triangles, face.positions);
   const cv::Mat texel_normal = interpolate(uv_raster, mesh.triangles, face.normals);
-  auto on = [&](const SurfacePoint& sp, const std::vector<Eigen::Vector3f>& attr) {
-    const Eigen::Vector3i& t = mesh.triangles[sp.triangle];
-    return Eigen::Vector3f(sp.bary[0] * attr[t[0]] + sp.bary[1] * attr[t[1]] + sp.bary[2] * attr[t[2]]);
+  auto on = [&](const SurfacePoint& sp, const Eigen::Matrix3Xf& attr) {
+    const auto t = mesh.triangles.col(sp.triangle);
+    return Eigen::Vector3f(sp.bary[0] * attr.col(t[0]) + sp.bary[1] * attr.col(t[1]) + sp.bary[2] * attr.col(t[2]));
   };
   auto v3 = [](const cv::Vec3f& c) { return Eigen::Vector3f(c[0], c[1], c[2]); };
   // How squarely a head-frame point with this normal faces the photo camera (cosine).
@@ -175,9 +175,10 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
       const Eigen::Vector3f t1 = (Eigen::Vector3f::UnitX() - n * n.x()).normalized(), t2 = n.cross(t1);
       // The renderer draws flat triangles: how squarely the camera sees one of them.
       auto facet_facing = [&](int triangle) {
-        const Eigen::Vector3i& t = mesh.triangles[triangle];
-        Eigen::Vector3f fn = (face.positions[t[1]] - face.positions[t[0]]).cross(face.positions[t[2]] - face.positions[t[0]]);
-        const Eigen::Vector3f mid = (face.positions[t[0]] + face.positions[t[1]] + face.positions[t[2]]) / 3.f;
+        const auto t = mesh.triangles.col(triangle);
+        const auto a = face.positions.col(t[0]), b = face.positions.col(t[1]), c = face.positions.col(t[2]);
+        Eigen::Vector3f fn = (b - a).cross(c - a);
+        const Eigen::Vector3f mid = (a + b + c) / 3.f;
         return std::abs(facing(mid, fn.normalized()));
       };
       const float own_facet = facet_facing(face.landmarks[i].triangle);

@@ -24,16 +24,19 @@ CameraModel ideal_camera() {
 // A grey skin quad with corners a, b (along its first edge), c, d (opposite a, b), facing the camera.
 void add_quad(Surface& s, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
               const Eigen::Vector3f& d) {
-  const int base = static_cast<int>(s.positions.size());
+  blend::Mesh& m = s.mesh;
+  const int base = m.vertex_count(), first_triangle = m.triangle_count();
   Eigen::Vector3f n = (b - a).cross(c - a).normalized();
   if (n.z() > 0) n = -n;
-  for (const Eigen::Vector3f& p : {a, b, c, d}) {
-    s.positions.push_back(p);
-    s.normals.push_back(n);
-    s.uvs.emplace_back(0.5f, 0.5f);
-  }
-  s.triangles.emplace_back(base, base + 1, base + 3);
-  s.triangles.emplace_back(base, base + 3, base + 2);
+  m.positions.conservativeResize(3, base + 4);
+  m.positions.rightCols(4) << a, b, c, d;
+  m.normals.conservativeResize(3, base + 4);
+  m.normals.rightCols(4) = n.replicate(1, 4);
+  m.uvs.conservativeResize(2, base + 4);
+  m.uvs.rightCols(4).setConstant(0.5f);
+  m.triangles.conservativeResize(3, first_triangle + 2);
+  m.triangles.col(first_triangle) << base, base + 1, base + 3;
+  m.triangles.col(first_triangle + 1) << base, base + 3, base + 2;
 }
 
 Surface skin() {

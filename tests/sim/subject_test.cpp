@@ -227,17 +227,18 @@ TEST_F(SimSubject, WrinklePolylinesEndWhereTheirDrawnGroovesEnd) {
 // lips where the scan's lips alone leave a hole, and the range camera a surface behind the lips.
 TEST_F(SimSubject, AnOpenMouthShowsItsInsideAndAShutOneHidesIt) {
   const Subject& s = rig_->subject();
-  const std::size_t skin_vertices = s.rest_mesh().positions.size(), skin_triangles = s.rest_mesh().triangles.size();
+  const int skin_vertices = s.rest_mesh().vertex_count(), skin_triangles = s.rest_mesh().triangle_count();
   auto without_mouth = [&](Surface surface) {
-    surface.positions.resize(skin_vertices);
-    surface.normals.resize(skin_vertices);
-    surface.uvs.resize(skin_vertices);
-    surface.triangles.resize(skin_triangles);
+    blend::Mesh& m = surface.mesh;
+    m.positions.conservativeResize(3, skin_vertices);
+    m.normals.conservativeResize(3, skin_vertices);
+    m.uvs.conservativeResize(2, skin_vertices);
+    m.triangles.conservativeResize(3, skin_triangles);
     return surface;
   };
   const Rigid3d pose = rig_->head_pose(0, false);
   const Surface shut = s.surface(s.face("neutral"), pose);
-  ASSERT_EQ(shut.positions.size(), skin_vertices + s.mouth_mesh().positions.size());
+  ASSERT_EQ(shut.mesh.vertex_count(), skin_vertices + s.mouth_mesh().vertex_count());
   const cv::Mat with = rig_->photo(shut, 1), without = rig_->photo(without_mouth(shut), 1);
   EXPECT_EQ(cv::norm(with, without, cv::NORM_INF), 0.0) << "the mouth's inside shows through a shut mouth";
 

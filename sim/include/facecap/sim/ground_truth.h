@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
-#include <vector>
 
 #include "facecap/core/rigid3.h"
 #include "facecap/sim/subject.h"
@@ -14,9 +13,9 @@
 
 namespace facecap::sim {
 
-// A triangle mesh in rig coordinates as binary PLY (metres).
-void write_surface_ply(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& rig_positions,
-                       const std::vector<Eigen::Vector3i>& triangles);
+// A triangle mesh in rig coordinates as binary PLY (metres): one column per vertex and triangle.
+void write_surface_ply(const std::filesystem::path& path, const Eigen::Matrix3Xf& rig_positions,
+                       const Eigen::Matrix3Xi& triangles);
 
 // A board pose file (facecap-board-pose, OpenCV YAML holding rig_from_board).
 std::string format_board_pose(const Rigid3d& rig_from_board);

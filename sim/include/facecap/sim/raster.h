@@ -6,9 +6,9 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
-#include <vector>
 
 #include "facecap/blend/render/gbuffer.h"
+#include "facecap/core/rigid3.h"
 
 namespace facecap::sim {
 
@@ -21,20 +21,21 @@ struct Pinhole {
 // What each pixel centre sees; depth is z in the camera frame, +inf where nothing is seen.
 using blend::render::GBuffer;
 
-// Rasterises triangles whose vertices are given in the camera frame; a triangle with a corner
-// nearer than `near_m` is not drawn. The result does not depend on the number of threads.
-GBuffer rasterize(const std::vector<Eigen::Vector3f>& camera_points, const std::vector<Eigen::Vector3i>& triangles,
+// Rig-frame points (one column each) in the frame `frame_from_rig` maps into: a camera's, for
+// rasterize().
+Eigen::Matrix3Xf to_frame(const Rigid3d& frame_from_rig, const Eigen::Ref<const Eigen::Matrix3Xf>& rig_points);
+
+// Rasterises triangles (one column each, as blend::Mesh holds them) whose vertices are given in
+// the camera frame, one column each; a triangle with a corner nearer than `near_m` is not drawn.
+// The result does not depend on the number of threads.
+GBuffer rasterize(const Eigen::Ref<const Eigen::Matrix3Xf>& camera_points, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
                   const Pinhole& pinhole, float near_m = 0.05f);
 
-// Interpolates a per-vertex attribute at every seen pixel (zero where nothing is seen).
-cv::Mat interpolate(const GBuffer& g, const std::vector<Eigen::Vector3i>& triangles,
-                    const std::vector<Eigen::Vector3f>& attribute);  // CV_32FC3
-cv::Mat interpolate(const GBuffer& g, const std::vector<Eigen::Vector3i>& triangles,
-                    const std::vector<Eigen::Vector2f>& attribute);  // CV_32FC2
-
-// The triangle list as the G-buffer pass takes it (one column per triangle), without a copy.
-inline Eigen::Map<const Eigen::Matrix3Xi> triangle_columns(const std::vector<Eigen::Vector3i>& triangles) {
-  return {triangles.empty() ? nullptr : triangles.front().data(), 3, static_cast<Eigen::Index>(triangles.size())};
-}
+// Interpolates a per-vertex attribute (one column per vertex) at every seen pixel (zero where
+// nothing is seen).
+cv::Mat interpolate(const GBuffer& g, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                    const Eigen::Matrix3Xf& attribute);  // CV_32FC3
+cv::Mat interpolate(const GBuffer& g, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                    const Eigen::Matrix2Xf& attribute);  // CV_32FC2
 
 }  // namespace facecap::sim

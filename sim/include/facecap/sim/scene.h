@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "facecap/blend/mesh.h"
 #include "facecap/core/camera_model.h"
 #include "facecap/core/rigid3.h"
 #include "facecap/sim/lens.h"
@@ -22,11 +23,8 @@ namespace facecap::sim {
 class SkinSpread;  // scene.cpp
 
 struct Surface {
-  std::vector<Eigen::Vector3f> positions;  // rig frame, metres
-  std::vector<Eigen::Vector3f> normals;    // rig frame, unit
-  std::vector<Eigen::Vector2f> uvs;
-  std::vector<Eigen::Vector3i> triangles;
-  cv::Mat albedo;  // CV_32FC3 linear BGR reflectance in [0, 1], addressed by uvs
+  blend::Mesh mesh;  // rig frame, metres; unit normals, one per vertex (the renderers shade with them)
+  cv::Mat albedo;    // CV_32FC3 linear BGR reflectance in [0, 1], addressed by the mesh's uvs
   bool skin = false;  // light scatters under the surface (subsurface_mm of ScanOptions)
 };
 

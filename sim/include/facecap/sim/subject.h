@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "facecap/blend/mesh.h"
 #include "facecap/core/rigid3.h"
-#include "facecap/sim/mesh.h"
 #include "facecap/sim/scene.h"
 
 namespace facecap::sim {
@@ -41,8 +41,8 @@ struct WrinklePolyline {
 // points a ground truth names.
 struct FaceState {
   std::string expression;
-  std::vector<Eigen::Vector3f> positions;  // head frame
-  std::vector<Eigen::Vector3f> normals;
+  Eigen::Matrix3Xf positions;  // head frame, one column per rest_mesh() vertex
+  Eigen::Matrix3Xf normals;
   cv::Mat albedo;  // CV_32FC3 linear
   std::vector<WrinklePolyline> wrinkles;
   double eye_openness = 1.0;  // 0 closed, 1 neutral, >1 wide
@@ -52,7 +52,7 @@ struct FaceState {
   std::vector<SurfacePoint> landmarks;
   // The mouth's inside (a closed bag behind the lips, not part of the scan's mesh): its vertices
   // in the head frame, for Subject::mouth_mesh()'s triangles. Surface() appends it to the skin.
-  std::vector<Eigen::Vector3f> mouth_positions;
+  Eigen::Matrix3Xf mouth_positions;
 };
 
 struct SubjectOptions {
@@ -88,20 +88,20 @@ class Subject {
   Eigen::Vector2f uv(const SurfacePoint& p) const;
   // The landmarks of the rest mesh (a face's own are FaceState::landmarks).
   const std::vector<SurfacePoint>& landmarks() const { return landmarks_; }
-  const TriMesh& rest_mesh() const { return rest_; }
+  const blend::Mesh& rest_mesh() const { return rest_; }
   // The triangles one subdivision level up: their vertices are the first vertices of the fine
   // mesh (subdivision appends midpoints), so a face's positions index them directly. Ground-truth
   // surfaces are written at this level (~1.5 mm edges), a quarter of the fine mesh's size.
-  const std::vector<Eigen::Vector3i>& coarse_triangles() const { return coarse_triangles_; }
+  const Eigen::Matrix3Xi& coarse_triangles() const { return coarse_triangles_; }
   // The mouth's inside at rest (FaceState::mouth_positions move it). In a Surface its vertices
   // and triangles follow the skin's (rest_mesh() sizes).
-  const TriMesh& mouth_mesh() const { return mouth_; }
+  const blend::Mesh& mouth_mesh() const { return mouth_; }
 
   // A smooth displacement centred on landmarks (defined in subject.cpp).
   struct Move;
 
  private:
-  std::vector<Eigen::Vector3f> displaced(const std::vector<Move>& moves, double jaw_deg, double strength) const;
+  Eigen::Matrix3Xf displaced(const std::vector<Move>& moves, double jaw_deg, double strength) const;
   SurfacePoint cast(const cv::Point2d& reference_pixel) const;
   Eigen::Vector3f rest_landmark(int i) const;
   std::vector<float> jaw_weights() const;  // each rest vertex's share of the jaw's turn
@@ -114,11 +114,11 @@ class Subject {
   void build_mouth();
   struct FaceSteps;  // the steps of face() (subject.cpp)
 
-  TriMesh rest_;         // identity-morphed, subdivided, head frame
-  std::vector<Eigen::Vector3i> coarse_triangles_;
+  blend::Mesh rest_;     // identity-morphed, subdivided, head frame
+  Eigen::Matrix3Xi coarse_triangles_;
   cv::Mat albedo_;       // CV_32FC3 linear, identity tint applied
   std::vector<float> jaw_weight_;  // per rest vertex: 0 stays with the skull, 1 turns with the jaw
-  TriMesh mouth_;                  // the mouth's inside at rest (no normals)
+  blend::Mesh mouth_;              // the mouth's inside at rest (no normals)
   std::vector<float> mouth_jaw_weight_;
   std::vector<SurfacePoint> landmarks_;
   std::vector<cv::Point2d> landmark_pixels_;  // in the reference view

@@ -30,7 +30,7 @@ class SimWorld {
   // What the cameras see from the next frame on. The range camera works out the projector's light
   // on it once, at its first frame after staging.
   void stage(Surface surface);
-  bool staged() const { return !surface_.positions.empty(); }
+  bool staged() const { return surface_.mesh.vertex_count() > 0; }
 
   // The still camera's frame of the staged surface (`exposure_scale` 1: the rig's exposure).
   cv::Mat photo(std::uint64_t seed, bool colour, double exposure_scale);
