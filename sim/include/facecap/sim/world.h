@@ -38,7 +38,7 @@ class SimWorld {
   // What the cameras see from the next frame on. The range camera works out the projector's light
   // on it once, at its first frame after staging.
   void stage(Surface surface);
-  bool staged() const { return !surface_.positions.empty(); }
+  bool staged() const { return surface_.mesh.vertex_count() > 0; }
 
   // Sensor noise: each camera draws the noise of frame n of its stream from mix_seed(stream, n).
   // By default a stream is the rig seed's own for that camera and n counts the camera's frames,
