@@ -20,7 +20,8 @@ foreach(archive IN LISTS ARCHIVES)
   string(REPLACE "\n" ";" lines "${listing}")
   set(seen)
   foreach(line IN LISTS lines)
-    # archive:member: [address] TYPE name; lower-case types other than weak ones are local.
+    # archive:member: [address] TYPE name; lower-case types other than weak ones are local, and
+    # 'u' is unique data (an inline variable: the same constant in every level's file).
     if(NOT line MATCHES "^[^:]*:([^:]+)\\.(baseline|avx2|avx512)\\.cpp\\.o: *[0-9a-f]* ([A-Za-z]) (.*)$")
       continue()
     endif()
@@ -29,7 +30,13 @@ foreach(archive IN LISTS ARCHIVES)
     set(type "${CMAKE_MATCH_3}")
     set(symbol "${CMAKE_MATCH_4}")
     list(APPEND seen "${member}")
-    if(type MATCHES "^[a-hj-tx-z]$")
+    if(type MATCHES "^[a-hj-z]$" AND NOT type STREQUAL "v" AND NOT type STREQUAL "w")
+      continue()
+    endif()
+    # Data the toolchain adds rather than the kernel's code: AddressSanitizer's one-definition-rule
+    # indicators (one per instrumented global, whose own symbol is checked) and the exception
+    # unwinder's reference to the C++ personality routine (the same in every file).
+    if(symbol MATCHES "^(__odr_asan|DW\\.ref\\.)")
       continue()
     endif()
     string(FIND "${symbol}" "simd_${level}::" at)
