@@ -191,7 +191,7 @@ std::vector<Rigid3d> VirtualRig::board_poses() const {
   // the narrow lenses' near-degeneracies (cx with p2 and cy with p1 correlate at 0.96 and 0.88;
   // z with focal length), not this table. The residual was 0.04 px, a fixed pattern of the
   // detector and render; with it down to 0.007 px the same 12 poses give sigmas of 0.15-0.2 px and
-  // 0.06 mm, inside the targets, so this table stays.
+  // 0.06 mm, inside the calibration targets (docs/accuracy.md), so this table stays.
   struct P { double x, y, z, pitch, yaw, roll; };
   static const P table[] = {{0, 0, 0.70, 0, 0, 0},           {-0.05, -0.04, 0.68, 15, -20, 5},
                             {0.05, -0.04, 0.68, 15, 20, -5}, {-0.05, 0.04, 0.72, -15, -20, -5},

@@ -1,6 +1,6 @@
 #pragma once
 // What the blend tests measure on the virtual rig's ground-truth model and on models derived from
-// it: the texture rules recomputed from the formulas (independently of the SIMD kernel), and
+// it: the texture rules recomputed from their formulas (blend/texture.h) (independently of the SIMD kernel), and
 // the measures of where a wrinkle lies in a texture and whether a strip shows a seam.
 
 #include <utility>
@@ -14,7 +14,7 @@
 
 namespace facecap::test {
 
-// rgb, diff or emphasis straight from the text, in double precision pixel by pixel.
+// rgb, diff or emphasis straight from the formulas of blend/texture.h, in double precision pixel by pixel.
 cv::Mat reference_texture_rule(blend::TextureMethod method, const cv::Mat& neutral, const std::vector<cv::Mat>& faces,
                                const std::vector<float>& weights, double threshold);
 // The largest difference of any channel of any pixel, in levels.

@@ -1,7 +1,7 @@
-// The texture rules against the formulas, recomputed here independently in double
+// The texture rules against their formulas (blend/texture.h), recomputed here independently in double
 // precision pixel by pixel (no shared code with the SIMD kernel), on small hand-made textures
 // (truth_model_test.cpp compares them on the ground-truth model's faces). Tolerance: 1 level per
-// channel, the rounding of the 8-bit result plus float accumulation (the bound).
+// channel, the rounding of the 8-bit result plus float accumulation (the bound of docs/accuracy.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -102,7 +102,7 @@ TEST(TruthModel, IsAConsistentModelDirectory) {
   EXPECT_EQ(back.wrinkles.regions.size(), model.wrinkles.regions.size());
 }
 
-// rgb, diff and emphasis against the formulas on this model, within 1 level per channel
+// rgb, diff and emphasis against their formulas (blend/texture.h) on this model, within 1 level per channel
 // (the rounding of the 8-bit result plus float accumulation).
 TEST(TruthModel, TextureRulesMatchTheirFormulas) {
   const Model& model = truth();

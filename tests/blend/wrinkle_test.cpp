@@ -89,7 +89,7 @@ Model wrinkle_free_moved(const Model& truth) {
 }
 
 // Each wrinkle's dark ridge lies on the weight-interpolated polyline of the moved targets, within
-// 1 px (the bound), and at least half as dark as the diff rule makes it where the truth
+// 1 px (the bound of docs/accuracy.md), and at least half as dark as the diff rule makes it where the truth
 // model's targets draw it (the template is resampled twice, bilinearly, which flattens a ~1 px
 // groove a little). The ridge is looked for in the blend against the wrinkle-free blend, not
 // against the neutral: a moved strip carries skin from a few pixels away, and next to an eye corner
