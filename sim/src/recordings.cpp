@@ -79,7 +79,6 @@ class BoardStaging final : public capture::CaptureHooks {
   }
   void after_commit(const std::string& pose, int index, const fs::path&) override {
     write_file_atomic(truth_ / "poses" / pose / "board_pose.yaml", format_board_pose(poses_.at(std::size_t(index))));
-    write_rig_file(rig_.rig(), truth_ / "rig.yaml");
   }
 
  private:
@@ -150,6 +149,7 @@ void record_calibration_into(VirtualRig& vr, const fs::path& dir, const fs::path
     sum.scan_frames += n;
   }
   progress.done();
+  write_rig_file(vr.rig(), truth / "rig.yaml");  // once: the same rig for every pose
 }
 
 }  // namespace
