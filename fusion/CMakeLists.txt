@@ -1,9 +1,28 @@
 # fusion: photo-range registration, wireframe fitting, texture normalisation, writing base-face
 # models. The only layer that links PCL.
-facecap_interface_layer(fusion
+facecap_layer(fusion
+  SOURCES
+    src/mesh_boundary.cpp
+    src/wireframe.cpp
   DEPENDS
     facecap::core
     facecap::devices
     facecap::calib
     facecap::blend
+    opencv_core
+  PRIVATE_DEPENDS
+    nlohmann_json::nlohmann_json
 )
+
+# The tool that derives the standard wireframe (assets/wireframe/) from MediaPipe's canonical face
+# mesh: scripts/derive-wireframe.sh runs it. Built in the tree, not installed: the program reads
+# the derived asset, never the source mesh.
+add_executable(facecap_derive_wireframe
+  tools/derive_wireframe.cpp
+  tools/canonical_face_mesh.cpp
+  tools/wireframe_opening.cpp
+  tools/wireframe_regions.cpp
+  tools/wireframe_preview.cpp)
+target_link_libraries(facecap_derive_wireframe PRIVATE facecap::fusion CLI11::CLI11 nlohmann_json::nlohmann_json
+                      opencv_imgcodecs)
+target_compile_options(facecap_derive_wireframe PRIVATE ${FACECAP_WARNINGS})
