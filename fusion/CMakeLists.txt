@@ -2,7 +2,10 @@
 # models. The only layer that links PCL.
 facecap_layer(fusion
   SOURCES
+    src/colour_correction.cpp
     src/mesh_boundary.cpp
+    src/texture_bake.cpp
+    src/texture_fill.cpp
     src/wireframe.cpp
   DEPENDS
     facecap::core
@@ -10,6 +13,7 @@ facecap_layer(fusion
     facecap::calib
     facecap::blend
     opencv_core
+    opencv_imgproc
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
 )
