@@ -140,6 +140,54 @@ cv::Mat state_is(const cv::Mat& state, TexelState s) { return state == static_ca
 
 cv::Mat unseen_mask(const cv::Mat& state) { return state > static_cast<int>(TexelState::seen); }
 
+// Per texel its state and, where seen, the photo pixel that shows it; then the photo read there.
+void sample_photo(const TakeView& view, const cv::Mat& bgr, const cv::Mat& texel_triangle, const cv::Mat& texel_bary,
+                  BakedTexture* out) {
+  const cv::Size size = texel_triangle.size();
+  out->state = cv::Mat(size, CV_8U, cv::Scalar(static_cast<int>(TexelState::no_surface)));
+  cv::Mat map_x(size, CV_32F, cv::Scalar(-1)), map_y(size, CV_32F, cv::Scalar(-1));
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      for (int x = 0; x < size.width; ++x) {
+        const int t = texel_triangle.at<int>(y, x);
+        if (t < 0) continue;
+        Eigen::Vector2d pixel(-1, -1);
+        const TexelState s = classify(view, t, texel_bary.at<cv::Vec3f>(y, x), &pixel);
+        out->state.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(s);
+        if (s != TexelState::seen) continue;
+        map_x.at<float>(y, x) = static_cast<float>(pixel.x());
+        map_y.at<float>(y, x) = static_cast<float>(pixel.y());
+      }
+    }
+  });
+  cv::remap(bgr, out->texture, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+  out->texture.setTo(cv::Scalar(0, 0, 0), ~state_is(out->state, TexelState::seen));
+}
+
+// The take's correction against the neutral, fitted on texels of the correction regions that both
+// saw, and applied to every texel.
+void correct_colours(const cv::Mat& texel_region, const TextureBakeOptions& options, const BakedTexture& neutral,
+                     BakedTexture* out) {
+  cv::Mat rigid_skin = cv::Mat::zeros(texel_region.size(), CV_8U);
+  for (FaceRegion r : options.correction_regions) rigid_skin |= texel_region == static_cast<int>(r);
+  rigid_skin &= state_is(out->state, TexelState::seen);
+  if (!neutral.state.empty()) rigid_skin &= state_is(neutral.state, TexelState::seen);
+  out->colour = fit_colour_correction(out->texture, neutral.texture, rigid_skin, options.colour_fit);
+  apply_colour_correction(out->colour, &out->texture);
+}
+
+// Unseen texels from the neutral, or for the neutral itself from the seen texels around them.
+void fill_unseen(const BakedTexture* neutral, BakedTexture* out) {
+  const cv::Mat unseen = unseen_mask(out->state);
+  if (neutral) {
+    neutral->texture.copyTo(out->texture, unseen);
+    out->summary.filled_from_neutral = cv::countNonZero(unseen);
+  } else {
+    fill_from_surroundings(&out->texture, state_is(out->state, TexelState::seen), unseen);
+    out->summary.filled_from_surroundings = cv::countNonZero(unseen);
+  }
+}
+
 void count_states(const cv::Mat& state, BakeSummary* s) {
   s->seen = cv::countNonZero(state_is(state, TexelState::seen));
   s->back_facing = cv::countNonZero(state_is(state, TexelState::back_facing));
@@ -199,45 +247,10 @@ BakedTexture TextureBaker::bake(const Eigen::Matrix3Xf& positions, const cv::Mat
                 options_.occlusion_tolerance_m};
   blend::compute_normals(positions, triangles_, &view.normals);
 
-  const int n = options_.texture_size;
   BakedTexture out;
-  out.state = cv::Mat(n, n, CV_8U, cv::Scalar(static_cast<int>(TexelState::no_surface)));
-  cv::Mat map_x(n, n, CV_32F, cv::Scalar(-1)), map_y(n, n, CV_32F, cv::Scalar(-1));
-  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      for (int x = 0; x < n; ++x) {
-        const int t = texel_triangle_.at<int>(y, x);
-        if (t < 0) continue;
-        Eigen::Vector2d pixel(-1, -1);
-        const TexelState s = classify(view, t, texel_bary_.at<cv::Vec3f>(y, x), &pixel);
-        out.state.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(s);
-        if (s != TexelState::seen) continue;
-        map_x.at<float>(y, x) = static_cast<float>(pixel.x());
-        map_y.at<float>(y, x) = static_cast<float>(pixel.y());
-      }
-    }
-  });
-  cv::remap(bgr, out.texture, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
-  const cv::Mat seen = state_is(out.state, TexelState::seen);
-  out.texture.setTo(cv::Scalar(0, 0, 0), ~seen);
-
-  if (neutral && options_.colour_correction) {
-    cv::Mat rigid_skin = cv::Mat::zeros(n, n, CV_8U);
-    for (FaceRegion r : options_.correction_regions) rigid_skin |= texel_region_ == static_cast<int>(r);
-    rigid_skin &= seen;
-    if (!neutral->state.empty()) rigid_skin &= state_is(neutral->state, TexelState::seen);
-    out.colour = fit_colour_correction(out.texture, neutral->texture, rigid_skin, options_.colour_fit);
-    apply_colour_correction(out.colour, &out.texture);
-  }
-
-  const cv::Mat unseen = unseen_mask(out.state);
-  if (neutral) {
-    neutral->texture.copyTo(out.texture, unseen);
-    out.summary.filled_from_neutral = cv::countNonZero(unseen);
-  } else {
-    fill_from_surroundings(&out.texture, seen, unseen);
-    out.summary.filled_from_surroundings = cv::countNonZero(unseen);
-  }
+  sample_photo(view, bgr, texel_triangle_, texel_bary_, &out);
+  if (neutral && options_.colour_correction) correct_colours(texel_region_, options_, *neutral, &out);
+  fill_unseen(neutral, &out);
   add_gutter(&out.texture, out.state != static_cast<int>(TexelState::no_surface), options_.gutter_px);
   count_states(out.state, &out.summary);
   out.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,26 +2,13 @@
 
 #include <set>
 
+#include "polygon_2d.h"
+
 namespace facecap::fusion::tools {
-namespace {
-
-// Even-odd rule: a horizontal ray from the point crosses the polygon's edges an odd number of times.
-bool inside_polygon(const Eigen::Vector2f& p, const std::vector<Eigen::Vector2f>& polygon) {
-  bool inside = false;
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Eigen::Vector2f& a = polygon[i];
-    const Eigen::Vector2f& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
-}  // namespace
 
 const std::array<Opening, 3>& canonical_openings() {
-  // The rings as MediaPipe's face-mesh contours list them (its lips-inner and eye contours);
-  // canonical_face_model.obj's SOURCE.txt in the shared data checks the same lists.
+  // MediaPipe's face-mesh contours of the inner lips and of the two eyes, in order around each;
+  // the derivation checks that each is closed over by n - 2 triangles before it opens it.
   static const std::array<Opening, 3> openings = {{
       {"mouth", {78, 191, 80, 81, 82, 13, 312, 311, 310, 415, 308, 324, 318, 402, 317, 14, 87, 178, 88, 95}},
       {"eye_right", {33, 7, 163, 144, 145, 153, 154, 155, 133, 173, 157, 158, 159, 160, 161, 246}},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "polygon_2d.h"
+
 namespace facecap::fusion::tools {
 namespace {
 
@@ -42,16 +44,6 @@ float distance_to_polyline(const Point& p, const std::vector<Point>& line, bool 
   return best;
 }
 
-bool inside(const Point& p, const std::vector<Point>& polygon) {
-  bool in = false;
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Point& a = polygon[i];
-    const Point& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) in = !in;
-  }
-  return in;
-}
-
 // An ellipse about the eye's six landmarks: 1.5 eye widths across, 0.9 high, so it holds both lids.
 bool in_eye(const Point& p, const std::vector<Point>& eye) {
   Point centre = Point::Zero();
@@ -75,7 +67,7 @@ bool in_nose(const Point& p, const Landmarks& l) {
 FaceRegion region_of(const Point& p, const Landmarks& l) {
   const bool left = p.x() > 0;
   const std::vector<Point> lips = l.range(48, 59);
-  if (inside(p, lips) || distance_to_polyline(p, lips, true) <= kLipMargin) return FaceRegion::mouth;
+  if (inside_polygon(p, lips) || distance_to_polyline(p, lips, true) <= kLipMargin) return FaceRegion::mouth;
   if (in_eye(p, l.range(36, 41))) return FaceRegion::eye_right;
   if (in_eye(p, l.range(42, 47))) return FaceRegion::eye_left;
   if (distance_to_polyline(p, l.range(17, 21), false) <= kBrowHalfWidth) return FaceRegion::brow_right;

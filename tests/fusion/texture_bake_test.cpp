@@ -32,7 +32,6 @@ struct Scene {
   cv::Mat known;   // the face's true texture
   Pose frontal;    // looking at the face from the front
   Pose turned;     // turned by 50 degrees: the far cheek faces away or hides behind the nose
-  BakedTexture frontal_bake;  // the neutral of the tests that need one
 };
 
 // Smooth random colours: uniform noise blurred to blobs of ~10 texels, stretched to 40..215 so
@@ -52,7 +51,6 @@ cv::Mat smooth_random_texture() {
 }
 
 Pose render(const StandardWireframe& w, const cv::Mat& texture, double yaw_rad) {
-  const Eigen::Vector3d centre(0, 0, 0.0);
   const Eigen::Quaterniond spin(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitY()));
   const Rigid3d camera_from_mesh(spin, Eigen::Vector3d(0, 0.005, 0.45));
   blend::render::RenderOptions flat;
@@ -72,10 +70,15 @@ const Scene& scene() {
     out.known = smooth_random_texture();
     out.frontal = render(out.wireframe, out.known, 0.0);
     out.turned = render(out.wireframe, out.known, 50 * M_PI / 180);
-    out.frontal_bake = out.baker.bake(out.frontal.positions, out.frontal.photo, kCamera);
     return out;
   }();
   return s;
+}
+
+// The frontal photo baked: the neutral of the tests that need one.
+const BakedTexture& frontal_bake() {
+  static const BakedTexture b = scene().baker.bake(scene().frontal.positions, scene().frontal.photo, kCamera);
+  return b;
 }
 
 cv::Mat state_is(const BakedTexture& b, TexelState s) { return b.state == static_cast<int>(s); }
@@ -103,7 +106,7 @@ int percentile(const std::vector<int>& sorted, double q) {
 
 TEST(FusionTextureBake, RoundTripMatchesTheKnownTextureWhereSeen) {
   const Scene& s = scene();
-  const BakedTexture& b = s.frontal_bake;
+  const BakedTexture& b = frontal_bake();
   ASSERT_EQ(b.texture.size(), cv::Size(kSize, kSize));
   const double seen_share = static_cast<double>(b.summary.seen) / static_cast<double>(b.summary.surface_texels);
   // From the front, the sides of the face are beyond the grazing limit: measured 71 % seen.
@@ -130,7 +133,7 @@ cv::Point2d patch_shift(const cv::Mat& a, const cv::Mat& b, cv::Point centre, in
 
 TEST(FusionTextureBake, AlignedWithTheKnownTextureAtTheLandmarks) {
   const Scene& s = scene();
-  const BakedTexture& b = s.frontal_bake;
+  const BakedTexture& b = frontal_bake();
   const cv::Mat seen = state_is(b, TexelState::seen);
   constexpr int kHalf = 32;
   int patches = 0;
@@ -269,12 +272,12 @@ TEST(FusionTextureBake, VisibilityAgreesWithRaysCastAgainstTheMesh) {
 
 TEST(FusionTextureBake, UnseenTexelsAreFilledFromTheNeutral) {
   const Scene& s = scene();
-  const BakedTexture b = s.baker.bake(s.turned.positions, s.turned.photo, kCamera, &s.frontal_bake);
+  const BakedTexture b = s.baker.bake(s.turned.positions, s.turned.photo, kCamera, &frontal_bake());
   const cv::Mat unseen = b.state > static_cast<int>(TexelState::seen);
   ASSERT_GT(cv::countNonZero(unseen), 10000);
   EXPECT_EQ(b.summary.filled_from_neutral, cv::countNonZero(unseen));
   cv::Mat diff;
-  cv::absdiff(b.texture, s.frontal_bake.texture, diff);
+  cv::absdiff(b.texture, frontal_bake().texture, diff);
   cv::Mat unseen_diff;
   diff.copyTo(unseen_diff, unseen);
   EXPECT_EQ(cv::countNonZero(unseen_diff.reshape(1)), 0) << "an unseen texel differs from the neutral's";
@@ -302,7 +305,7 @@ TEST(FusionTextureBake, ColourCorrectionUndoesAGainAndOffsetOfThePhoto) {
   cv::circle(shadow, cv::Point(cvRound(at.x()), cvRound(at.y())), 12, cv::Scalar(255), cv::FILLED);
   photo.setTo(cv::Scalar(30, 30, 30), shadow);
 
-  const BakedTexture b = s.baker.bake(s.frontal.positions, photo, kCamera, &s.frontal_bake);
+  const BakedTexture b = s.baker.bake(s.frontal.positions, photo, kCamera, &frontal_bake());
   ASSERT_TRUE(b.colour.fitted);
   for (int c = 0; c < 3; ++c) {
     // The inverse of the change; 8-bit rounding of the changed photo leaves ~0.3 levels of noise
@@ -311,12 +314,12 @@ TEST(FusionTextureBake, ColourCorrectionUndoesAGainAndOffsetOfThePhoto) {
     EXPECT_NEAR(b.colour.offset[c], -offset[c] / gain[c], 1.0) << b.colour.report();
   }
   // Away from the shadow, the corrected texture is the neutral's within two roundings.
-  cv::Mat seen = state_is(b, TexelState::seen) & state_is(s.frontal_bake, TexelState::seen);
+  cv::Mat seen = state_is(b, TexelState::seen) & state_is(frontal_bake(), TexelState::seen);
   cv::Mat shadowed = cv::Mat::zeros(seen.size(), CV_8U);
   cv::Mat dark;
   cv::inRange(b.texture, cv::Scalar(0, 0, 0), cv::Scalar(60, 60, 60), dark);
   cv::dilate(dark, shadowed, cv::Mat(), cv::Point(-1, -1), 8);
-  const std::vector<int> d = differences(b.texture, s.frontal_bake.texture, seen & ~shadowed);
+  const std::vector<int> d = differences(b.texture, frontal_bake().texture, seen & ~shadowed);
   EXPECT_LT(mean_of(d), 0.8);
   EXPECT_LE(percentile(d, 0.99), 2);
 }
@@ -348,7 +351,7 @@ TEST(FusionTextureBake, GreyPhotoBakesToEqualChannels) {
   std::vector<cv::Mat> c;
   cv::split(b.texture, c);
   EXPECT_EQ(cv::countNonZero(c[0] != c[1]) + cv::countNonZero(c[1] != c[2]), 0);
-  EXPECT_EQ(cv::countNonZero(b.state != s.frontal_bake.state), 0);
+  EXPECT_EQ(cv::countNonZero(b.state != frontal_bake().state), 0);
 }
 
 TEST(FusionTextureBake, RigBakeGoesThroughThePhotoDevice) {
@@ -363,14 +366,14 @@ TEST(FusionTextureBake, RigBakeGoesThroughThePhotoDevice) {
   const Eigen::Matrix3Xf in_rig = (r * s.frontal.positions).colwise() + photo.rig_from_device.translation.cast<float>();
   const BakedTexture b = s.baker.bake(in_rig, s.frontal.photo, rig);
   // Float round trip through the rig frame: a texel's projection moves by ~1e-5 px at most.
-  EXPECT_LT(cv::countNonZero(b.state != s.frontal_bake.state), 20);
+  EXPECT_LT(cv::countNonZero(b.state != frontal_bake().state), 20);
   cv::Mat diff;
-  cv::absdiff(b.texture, s.frontal_bake.texture, diff);
+  cv::absdiff(b.texture, frontal_bake().texture, diff);
   std::vector<cv::Mat> channels;
   cv::split(diff, channels);
   double worst = 0;
   cv::minMaxLoc(cv::max(cv::max(channels[0], channels[1]), channels[2]), nullptr, &worst, nullptr, nullptr,
-                state_is(b, TexelState::seen) & state_is(s.frontal_bake, TexelState::seen));
+                state_is(b, TexelState::seen) & state_is(frontal_bake(), TexelState::seen));
   EXPECT_LE(worst, 1);
   Rig no_photo;
   EXPECT_EQ(test::thrown_kind([&] { s.baker.bake(in_rig, s.frontal.photo, no_photo); }), ErrorKind::inconsistent);
