@@ -4,23 +4,23 @@
 //
 // Per texel of the layout, the point of the take's fitted mesh it stands for is projected through
 // the photo camera's full lens model (core/camera_model.h, distortion included) and the photo is
-// sampled there bilinearly. A texel the photo does not see is marked with the reason and filled
-// from the neutral's texture (or, for the neutral itself, from the seen texels around it), never
-// sampled stretched. Then a per-take colour correction fitted on rigid skin (colour_correction.h)
-// brings the take to the neutral's levels, and a gutter about the layout's islands keeps bilinear
-// lookups at the edges on the skin's colour.
+// sampled there bilinearly. A per-take colour correction fitted on rigid skin against the neutral
+// (colour_correction.h) brings the take to the neutral's levels. A texel the photo does not see is
+// marked with the reason and then filled from the neutral's texture (or, for the neutral itself,
+// from the seen texels around it), never sampled stretched. Last, a gutter about the layout's
+// islands keeps bilinear lookups at their edges on the skin's colour.
 //
 // Visibility of a texel, tested in this order (docs/formats.md, "Normalised textures"):
 //   back_facing  its triangle faces away from the camera;
 //   grazing      the angle between the surface normal (interpolated from the vertex normals) and
 //                the ray to the camera exceeds max_view_angle_deg: the photo would be stretched;
-//   off_image    its projection is outside the photo (or the lens model cannot project it);
+//   off_image    its projection is outside the photo (or the lens model cannot project it), or
+//                one of the four pixels the bilinear lookup reads shows no mesh at all: the texel
+//                lies at the mesh's outline, where the lookup would mix in what is beyond it;
 //   occluded     the mesh's own z-buffer, drawn by blend's rasteriser at the photo's size, holds a
-//                nearer surface at any of the four pixels the bilinear lookup reads, nearer by more
-//                than occlusion_tolerance_m plus the depth one and a half pixels span on the
-//                surface at that angle (so a slanted surface does not hide itself);
-//   off_image    also when one of those four pixels shows no mesh at all: the texel lies at the
-//                mesh's outline in the photo, where the lookup would mix in what is beyond it.
+//                nearer surface at one of those four pixels, nearer by more than
+//                occlusion_tolerance_m plus the depth one and a half pixels span on the surface at
+//                its angle (so a slanted surface does not hide itself).
 
 #include <cstdint>
 #include <string>
