@@ -63,6 +63,20 @@ cv::Mat photo_depth(const Eigen::Matrix3Xf& positions, const Eigen::Matrix3Xi& t
   return blend::render::rasterize_gbuffer(screen, triangles, camera.width(), camera.height()).depth;
 }
 
+// The squared normalised radius (x/z, y/z) up to which the lens's radial distortion keeps growing
+// with the radius: beyond it the model folds back, and a point far outside the view could land on
+// the image. Searched up to radius 3 (72 degrees off the axis), far beyond a face camera's view.
+double monotonic_radius_squared(const CameraModel& camera) {
+  const auto& k = camera.params();
+  constexpr double kStep = 1e-3, kMax = 3.0;
+  for (double r = kStep; r < kMax; r += kStep) {
+    const double r2 = r * r;
+    const double slope = 1 + 3 * k[CameraModel::kK1] * r2 + 5 * k[CameraModel::kK2] * r2 * r2 + 7 * k[CameraModel::kK3] * r2 * r2 * r2;
+    if (slope <= 0) return (r - kStep) * (r - kStep);
+  }
+  return kMax * kMax;
+}
+
 // What one bake needs per texel, shared by the rows the threads classify.
 struct TakeView {
   const Eigen::Matrix3Xf& positions;
@@ -72,6 +86,7 @@ struct TakeView {
   cv::Mat depth;
   double cos_limit = 0, tan_limit = 0;
   double tolerance = 0;
+  double max_radius_squared = 0;  // monotonic_radius_squared(camera)
 };
 
 // Seen, occluded or off_image, from the four photo pixels the bilinear lookup at `pixel` reads: a
@@ -105,8 +120,9 @@ TexelState classify(const TakeView& view, int t, const cv::Vec3f& bary, Eigen::V
                                      .normalized();
   const double cos_view = -normal.dot(p) / p.norm();
   if (!(cos_view >= view.cos_limit)) return TexelState::grazing;
+  const bool within_lens = p.z() > 0 && (p.x() * p.x() + p.y() * p.y()) / (p.z() * p.z()) <= view.max_radius_squared;
   const std::optional<Eigen::Vector2d> projected = view.camera.project(p);
-  if (!projected || projected->x() < 0 || projected->y() < 0 || projected->x() > view.camera.width() - 1 ||
+  if (!within_lens || !projected || projected->x() < 0 || projected->y() < 0 || projected->x() > view.camera.width() - 1 ||
       projected->y() > view.camera.height() - 1)
     return TexelState::off_image;
   *pixel = *projected;
@@ -243,8 +259,15 @@ BakedTexture TextureBaker::bake(const Eigen::Matrix3Xf& positions, const cv::Mat
   const cv::Mat bgr = colour_photo(photo, camera);
 
   const double limit = options_.max_view_angle_deg * M_PI / 180;
-  TakeView view{positions, {}, triangles_, camera, photo_depth(positions, triangles_, camera), std::cos(limit), std::tan(limit),
-                options_.occlusion_tolerance_m};
+  TakeView view{.positions = positions,
+                .normals = {},
+                .triangles = triangles_,
+                .camera = camera,
+                .depth = photo_depth(positions, triangles_, camera),
+                .cos_limit = std::cos(limit),
+                .tan_limit = std::tan(limit),
+                .tolerance = options_.occlusion_tolerance_m,
+                .max_radius_squared = monotonic_radius_squared(camera)};
   blend::compute_normals(positions, triangles_, &view.normals);
 
   BakedTexture out;

@@ -379,6 +379,21 @@ TEST(FusionTextureBake, RigBakeGoesThroughThePhotoDevice) {
   EXPECT_EQ(test::thrown_kind([&] { s.baker.bake(in_rig, s.frontal.photo, no_photo); }), ErrorKind::inconsistent);
 }
 
+TEST(FusionTextureBake, NothingBeyondTheLensFoldIsSeen) {
+  // k1 = -0.5 folds back at radius 0.82 (x/z): a face at radius 1.1..1.5, 50 degrees off the
+  // axis, would project into the image though no lens sees it there.
+  const CameraModel folding(640, 512, {1000, 1000, 319.5, 255.5, -0.5, 0, 0, 0, 0});
+  const Scene& s = scene();
+  const Eigen::Matrix3Xf aside = s.frontal.positions.colwise() + Eigen::Vector3f(0.585f, 0, 0);
+  int in_image = 0;
+  for (int v = 0; v < aside.cols(); ++v)
+    if (const auto px = folding.project(aside.col(v).cast<double>()); px && folding.in_image(*px)) ++in_image;
+  ASSERT_GT(in_image, 1000);  // the lens model alone would put these on the photo
+  const BakedTexture b = s.baker.bake(aside, s.frontal.photo, folding);
+  EXPECT_EQ(b.summary.seen, 0);
+  EXPECT_GT(b.summary.off_image, 100000);
+}
+
 TEST(FusionTextureBake, BadInputsAreRefused) {
   const Scene& s = scene();
   const cv::Mat small(100, 100, CV_8UC3, cv::Scalar(0));

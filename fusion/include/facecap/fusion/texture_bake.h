@@ -14,7 +14,8 @@
 //   back_facing  its triangle faces away from the camera;
 //   grazing      the angle between the surface normal (interpolated from the vertex normals) and
 //                the ray to the camera exceeds max_view_angle_deg: the photo would be stretched;
-//   off_image    its projection is outside the photo (or the lens model cannot project it), or
+//   off_image    its projection is outside the photo (or the lens model cannot project it: behind
+//                the camera, or beyond the radius up to which the distortion grows monotonically), or
 //                one of the four pixels the bilinear lookup reads shows no mesh at all: the texel
 //                lies at the mesh's outline, where the lookup would mix in what is beyond it;
 //   occluded     the mesh's own z-buffer, drawn by blend's rasteriser at the photo's size, holds a
