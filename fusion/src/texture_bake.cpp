@@ -49,20 +49,6 @@ cv::Mat texel_regions_of(const blend::render::GBuffer& g, const blend::Mesh& mes
   return out;
 }
 
-// The mesh's depth as the photo camera sees it: vertices through the full lens model, triangles by
-// blend's rasteriser (straight edges between the distorted corners).
-cv::Mat photo_depth(const Eigen::Matrix3Xf& positions, const Eigen::Matrix3Xi& triangles, const CameraModel& camera) {
-  std::vector<ScreenVertex> screen(static_cast<std::size_t>(positions.cols()));
-  for (Eigen::Index v = 0; v < positions.cols(); ++v) {
-    const double point[3] = {positions(0, v), positions(1, v), positions(2, v)};
-    double pixel[2] = {0, 0};
-    const bool in_view = CameraModel::project(camera.params().data(), point, pixel);
-    screen[static_cast<std::size_t>(v)] = {static_cast<float>(pixel[0]), static_cast<float>(pixel[1]),
-                                           in_view ? 1.0f / positions(2, v) : 0.0f};
-  }
-  return blend::render::rasterize_gbuffer(screen, triangles, camera.width(), camera.height()).depth;
-}
-
 // The squared normalised radius (x/z, y/z) up to which the lens's radial distortion keeps growing
 // with the radius: beyond it the model folds back, and a point far outside the view could land on
 // the image. Searched up to radius 3 (72 degrees off the axis), far beyond a face camera's view.
@@ -75,6 +61,28 @@ double monotonic_radius_squared(const CameraModel& camera) {
     if (slope <= 0) return (r - kStep) * (r - kStep);
   }
   return kMax * kMax;
+}
+
+// In front of the camera and inside the radius where the lens model is one-to-one.
+bool within_lens(double x, double y, double z, double max_radius_squared) {
+  return z > 0 && x * x + y * y <= max_radius_squared * z * z;
+}
+
+// The mesh's depth as the photo camera sees it: vertices through the full lens model, triangles by
+// blend's rasteriser (straight edges between the distorted corners). A vertex beyond the lens's
+// fold (max_radius_squared) is out of view, so its triangles cannot hide anything.
+cv::Mat photo_depth(const Eigen::Matrix3Xf& positions, const Eigen::Matrix3Xi& triangles, const CameraModel& camera,
+                    double max_radius_squared) {
+  std::vector<ScreenVertex> screen(static_cast<std::size_t>(positions.cols()));
+  for (Eigen::Index v = 0; v < positions.cols(); ++v) {
+    const double point[3] = {positions(0, v), positions(1, v), positions(2, v)};
+    double pixel[2] = {0, 0};
+    const bool in_view = within_lens(point[0], point[1], point[2], max_radius_squared) &&
+                         CameraModel::project(camera.params().data(), point, pixel);
+    screen[static_cast<std::size_t>(v)] = {static_cast<float>(pixel[0]), static_cast<float>(pixel[1]),
+                                           in_view ? 1.0f / positions(2, v) : 0.0f};
+  }
+  return blend::render::rasterize_gbuffer(screen, triangles, camera.width(), camera.height()).depth;
 }
 
 // What one bake needs per texel, shared by the rows the threads classify.
@@ -120,9 +128,8 @@ TexelState classify(const TakeView& view, int t, const cv::Vec3f& bary, Eigen::V
                                      .normalized();
   const double cos_view = -normal.dot(p) / p.norm();
   if (!(cos_view >= view.cos_limit)) return TexelState::grazing;
-  const bool within_lens = p.z() > 0 && (p.x() * p.x() + p.y() * p.y()) / (p.z() * p.z()) <= view.max_radius_squared;
   const std::optional<Eigen::Vector2d> projected = view.camera.project(p);
-  if (!within_lens || !projected || projected->x() < 0 || projected->y() < 0 || projected->x() > view.camera.width() - 1 ||
+  if (!within_lens(p.x(), p.y(), p.z(), view.max_radius_squared) || !projected || projected->x() < 0 || projected->y() < 0 || projected->x() > view.camera.width() - 1 ||
       projected->y() > view.camera.height() - 1)
     return TexelState::off_image;
   *pixel = *projected;
@@ -259,15 +266,16 @@ BakedTexture TextureBaker::bake(const Eigen::Matrix3Xf& positions, const cv::Mat
   const cv::Mat bgr = colour_photo(photo, camera);
 
   const double limit = options_.max_view_angle_deg * M_PI / 180;
+  const double max_radius_squared = monotonic_radius_squared(camera);
   TakeView view{.positions = positions,
                 .normals = {},
                 .triangles = triangles_,
                 .camera = camera,
-                .depth = photo_depth(positions, triangles_, camera),
+                .depth = photo_depth(positions, triangles_, camera, max_radius_squared),
                 .cos_limit = std::cos(limit),
                 .tan_limit = std::tan(limit),
                 .tolerance = options_.occlusion_tolerance_m,
-                .max_radius_squared = monotonic_radius_squared(camera)};
+                .max_radius_squared = max_radius_squared};
   blend::compute_normals(positions, triangles_, &view.normals);
 
   BakedTexture out;
