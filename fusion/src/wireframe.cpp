@@ -42,11 +42,22 @@ std::string check_names(const std::string& what, const std::map<std::string, std
   return {};
 }
 
+// True when `loop` runs the same cycle as one of `boundaries` (from boundary_loops, each starting
+// at its smallest vertex), from whichever vertex it starts.
+bool is_one_of(const std::vector<int>& loop, const std::vector<std::vector<int>>& boundaries) {
+  if (loop.empty()) return false;
+  const auto smallest = std::min_element(loop.begin(), loop.end());
+  std::vector<int> rotated(smallest, loop.end());
+  rotated.insert(rotated.end(), loop.begin(), smallest);
+  return std::find(boundaries.begin(), boundaries.end(), rotated) != boundaries.end();
+}
+
 std::string check_loops(const StandardWireframe& w) {
   if (std::string why = check_names("boundary_loops", w.boundary_loops, kLoopNames); !why.empty()) return why;
+  const std::vector<std::vector<int>> boundaries = boundary_loops(w.mesh.triangles);
   for (const auto& [name, loop] : w.boundary_loops) {
     if (std::string why = check_index_set("boundary loop '" + name + "'", loop, w.vertex_count()); !why.empty()) return why;
-    if (!is_boundary_loop(w.mesh.triangles, loop)) return "boundary loop '" + name + "' is not an open boundary of the mesh";
+    if (!is_one_of(loop, boundaries)) return "boundary loop '" + name + "' is not an open boundary of the mesh";
   }
   return {};
 }
