@@ -7,7 +7,7 @@ add_test(NAME layer_check.every_floor_pair
 set_tests_properties(layer_check.every_floor_pair PROPERTIES LABELS quick)
 
 # The check wired into real configures (about 15 s each): a PRIVATE link out of structured_light
-# into calib, an INTERFACE link out of an interface layer, and a layer linking the top floor.
+# into calib, one out of fusion into capture (a later layer), and a layer linking the top floor.
 foreach(link facecap_structured_light:facecap_calib facecap_fusion:facecap_capture facecap_sim:facecap_cli)
   string(REPLACE ":" "_to_" name "${link}")
   add_test(NAME layer_check.configure_${name}
