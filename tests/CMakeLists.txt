@@ -20,6 +20,7 @@ add_subdirectory(structured_light)
 add_subdirectory(calib)
 add_subdirectory(blend)
 add_subdirectory(capture)
+add_subdirectory(fusion)
 add_subdirectory(sim)
 add_subdirectory(app)
 
