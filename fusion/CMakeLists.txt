@@ -1,12 +1,15 @@
-# fusion: photo-range registration, wireframe fitting, texture normalisation, writing base-face
-# models. The only layer that links PCL.
+# fusion: landmarks, photo-range registration, wireframe fitting, texture normalisation, wrinkle
+# regions, writing base-face models. The only layer besides structured_light_pcl that links PCL.
 facecap_layer(fusion
   SOURCES
     src/colour_correction.cpp
+    src/line_traces.cpp
     src/mesh_boundary.cpp
+    src/ridge_map.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
     src/wireframe.cpp
+    src/wrinkle_regions.cpp
   DEPENDS
     facecap::core
     facecap::devices
@@ -16,6 +19,7 @@ facecap_layer(fusion
     opencv_imgproc
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
+    opencv_ximgproc
 )
 
 # The tool that derives the standard wireframe (assets/wireframe/) from MediaPipe's canonical face

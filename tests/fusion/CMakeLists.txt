@@ -1,4 +1,5 @@
-# fusion: the standard wireframe (the shipped asset, its derivation) and texture normalisation.
+# fusion: the standard wireframe (the shipped asset, its derivation), texture normalisation and the
+# wrinkle finder.
 facecap_test(fusion_wireframe_test
   SOURCES wireframe_test.cpp
   DEPENDS facecap::fusion nlohmann_json::nlohmann_json
@@ -12,4 +13,10 @@ target_compile_definitions(fusion_wireframe_test PRIVATE
 facecap_test(fusion_texture_test
   SOURCES texture_bake_test.cpp texture_fill_test.cpp
   DEPENDS facecap::fusion opencv_imgproc
+  LABELS quick)
+
+# The wrinkle finder on the virtual rig's ground-truth model, whose true wrinkle lines grade it.
+facecap_test(fusion_wrinkle_test
+  SOURCES wrinkle_regions_test.cpp
+  DEPENDS facecap::fusion facecap_test_support_blend
   LABELS quick)
