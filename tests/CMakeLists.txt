@@ -21,7 +21,6 @@ add_subdirectory(calib)
 add_subdirectory(blend)
 add_subdirectory(fusion)
 add_subdirectory(capture)
-add_subdirectory(fusion)
 add_subdirectory(sim)
 add_subdirectory(app)
 
