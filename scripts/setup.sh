@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian packages listed in scripts/debian-packages.txt that are not installed yet.
-# Idempotent: when everything is there it only asks dpkg and returns within a second.
+# Installs the Debian packages listed in scripts/debian-packages.txt that are not installed yet, then
+# caches the landmark network's weights from the npm registry (scripts/fetch-face-api.sh).
+# Idempotent: when everything is there it only asks dpkg, checks the cached files' sums and returns
+# within a second.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 list="$here/debian-packages.txt"
@@ -17,13 +19,13 @@ for pkg in "${wanted[@]}"; do
   [[ -n "${installed[$pkg]:-}" ]] || missing+=("$pkg")
 done
 
-if [[ ${#missing[@]} -eq 0 ]]; then
-  exit 0
+if [[ ${#missing[@]} -gt 0 ]]; then
+  echo "setup: installing ${#missing[@]} Debian package(s): ${missing[*]}" >&2
+  sudo_cmd=()
+  if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
-echo "setup: installing ${#missing[@]} Debian package(s): ${missing[*]}" >&2
-sudo_cmd=()
-if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+bash "$here/fetch-face-api.sh"

@@ -27,6 +27,14 @@ fs::path executable_dir() {
   return ec ? fs::path() : exe.parent_path();
 }
 
+// Where scripts/setup.sh caches what it fetches from package registries (the landmark network's
+// weights): ${XDG_CACHE_HOME:-$HOME/.cache}/facecap; empty when neither variable is set.
+fs::path setup_cache_dir() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "facecap";
+  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "facecap";
+  return {};
+}
+
 }  // namespace
 
 std::vector<fs::path> asset_search_dirs() {
@@ -35,6 +43,7 @@ std::vector<fs::path> asset_search_dirs() {
   if (const fs::path bin = executable_dir(); !bin.empty())
     dirs.push_back((bin / FACECAP_ASSETS_FROM_BINDIR).lexically_normal());
   if (const fs::path source = FACECAP_SOURCE_ASSETS; !source.empty()) dirs.push_back(source);
+  if (const fs::path cache = setup_cache_dir(); !cache.empty()) dirs.push_back(cache);
   return dirs;
 }
 
@@ -48,7 +57,7 @@ fs::path asset_path(const fs::path& relative) {
   }
   throw Error(ErrorKind::file_not_found, relative.string(),
               "no such asset in " + (searched.empty() ? std::string("any folder") : searched) +
-                  " (set FACECAP_ASSETS to the folder holding it)");
+                  " (run scripts/setup.sh, or set FACECAP_ASSETS to the folder holding it)");
 }
 
 }  // namespace facecap
