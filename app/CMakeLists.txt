@@ -7,6 +7,7 @@ add_library(facecap_cli STATIC
   commands/calib.cpp
   commands/demo.cpp
   commands/devices.cpp
+  commands/landmarks.cpp
   commands/rig.cpp
   commands/session.cpp
   commands/scan.cpp
@@ -18,6 +19,7 @@ target_link_libraries(facecap_cli PUBLIC
   facecap::structured_light
   facecap::calib
   facecap::blend
+  facecap::fusion
   facecap::capture
   facecap::sim
   CLI11::CLI11

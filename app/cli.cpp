@@ -101,6 +101,7 @@ int run(int argc, char** argv) {
   add_scan_command(root, ctx);
   add_board_commands(root, ctx);
   add_calib_commands(root, ctx);
+  add_landmarks_command(root, ctx);
   add_sim_commands(root, ctx);
 
   try {

@@ -50,6 +50,7 @@ void add_scan_command(CLI::App& root, Context& ctx);
 void add_board_commands(CLI::App& root, Context& ctx);
 void add_calib_commands(CLI::App& root, Context& ctx);
 void add_sim_commands(CLI::App& root, Context& ctx);
+void add_landmarks_command(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);
