@@ -93,8 +93,8 @@ void add_landmarks_command(CLI::App& root, Context& ctx) {
   auto args = std::make_shared<LandmarksArgs>();
   CLI::App* cmd = root.add_subcommand("landmarks", "find the 68 iBUG landmarks of a photo, with an operator's corrections");
   cmd->footer(
-      "The detector: OpenCV's face cascade, the 68-point landmark network of face-api (fetched by\n"
-      "scripts/setup.sh), then the brows refined at full resolution. A landmark file (--landmarks: iBUG .pts,\n"
+      "The detector: OpenCV's face cascade, then the 68-point landmark network of face-api (fetched by\n"
+      "scripts/setup.sh) on the face and its mirror image. A landmark file (--landmarks: iBUG .pts,\n"
       "1-based, or facecap-landmarks2d JSON, whose null points are left to the detector) overrides it point by\n"
       "point. Pixels: the top-left pixel's centre is (0, 0). A photo with no face found exits 3: give its\n"
       "landmarks in a file. Formats: docs/formats.md, \"Landmark files\".");

@@ -2,9 +2,9 @@
 // The 68 iBUG landmarks of a photo (docs/accuracy.md, "Landmarks"): the face's box from the cascade
 // (face_box.h), a square crop around it through the landmark network (landmark_net.h), a second
 // crop framed by the first pass's points (the network was trained on crops framed like that, not
-// like the cascade's boxes), then each point refined at full resolution where local image evidence
-// measurably helps (landmark_refine.h). An operator's landmark file (landmark_files.h) overrides
-// the detector point by point.
+// like the cascade's boxes), each pass averaged with the network's view of the mirror image, then
+// optionally refined at full resolution (landmark_refine.h; off by default, see there). An
+// operator's landmark file (landmark_files.h) overrides the detector point by point.
 //
 // Pixels: the project's convention, the top-left pixel's centre at (0, 0). Threads: one detector is
 // used from one thread at a time.
