@@ -21,20 +21,14 @@ struct LandmarksArgs {
   std::string photo, landmarks, out, draw;
 };
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 // Flags are checked before the photo is read or the network loaded.
 void check_flags(const LandmarksArgs& a) {
-  if (const std::string ext = lower_extension(a.out); !a.out.empty() && ext != ".json" && ext != ".pts")
+  if (!a.out.empty() && !fusion::is_landmark_file_path(a.out))
     throw Error(ErrorKind::usage, "--out", "'" + a.out + "' must end in .json or .pts");
-  if (const std::string ext = lower_extension(a.draw); !a.draw.empty() && ext != ".png")
-    throw Error(ErrorKind::usage, "--draw", "'" + a.draw + "' must end in .png");
-  if (const std::string ext = lower_extension(a.landmarks); !a.landmarks.empty() && ext != ".json" && ext != ".pts")
+  if (!a.landmarks.empty() && !fusion::is_landmark_file_path(a.landmarks))
     throw Error(ErrorKind::usage, "--landmarks", "'" + a.landmarks + "' must end in .json or .pts");
+  if (!a.draw.empty() && fs::path(a.draw).extension() != ".png")
+    throw Error(ErrorKind::usage, "--draw", "'" + a.draw + "' must end in .png");
 }
 
 nlohmann::json result_json(const LandmarksArgs& a, const fusion::FaceLandmarks& f) {

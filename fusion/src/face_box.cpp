@@ -19,6 +19,16 @@ cv::Mat depth8(const cv::Mat& photo) {
   return out;
 }
 
+// An 8-bit image of 1, 3 or 4 channels as grey (1) or BGR (3).
+cv::Mat with_channels(const cv::Mat& image, int channels) {
+  if (image.channels() == channels) return image;
+  static constexpr int kCodes[2][5] = {{0, 0, 0, cv::COLOR_BGR2GRAY, cv::COLOR_BGRA2GRAY},
+                                       {0, cv::COLOR_GRAY2BGR, 0, 0, cv::COLOR_BGRA2BGR}};
+  cv::Mat out;
+  cv::cvtColor(image, out, kCodes[channels == 3][image.channels()]);
+  return out;
+}
+
 // Larger faces found by more of the cascade's overlapping windows win (a false face, a hand or a
 // fold of cloth, is found by few); of faces that score alike, the one nearer the centre.
 double face_score(const cv::Rect& r, int windows, const cv::Size& image) {
@@ -30,21 +40,8 @@ double face_score(const cv::Rect& r, int windows, const cv::Size& image) {
 
 }  // namespace
 
-cv::Mat grey8(const cv::Mat& photo) {
-  const cv::Mat p = depth8(photo);
-  if (p.channels() == 1) return p;
-  cv::Mat grey;
-  cv::cvtColor(p, grey, p.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  return grey;
-}
-
-cv::Mat bgr8(const cv::Mat& photo) {
-  const cv::Mat p = depth8(photo);
-  if (p.channels() == 3) return p;
-  cv::Mat bgr;
-  cv::cvtColor(p, bgr, p.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
-  return bgr;
-}
+cv::Mat grey8(const cv::Mat& photo) { return with_channels(depth8(photo), 1); }
+cv::Mat bgr8(const cv::Mat& photo) { return with_channels(depth8(photo), 3); }
 
 bool FaceBoxOptions::IsValid(std::string* error) const {
   if (!(min_face_fraction > 0 && min_face_fraction <= 1)) {

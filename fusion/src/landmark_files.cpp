@@ -120,6 +120,11 @@ LandmarkOverrides read_landmark_file(const fs::path& path) {
   throw Error(ErrorKind::usage, path.string(), "a landmark file is .pts or .json");
 }
 
+bool is_landmark_file_path(const fs::path& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".pts" || ext == ".json";
+}
+
 std::string format_pts(const std::vector<cv::Point2d>& points) {
   std::ostringstream out;
   out << "version: 1\nn_points: " << points.size() << "\n{\n" << std::fixed << std::setprecision(6);

@@ -75,11 +75,10 @@ cv::Point2d strongest_edge(const Evidence& e, const cv::Point2d& at, const cv::P
   return at + best_t * normal;
 }
 
-void refine_run(const Evidence& e, std::vector<cv::Point2d>& points, const Run& run, double radius, bool skip_ends) {
+void refine_run(const Evidence& e, std::vector<cv::Point2d>& points, const Run& run, double radius) {
   const std::vector<cv::Point2d> before = points;
   const int n = run.last - run.first + 1;
   for (int k = 0; k < n; ++k) {
-    if (!run.closed && skip_ends && (k == 0 || k == n - 1)) continue;
     const int prev = run.first + (k == 0 ? (run.closed ? n - 1 : 0) : k - 1);
     const int next = run.first + (k == n - 1 ? (run.closed ? 0 : n - 1) : k + 1);
     const cv::Point2d tangent = before[next] - before[prev];
@@ -118,18 +117,18 @@ void refine_landmarks(const cv::Mat& grey, std::vector<cv::Point2d>& points, con
   const double radius = std::max(1.5, o.search_fraction * eyes);
   const Evidence e = evidence_of(grey, radius);
   if (o.lips) {
-    refine_run(e, points, kOuterLip, radius, false);
-    refine_run(e, points, kInnerLip, radius, false);
+    refine_run(e, points, kOuterLip, radius);
+    refine_run(e, points, kInnerLip, radius);
   }
   if (o.brows) {
-    refine_run(e, points, kRightBrow, radius, false);
-    refine_run(e, points, kLeftBrow, radius, false);
+    refine_run(e, points, kRightBrow, radius);
+    refine_run(e, points, kLeftBrow, radius);
   }
   if (o.lids) {
     refine_lids(e, points, kRightEye, radius);
     refine_lids(e, points, kLeftEye, radius);
   }
-  if (o.jaw) refine_run(e, points, kJaw, radius, false);
+  if (o.jaw) refine_run(e, points, kJaw, radius);
   if (o.eye_corners)
     for (int i : {36, 39, 42, 45}) points[i] = strongest_corner(e, points[i], radius);
   if (o.mouth_corners)

@@ -10,9 +10,13 @@ namespace facecap::fusion {
 
 namespace {
 
+// The network cannot place points in less than a few of its input pixels; a smaller square (points
+// collapsed onto one spot) would only divide by nothing.
+constexpr double kMinCropSide = 16;
+
 // The square of side `scale` * box side, centred on the box moved down by `shift` of its side.
 cv::Rect2d square_around(const cv::Rect2d& box, double scale, double shift) {
-  const double side = std::max(box.width, box.height) * scale;
+  const double side = std::max(std::max(box.width, box.height) * scale, kMinCropSide);
   const cv::Point2d centre(box.x + box.width / 2, box.y + box.height / 2 + shift * box.height);
   return {centre.x - side / 2, centre.y - side / 2, side, side};
 }
@@ -111,6 +115,7 @@ FaceLandmarks LandmarkDetector::detect(const cv::Mat& photo, const std::string& 
   if (overrides.size() != std::size_t(kIbugPoints))
     throw Error(ErrorKind::inconsistent, subject, "the landmark overrides do not hold 68 points");
   if (auto given = all_from_operator(overrides)) return *given;
+  if (photo.empty()) throw Error(ErrorKind::malformed, subject, "the photo is empty");
   FaceLandmarks out;
   const cv::Mat bgr = bgr8(photo);
   out.face_box = faces_.find(bgr);

@@ -17,31 +17,40 @@ int same_pad_before(int size, int stride, int kernel) {
   return total / 2;
 }
 
+// Calls tap(o, k, sy, sx) for every output pixel (o: its channels) and each of its 3x3 taps k
+// (ky * 3 + kx) that falls inside `in` at row sy, column sx; taps outside read TensorFlow's zeros.
+template <typename Tap>
+void for_each_tap(const FeatureMap& in, FeatureMap& out, int stride, Tap tap) {
+  const int py = same_pad_before(in.height, stride, 3), px = same_pad_before(in.width, stride, 3);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      float* o = &out.at(y, x, 0);
+      for (int ky = 0; ky < 3; ++ky) {
+        const int sy = y * stride + ky - py;
+        if (sy < 0 || sy >= in.height) continue;
+        for (int kx = 0; kx < 3; ++kx) {
+          const int sx = x * stride + kx - px;
+          if (sx >= 0 && sx < in.width) tap(o, ky * 3 + kx, sy, sx);
+        }
+      }
+    }
+}
+
 }  // namespace
 
 FeatureMap conv3x3(const FeatureMap& in, const std::vector<float>& filters, const std::vector<float>& bias,
                    int out_channels, int stride) {
   assert(filters.size() == std::size_t(9) * in.channels * out_channels && bias.size() == std::size_t(out_channels));
   FeatureMap out(same_output(in.height, stride), same_output(in.width, stride), out_channels);
-  const int py = same_pad_before(in.height, stride, 3), px = same_pad_before(in.width, stride, 3);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x) {
-      float* o = &out.at(y, x, 0);
-      for (int c = 0; c < out_channels; ++c) o[c] = bias[c];
-      for (int ky = 0; ky < 3; ++ky) {
-        const int sy = y * stride + ky - py;
-        if (sy < 0 || sy >= in.height) continue;
-        for (int kx = 0; kx < 3; ++kx) {
-          const int sx = x * stride + kx - px;
-          if (sx < 0 || sx >= in.width) continue;
-          for (int ci = 0; ci < in.channels; ++ci) {
-            const float v = in.at(sy, sx, ci);
-            const float* f = &filters[((std::size_t(ky) * 3 + kx) * in.channels + ci) * out_channels];
-            for (int c = 0; c < out_channels; ++c) o[c] += v * f[c];
-          }
-        }
-      }
+  for (int i = 0; i < out.height * out.width; ++i)
+    std::copy(bias.begin(), bias.end(), out.values.begin() + std::ptrdiff_t(i) * out_channels);
+  for_each_tap(in, out, stride, [&](float* o, int k, int sy, int sx) {
+    for (int ci = 0; ci < in.channels; ++ci) {
+      const float v = in.at(sy, sx, ci);
+      const float* f = &filters[(std::size_t(k) * in.channels + ci) * out_channels];
+      for (int c = 0; c < out_channels; ++c) o[c] += v * f[c];
     }
+  });
   return out;
 }
 
@@ -49,22 +58,11 @@ FeatureMap depthwise3x3(const FeatureMap& in, const std::vector<float>& filters,
   assert(filters.size() == std::size_t(9) * in.channels);
   const int ch = in.channels;
   FeatureMap out(same_output(in.height, stride), same_output(in.width, stride), ch);
-  const int py = same_pad_before(in.height, stride, 3), px = same_pad_before(in.width, stride, 3);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x) {
-      float* o = &out.at(y, x, 0);
-      for (int ky = 0; ky < 3; ++ky) {
-        const int sy = y * stride + ky - py;
-        if (sy < 0 || sy >= in.height) continue;
-        for (int kx = 0; kx < 3; ++kx) {
-          const int sx = x * stride + kx - px;
-          if (sx < 0 || sx >= in.width) continue;
-          const float* v = &in.at(sy, sx, 0);
-          const float* f = &filters[(std::size_t(ky) * 3 + kx) * ch];
-          for (int c = 0; c < ch; ++c) o[c] += v[c] * f[c];
-        }
-      }
-    }
+  for_each_tap(in, out, stride, [&](float* o, int k, int sy, int sx) {
+    const float* v = &in.at(sy, sx, 0);
+    const float* f = &filters[std::size_t(k) * ch];
+    for (int c = 0; c < ch; ++c) o[c] += v[c] * f[c];
+  });
   return out;
 }
 

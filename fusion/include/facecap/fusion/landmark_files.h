@@ -30,6 +30,9 @@ LandmarkOverrides read_landmark_file(const std::filesystem::path& path);
 LandmarkOverrides read_pts(const std::filesystem::path& path);
 LandmarkOverrides read_landmarks2d_json(const std::filesystem::path& path);
 
+// Whether `path` names a landmark file by its extension (.pts or .json, any case).
+bool is_landmark_file_path(const std::filesystem::path& path);
+
 // The file's text. .pts needs all 68 points; JSON writes null for an empty one.
 std::string format_pts(const std::vector<cv::Point2d>& points);
 std::string format_landmarks2d_json(const LandmarkOverrides& points, const LandmarkFileExtras& extras = {});
