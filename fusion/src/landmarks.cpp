@@ -116,6 +116,8 @@ FaceLandmarks LandmarkDetector::detect(const cv::Mat& photo, const std::string& 
     throw Error(ErrorKind::inconsistent, subject, "the landmark overrides do not hold 68 points");
   if (auto given = all_from_operator(overrides)) return *given;
   if (photo.empty()) throw Error(ErrorKind::malformed, subject, "the photo is empty");
+  if (photo.depth() != CV_8U && photo.depth() != CV_16U)
+    throw Error(ErrorKind::malformed, subject, "the photo is neither 8- nor 16-bit");
   FaceLandmarks out;
   const cv::Mat bgr = bgr8(photo);
   out.face_box = faces_.find(bgr);

@@ -1,8 +1,8 @@
 #pragma once
 // Where the face is in a photo: OpenCV's pretrained frontal-face Haar cascade (Debian's
 // opencv-data), run on a copy of the photo scaled to a few hundred pixels, keeping the face that is
-// largest and found by most of the cascade's windows (the most central of those that score alike). The landmark detector (landmarks.h) crops the
-// face around this box.
+// largest and found by most of the cascade's windows (the most central of those that score alike).
+// The landmark detector (landmarks.h) crops the face around this box.
 //
 // Threads: one FaceFinder is used from one thread at a time (OpenCV's cascade keeps scratch state).
 

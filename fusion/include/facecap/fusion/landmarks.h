@@ -43,15 +43,16 @@ struct LandmarkDetectorOptions {
   // ... then a square of this many times the first pass's points' larger extent, centred on them.
   double points_crop_scale = 1.1;
   // Each pass averages the network's points on the crop and on its mirror image (the points of
-  // the mirror image mirrored back): the network is not exactly symmetric, and the average of two
-  // looks at the face halves some of its errors.
+  // the mirror image mirrored back): the network is not exactly symmetric, and the average of the
+  // two views cuts its error on the rig by about a seventh (docs/accuracy.md, "Landmarks").
   bool mirror_average = true;
   bool IsValid(std::string* error) const;
 };
 
 class LandmarkDetector {
  public:
-  // Does not take ownership of anything: the network and cascade are copied in.
+  // Takes the network and the face finder (moved in). Throws facecap::Error (usage) for options
+  // that are not valid.
   LandmarkDetector(LandmarkNet net, FaceFinder faces, LandmarkDetectorOptions options = {});
   // The network setup cached and Debian's cascade (LandmarkNet::load_default, kDebianFaceCascade).
   static LandmarkDetector load_default(LandmarkDetectorOptions options = {});
