@@ -3,11 +3,19 @@
 facecap_layer(fusion
   SOURCES
     src/colour_correction.cpp
+    src/face_box.cpp
+    src/landmark_drawing.cpp
+    src/landmark_files.cpp
+    src/landmark_net.cpp
+    src/landmark_refine.cpp
+    src/landmarks.cpp
     src/line_traces.cpp
     src/mesh_boundary.cpp
+    src/net_layers.cpp
     src/ridge_map.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
+    src/tfjs_weights.cpp
     src/wireframe.cpp
     src/wrinkle_regions.cpp
   DEPENDS
@@ -15,8 +23,10 @@ facecap_layer(fusion
     facecap::devices
     facecap::calib
     facecap::blend
+    Eigen3::Eigen
     opencv_core
     opencv_imgproc
+    opencv_objdetect
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
     opencv_ximgproc
