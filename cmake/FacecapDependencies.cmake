@@ -37,3 +37,6 @@ find_program(ARV_FAKE_GV_CAMERA arv-fake-gv-camera-0.8)
 
 # capture/: SHA-256 checksums of session files (libssl-dev).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+
+# capture/: capture plans, YAML read with line numbers (libyaml-cpp-dev; its target is yaml-cpp).
+find_package(yaml-cpp 0.7 REQUIRED)
