@@ -6,6 +6,7 @@
 
 #include "steps.h"
 #include "facecap/calib/board.h"
+#include "facecap/capture/path_names.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/sim/contact_sheet.h"
@@ -33,6 +34,7 @@ struct SimFlags {
   double head_motion = 1.0;
   std::string data;
   std::string board;
+  std::string subject;  // session: the subject id (default sim-subject-seed-N)
   int phase_steps = 0;
   int phase_period = 16;
 };
@@ -94,8 +96,10 @@ CommandResult recording_result(const std::string& out, const sim::RecordingSumma
 }
 
 CommandResult session_step(const SimFlags& flags) {
+  // Before the rig is built: a subject id that would reach a path is refused at once (exit 2).
+  if (!flags.subject.empty()) capture::require_path_safe_name(flags.subject, "--subject");
   sim::VirtualRig rig(options_from(flags));
-  return recording_result(flags.out, sim::record_session(rig, flags.out));
+  return recording_result(flags.out, sim::record_session(rig, flags.out, flags.subject));
 }
 
 struct ModelFlags {
@@ -184,6 +188,7 @@ void add_session_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr
   session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
   session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
+  session->add_option("--subject", flags->subject, "the session's subject id (default sim-subject-seed-SEED)");
   session->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(session_step(*flags)); }; });
 }
 

@@ -11,7 +11,10 @@ CalibrationRecorder::CalibrationRecorder(CalibrationCapturesWriter& writer, cons
 CaptureSummary CalibrationRecorder::record(int index) {
   const std::string name = calibration_pose_name(index);
   writer_.require_uncommitted(name);
-  return capture_.record(writer_.pose_dir(name), "range", name, index, *hooks_, [&] { writer_.commit_pose(name); });
+  return capture_.record(writer_.pose_dir(name), "range", name, index, *hooks_, [&] {
+    writer_.commit_pose(name);
+    return writer_.pose_dir(name);
+  });
 }
 
 }  // namespace facecap::capture

@@ -37,7 +37,8 @@ PhotoAndScan::PhotoAndScan(const RigDevices& devices, structured_light::PatternS
 }
 
 CaptureSummary PhotoAndScan::record(const fs::path& dir, const std::string& scan_folder, const std::string& name,
-                                    int index, CaptureHooks& hooks, const std::function<void()>& commit) const {
+                                    int index, CaptureHooks& hooks,
+                                    const std::function<fs::path()>& commit) const {
   std::error_code ec;
   fs::remove_all(dir, ec);
   if (ec) throw Error(ErrorKind::io, dir.string(), "cannot clear an uncommitted attempt: " + ec.message());
@@ -54,8 +55,8 @@ CaptureSummary PhotoAndScan::record(const fs::path& dir, const std::string& scan
       structured_light::acquire_sequence(*devices_.range_camera, *devices_.projector, sequence_, options_.scan);
   structured_light::write_scan_frames(dir / scan_folder, scan.sequence, scan.images);
 
-  commit();
-  hooks.after_commit(name, index, dir);
+  const fs::path committed = commit();
+  hooks.after_commit(name, index, committed);
   return {name, index, photo.image.size(), scan.images.front().size(), static_cast<int>(scan.images.size())};
 }
 

@@ -1,13 +1,10 @@
 #include "facecap/capture/session.h"
 
-#include <openssl/evp.h>
-
 #include <algorithm>
-#include <cstdio>
-#include <fstream>
-#include <memory>
-#include <nlohmann/json.hpp>
+#include <set>
 
+#include "facecap/capture/session_journal.h"
+#include "facecap/capture/session_layout.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
@@ -15,189 +12,287 @@ namespace facecap::capture {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const TakeRecord* SessionManifest::find(const std::string& name) const {
+const AttemptRecord* TakeState::counted() const {
+  const AttemptRecord* latest = nullptr;
+  for (const auto& a : attempts) {
+    if (a.status != AttemptStatus::committed) continue;
+    if (marked && a.number == *marked) return &a;
+    latest = &a;
+  }
+  return latest;
+}
+
+int TakeState::committed_count() const {
+  return static_cast<int>(std::count_if(attempts.begin(), attempts.end(),
+                                        [](const AttemptRecord& a) { return a.status == AttemptStatus::committed; }));
+}
+
+int TakeState::next_attempt_number() const { return attempts.empty() ? 1 : attempts.back().number + 1; }
+
+const TakeState* Session::take(const std::string& name) const {
   for (const auto& t : takes)
     if (t.name == name) return &t;
   return nullptr;
 }
 
-FileDigest digest_file(const fs::path& root, const fs::path& relative) {
-  const fs::path path = root / relative;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (!fs::exists(path)) throw Error(ErrorKind::file_not_found, path.string(), "no such file");
-    throw Error(ErrorKind::io, path.string(), "cannot be read");
-  }
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
-  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1)
-    throw Error(ErrorKind::internal, "sha256", "OpenSSL digest unavailable");
-  std::vector<char> buffer(1 << 16);
-  std::uint64_t total = 0;
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const auto n = in.gcount();
-    if (n > 0) {
-      EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(n));
-      total += static_cast<std::uint64_t>(n);
-    }
-  }
-  if (in.bad()) throw Error(ErrorKind::io, path.string(), "read failed");
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  EVP_DigestFinal_ex(ctx.get(), md, &len);
-  std::string hex;
-  char two[3];
-  for (unsigned int i = 0; i < len; ++i) {
-    std::snprintf(two, sizeof two, "%02x", md[i]);
-    hex += two;
-  }
-  return {relative.generic_string(), total, hex};
+const AttemptRecord* Session::counted(const std::string& name) const {
+  const TakeState* t = take(name);
+  return t ? t->counted() : nullptr;
 }
 
-std::vector<FileDigest> digest_tree(const fs::path& root, const fs::path& relative) {
-  std::vector<FileDigest> out;
-  const fs::path start = root / relative;
-  if (fs::is_regular_file(start)) return {digest_file(root, relative)};
-  if (!fs::is_directory(start)) throw Error(ErrorKind::file_not_found, start.string(), "no such file or folder");
-  for (const auto& entry : fs::recursive_directory_iterator(start))
-    if (entry.is_regular_file()) out.push_back(digest_file(root, fs::relative(entry.path(), root)));
-  std::sort(out.begin(), out.end(), [](const FileDigest& a, const FileDigest& b) { return a.path < b.path; });
+namespace {
+
+const AttemptRecord& require_counted(const Session& s, const std::string& take) {
+  const AttemptRecord* a = s.counted(take);
+  if (!a) throw Error(ErrorKind::file_not_found, (s.dir / "journal.jsonl").string(), "take '" + take + "' has no committed attempt");
+  return *a;
+}
+
+}  // namespace
+
+fs::path Session::photo_path(const std::string& take_name) const {
+  return dir / require_counted(*this, take_name).folder / "photo.png";
+}
+
+fs::path Session::scan_path(const std::string& take_name) const {
+  return dir / require_counted(*this, take_name).folder / "scan";
+}
+
+std::map<std::string, fs::path> Session::edits_for(const std::string& take_name) const {
+  std::map<std::string, fs::path> out;
+  for (const auto& e : edits)
+    if (e.take == take_name) out[e.file] = dir / e.digest.path;  // later edits replace earlier ones
+  return out;
+}
+
+std::optional<fs::path> Session::calibration_dir(const std::string& name) const {
+  for (const auto& c : calibrations)
+    if (c.name == name) return dir / c.name;
+  return std::nullopt;
+}
+
+std::vector<std::string> Session::remaining() const {
+  std::vector<std::string> out;
+  for (const auto& t : takes)
+    if (!t.counted()) out.push_back(t.name);
   return out;
 }
 
 namespace {
 
-json files_json(const std::vector<FileDigest>& files) {
-  json a = json::array();
-  for (const auto& f : files) a.push_back({{"path", f.path}, {"bytes", f.bytes}, {"sha256", f.sha256}});
-  return a;
+std::string string_at(const json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || !j[key].is_string())
+    throw Error(ErrorKind::malformed, where, std::string("'") + key + "' must be a text");
+  return j[key].get<std::string>();
 }
 
-std::vector<FileDigest> files_from(const json& a, const std::string& source) {
+int int_at(const json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<int>() < 1)
+    throw Error(ErrorKind::malformed, where, std::string("'") + key + "' must be a whole number from 1");
+  return j[key].get<int>();
+}
+
+std::vector<FileDigest> files_at(const json& j, const std::string& where) {
+  if (!j.contains("files") || !j["files"].is_array()) throw Error(ErrorKind::malformed, where, "'files' must be a list");
   std::vector<FileDigest> out;
-  if (!a.is_array()) throw Error(ErrorKind::malformed, source, "'files' must be a list");
-  for (const auto& f : a) {
-    if (!f.is_object() || !f.contains("path") || !f["path"].is_string() || !f.contains("sha256") ||
-        !f["sha256"].is_string() || !f.contains("bytes") || !f["bytes"].is_number_unsigned())
-      throw Error(ErrorKind::malformed, source, "a file entry needs path, bytes and sha256");
-    const std::string p = f["path"].get<std::string>();
-    if (p.empty() || p.front() == '/' || p.find("..") != std::string::npos)
-      throw Error(ErrorKind::malformed, source, "file path '" + p + "' leaves the session folder");
-    out.push_back({p, f["bytes"].get<std::uint64_t>(), f["sha256"].get<std::string>()});
+  for (const auto& f : j["files"]) {
+    if (!f.is_object() || !f.contains("bytes") || !f["bytes"].is_number_unsigned())
+      throw Error(ErrorKind::malformed, where, "a file entry needs path, bytes and sha256");
+    out.push_back({session_relative_path(string_at(f, "path", where), where), f["bytes"].get<std::uint64_t>(),
+                   string_at(f, "sha256", where)});
   }
   return out;
 }
 
-std::string string_at(const json& j, const char* key, const std::string& source) {
-  if (!j.contains(key) || !j[key].is_string()) throw Error(ErrorKind::malformed, source, std::string("'") + key + "' must be a string");
-  return j[key].get<std::string>();
+TakeState& take_of(Session& s, const json& entry, const std::string& where) {
+  const std::string name = string_at(entry, "take", where);
+  for (auto& t : s.takes)
+    if (t.name == name) return t;
+  throw Error(ErrorKind::malformed, where, "take '" + name + "' is not in the session's plan");
+}
+
+void apply_attempt(Session& s, const json& entry, const std::string& where) {
+  TakeState& t = take_of(s, entry, where);
+  AttemptRecord a;
+  a.take = t.name;
+  a.number = int_at(entry, "attempt", where);
+  if (a.number != t.next_attempt_number())
+    throw Error(ErrorKind::malformed, where,
+                "attempt " + std::to_string(a.number) + " of '" + t.name + "' out of order (next is " +
+                    std::to_string(t.next_attempt_number()) + ")");
+  const std::string status = string_at(entry, "status", where);
+  if (status == "failed") {
+    a.status = AttemptStatus::failed;
+    a.failure = entry.value("failure", "");
+  } else if (status == "committed") {
+    a.folder = string_at(entry, "folder", where);
+    if (a.folder != attempt_folder(t.name, a.number))
+      throw Error(ErrorKind::malformed, where, "attempt folder must be " + attempt_folder(t.name, a.number));
+    a.files = files_at(entry, where);
+    if (entry.contains("qa") && entry["qa"].is_object())
+      for (const auto& [k, v] : entry["qa"].items())
+        if (v.is_number()) a.qa[k] = v.get<double>();
+  } else {
+    throw Error(ErrorKind::malformed, where, "'status' must be committed or failed");
+  }
+  t.attempts.push_back(std::move(a));
+}
+
+void apply_count(Session& s, const json& entry, const std::string& where) {
+  TakeState& t = take_of(s, entry, where);
+  const int n = int_at(entry, "attempt", where);
+  const bool committed = std::any_of(t.attempts.begin(), t.attempts.end(), [&](const AttemptRecord& a) {
+    return a.number == n && a.status == AttemptStatus::committed;
+  });
+  if (!committed) throw Error(ErrorKind::malformed, where, "marks attempt " + std::to_string(n) + " of '" + t.name + "', which is not committed");
+  t.marked = n;
+}
+
+void apply_edit(Session& s, const json& entry, const std::string& where) {
+  EditRecord e;
+  e.take = take_of(s, entry, where).name;
+  e.file = string_at(entry, "file", where);
+  e.source = entry.value("source", "");
+  const std::vector<FileDigest> files = files_at(entry, where);
+  if (files.size() != 1) throw Error(ErrorKind::malformed, where, "an edit holds exactly one file");
+  e.digest = files.front();
+  s.edits.push_back(std::move(e));
+}
+
+void apply_calibration(Session& s, const json& entry, const std::string& where) {
+  CalibrationRecord c{string_at(entry, "name", where), files_at(entry, where)};
+  if (!is_calibration_name(c.name)) throw Error(ErrorKind::malformed, where, "calibration captures are 'calibration' or 'calibration_end'");
+  std::erase_if(s.calibrations, [&](const CalibrationRecord& o) { return o.name == c.name; });
+  s.calibrations.push_back(std::move(c));
 }
 
 }  // namespace
 
-std::string format_session(const SessionManifest& m) {
-  json j = {{"format", "facecap-session"}, {"version", SessionManifest::kVersion}, {"subject", m.subject},
-            {"plan", m.plan}, {"takes", json::array()}};
-  for (const auto& t : m.takes)
-    j["takes"].push_back({{"name", t.name}, {"photo", t.photo}, {"scan", t.scan}, {"files", files_json(t.files)}});
-  if (m.calibration) j["calibration"] = {{"path", *m.calibration}, {"files", files_json(m.calibration_files)}};
-  return j.dump(2) + "\n";
+void apply_journal_entry(Session& s, const json& entry, const std::string& where) {
+  const std::string event = string_at(entry, "event", where);
+  if (event == "attempt") apply_attempt(s, entry, where);
+  else if (event == "count") apply_count(s, entry, where);
+  else if (event == "edit") apply_edit(s, entry, where);
+  else if (event == "calibration") apply_calibration(s, entry, where);
+  else if (event == "devices") s.devices = entry.value("devices", json::object());
+  // Other events are a later version's: ignored, as unknown keys are.
 }
 
-SessionManifest read_session(const fs::path& dir) {
-  const fs::path path = dir / "session.json";
-  const std::string source = path.string();
-  json j;
-  try {
-    j = json::parse(read_file(path, 64 << 20));
-  } catch (const json::exception& e) {
-    throw Error(ErrorKind::malformed, source, std::string("not JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw Error(ErrorKind::malformed, source, "top level must be an object");
-  if (!j.contains("format") || j["format"] != "facecap-session")
-    throw Error(ErrorKind::unsupported_version, source, "format is not facecap-session");
-  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != SessionManifest::kVersion)
-    throw Error(ErrorKind::unsupported_version, source, "version must be 1");
+namespace {
+
+SessionManifest parse_manifest(const json& j, const std::string& source) {
+  if (!j.is_object()) throw Error(ErrorKind::malformed, source, "the top level must be an object");
+  if (j.value("format", "") != "facecap-session")
+    throw Error(ErrorKind::unsupported_version, source, "'format' is not facecap-session");
+  if (!j.contains("version") || !j["version"].is_number_integer())
+    throw Error(ErrorKind::malformed, source, "'version' must be a whole number");
+  const int version = j["version"].get<int>();
+  if (version == 1)
+    throw Error(ErrorKind::unsupported_version, source,
+                "a version 1 session (takes without attempts or journal) is not read by this build; record it again");
+  if (version != SessionManifest::kVersion)
+    throw Error(ErrorKind::unsupported_version, source, "version " + std::to_string(version) + " is not 2, the one this build reads");
   SessionManifest m;
   m.subject = string_at(j, "subject", source);
-  if (!j.contains("plan") || !j["plan"].is_array()) throw Error(ErrorKind::malformed, source, "'plan' must be a list");
-  for (const auto& p : j["plan"]) {
-    if (!p.is_string()) throw Error(ErrorKind::malformed, source, "'plan' entries must be names");
-    m.plan.push_back(p.get<std::string>());
+  m.operator_name = string_at(j, "operator", source);
+  m.consent = string_at(j, "consent", source);
+  if (j.contains("rig") && j["rig"].is_object()) {
+    m.rig_file = string_at(j["rig"], "file", source);
+    m.rig_sha256 = string_at(j["rig"], "sha256", source);
   }
-  if (!j.contains("takes") || !j["takes"].is_array()) throw Error(ErrorKind::malformed, source, "'takes' must be a list");
-  for (const auto& t : j["takes"]) {
-    if (!t.is_object()) throw Error(ErrorKind::malformed, source, "a take must be an object");
-    TakeRecord r{string_at(t, "name", source), string_at(t, "photo", source), string_at(t, "scan", source), {}};
-    if (!t.contains("files")) throw Error(ErrorKind::malformed, source, "take '" + r.name + "' has no 'files'");
-    r.files = files_from(t["files"], source);
-    m.takes.push_back(std::move(r));
-  }
-  if (j.contains("calibration")) {
-    const json& c = j["calibration"];
-    if (!c.is_object()) throw Error(ErrorKind::malformed, source, "'calibration' must be an object");
-    m.calibration = string_at(c, "path", source);
-    if (c.contains("files")) m.calibration_files = files_from(c["files"], source);
-  }
+  if (!j.contains("plan") || !j["plan"].is_object()) throw Error(ErrorKind::malformed, source, "'plan' must be an object");
+  m.plan_name = string_at(j["plan"], "name", source);
+  m.plan_sha256 = string_at(j["plan"], "sha256", source);
+  if (string_at(j["plan"], "file", source) != kPlanFile)
+    throw Error(ErrorKind::malformed, source, std::string("'plan.file' must be ") + kPlanFile);
   return m;
 }
 
-SessionWriter::SessionWriter(const fs::path& dir, const std::string& subject, const std::vector<std::string>& plan)
-    : dir_(dir) {
-  ensure_directory(dir);
-  if (fs::exists(dir / "session.json")) {
-    manifest_ = read_session(dir);
-    if (manifest_.plan != plan)
-      throw Error(ErrorKind::inconsistent, (dir / "session.json").string(), "holds a different plan; cannot resume");
-  } else {
-    manifest_.subject = subject;
-    manifest_.plan = plan;
-    save();
+// The session as its journal says, plus what reading it found wrong.
+Session read_session_with(const fs::path& dir, JournalContents& journal, std::vector<std::string>* problems) {
+  const fs::path manifest_path = dir / kManifestFile;
+  json j;
+  try {
+    j = json::parse(read_file(manifest_path, 1u << 20));
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::malformed, manifest_path.string(), std::string("not JSON: ") + e.what());
   }
+  Session s;
+  s.dir = dir;
+  s.manifest = parse_manifest(j, manifest_path.string());
+  const std::string plan_text = read_file(dir / kPlanFile, 1u << 20);
+  if (sha256_hex(plan_text) != s.manifest.plan_sha256)
+    throw Error(ErrorKind::inconsistent, (dir / kPlanFile).string(), "differs from the plan session.json recorded (its SHA-256)");
+  s.plan = parse_plan(plan_text, (dir / kPlanFile).string());
+  for (const auto& t : s.plan.takes) s.takes.push_back({t.name, {}, std::nullopt});
+  journal = read_journal(dir / kJournalFile);
+  for (std::size_t i = 0; i < journal.entries.size(); ++i) {
+    const std::string where = std::string(kJournalFile) + ":" + std::to_string(i + 1);
+    try {
+      apply_journal_entry(s, journal.entries[i], where);
+    } catch (const Error& e) {
+      if (!problems) throw;
+      problems->push_back(e.what());
+    }
+  }
+  return s;
 }
 
-fs::path SessionWriter::take_dir(const std::string& name) const {
-  const fs::path d = dir_ / "takes" / name;
-  ensure_directory(d);
-  return d;
+}  // namespace
+
+Session read_session(const fs::path& dir) {
+  JournalContents journal;
+  return read_session_with(dir, journal, nullptr);
 }
 
-void SessionWriter::commit_take(const std::string& name) {
-  if (std::find(manifest_.plan.begin(), manifest_.plan.end(), name) == manifest_.plan.end())
-    throw Error(ErrorKind::inconsistent, name, "take is not in the session's plan");
-  const std::string base = "takes/" + name;
-  TakeRecord r{name, base + "/photo.png", base + "/scan", digest_tree(dir_, base)};
-  std::erase_if(manifest_.takes, [&](const TakeRecord& t) { return t.name == name; });
-  manifest_.takes.push_back(std::move(r));
-  save();
-}
+namespace {
 
-void SessionWriter::commit_calibration() {
-  manifest_.calibration = "calibration";
-  manifest_.calibration_files = digest_tree(dir_, "calibration");
-  save();
-}
-
-void SessionWriter::save() const { write_file_atomic(dir_ / "session.json", format_session(manifest_)); }
-
-std::vector<std::string> verify_session(const fs::path& dir) {
-  const SessionManifest m = read_session(dir);
-  std::vector<std::string> problems;
-  auto check = [&](const FileDigest& f) {
+void check_files(const fs::path& dir, const std::vector<FileDigest>& files, SessionCheck& check) {
+  for (const auto& f : files) {
+    ++check.files_checked;
     try {
       const FileDigest now = digest_file(dir, f.path);
-      if (now.bytes != f.bytes || now.sha256 != f.sha256) problems.push_back(f.path + ": checksum differs from session.json");
+      if (now.bytes != f.bytes || now.sha256 != f.sha256)
+        check.problems.push_back(f.path + ": size or SHA-256 differs from the journal");
     } catch (const Error& e) {
-      problems.push_back(f.path + ": " + e.problem());
+      check.problems.push_back(f.path + ": " + e.problem());
     }
-  };
-  for (const auto& t : m.takes) {
-    if (std::find(m.plan.begin(), m.plan.end(), t.name) == m.plan.end())
-      problems.push_back("take " + t.name + " is not in the plan");
-    for (const auto& f : t.files) check(f);
   }
-  for (const auto& f : m.calibration_files) check(f);
-  return problems;
 }
+
+// A committed attempt's folder holds exactly the files its journal line lists.
+void check_unlisted(const fs::path& dir, const AttemptRecord& a, SessionCheck& check) {
+  std::set<std::string> listed;
+  for (const auto& f : a.files) listed.insert(f.path);
+  std::error_code ec;
+  if (!fs::is_directory(dir / a.folder, ec)) return;  // its files are reported missing already
+  for (const auto& f : digest_tree(dir, a.folder))
+    if (!listed.count(f.path)) check.problems.push_back(f.path + ": not listed in the journal's attempt");
+}
+
+}  // namespace
+
+SessionCheck check_session(const fs::path& dir) {
+  SessionCheck check;
+  JournalContents journal;
+  check.session = read_session_with(dir, journal, &check.problems);
+  const Session& s = check.session;
+  check.problems.insert(check.problems.begin(), journal.problems.begin(), journal.problems.end());
+  check.journal_entries = static_cast<int>(journal.entries.size());
+  check.torn_tail = journal.torn_tail;
+  for (const auto& t : s.takes) {
+    for (const auto& a : t.attempts) {
+      if (a.status != AttemptStatus::committed) continue;
+      check_files(dir, a.files, check);
+      check_unlisted(dir, a, check);
+    }
+  }
+  for (const auto& c : s.calibrations) check_files(dir, c.files, check);
+  for (const auto& e : s.edits) check_files(dir, {e.digest}, check);
+  check.leftovers = static_cast<int>(uncommitted_leftovers(s).size());
+  return check;
+}
+
+std::vector<std::string> verify_session(const fs::path& dir) { return check_session(dir).problems; }
 
 }  // namespace facecap::capture

@@ -6,30 +6,64 @@
 
 namespace facecap::capture {
 
-TakeRecorder::TakeRecorder(SessionWriter& writer, const RigDevices& devices, structured_light::PatternSequence sequence,
-                           const PhotoAndScanOptions& options, CaptureHooks* hooks)
-    : writer_(writer), capture_(devices, std::move(sequence), options, "take recorder"),
-      hooks_(hooks ? hooks : &no_hooks_) {}
+namespace {
 
-int TakeRecorder::plan_index(const std::string& name) const {
-  const auto& plan = writer_.manifest().plan;
-  const auto it = std::find(plan.begin(), plan.end(), name);
-  if (it == plan.end()) throw Error(ErrorKind::usage, name, "is not a take of the session's plan");
-  return static_cast<int>(it - plan.begin());
+nlohmann::json describe_camera(const devices::Camera& camera) {
+  const devices::CameraInfo i = camera.info();
+  return {{"uri", i.uri}, {"vendor", i.vendor}, {"model", i.model}, {"serial", i.serial},
+          {"sensor_width", i.sensor_width}, {"sensor_height", i.sensor_height}};
 }
 
-std::vector<std::string> TakeRecorder::remaining() const {
-  std::vector<std::string> out;
-  for (const auto& name : writer_.manifest().plan)
-    if (!writer_.manifest().find(name)) out.push_back(name);
+}  // namespace
+
+nlohmann::json describe_devices(const RigDevices& devices) {
+  nlohmann::json out = nlohmann::json::object();
+  if (devices.photo) out["photo"] = describe_camera(*devices.photo);
+  if (devices.range_camera) out["range_camera"] = describe_camera(*devices.range_camera);
+  if (devices.projector) {
+    const devices::ProjectorInfo p = devices.projector->info();
+    out["range_projector"] = {{"uri", p.uri}, {"model", p.model}, {"width", p.width}, {"height", p.height},
+                              {"settle_us", p.settle.count()}};
+  }
   return out;
 }
 
+TakeRecorder::TakeRecorder(SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
+                           const PhotoAndScanOptions& options, CaptureHooks* hooks)
+    : store_(store), capture_(devices, std::move(sequence), options, "take recorder"),
+      hooks_(hooks ? hooks : &no_hooks_) {
+  store_.record_devices(describe_devices(devices));
+}
+
+int TakeRecorder::plan_index(const std::string& name) const {
+  const auto& takes = store_.session().plan.takes;
+  const auto it = std::find_if(takes.begin(), takes.end(), [&](const PlanTake& t) { return t.name == name; });
+  if (it == takes.end()) throw Error(ErrorKind::usage, name, "is not a take of the session's plan");
+  return static_cast<int>(it - takes.begin());
+}
+
+std::vector<std::string> TakeRecorder::remaining() const { return store_.session().remaining(); }
+
 CaptureSummary TakeRecorder::record(const std::string& name) {
   const int index = plan_index(name);
-  if (writer_.manifest().find(name))
-    throw Error(ErrorKind::inconsistent, name, "is already committed to " + writer_.dir().string());
-  return capture_.record(writer_.take_dir(name), "scan", name, index, *hooks_, [&] { writer_.commit_take(name); });
+  const PendingAttempt attempt = store_.begin_attempt(name);
+  bool committed = false;
+  try {
+    return capture_.record(attempt.dir, "scan", name, index, *hooks_, [&] {
+      const auto dir = store_.commit_attempt(attempt);
+      committed = true;
+      return dir;
+    });
+  } catch (const Error& e) {
+    if (committed) throw;  // a hook failed after the commit: the attempt stands
+    try {
+      store_.fail_attempt(attempt, e.what());
+    } catch (const Error&) {
+      // The journal cannot take the failure either (a full disk): the attempt stays unrecorded,
+      // which is what a crash would leave, and the first error is the one to report.
+    }
+    throw;
+  }
 }
 
 }  // namespace facecap::capture

@@ -8,7 +8,7 @@
 
 #include "facecap/capture/calibration_recorder.h"
 #include "facecap/capture/plan.h"
-#include "facecap/capture/session.h"
+#include "facecap/capture/session_store.h"
 #include "facecap/capture/take_recorder.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
@@ -203,11 +203,19 @@ class SessionStaging final : public capture::CaptureHooks {
 
 }  // namespace
 
-RecordingSummary record_session(VirtualRig& rig, const fs::path& dir) {
+std::string default_sim_subject(const VirtualRig& rig) { return "sim-subject-seed-" + std::to_string(rig.options().seed); }
+
+RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std::string& subject) {
   const auto t0 = std::chrono::steady_clock::now();
   RecordingSummary sum{"session", 0, 0, 0, 0};
-  const std::vector<std::string> plan = capture::default_take_names();
-  capture::SessionWriter writer(dir, "sim-subject-seed-" + std::to_string(rig.options().seed), plan);
+  capture::SessionStart start;
+  start.subject = subject.empty() ? default_sim_subject(rig) : subject;
+  start.operator_name = "facecap sim";
+  // No person sits in front of the virtual rig; the default plan still asks for a reference.
+  start.consent = "virtual-subject";
+  start.plan_text = capture::builtin_plan_text("default");
+  start.plan_source = "fixtures/plans/default.yaml";
+  capture::SessionStore store(dir, start);
   const fs::path truth = dir / "ground_truth";
   write_rig_file(rig.rig(), truth / "rig.yaml");
 
@@ -215,7 +223,7 @@ RecordingSummary record_session(VirtualRig& rig, const fs::path& dir) {
   const auto photo = open_sim_photo_camera(world);
   const auto range = open_sim_range_finder(world);
   SessionStaging staging(rig, *world, truth);
-  capture::TakeRecorder recorder(writer, {photo.get(), range.camera.get(), range.projector.get()},
+  capture::TakeRecorder recorder(store, {photo.get(), range.camera.get(), range.projector.get()},
                                  session_scan_sequence(rig), {}, &staging);
   const std::vector<std::string> remaining = recorder.remaining();
   Progress progress("session takes", remaining.size());
@@ -227,9 +235,12 @@ RecordingSummary record_session(VirtualRig& rig, const fs::path& dir) {
     progress.step();
   }
   progress.done();
-  if (!writer.manifest().calibration) {
-    record_calibration_into(rig, dir / "calibration", truth / "calibration", mix_seed(rig.options().seed, 99), sum);
-    writer.commit_calibration();
+  // The board captures the plan puts at the start are recorded after the takes: each pose has
+  // noise streams of its own, so the order changes no byte. The end's check is not recorded yet.
+  if (!store.session().calibration_dir("calibration")) {
+    record_calibration_into(rig, store.calibration_dir("calibration"), truth / "calibration",
+                            mix_seed(rig.options().seed, 99), sum);
+    store.commit_calibration("calibration");
   }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "facecap/capture/session.h"
+#include "facecap/capture/session_store.h"
 #include "facecap/capture/take_recorder.h"
 #include "facecap/core/error.h"
 #include "recorder_rigs.h"
+#include "session_fixtures.h"
 #include "test_support.h"
 
 namespace facecap::capture {
@@ -26,7 +28,7 @@ class TakeRecorderTest : public rigs::RecorderTest {};
 TEST_F(TakeRecorderTest, SimRigAndReplayRecordTheSameTakeThroughOneCodePath) {
   test::ScratchDir live("take_recorder_live"), replayed("take_recorder_replayed");
   {
-    SessionWriter writer(live.path(), "s", {"neutral", "brow_raise"});
+    SessionStore writer(live.path(), fixtures::start_of({"neutral", "brow_raise"}));
     const RecorderRig rig = open_sim_rig();
     TakeRecorder recorder(writer, rig.devices(), small_sequence());
     const CaptureSummary t = recorder.record("neutral");
@@ -37,24 +39,24 @@ TEST_F(TakeRecorderTest, SimRigAndReplayRecordTheSameTakeThroughOneCodePath) {
     EXPECT_EQ(recorder.remaining(), std::vector<std::string>{"brow_raise"});
   }
   EXPECT_TRUE(verify_session(live.path()).empty());
-  const fs::path live_take = live.path() / "takes" / "neutral";
+  const fs::path live_take = live.path() / "takes" / "neutral" / "attempt-1";
 
   // The recorded take, replayed through the same recorder into another session.
   {
-    SessionWriter writer(replayed.path(), "s", {"neutral"});
+    SessionStore writer(replayed.path(), fixtures::start_of({"neutral"}));
     const RecorderRig rig = rigs::open_replay_rig(live_take, "scan");
     TakeRecorder recorder(writer, rig.devices(), sl::read_scan_frames(live_take / "scan").sequence);
     recorder.record("neutral");
   }
   EXPECT_TRUE(verify_session(replayed.path()).empty());
-  rigs::expect_same_recording(live_take, replayed.path() / "takes" / "neutral", "scan");
+  rigs::expect_same_recording(live_take, replayed.path() / "takes" / "neutral" / "attempt-1", "scan");
 }
 
 TEST_F(TakeRecorderTest, HooksRunAtTheTakesInstantsAndAFailureCommitsNothing) {
   test::ScratchDir dir("take_recorder_hooks");
-  SessionWriter writer(dir.path(), "s", {"neutral", "brow_raise"});
+  SessionStore writer(dir.path(), fixtures::start_of({"neutral", "brow_raise"}));
   const RecorderRig rig = open_sim_rig();
-  rigs::LoggingHooks hooks([&](const std::string& take) { return writer.manifest().find(take) != nullptr; });
+  rigs::LoggingHooks hooks([&](const std::string& take) { return writer.session().counted(take) != nullptr; });
   TakeRecorder recorder(writer, rig.devices(), small_sequence(), {}, &hooks);
   recorder.record("brow_raise");
   EXPECT_EQ(hooks.calls, (std::vector<std::string>{"photo brow_raise 1", "scan brow_raise 1", "commit brow_raise 1"}));
@@ -66,19 +68,26 @@ TEST_F(TakeRecorderTest, HooksRunAtTheTakesInstantsAndAFailureCommitsNothing) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::disconnected);
   }
-  EXPECT_EQ(read_session(dir.path()).find("neutral"), nullptr);
-  EXPECT_NE(read_session(dir.path()).find("brow_raise"), nullptr);
+  const Session after_failure = read_session(dir.path());
+  EXPECT_EQ(after_failure.counted("neutral"), nullptr);
+  ASSERT_EQ(after_failure.take("neutral")->attempts.size(), 1u);  // journalled as failed, with why
+  EXPECT_EQ(after_failure.take("neutral")->attempts[0].status, AttemptStatus::failed);
+  EXPECT_NE(after_failure.take("neutral")->attempts[0].failure.find("the range finder went away"), std::string::npos)
+      << after_failure.take("neutral")->attempts[0].failure;
+  EXPECT_NE(after_failure.counted("brow_raise"), nullptr);
   EXPECT_TRUE(verify_session(dir.path()).empty());
-  // The failed take is recorded again from scratch: its leftover photo does not survive into it.
+  // The take is recorded again as attempt 2, from scratch: the failed one's photo is gone.
   hooks.fail_before_scan = false;
   recorder.record("neutral");
+  EXPECT_EQ(read_session(dir.path()).counted("neutral")->number, 2);
+  EXPECT_FALSE(fs::exists(dir.path() / "takes/neutral/attempt-1"));
   EXPECT_TRUE(verify_session(dir.path()).empty());
   EXPECT_TRUE(recorder.remaining().empty());
 }
 
 TEST_F(TakeRecorderTest, MisuseIsRefusedWithTheRightKind) {
   test::ScratchDir dir("take_recorder_misuse");
-  SessionWriter writer(dir.path(), "s", {"neutral"});
+  SessionStore writer(dir.path(), fixtures::start_of({"neutral"}, "s", 2));
   const RecorderRig rig = open_sim_rig();
   auto kind_of = [](const std::function<void()>& f) {
     try {
@@ -94,8 +103,11 @@ TEST_F(TakeRecorderTest, MisuseIsRefusedWithTheRightKind) {
             ErrorKind::inconsistent);
   TakeRecorder recorder(writer, rig.devices(), small_sequence());
   EXPECT_EQ(kind_of([&] { recorder.record("brow_raise"); }), ErrorKind::usage);
+  // A retake keeps the first attempt; past the plan's max_attempts (2 here) it is refused.
+  recorder.record("neutral");
   recorder.record("neutral");
   EXPECT_EQ(kind_of([&] { recorder.record("neutral"); }), ErrorKind::inconsistent);
+  EXPECT_EQ(read_session(dir.path()).take("neutral")->committed_count(), 2);
   EXPECT_TRUE(verify_session(dir.path()).empty());
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "facecap/capture/session.h"
+#include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
 #include "facecap/structured_light/scan_frames.h"
@@ -166,14 +167,22 @@ TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
   ScratchDir dir("sim_session");
   const auto r = run_facecap({"sim", "session", "--out", dir.path().string(), "--size", "160x128", "--poses", "1"}, 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const capture::SessionManifest m = capture::read_session(dir.path());
-  ASSERT_EQ(m.plan.size(), 27u);  // neutral, eleven base faces, fifteen visemes
-  EXPECT_EQ(m.takes.size(), 27u);
-  ASSERT_TRUE(m.calibration.has_value());
+  const capture::Session s = capture::read_session(dir.path());
+  ASSERT_EQ(s.takes.size(), 27u);  // the default plan: neutral, eleven base faces, fifteen visemes
+  EXPECT_TRUE(s.remaining().empty());
+  for (const auto& take : s.takes) EXPECT_EQ(take.counted()->number, 1) << take.name;
+  EXPECT_EQ(s.manifest.plan_name, "default");
+  EXPECT_FALSE(s.manifest.consent.empty());  // the default plan requires a consent reference
+  ASSERT_TRUE(s.calibration_dir().has_value());
+  EXPECT_EQ(s.devices["photo"]["uri"], "sim://rig");
   EXPECT_TRUE(capture::verify_session(dir.path()).empty());
+  // Recording into the finished session again resumes it: nothing is left to record, nothing changes.
+  const std::string journal = read_file(dir / "journal.jsonl");
+  ASSERT_EQ(run_facecap({"sim", "session", "--out", dir.path().string(), "--size", "160x128", "--poses", "1"}).exit_code, 0);
+  EXPECT_TRUE(read_file(dir / "journal.jsonl") == journal);
   // Every take's scan holds what the scanner projects on a live range finder (Gray code, white and
   // black, then 8-step phase shifting on columns and rows), as a lab's range finder records it.
-  const auto scan = structured_light::read_scan_frames(dir / "takes/viseme_ou/scan");
+  const auto scan = structured_light::read_scan_frames(s.scan_path("viseme_ou"));
   EXPECT_EQ(scan.sequence.phase_column_steps(), 8);
   EXPECT_EQ(scan.sequence.phase_row_steps(), 8);
   EXPECT_EQ(scan.images.size(), 42u + 8 + 8);

@@ -48,7 +48,7 @@ class CaptureHooks {
   virtual ~CaptureHooks() = default;
   virtual void before_photo(const std::string& name, int index);
   virtual void before_scan(const std::string& name, int index);
-  // The capture is committed: whatever the hook does now, it is kept.
+  // The capture is committed into `dir`: whatever the hook does now, it is kept.
   virtual void after_commit(const std::string& name, int index, const std::filesystem::path& dir);
 };
 
@@ -70,11 +70,12 @@ class PhotoAndScan {
 
   // Clears `dir` (what an interrupted attempt left there was never committed, and a shorter
   // sequence must not leave its frames beside this one's), writes dir/photo.png and the scan into
-  // dir/`scan_folder`, calling the hooks before each, then calls `commit` and the hooks'
-  // after_commit. Throws facecap::Error: the devices' errors, incomplete_frame (an empty photo),
-  // io, and what `commit` throws.
+  // dir/`scan_folder`, calling the hooks before each, then calls `commit`, which returns the folder
+  // the capture is in once committed, and the hooks' after_commit with that folder. Throws
+  // facecap::Error: the devices' errors, incomplete_frame (an empty photo), io, and what `commit`
+  // throws.
   CaptureSummary record(const std::filesystem::path& dir, const std::string& scan_folder, const std::string& name,
-                        int index, CaptureHooks& hooks, const std::function<void()>& commit) const;
+                        int index, CaptureHooks& hooks, const std::function<std::filesystem::path()>& commit) const;
 
  private:
   RigDevices devices_;

@@ -1,79 +1,127 @@
 #pragma once
-// The session directory on disk (docs/formats.md "Session directory"): what a capture session
-// (real or virtual) leaves behind, and the reader that checks it.
+// A capture session on disk, version 2 (docs/formats.md "Session directory"), and the reader every
+// later stage (fusion, batch) uses: which attempt of each take counts, its photo and scan, the
+// operator's edits of a take, the calibration captures.
 //
-//   SESSION/session.json              manifest: format facecap-session, version 1, subject, plan,
-//                                     takes with their files and SHA-256 checksums
-//   SESSION/takes/NAME/photo.png      the still camera's photo of the take
-//   SESSION/takes/NAME/scan/          the raw scan folder of the take (sequence.json, frames/)
-//   SESSION/calibration/              optional: calibration captures (facecap-calib-captures)
+//   SESSION/session.json                  manifest, written once: subject, operator, consent, rig
+//                                         file and hash, the plan's name and hash
+//   SESSION/plan.yaml                     the plan the session follows (capture/plan.h), a copy
+//   SESSION/journal.jsonl                 append-only, the truth: attempts, marks, edits, devices,
+//                                         calibration captures (session_journal.h)
+//   SESSION/takes/NAME/attempt-N/         a committed attempt: photo.png, scan/ (a raw scan folder)
+//   SESSION/edits/NAME/edit-N/FILE        an operator's correction of take NAME (landmarks, ...)
+//   SESSION/calibration/                  board captures at the start (facecap-calib-captures)
+//   SESSION/calibration_end/              board captures at the end, a check of the first
 //
-// A take is committed when its entry is in session.json; the manifest is rewritten atomically
-// after each take, so an interrupted session holds only whole takes and resumes after the last.
+// The writer is session_store.h. Nothing is in the session until its journal line is: a folder
+// without one is the leftover of an interrupted attempt, which the writer removes on opening.
 
 #include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "facecap/capture/file_digest.h"
+#include "facecap/capture/plan.h"
+
 namespace facecap::capture {
 
-struct FileDigest {
-  std::string path;  // relative to the session folder, '/' separators
-  std::uint64_t bytes = 0;
-  std::string sha256;  // lower-case hex
-};
-
-struct TakeRecord {
-  std::string name;   // a canonical expression name (blend/expressions.h)
-  std::string photo;  // relative path of the photo
-  std::string scan;   // relative path of the raw scan folder
-  std::vector<FileDigest> files;  // every file of the take
-};
-
 struct SessionManifest {
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
   std::string subject;
-  std::vector<std::string> plan;  // take names in capture order
-  std::vector<TakeRecord> takes;  // committed takes, in capture order
-  std::optional<std::string> calibration;  // relative path of calibration captures, if recorded
-  std::vector<FileDigest> calibration_files;
-
-  const TakeRecord* find(const std::string& name) const;
+  std::string operator_name;
+  std::string consent;             // the subject's consent reference; empty when the plan needs none
+  std::string rig_file;            // the rig file the session was recorded with; empty for none
+  std::string rig_sha256;
+  std::string plan_name;
+  std::string plan_sha256;         // of SESSION/plan.yaml
 };
 
-// SHA-256 and size of a file. Throws facecap::Error: file_not_found, io.
-FileDigest digest_file(const std::filesystem::path& root, const std::filesystem::path& relative);
-// Every regular file under root/relative (a file or a folder), sorted by path.
-std::vector<FileDigest> digest_tree(const std::filesystem::path& root, const std::filesystem::path& relative);
+enum class AttemptStatus { committed, failed };
 
-// Writes a session folder take by take. Creates the folder; with an existing session.json it
-// resumes (the plan must agree). Throws facecap::Error: io, inconsistent (plan mismatch).
-class SessionWriter {
- public:
-  SessionWriter(const std::filesystem::path& dir, const std::string& subject, const std::vector<std::string>& plan);
-  const std::filesystem::path& dir() const { return dir_; }
-  // The folder a take's files go to (created): SESSION/takes/NAME.
-  std::filesystem::path take_dir(const std::string& name) const;
-  // Records a take whose photo.png and scan/ are already written under take_dir(name).
-  void commit_take(const std::string& name);
-  // Records calibration captures written under SESSION/calibration.
-  void commit_calibration();
-  const SessionManifest& manifest() const { return manifest_; }
-
- private:
-  void save() const;
-  std::filesystem::path dir_;
-  SessionManifest manifest_;
+struct AttemptRecord {
+  std::string take;
+  int number = 0;  // 1, 2, ... per take, in the order they were made
+  AttemptStatus status = AttemptStatus::committed;
+  std::string folder;               // takes/NAME/attempt-N (committed attempts)
+  std::vector<FileDigest> files;    // every file of the folder, sorted by path
+  std::map<std::string, double> qa; // QA figures by name, as the flow measured them
+  std::string failure;              // why a failed attempt failed
 };
 
-// Reads session.json. Throws facecap::Error: file_not_found, malformed (naming the key),
-// unsupported_version.
-SessionManifest read_session(const std::filesystem::path& dir);
-std::string format_session(const SessionManifest& manifest);
+struct TakeState {
+  std::string name;
+  std::vector<AttemptRecord> attempts;  // every attempt, committed or failed, in order
+  std::optional<int> marked;            // the attempt the operator marked as the one that counts
 
-// Every problem with a session: missing or changed files (size, checksum), takes outside the
-// plan. Empty when the session is sound.
+  // The operator's mark, else the latest committed attempt; null when none is committed.
+  const AttemptRecord* counted() const;
+  int committed_count() const;
+  int next_attempt_number() const;
+};
+
+struct EditRecord {
+  std::string take;
+  std::string file;    // the edit's file name ("landmarks.json")
+  std::string source;  // where it came from ("console", "file:PATH")
+  FileDigest digest;   // its path is edits/NAME/edit-N/FILE
+};
+
+struct CalibrationRecord {
+  std::string name;  // "calibration" (the start's) or "calibration_end"
+  std::vector<FileDigest> files;
+};
+
+struct Session {
+  std::filesystem::path dir;
+  SessionManifest manifest;
+  Plan plan;
+  std::vector<TakeState> takes;               // one per take of the plan, in plan order
+  std::vector<EditRecord> edits;              // every edit, in order
+  std::vector<CalibrationRecord> calibrations;
+  nlohmann::json devices = nlohmann::json::object();  // the devices and settings last recorded
+
+  const TakeState* take(const std::string& name) const;
+  const AttemptRecord* counted(const std::string& take) const;
+  // Absolute paths of the counted attempt's photo and raw scan folder. Throws facecap::Error
+  // (file_not_found) when the take has no committed attempt.
+  std::filesystem::path photo_path(const std::string& take) const;
+  std::filesystem::path scan_path(const std::string& take) const;
+  // The latest edit of each file of a take (file name -> absolute path).
+  std::map<std::string, std::filesystem::path> edits_for(const std::string& take) const;
+  // Absolute path of calibration captures by name, or nothing when they were not committed.
+  std::optional<std::filesystem::path> calibration_dir(const std::string& name = "calibration") const;
+  // The plan's takes without a counted attempt, in plan order: what a resumed session records.
+  std::vector<std::string> remaining() const;
+};
+
+// Reads a session: manifest, plan copy, journal. A torn last journal line is ignored. Throws
+// facecap::Error: file_not_found (no session.json), unsupported_version (another format or
+// version, version 1 included), malformed (naming the key), inconsistent (the plan copy differs
+// from its hash; damaged journal lines are verify_session's to report).
+Session read_session(const std::filesystem::path& dir);
+
+// Applies one journal entry to `session`. Throws facecap::Error (malformed, naming `where`) for an
+// entry that does not fit: an unknown take, attempt numbers out of order, a mark of an attempt that
+// is not committed.
+void apply_journal_entry(Session& session, const nlohmann::json& entry, const std::string& where);
+
+struct SessionCheck {
+  Session session;                    // what the journal's good lines say
+  std::vector<std::string> problems;  // empty when the session is sound
+  std::size_t files_checked = 0;
+  int journal_entries = 0;
+  bool torn_tail = false;             // an interrupted append was ignored (not a problem)
+  int leftovers = 0;                  // folders of interrupted attempts (not a problem)
+};
+
+// Everything `facecap session check` verifies: the manifest and plan copy, every journal line
+// (checksum, order, what it names), every file of every committed attempt, calibration and edit
+// (size and SHA-256), and no unlisted file inside a committed attempt. Throws facecap::Error
+// (file_not_found, unsupported_version, malformed) when DIR is not a readable session at all.
+SessionCheck check_session(const std::filesystem::path& dir);
 std::vector<std::string> verify_session(const std::filesystem::path& dir);
 
 }  // namespace facecap::capture

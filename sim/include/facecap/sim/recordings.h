@@ -31,9 +31,12 @@ enum class ScanTarget { plane, face };
 RecordingSummary record_scan(VirtualRig& rig, const std::filesystem::path& dir, ScanTarget target);
 // Calibration captures (facecap-calib-captures): the board at rig.board_poses().
 RecordingSummary record_calibration(VirtualRig& rig, const std::filesystem::path& dir);
-// A whole capture session of the virtual subject, through the devices; resumes a session folder
-// that holds some of its takes already.
-RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir);
+// A whole capture session of the virtual subject following the default plan (capture/plan.h),
+// through the devices; resumes a session folder that holds some of its takes already. `subject`
+// is the session's subject id, default_sim_subject() when empty.
+RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir, const std::string& subject = "");
+// "sim-subject-seed-N".
+std::string default_sim_subject(const VirtualRig& rig);
 
 // The range finder's sequence in a session's takes: the scanner's own (what `facecap scan` projects
 // on a live range finder), for a projector of the rig's size.
