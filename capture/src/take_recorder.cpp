@@ -14,6 +14,21 @@ nlohmann::json describe_camera(const devices::Camera& camera) {
           {"sensor_width", i.sensor_width}, {"sensor_height", i.sensor_height}};
 }
 
+// What the recorder sets on the devices for every take, beside their identities.
+nlohmann::json with_settings(nlohmann::json devices, const structured_light::PatternSequence& sequence,
+                             const PhotoAndScanOptions& options) {
+  devices["photo"]["settings"] = {{"photo_timeout_ms", options.photo_timeout.count()}};
+  devices["range_camera"]["settings"] = nlohmann::json::object();
+  if (options.range_exposure_us) devices["range_camera"]["settings"]["exposure_us"] = *options.range_exposure_us;
+  devices["range_projector"]["settings"] = {{"sequence_frames", sequence.size()},
+                                            {"gray_column_bits", sequence.column_bits()},
+                                            {"gray_row_bits", sequence.row_bits()},
+                                            {"phase_column_steps", sequence.phase_column_steps()},
+                                            {"phase_row_steps", sequence.phase_row_steps()},
+                                            {"phase_period_px", sequence.phase_column_period()}};
+  return devices;
+}
+
 }  // namespace
 
 nlohmann::json describe_devices(const RigDevices& devices) {
@@ -30,9 +45,8 @@ nlohmann::json describe_devices(const RigDevices& devices) {
 
 TakeRecorder::TakeRecorder(SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
                            const PhotoAndScanOptions& options, CaptureHooks* hooks)
-    : store_(store), capture_(devices, std::move(sequence), options, "take recorder"),
-      hooks_(hooks ? hooks : &no_hooks_) {
-  store_.record_devices(describe_devices(devices));
+    : store_(store), capture_(devices, sequence, options, "take recorder"), hooks_(hooks ? hooks : &no_hooks_) {
+  store_.record_devices(with_settings(describe_devices(devices), sequence, options));
 }
 
 int TakeRecorder::plan_index(const std::string& name) const {

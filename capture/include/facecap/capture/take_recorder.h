@@ -27,7 +27,8 @@ nlohmann::json describe_devices(const RigDevices& devices);
 class TakeRecorder {
  public:
   // `sequence` is what the range finder projects for every take; it must be of the projector's
-  // size. Journals the devices (describe_devices). Throws facecap::Error: usage (options, a device
+  // size. Journals the devices (describe_devices) with what the recorder sets on them (the
+  // sequence, the range camera's exposure) when they differ from the journal's last. Throws facecap::Error: usage (options, a device
   // missing), inconsistent (sizes), io.
   TakeRecorder(SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
                const PhotoAndScanOptions& options = {}, CaptureHooks* hooks = nullptr);
