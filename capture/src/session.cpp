@@ -226,6 +226,9 @@ Session read_session_with(const fs::path& dir, JournalContents& journal, std::ve
   s.plan = parse_plan(plan_text, (dir / kPlanFile).string());
   for (const auto& t : s.plan.takes) s.takes.push_back({t.name, {}, std::nullopt});
   journal = read_journal(dir / kJournalFile);
+  if (!problems && !journal.problems.empty())  // a reader does not guess past a damaged line
+    throw Error(ErrorKind::inconsistent, (dir / kJournalFile).string(),
+                journal.problems.front() + "; `facecap session check` lists what is wrong");
   for (std::size_t i = 0; i < journal.entries.size(); ++i) {
     const std::string where = std::string(kJournalFile) + ":" + std::to_string(i + 1);
     try {

@@ -96,7 +96,10 @@ fs::path SessionStore::commit_folder(const fs::path& from, const std::string& to
   const fs::path target = session_.dir / to;
   sync_tree(from);
   ensure_directory(target.parent_path());
-  sync_path(target.parent_path().parent_path());  // the new take's or edit's folder, if it was made now
+  // The take's (or edit's) folder and takes/ (edits/) may have been made just now: their names too
+  // must be on disk before the attempt's.
+  sync_path(target.parent_path().parent_path());
+  sync_path(session_.dir);
   rename_durably(from, target);
   return target;
 }

@@ -44,7 +44,7 @@ TEST(Demo, CapturesCalibratesAndSaysWhatIsNotThereYet) {
   const std::string session = (dir / "session").string();
   const auto sound = run_facecap({"session", "check", session});
   EXPECT_EQ(sound.exit_code, 0) << sound.err;
-  const auto photo = dir.path() / "session" / "takes" / "brow_raise" / "photo.png";
+  const auto photo = dir.path() / "session" / "takes" / "brow_raise" / "attempt-1" / "photo.png";
   ASSERT_TRUE(std::filesystem::exists(photo));
   {
     std::fstream f(photo, std::ios::in | std::ios::out | std::ios::binary);

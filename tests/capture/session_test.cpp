@@ -125,6 +125,7 @@ TEST(SessionStore, DamageIsReported) {
   problems = verify_session(dir.path());
   EXPECT_NE(problems.front().find("journal.jsonl:1: damaged line"), std::string::npos) << problems.front();
   EXPECT_EQ(thrown_kind([&] { SessionStore{dir.path()}; }), ErrorKind::inconsistent);
+  EXPECT_EQ(thrown_kind([&] { read_session(dir.path()); }), ErrorKind::inconsistent);  // readers do not guess past it
 }
 
 TEST(SessionStore, LeftoversOfAnInterruptedAttemptAreRemovedAndATornLineIsCutAway) {

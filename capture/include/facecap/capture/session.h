@@ -100,7 +100,7 @@ struct Session {
 // Reads a session: manifest, plan copy, journal. A torn last journal line is ignored. Throws
 // facecap::Error: file_not_found (no session.json), unsupported_version (another format or
 // version, version 1 included), malformed (naming the key), inconsistent (the plan copy differs
-// from its hash; damaged journal lines are verify_session's to report).
+// from its hash, a damaged journal line before the last).
 Session read_session(const std::filesystem::path& dir);
 
 // Applies one journal entry to `session`. Throws facecap::Error (malformed, naming `where`) for an

@@ -34,7 +34,7 @@ class TakeRecorder {
                const PhotoAndScanOptions& options = {}, CaptureHooks* hooks = nullptr);
 
   // Records a new attempt of take `name` of the plan and commits it; a retake keeps the earlier
-  // attempts and becomes the counted one. Files are written before the commit, so an interruption
+  // attempts and counts unless the operator has marked one (SessionStore::mark_counted). Files are written before the commit, so an interruption
   // leaves the session as it was; an attempt that fails with an error is journalled as failed.
   // Throws facecap::Error: usage (a name outside the plan), inconsistent (the plan's max_attempts
   // reached), the devices' errors, io.
