@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 
 // A 1280x1024 photo's PNG is about 1 MiB and a range camera frame's a few hundred KiB; a real
 // scan has 58 frames, here 8 keep the test's time down while each attempt is still 2 MiB in 10 files.
-constexpr int kScanFrames = 8;
+constexpr int kScanFrames = fixtures::kCrashScanFrames;
 constexpr std::size_t kPhotoBytes = 1u << 20;
 constexpr std::size_t kFrameBytes = 128u << 10;
 

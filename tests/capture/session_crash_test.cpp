@@ -27,6 +27,19 @@ int committed_attempts(const fs::path& dir) {
   return n;
 }
 
+// Whether a killed run left an attempt whose scan frames were only partly written.
+bool killed_while_writing_frames(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir / ".incoming", ec)) return false;
+  for (const auto& attempt : fs::directory_iterator(dir / ".incoming")) {
+    const fs::path frames = attempt.path() / "scan" / "frames";
+    if (!fs::is_directory(frames, ec)) continue;
+    const auto n = std::distance(fs::directory_iterator(frames), fs::directory_iterator{});
+    if (n < fixtures::kCrashScanFrames) return true;
+  }
+  return false;
+}
+
 // What a finished run of the driver leaves: each take's wanted attempts, the first marked at
 // even places (fixtures::crash_attempts_wanted), so each take counts exactly one attempt.
 void expect_finished(const fs::path& dir, std::size_t take_count = 0) {
@@ -45,39 +58,58 @@ void expect_finished(const fs::path& dir, std::size_t take_count = 0) {
   EXPECT_TRUE(s.remaining().empty());
 }
 
+// The instants are seeded draws, scaled by how long an attempt takes on this machine (the mean of
+// a run's first six): a run is killed within its first two and a half attempts' time, so most runs
+// die in the middle of an attempt's files or its commit while others get attempts committed. The
+// machine is shared, so the scale follows what happens: doubled after five kills in a row that
+// committed nothing, halved when a run finishes its session unkilled (the next run then starts a
+// new session). The test ends after the 50th kill, and finishes the session it was in.
 TEST(SessionCrash, KilledAtFiftyRandomInstantsAndResumedEveryTakeCountsOnce) {
-  // How long an attempt takes here (the mean of a run's first six) sets the scale of the instants: a run
-  // is killed within its first two and a half attempts' time, so that most runs die in the middle
-  // of an attempt's files or its commit, runs still get attempts committed, and 50 of them do not
-  // finish the session.
   test::ScratchDir first("session_crash_six"), dir("session_crash");
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(test::run_process(kDriver, {first.path().string(), "--stop-after", "6"}).exit_code, 0);
-  const double attempt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 6;
+  double scale = 2.5 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 6;
 
   std::mt19937 rng(20261222);
-  std::uniform_real_distribution<double> instant(0.0, 2.5 * attempt_s);
-  int killed = 0, interrupted_mid_attempt = 0, before = 0;
-  for (int run = 0; run < 50; ++run) {
-    const auto r = test::run_process(kDriver, {dir.path().string()}, instant(rng));
-    if (r.exit_code == 128 + SIGKILL) ++killed;
-    else ASSERT_EQ(r.exit_code, 0) << "run " << run << ": " << r.err;
-    if (!fs::exists(dir / "session.json")) continue;  // killed before the manifest was in place
-    const SessionCheck check = check_session(dir.path());
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int sessions = 1, killed = 0, interrupted_mid_attempt = 0, mid_frames = 0, committed = 0;
+  int before = 0, stalled = 0;
+  fs::path session = dir / "1";
+  for (int run = 0; killed < 50 && run < 300; ++run) {
+    const auto r = test::run_process(kDriver, {session.string()}, unit(rng) * scale);
+    if (r.exit_code != 128 + SIGKILL) {
+      ASSERT_EQ(r.exit_code, 0) << "run " << run << ": " << r.err;
+      expect_finished(session);
+      session = dir / std::to_string(++sessions);
+      before = 0;
+      scale /= 2;
+      continue;
+    }
+    ++killed;
+    if (!fs::exists(session / "session.json")) continue;  // killed before the manifest was in place
+    if (killed_while_writing_frames(session)) ++mid_frames;
+    const SessionCheck check = check_session(session);
     EXPECT_TRUE(check.problems.empty()) << "after run " << run << ": " << check.problems.front();
     if (check.leftovers > 0 || check.torn_tail) ++interrupted_mid_attempt;
-    const int now = committed_attempts(dir.path());
+    const int now = committed_attempts(session);
     EXPECT_GE(now, before) << "run " << run << " lost a committed attempt";
+    committed += now - before;
+    stalled = now > before ? 0 : stalled + 1;
+    if (stalled == 5) {
+      scale *= 2;
+      stalled = 0;
+    }
     before = now;
   }
-  std::printf("%d of 50 runs killed, %d in the middle of an attempt; %d attempts committed by then; "
-              "an attempt %.3f s\n", killed, interrupted_mid_attempt, before, attempt_s);
-  EXPECT_GE(killed, 40);                  // the instants fall well inside a session's time
-  EXPECT_GE(interrupted_mid_attempt, 10);  // and often inside an attempt
-  EXPECT_GE(before, 5);                    // runs that resume get attempts committed
-  ASSERT_EQ(test::run_process(kDriver, {dir.path().string()}).exit_code, 0);
-  EXPECT_TRUE(verify_session(dir.path()).empty());
-  expect_finished(dir.path());
+  std::printf("%d kills, %d in the middle of an attempt (%d while writing its frames); %d attempts committed "
+              "between kills in %d session(s)\n", killed, interrupted_mid_attempt, mid_frames, committed, sessions);
+  EXPECT_EQ(killed, 50);
+  EXPECT_GE(interrupted_mid_attempt, 10);  // often inside an attempt
+  EXPECT_GE(mid_frames, 3);                // some of them while its scan frames were being written
+  EXPECT_GE(committed, 3);                 // runs that resume get attempts committed
+  ASSERT_EQ(test::run_process(kDriver, {session.string()}).exit_code, 0);
+  EXPECT_TRUE(verify_session(session).empty());
+  expect_finished(session);
 }
 
 TEST(SessionCrash, AFullDiskIsExitThreeKeepsEarlierAttemptsAndResumesLater) {

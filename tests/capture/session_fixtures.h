@@ -26,6 +26,9 @@ inline std::vector<std::string> crash_takes(std::size_t count = 0) {
   return takes;
 }
 
+// Scan frames per attempt the crash driver writes (beside a 1 MiB photo).
+inline constexpr int kCrashScanFrames = 8;
+
 // How many committed attempts the crash driver makes of the take at `place` in that plan: two at
 // even places (then the operator marks the first as the one that counts), one elsewhere.
 inline int crash_attempts_wanted(std::size_t place) { return place % 2 == 0 ? 2 : 1; }
