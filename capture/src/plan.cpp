@@ -6,6 +6,7 @@
 #include <cmath>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "builtin_plans.h"
 #include "facecap/blend/expressions.h"
@@ -14,6 +15,12 @@
 
 namespace facecap::capture {
 namespace {
+
+std::string format_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 // Where a node is in the plan file: every error names "PLAN.yaml:LINE".
 class PlanReader {
@@ -72,7 +79,7 @@ void read_qa(const PlanReader& r, const YAML::Node& map, const std::string& what
     if (it == keys.end()) r.fail(kv.first, what + ": unknown QA threshold '" + key + "' (docs/formats.md lists them)");
     const double v = r.number(kv.second, what + " '" + key + "'");
     if (v < it->min || v > it->max)
-      r.fail(kv.second, what + " '" + key + "' must be in " + std::to_string(it->min) + ".." + std::to_string(it->max));
+      r.fail(kv.second, what + " '" + key + "' must be in " + format_number(it->min) + ".." + format_number(it->max));
     qa[key] = v;
   }
   const auto lo = qa.find("exposure_min"), hi = qa.find("exposure_max");

@@ -44,7 +44,7 @@ namespace {
 
 const AttemptRecord& require_counted(const Session& s, const std::string& take) {
   const AttemptRecord* a = s.counted(take);
-  if (!a) throw Error(ErrorKind::file_not_found, (s.dir / "journal.jsonl").string(), "take '" + take + "' has no committed attempt");
+  if (!a) throw Error(ErrorKind::file_not_found, (s.dir / kJournalFile).string(), "take '" + take + "' has no committed attempt");
   return *a;
 }
 

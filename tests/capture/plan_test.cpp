@@ -84,7 +84,7 @@ TEST(Plan, MalformedPlansNameTheLineAndTheKey) {
       {"unknown QA key", kHead + take_entry("neutral", "    qa: {sharpness: 3}\n"),
        "PLAN.yaml:10: take 1 'neutral' 'qa': unknown QA threshold 'sharpness'"},
       {"QA out of range", kHead + take_entry("neutral", "    qa:\n      clipped_share_max: 1.5\n"),
-       "PLAN.yaml:11: take 1 'neutral' 'qa' 'clipped_share_max' must be in"},
+       "PLAN.yaml:11: take 1 'neutral' 'qa' 'clipped_share_max' must be in 0..1"},
       {"FACS", kHead + "  - take: neutral\n    prompt: {en: a, ja: b}\n    facs: [nose]\n    captures: both\n    max_attempts: 1\n",
        "PLAN.yaml:7: take 1 'neutral' 'facs': 'nose' is not a FACS action unit"},
       {"captures", kHead + "  - take: neutral\n    prompt: {en: a, ja: b}\n    facs: []\n    captures: video\n    max_attempts: 1\n",
@@ -93,6 +93,8 @@ TEST(Plan, MalformedPlansNameTheLineAndTheKey) {
        "PLAN.yaml:10: entry 2: board captures are 'start' (the first entry) or 'end' (the last)"},
       {"twice", kHead + take_entry("neutral") + take_entry("neutral"), "PLAN.yaml:10: take 'neutral' is listed twice"},
       {"no entries", "format: facecap-plan\nversion: 1\nname: t\nentries: []\n", "PLAN.yaml:4: 'entries' must be a non-empty list"},
+      {"nested too deep", "entries: " + std::string(5000, '[') + std::string(5000, ']') + "\n", "PLAN.yaml:1: not YAML"},
+      {"not a mapping", "- take: neutral\n", "PLAN.yaml:1: the top level must be a mapping"},
   };
   for (const BadPlan& c : cases) {
     try {
