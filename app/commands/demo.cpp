@@ -46,7 +46,7 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
       {"capture a session of the virtual subject (neutral, 11 base faces, visemes; with its calibration captures)",
        {"sim", "session", "--out", session, "--size", o.size, "--seed", seed},
        [=] { return sim_session_step(session, o.size, seed_value); }},
-      {"verify the session on disk (manifest, takes, checksums)",
+      {"verify the session on disk (manifest, journal, every attempt's checksums)",
        {"session", "check", session},
        [=] { return session_check_step(session); }},
       {"calibrate the rig from the session's AprilTag board captures",
