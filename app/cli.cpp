@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <csignal>
 #include <iostream>
 #include <opencv2/core/utils/logger.hpp>
 #include <spdlog/spdlog.h>
@@ -75,6 +76,9 @@ int run(int argc, char** argv) {
   Context ctx;
   // Libraries must not talk on the terminal behind the error policy's back.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  // Under a file-size limit (ulimit -f) a write past it then fails with EFBIG and is reported like
+  // a full disk (io, exit 3, one line) instead of the signal killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   // Backends are registered explicitly (devices/backend.h), once, before any command runs.
   devices::register_hardware_backends();             // aravis://, v4l2://, libcamera://, replay://

@@ -53,7 +53,7 @@ CommandResult session_check_step(const std::string& dir) {
           << check.journal_entries << " journal entries, " << check.files_checked << " files match their checksums"
           << (session.calibration_dir() ? ", calibration captures included" : "") << "\n";
     if (check.leftovers > 0 || check.torn_tail)
-      human << "note: an interrupted attempt left " << check.leftovers << " folder(s)"
+      human << "note: an interrupted attempt or edit left " << check.leftovers << " folder(s)"
             << (check.torn_tail ? " and a torn journal line" : "") << "; resuming the session removes them\n";
   }
   r.human = human.str();

@@ -176,13 +176,20 @@ fs::path SessionStore::add_edit(const std::string& take, const std::string& file
   const int number = 1 + static_cast<int>(std::count_if(session_.edits.begin(), session_.edits.end(),
                                                          [&](const EditRecord& e) { return e.take == take; }));
   const fs::path incoming = session_.dir / kIncomingFolder / (take + "-edit-" + std::to_string(number));
+  const std::string folder = edit_folder(take, number);
+  const fs::path target = session_.dir / folder;
   std::error_code ec;
   fs::remove_all(incoming, ec);
-  write_file_atomic(incoming / file, bytes);
-  const std::string folder = edit_folder(take, number);
-  const fs::path target = commit_folder(incoming, folder);
-  append({{"event", "edit"}, {"take", take}, {"file", file}, {"source", source},
-          {"files", files_json({digest_file(session_.dir, folder + "/" + file)})}});
+  try {
+    write_file_atomic(incoming / file, bytes);
+    commit_folder(incoming, folder);
+    append({{"event", "edit"}, {"take", take}, {"file", file}, {"source", source},
+            {"files", files_json({digest_file(session_.dir, folder + "/" + file)})}});
+  } catch (const Error&) {
+    fs::remove_all(incoming, ec);  // never journalled: not an edit; opening again would remove these too
+    fs::remove_all(target, ec);
+    throw;
+  }
   return target / file;
 }
 

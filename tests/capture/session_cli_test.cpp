@@ -78,5 +78,32 @@ TEST(SessionCli, CheckListsProblemsWithExitOneAndRefusesAFolderThatIsNoSession) 
   EXPECT_NE(none.err.find("session.json"), std::string::npos) << none.err;
 }
 
+// A full disk through the executable: a file-size limit (util-linux's prlimit, RLIMIT_FSIZE; the
+// executable ignores SIGXFSZ) stops an edit with exit 3 and one line naming the file; the session
+// stays sound and takes the edit once the limit is gone.
+TEST(SessionCli, AWriteLimitIsExitThreeAndTheSessionTakesTheEditAfterwards) {
+  const fs::path prlimit = "/usr/bin/prlimit";
+  if (!fs::exists(prlimit)) GTEST_SKIP() << prlimit << " is not installed (util-linux)";
+  test::ScratchDir dir("session_cli_full");
+  make_session(dir / "s");
+  test::write_text(dir / "landmarks.json", std::string(1 << 20, ' ') + "{}");
+  const std::vector<std::string> edit{"session", "edit", (dir / "s").string(), "neutral", (dir / "landmarks.json").string()};
+  std::vector<std::string> limited{"--fsize=262144", test::facecap_executable().string()};
+  limited.insert(limited.end(), edit.begin(), edit.end());
+  const auto full = test::run_process(prlimit, limited);
+  EXPECT_EQ(full.exit_code, 3) << full.err;
+  ASSERT_EQ(full.err_lines().size(), 1u) << full.err;
+  EXPECT_NE(full.err.find("landmarks.json"), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("File too large"), std::string::npos) << full.err;
+  EXPECT_TRUE(verify_session(dir / "s").empty());
+  EXPECT_TRUE(read_session(dir / "s").edits.empty());
+  EXPECT_EQ(check_session(dir / "s").leftovers, 0);  // the failed edit cleared its own files
+
+  const auto r = run_facecap(edit);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_session(dir / "s").edits.size(), 1u);
+  EXPECT_TRUE(verify_session(dir / "s").empty());
+}
+
 }  // namespace
 }  // namespace facecap::capture
