@@ -24,9 +24,13 @@ void sync_path(const fs::path& path) {
 
 void sync_tree(const fs::path& dir) {
   std::vector<fs::path> folders;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_directory()) folders.push_back(entry.path());
-    else if (entry.is_regular_file()) sync_path(entry.path());
+  try {
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+      if (entry.is_directory()) folders.push_back(entry.path());
+      else if (entry.is_regular_file()) sync_path(entry.path());
+    }
+  } catch (const fs::filesystem_error& e) {
+    throw Error(ErrorKind::io, dir.string(), "cannot list to flush: " + e.code().message());
   }
   // Deepest first: a folder's entry in its parent is flushed after the folder's own entries.
   std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {

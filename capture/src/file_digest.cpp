@@ -72,8 +72,12 @@ std::vector<FileDigest> digest_tree(const fs::path& root, const fs::path& relati
   const fs::path start = root / relative;
   if (fs::is_regular_file(start)) return {digest_file(root, relative)};
   if (!fs::is_directory(start)) throw Error(ErrorKind::file_not_found, start.string(), "no such file or folder");
-  for (const auto& entry : fs::recursive_directory_iterator(start))
-    if (entry.is_regular_file()) out.push_back(digest_file(root, fs::relative(entry.path(), root)));
+  try {
+    for (const auto& entry : fs::recursive_directory_iterator(start))
+      if (entry.is_regular_file()) out.push_back(digest_file(root, fs::relative(entry.path(), root)));
+  } catch (const fs::filesystem_error& e) {
+    throw Error(ErrorKind::io, start.string(), "cannot list: " + e.code().message());
+  }
   std::sort(out.begin(), out.end(), [](const FileDigest& a, const FileDigest& b) { return a.path < b.path; });
   return out;
 }

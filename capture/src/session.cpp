@@ -268,9 +268,11 @@ void check_unlisted(const fs::path& dir, const AttemptRecord& a, SessionCheck& c
   std::set<std::string> listed;
   for (const auto& f : a.files) listed.insert(f.path);
   std::error_code ec;
-  if (!fs::is_directory(dir / a.folder, ec)) return;  // its files are reported missing already
-  for (const auto& f : digest_tree(dir, a.folder))
-    if (!listed.count(f.path)) check.problems.push_back(f.path + ": not listed in the journal's attempt");
+  for (auto it = fs::recursive_directory_iterator(dir / a.folder, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const std::string path = fs::relative(it->path(), dir).generic_string();
+    if (it->is_regular_file(ec) && !listed.count(path)) check.problems.push_back(path + ": not listed in the journal's attempt");
+  }
 }
 
 }  // namespace

@@ -34,11 +34,11 @@ namespace {
 std::vector<fs::path> folders_two_down(const fs::path& root, const std::string& prefix) {
   std::vector<fs::path> out;
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) return out;
-  for (const auto& named : fs::directory_iterator(root))
-    if (named.is_directory())
-      for (const auto& inner : fs::directory_iterator(named.path()))
-        if (inner.is_directory() && inner.path().filename().string().starts_with(prefix)) out.push_back(inner.path());
+  for (const auto& named : fs::directory_iterator(root, ec)) {
+    if (!named.is_directory(ec)) continue;
+    for (const auto& inner : fs::directory_iterator(named.path(), ec))
+      if (inner.is_directory(ec) && inner.path().filename().string().starts_with(prefix)) out.push_back(inner.path());
+  }
   return out;
 }
 
@@ -47,8 +47,7 @@ std::vector<fs::path> folders_two_down(const fs::path& root, const std::string& 
 std::vector<fs::path> uncommitted_leftovers(const Session& s) {
   std::vector<fs::path> out;
   std::error_code ec;
-  if (fs::is_directory(s.dir / kIncomingFolder, ec))
-    for (const auto& e : fs::directory_iterator(s.dir / kIncomingFolder)) out.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(s.dir / kIncomingFolder, ec)) out.push_back(e.path());
   std::set<fs::path> committed;
   for (const auto& t : s.takes)
     for (const auto& a : t.attempts)
