@@ -178,6 +178,16 @@ void apply_journal_entry(Session& s, const json& entry, const std::string& where
   // Other events are a later version's: ignored, as unknown keys are.
 }
 
+std::string format_session_manifest(const SessionManifest& m) {
+  json j = {{"format", "facecap-session"}, {"version", SessionManifest::kVersion},
+            {"subject", m.subject},        {"operator", m.operator_name},
+            {"consent", m.consent},        {"rig", nullptr},
+            {"plan", {{"name", m.plan_name}, {"file", kPlanFile}, {"sha256", m.plan_sha256}}},
+            {"journal", kJournalFile}};
+  if (!m.rig_file.empty()) j["rig"] = {{"file", m.rig_file}, {"sha256", m.rig_sha256}};
+  return j.dump(2) + "\n";
+}
+
 namespace {
 
 SessionManifest parse_manifest(const json& j, const std::string& source) {

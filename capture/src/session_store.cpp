@@ -19,16 +19,6 @@ void require_no_control_characters(const std::string& text, const std::string& w
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) throw Error(ErrorKind::usage, what, "must not hold control characters");
 }
 
-json manifest_json(const SessionManifest& m) {
-  json j = {{"format", "facecap-session"}, {"version", SessionManifest::kVersion},
-            {"subject", m.subject},        {"operator", m.operator_name},
-            {"consent", m.consent},        {"rig", nullptr},
-            {"plan", {{"name", m.plan_name}, {"file", kPlanFile}, {"sha256", m.plan_sha256}}},
-            {"journal", kJournalFile}};
-  if (!m.rig_file.empty()) j["rig"] = {{"file", m.rig_file}, {"sha256", m.rig_sha256}};
-  return j;
-}
-
 SessionManifest manifest_for(const SessionStart& start, const Plan& plan) {
   require_path_safe_name(start.subject, "subject id");
   if (!start.operator_name.empty()) require_path_safe_name(start.operator_name, "operator name");
@@ -57,7 +47,7 @@ SessionStore::SessionStore(const fs::path& dir, const SessionStart& start) {
   if (!fs::exists(dir / kManifestFile, ec)) {
     ensure_directory(dir);
     write_file_atomic(dir / kPlanFile, start.plan_text);
-    write_file_atomic(dir / kManifestFile, manifest_json(wanted).dump(2) + "\n");
+    write_file_atomic(dir / kManifestFile, format_session_manifest(wanted));
     sync_path(dir);
   }
   session_ = read_session(dir);

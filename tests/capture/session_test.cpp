@@ -27,14 +27,19 @@ fs::path commit(SessionStore& store, const std::string& take, const std::string&
 }
 
 TEST(SessionStore, AttemptsReadBackWithChecksumsAndResume) {
-  test::ScratchDir dir("session_roundtrip");
+  test::ScratchDir dir("session_roundtrip"), rig("session_roundtrip_rig");
+  test::write_text(rig / "rig.yaml", "format: facecap-rig\n");  // hashed, not parsed
   {
-    SessionStore store(dir.path(), fixtures::start_of({"neutral", "brow_raise"}, "subject-1"));
+    SessionStart start = fixtures::start_of({"neutral", "brow_raise"}, "subject-1");
+    start.rig_file = rig / "rig.yaml";
+    SessionStore store(dir.path(), start);
     EXPECT_EQ(commit(store, "neutral", "photo bytes", {{"face_sharpness", 31.5}}), dir / "takes/neutral/attempt-1");
   }
   const Session s = read_session(dir.path());
   EXPECT_EQ(s.manifest.subject, "subject-1");
   EXPECT_EQ(s.manifest.operator_name, "tester");
+  EXPECT_EQ(s.manifest.rig_file, (rig / "rig.yaml").string());
+  EXPECT_EQ(s.manifest.rig_sha256, sha256_hex("format: facecap-rig\n"));
   EXPECT_EQ(s.remaining(), std::vector<std::string>{"brow_raise"});
   const AttemptRecord* a = s.counted("neutral");
   ASSERT_NE(a, nullptr);

@@ -97,6 +97,9 @@ struct Session {
   std::vector<std::string> remaining() const;
 };
 
+// session.json's text for a manifest.
+std::string format_session_manifest(const SessionManifest& manifest);
+
 // Reads a session: manifest, plan copy, journal. A torn last journal line is ignored. Throws
 // facecap::Error: file_not_found (no session.json), unsupported_version (another format or
 // version, version 1 included), malformed (naming the key), inconsistent (the plan copy differs
