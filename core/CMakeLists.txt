@@ -10,6 +10,7 @@ facecap_layer(core
     src/image_size.cpp
     src/image_io.cpp
     src/logging.cpp
+    src/opencv_camera.cpp
     src/progress.cpp
     src/rig_file.cpp
     src/rigid3.cpp

@@ -35,6 +35,7 @@ struct SimFlags {
   std::string board;
   int phase_steps = 0;
   int phase_period = 16;
+  std::vector<std::string> takes;  // session: empty for the default take list
 };
 
 constexpr const char* kDataHelp =
@@ -94,8 +95,10 @@ CommandResult recording_result(const std::string& out, const sim::RecordingSumma
 }
 
 CommandResult session_step(const SimFlags& flags) {
+  if (const std::string why = sim::take_subset_problem(flags.takes); !why.empty())
+    throw Error(ErrorKind::usage, "--takes", why);
   sim::VirtualRig rig(options_from(flags));
-  return recording_result(flags.out, sim::record_session(rig, flags.out));
+  return recording_result(flags.out, sim::record_session(rig, flags.out, flags.takes));
 }
 
 struct ModelFlags {
@@ -184,6 +187,10 @@ void add_session_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr
   session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
   session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
+  session->add_option("--takes", flags->takes,
+                      "takes to record, NAME,NAME,...: a subset of the default take list in its order, the neutral "
+                      "included (default: all)")
+      ->delimiter(',');
   session->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(session_step(*flags)); }; });
 }
 

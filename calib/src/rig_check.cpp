@@ -11,19 +11,11 @@
 #include <sstream>
 
 #include "facecap/core/error.h"
+#include "facecap/core/opencv_camera.h"
 #include "internal/board_corner_index.h"
 
 namespace facecap::calib {
 namespace {
-
-cv::Mat camera_matrix(const CameraModel& m) {
-  return (cv::Mat_<double>(3, 3) << m.fx(), 0, m.cx(), 0, m.fy(), m.cy(), 0, 0, 1);
-}
-
-cv::Mat distortion(const CameraModel& m) {
-  const auto& p = m.params();
-  return (cv::Mat_<double>(1, 5) << p[4], p[5], p[6], p[7], p[8]);
-}
 
 using detail::fmt;
 
@@ -66,14 +58,9 @@ std::optional<Rigid3d> photo_from_board(const BoardObservation& photo, const Cam
     image.emplace_back(static_cast<float>(c.pixel.x()), static_cast<float>(c.pixel.y()));
   }
   cv::Mat rvec, tvec;
-  if (!(object.size() >= 6 && cv::solvePnP(object, image, camera_matrix(model), distortion(model), rvec, tvec)))
+  if (!(object.size() >= 6 && cv::solvePnP(object, image, opencv_camera_matrix(model), opencv_distortion(model), rvec, tvec)))
     return std::nullopt;
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Eigen::Matrix3d rm;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) rm(i, j) = r.at<double>(i, j);
-  return Rigid3d(Eigen::Quaterniond(rm), Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+  return from_opencv_pose(rvec, tvec);
 }
 
 // One device's corners at one pose predicted through the rig and compared with what it saw;

@@ -84,6 +84,13 @@ json wrinkles_json(VirtualRig& rig, const FaceState& face, const Rigid3d& at_pho
   return wr;
 }
 
+json pose_json(const Rigid3d& rig_from_head) {
+  const Eigen::Matrix3d r = rig_from_head.rotation.toRotationMatrix();
+  json rows = json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(json::array({r(i, 0), r(i, 1), r(i, 2)}));
+  return {{"rotation", rows}, {"translation", point_json(rig_from_head.translation)}};
+}
+
 }  // namespace
 
 void write_surface_ply(const fs::path& path, const Eigen::Matrix3Xf& pts, const Eigen::Matrix3Xi& tris) {
@@ -117,6 +124,13 @@ std::string format_board_pose(const Rigid3d& rig_from_board) {
   return fs_out.releaseAndGetString();
 }
 
+std::string format_head_pose(const Rigid3d& at_photo, const Rigid3d& at_scan) {
+  const json pose = {{"format", "facecap-head-pose"}, {"version", 1}, {"frame", "rig"},
+                     {"photo", {{"rig_from_head", pose_json(at_photo)}}},
+                     {"scan", {{"rig_from_head", pose_json(at_scan)}}}};
+  return pose.dump(1) + "\n";
+}
+
 void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_photo, const Rigid3d& at_scan,
                       const Surface& photo_surface, const Surface& scan_surface, const fs::path& dir) {
   const TruthMesh mesh(rig.subject());
@@ -125,6 +139,7 @@ void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_
   write_file_atomic(dir / "landmarks.json",
                     landmarks_json(rig, face, at_photo, at_scan, photo_surface, scan_surface).dump(1) + "\n");
   write_file_atomic(dir / "wrinkles.json", wrinkles_json(rig, face, at_photo).dump(1) + "\n");
+  write_file_atomic(dir / "head_pose.json", format_head_pose(at_photo, at_scan));
 }
 
 }  // namespace facecap::sim

@@ -1,5 +1,6 @@
 #include "facecap/sim/recordings.h"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <mutex>
@@ -169,6 +170,16 @@ structured_light::PatternSequence session_scan_sequence(const VirtualRig& rig) {
 
 namespace {
 
+const std::vector<std::string>& default_takes() {
+  static const std::vector<std::string> names = capture::default_take_names();
+  return names;
+}
+
+int default_index(const std::string& take) {
+  const auto& names = default_takes();
+  return int(std::find(names.begin(), names.end(), take) - names.begin());
+}
+
 // The recorder's hooks in a session of the virtual subject: each take's face is staged in front of
 // the devices at the photo's and the scan's instants (the head sways in between, as a person's
 // does), and once the take is committed its ground truth is written beside the session.
@@ -176,9 +187,12 @@ class SessionStaging final : public capture::CaptureHooks {
  public:
   SessionStaging(VirtualRig& rig, SimWorld& world, fs::path truth) : rig_(rig), world_(world), truth_(std::move(truth)) {}
 
-  void before_photo(const std::string& take, int index) override {
+  // `index` is the take's place in the session's plan; the pose is drawn by its place in the
+  // default list, so that a session of a few takes poses each as a whole session does.
+  void before_photo(const std::string& take, int) override {
     const Subject& s = rig_.subject();
     face_ = s.face(take);
+    const int index = default_index(take);
     at_photo_ = rig_.head_pose(index, false);
     at_scan_ = rig_.head_pose(index, true);
     photo_surface_ = s.surface(face_, at_photo_);
@@ -203,10 +217,24 @@ class SessionStaging final : public capture::CaptureHooks {
 
 }  // namespace
 
-RecordingSummary record_session(VirtualRig& rig, const fs::path& dir) {
+std::string take_subset_problem(const std::vector<std::string>& takes) {
+  const auto& names = default_takes();
+  int last = -1;
+  for (const std::string& take : takes) {
+    const int index = default_index(take);
+    if (index == int(names.size())) return "'" + take + "' is not a take of the default take list";
+    if (index <= last) return "'" + take + "' is out of the default take list's order (or repeated)";
+    last = index;
+  }
+  if (!takes.empty() && takes.front() != "neutral") return "the neutral must be among the takes";
+  return "";
+}
+
+RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std::vector<std::string>& takes) {
   const auto t0 = std::chrono::steady_clock::now();
   RecordingSummary sum{"session", 0, 0, 0, 0};
-  const std::vector<std::string> plan = capture::default_take_names();
+  if (const std::string why = take_subset_problem(takes); !why.empty()) throw Error(ErrorKind::usage, "takes", why);
+  const std::vector<std::string> plan = takes.empty() ? default_takes() : takes;
   capture::SessionWriter writer(dir, "sim-subject-seed-" + std::to_string(rig.options().seed), plan);
   const fs::path truth = dir / "ground_truth";
   write_rig_file(rig.rig(), truth / "rig.yaml");

@@ -20,10 +20,14 @@ void write_surface_ply(const std::filesystem::path& path, const Eigen::Matrix3Xf
 // A board pose file (facecap-board-pose, OpenCV YAML holding rig_from_board).
 std::string format_board_pose(const Rigid3d& rig_from_board);
 
+// The head pose file (facecap-head-pose, JSON): rig_from_head at the photo's and the scan's
+// instants, each as a row-major rotation matrix and a translation in metres.
+std::string format_head_pose(const Rigid3d& at_photo, const Rigid3d& at_scan);
+
 // One take of the subject in `face`, its head at `at_photo` when the photo was taken and at
 // `at_scan` during the scan, with the surfaces the cameras saw at those instants
 // (Subject::surface of `face` at each pose): writes DIR/surface.ply, surface_scan.ply,
-// landmarks.json and wrinkles.json.
+// landmarks.json, wrinkles.json and head_pose.json.
 void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_photo, const Rigid3d& at_scan,
                       const Surface& photo_surface, const Surface& scan_surface, const std::filesystem::path& dir);
 

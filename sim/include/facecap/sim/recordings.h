@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/structured_light/sequence.h"
@@ -32,8 +33,14 @@ RecordingSummary record_scan(VirtualRig& rig, const std::filesystem::path& dir, 
 // Calibration captures (facecap-calib-captures): the board at rig.board_poses().
 RecordingSummary record_calibration(VirtualRig& rig, const std::filesystem::path& dir);
 // A whole capture session of the virtual subject, through the devices; resumes a session folder
-// that holds some of its takes already.
-RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir);
+// that holds some of its takes already. `takes` is the plan: empty for the default take list
+// (capture/plan.h), otherwise a subset of it in its order, the neutral included; each take's head
+// pose is the one it has in the full list, so a subset's takes match a whole session's. Throws
+// facecap::Error (usage) naming the first take that breaks that rule.
+RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir,
+                                const std::vector<std::string>& takes = {});
+// Why `takes` is not a plan record_session accepts (empty when it is one).
+std::string take_subset_problem(const std::vector<std::string>& takes);
 
 // The range finder's sequence in a session's takes: the scanner's own (what `facecap scan` projects
 // on a live range finder), for a projector of the rig's size.

@@ -1,0 +1,81 @@
+#pragma once
+// The head motion between a take's scan and its photo: the subject sways in the second between
+// them, so the scan, moved into the photo camera's frame by the rig extrinsics alone, lands a little
+// off the face in the photo.
+//
+// Method, in two steps:
+//  1. Features, where they suffice: SIFT (Lowe 2004) in the white frame and in the photo, each
+//     white-frame feature matched among the photo's features near where it would appear without
+//     motion (Lowe's ratio test among those), the matches' 3D points put into the photo camera by
+//     PnP with RANSAC (solvePnPRansac, started at no motion) and Levenberg-Marquardt on the
+//     inliers. On a face at a few hundred pixels the skin has too little texture for enough
+//     matches; then the refinement starts at no motion.
+//  2. Photometric refinement (always): every scan point carries the white frame's value at its
+//     pixel; the pose is found where those values agree with the photo's at the points'
+//     projections. Both images are first normalised locally (minus the Gaussian local mean, over
+//     the local standard deviation), which takes out the two lightings' slow shading (the projector
+//     from the left for the white frame, the studio lights for the photo) and their gains and keeps
+//     the albedo's detail both share (brows, lids, lips, nostrils, skin texture where resolved).
+//     Gauss-Newton with Huber weights over the six pose parameters plus a gain and an offset,
+//     coarse to fine (both images blurred per level), over the points the photo camera sees at the
+//     current pose (facing it, not behind the scan's own surface drawn into the photo).
+// Figures: docs/accuracy.md ("Registration").
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "facecap/core/rig.h"
+#include "facecap/core/rigid3.h"
+#include "facecap/structured_light/triangulate.h"
+
+namespace facecap::fusion::detail {
+struct PhotometricOptions {
+  double normalise_px = 2.0;                      // local normalisation's Gaussian sigma
+  std::vector<double> levels_px = {3, 1.5, 0.7};  // coarse to fine: the blur of each level
+  int iterations = 15;                            // Gauss-Newton steps per level
+  double depth_prior_m = 0.001;                   // sigma of the motion along the photo camera's axis
+  int margin_px = 8;                              // samples this far inside the scan's outline
+};
+}  // namespace facecap::fusion::detail
+
+namespace facecap::fusion {
+
+struct PhotoScanOptions {
+  int max_features = 6000;       // SIFT keypoints per image (the strongest)
+  double ratio = 0.8;            // Lowe's ratio test, among the candidates in the search window
+  // Candidates lie within this fraction of the photo's width of where the feature would be without
+  // motion: 4 % is 51 px at 1280 wide, ~15 mm on the face, twice the largest sway expected between
+  // a photo and its scan (a few degrees about the neck) plus the rig's calibration error.
+  double search_radius = 0.04;
+  double ransac_px = 2.0;        // RANSAC and final inlier threshold, photo px
+  int min_inliers = 12;          // fewer: the features are not used, the refinement starts at no motion
+  // The photometric refinement (below): local normalisation and blur levels at 320 px wide.
+  detail::PhotometricOptions photometric;
+  // More motion than this between a photo and its scan: the images do not show one face (refused).
+  double max_motion_deg = 8, max_motion_mm = 30;
+  bool IsValid(std::string* error) const;
+};
+
+struct PhotoScanMotion {
+  // The rig frame at the photo's instant from the rig frame at the scan's: photo_from_scan * p moves a
+  // scan point (RangeScan::xyz) to where that skin was when the photo was taken.
+  Rigid3d photo_from_scan;
+  int photo_features = 0, scan_features = 0;  // detected (scan: with a 3D point)
+  int matches = 0, inliers = 0;
+  double feature_rms_px = 0;  // reprojection RMS of the feature inliers
+  bool from_features = false;  // the refinement started at the features' motion (else at no motion)
+  long photometric_samples = 0;  // scan points compared with the photo at the last level
+  double photometric_rms = 0;    // their robust residual RMS, in normalised grey levels
+  std::string FullReport() const;
+};
+
+// Throws facecap::Error: usage (options), inconsistent (the photo or scan not of the rig's sizes),
+// malformed (fewer than min_inliers inliers: the images do not show one face).
+PhotoScanMotion estimate_photo_from_scan(const cv::Mat& photo, const structured_light::RangeScan& scan, const Rig& rig,
+                                         const PhotoScanOptions& options = {});
+
+// The photo as 8-bit grey, whatever its depth and colour (for feature detection and tests).
+cv::Mat grey8(const cv::Mat& image);
+
+}  // namespace facecap::fusion

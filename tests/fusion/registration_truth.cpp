@@ -1,0 +1,85 @@
+#include "registration_truth.h"
+
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "facecap/blend/render/gbuffer.h"
+#include "facecap/core/file_io.h"
+
+namespace facecap::test {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+Rigid3d pose_from_json(const json& j) {
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) r(i, k) = j.at("rotation").at(i).at(k).get<double>();
+  const auto& t = j.at("translation");
+  return Rigid3d(Eigen::Quaterniond(r), Eigen::Vector3d(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>()));
+}
+
+// The binary PLY write_surface_ply writes (sim/ground_truth.h): float xyz vertices, uchar-counted
+// int triangles.
+void read_surface_ply(const fs::path& path, Eigen::Matrix3Xf& points, Eigen::Matrix3Xi& triangles) {
+  const std::string bytes = read_file(path, std::uintmax_t(1) << 30);
+  const std::size_t end = bytes.find("end_header\n");
+  const std::size_t v = bytes.find("element vertex "), f = bytes.find("element face ");
+  if (end == std::string::npos || v == std::string::npos || f == std::string::npos)
+    throw std::runtime_error(path.string() + ": not a surface PLY");
+  const long nv = std::stol(bytes.substr(v + 15)), nf = std::stol(bytes.substr(f + 13));
+  const char* p = bytes.data() + end + 11;
+  points.resize(3, nv);
+  std::memcpy(points.data(), p, std::size_t(nv) * 12);
+  p += nv * 12;
+  triangles.resize(3, nf);
+  for (long t = 0; t < nf; ++t, p += 13) std::memcpy(triangles.col(t).data(), p + 1, 12);
+}
+
+}  // namespace
+
+TakeTruth read_take_truth(const fs::path& session, const std::string& take) {
+  const fs::path dir = session / "ground_truth" / "takes" / take;
+  TakeTruth t;
+  const json pose = json::parse(read_file(dir / "head_pose.json"));
+  t.rig_from_head_photo = pose_from_json(pose.at("photo").at("rig_from_head"));
+  t.rig_from_head_scan = pose_from_json(pose.at("scan").at("rig_from_head"));
+  const json lm = json::parse(read_file(dir / "landmarks.json"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const json& px : lm.at("photo").at("pixels"))
+    t.photo_landmarks.push_back(px.is_null() ? Eigen::Vector2d(nan, nan)
+                                             : Eigen::Vector2d(px.at(0).get<double>(), px.at(1).get<double>()));
+  for (const json& p : lm.at("photo").at("points"))
+    t.photo_points.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
+  return t;
+}
+
+MotionError motion_error(const Rigid3d& estimate, const Rigid3d& truth, const Eigen::Vector3d& at) {
+  const Rigid3d e = estimate * truth.inverse();
+  return {e.angle() * 180 / M_PI, (e * at - at).norm() * 1000};
+}
+
+cv::Mat true_depth(const fs::path& session, const std::string& take, const Rig& true_rig, const std::string& device) {
+  Eigen::Matrix3Xf points;
+  Eigen::Matrix3Xi triangles;
+  read_surface_ply(session / "ground_truth" / "takes" / take / (device == "photo" ? "surface.ply" : "surface_scan.ply"),
+                   points, triangles);
+  const RigDevice& photo = true_rig.require(device);
+  const Rigid3d camera_from_rig = photo.rig_from_device.inverse();
+  std::vector<blend::render::ScreenVertex> screen(std::size_t(points.cols()));
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const Eigen::Vector3d p = camera_from_rig * points.col(i).cast<double>();
+    double px[2] = {0, 0};
+    const bool ok = CameraModel::project(photo.model.params().data(), p.data(), px);
+    screen[std::size_t(i)] = {float(px[0]), float(px[1]), ok ? float(1 / p.z()) : 0.f};
+  }
+  const auto g = blend::render::rasterize_gbuffer(screen, triangles, photo.model.width(), photo.model.height());
+  cv::Mat depth = g.depth.clone();
+  depth.setTo(std::numeric_limits<float>::quiet_NaN(), g.triangle < 0);
+  return depth;
+}
+
+}  // namespace facecap::test
