@@ -5,6 +5,7 @@ facecap_layer(fusion
   SOURCES
     src/take_capture.cpp
     src/photo_scan_motion.cpp
+    src/feature_motion.cpp
     src/photometric_alignment.cpp
     src/rigid_areas.cpp
     src/scan_mesh.cpp

@@ -97,15 +97,17 @@ struct Level {
   const RigDevice& device;
   const std::vector<Sample>& samples;
   const std::vector<char>& seen;
-  // The depth prior: the scan's centroid, where its depth at the start was, and the weight of one
+  // The depth prior: the scan's centroid, its depth without motion, and the weight of one
   // metre of depth change in units of the data's residual variance (see add_depth_prior).
   Eigen::Vector3d centroid;
-  double start_depth = 0;
+  double still_depth = 0;  // the centroid's depth with no motion (the rig extrinsics alone)
   double prior_weight = 0;
 };
 
-// The prior on the motion along the photo camera's axis, at the scan's centroid: the one direction
-// a photo sees poorly (moving the face 1 mm nearer at 0.7 m grows it by 0.14 %, a tenth of a pixel
+// The prior on the motion along the photo camera's axis, at the scan's centroid, centred on no
+// motion (a seated person sways by a millimetre or so in the second between photo and scan; a
+// feature start is no better there, being seen through the same photo): the one direction a photo
+// sees poorly (moving the face 1 mm nearer at 0.7 m grows it by 0.14 %, a tenth of a pixel
 // at its edges at 320 px wide). Its weight is sigma_r^2 k / sigma_z^2 (MAP with a residual sigma_r,
 // k samples per independent blur area, sigma_z the prior's width), added to the normal equations.
 void add_depth_prior(const Level& level, const Rigid3d& camera_from_scan, double residual_variance,
@@ -115,7 +117,7 @@ void add_depth_prior(const Level& level, const Rigid3d& camera_from_scan, double
   j << c.y(), -c.x(), 0, 0, 0, 1, 0, 0;  // d(c + w x c + v).z / d(w, v)
   const double w = level.prior_weight * residual_variance;
   h += w * j.transpose() * j;
-  g += w * j.transpose() * (c.z() - level.start_depth);
+  g += w * j.transpose() * (c.z() - level.still_depth);
 }
 
 double solve_level(const Level& level, Rigid3d& camera_from_scan, double& gain, double& offset, int iterations,
@@ -192,7 +194,7 @@ PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const sl::Range
   double gain = 1, offset = 0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const Sample& sm : samples) centroid += sm.point / double(samples.size());
-  const double start_depth = (camera_from_scan * centroid).z();
+  const double still_depth = (photo.rig_from_device.inverse() * centroid).z();
   for (const double level_px : options.levels_px) {
     const cv::Mat white_level = blurred(white_n, level_px * scale);
     for (std::size_t i = 0; i < samples.size(); ++i) samples[i].white = white_level.ptr<float>()[pixel[i]];
@@ -200,7 +202,7 @@ PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const sl::Range
     const cv::Mat photo_level = blurred(photo_n, level_px * scale);
     const double blur_px = std::hypot(level_px, options.normalise_px) * scale, per_area = 4 * blur_px * blur_px;
     const double sigma_z = options.depth_prior_m;
-    const Level level{photo_level, photo, samples, seen, centroid, start_depth, per_area / (sigma_z * sigma_z)};
+    const Level level{photo_level, photo, samples, seen, centroid, still_depth, per_area / (sigma_z * sigma_z)};
     out.rms = solve_level(level, camera_from_scan, gain, offset, options.iterations,
                           &out.samples, &out.iterations);
   }

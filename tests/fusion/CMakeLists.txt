@@ -12,3 +12,7 @@ facecap_test(fusion_registration_inputs_test
   SOURCES rigid_areas_test.cpp
   DEPENDS facecap::fusion
   LABELS quick)
+facecap_test(fusion_registration_statue_test
+  SOURCES statue_test.cpp
+  DEPENDS facecap::fusion
+  LABELS slow)

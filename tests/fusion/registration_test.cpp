@@ -65,27 +65,30 @@ struct Session {
   Eigen::Vector3d face_centre() const { return truth.at("neutral").photo_points[30]; }
 };
 
-Session* g_session = nullptr;
-
-class FusionRegistration : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    if (!g_session) g_session = new Session;
+// The ground truth's head poses (head_pose.json) against its landmarks: the motion they give takes
+// each landmark from the scan's instant to the photo's (to float rounding of the stored points).
+void true_head_poses_move_the_landmarks(const Session& s) {
+  SCOPED_TRACE("TrueHeadPosesMoveTheLandmarks");
+  for (const auto& t : kTakes) {
+    const test::TakeTruth& truth = s.truth.at(t);
+    ASSERT_EQ(truth.scan_points.size(), 68u) << t;
+    for (std::size_t k = 0; k < 68; ++k)
+      EXPECT_LT((truth.photo_from_scan() * truth.scan_points[k] - truth.photo_points[k]).norm(), 1e-9) << t << " " << k;
   }
-  static Session& s() { return *g_session; }
-};
+}
 
 // At 320x256 a photo pixel is 1.2 mm on the face: the motion is found to a fraction of it across
 // the image and to about a millimetre along the photo camera's axis, which a photo sees poorly (the
 // depth prior of photo_scan_motion.h holds it). Measured (seed 1): at most 0.30 deg and 1.22 mm
 // (mouth_open_wide, whose open mouth each camera sees into differently), 0.31-0.40 mm for the
 // others; without the correction 0.19-0.39 deg and 0.27-1.07 mm.
-TEST_F(FusionRegistration, PhotoVsScanMotionWithinAPixel) {
+void photo_vs_scan_motion_within_a_pixel(const Session& s) {
+  SCOPED_TRACE("PhotoVsScanMotionWithinAPixel");
   for (const auto& t : kTakes) {
-    const fusion::TakeCapture& take = s().takes.at(t);
-    const fusion::PhotoScanMotion m = t == "neutral" ? s().neutral.photo_scan
-                                                     : fusion::estimate_photo_from_scan(take.photo, take.scan, s().rig);
-    const test::TakeTruth& truth = s().truth.at(t);
+    const fusion::TakeCapture& take = s.takes.at(t);
+    const fusion::PhotoScanMotion m = t == "neutral" ? s.neutral.photo_scan
+                                                     : fusion::estimate_photo_from_scan(take.photo, take.scan, s.rig);
+    const test::TakeTruth& truth = s.truth.at(t);
     const auto e = test::motion_error(m.photo_from_scan, truth.photo_from_scan(), truth.photo_points[30]);
     std::cout << t << ": " << m.FullReport() << "  error " << e.degrees << " deg, " << e.mm << " mm\n";
     EXPECT_LT(e.degrees, 0.5) << t;
@@ -97,14 +100,15 @@ TEST_F(FusionRegistration, PhotoVsScanMotionWithinAPixel) {
 // its detector). Measured (seed 1, 320x256): 0.53 deg / 0.35 mm (nose_wrinkle), 0.15 deg / 1.31 mm
 // (brow_raise), 0.22 deg / 1.42 mm (mouth_open_wide); both takes' photo-vs-scan errors add in. The
 // residual is the scans' noise on the rigid skin: at most 0.2 mm RMS, 80 % or more inliers.
-TEST_F(FusionRegistration, UpperBoundNeutralFromTakeOnTrueLandmarkAreas) {
-  const cv::Mat neutral_mask = s().true_landmark_mask("neutral");
+void upper_bound_neutral_from_take_on_true_landmark_areas(const Session& s) {
+  SCOPED_TRACE("UpperBoundNeutralFromTakeOnTrueLandmarkAreas");
+  const cv::Mat neutral_mask = s.true_landmark_mask("neutral");
   for (const auto& t : kTakes) {
     if (t == "neutral") continue;
-    const fusion::TakeRegistration r = fusion::register_take(s().takes.at(t), s().true_landmark_mask(t),
-                                                             s().takes.at("neutral"), s().neutral, neutral_mask, s().rig);
-    const Rigid3d truth = s().truth.at("neutral").rig_from_head_photo * s().truth.at(t).rig_from_head_photo.inverse();
-    const auto e = test::motion_error(r.neutral_from_take, truth, s().face_centre());
+    const fusion::TakeRegistration r = fusion::register_take(s.takes.at(t), s.true_landmark_mask(t),
+                                                             s.takes.at("neutral"), s.neutral, neutral_mask, s.rig);
+    const Rigid3d truth = s.truth.at("neutral").rig_from_head_photo * s.truth.at(t).rig_from_head_photo.inverse();
+    const auto e = test::motion_error(r.neutral_from_take, truth, s.face_centre());
     std::cout << r.FullReport() << "  neutral_from_take error " << e.degrees << " deg, " << e.mm << " mm\n";
     EXPECT_LT(e.degrees, 0.75) << t;
     EXPECT_LT(e.mm, 2.0) << t;
@@ -116,9 +120,10 @@ TEST_F(FusionRegistration, UpperBoundNeutralFromTakeOnTrueLandmarkAreas) {
 // A known motion (1.5 deg about a tilted axis through the face, 3 mm across, 4 mm along) applied to
 // the neutral's whole scan is undone by aligning the scan to its moved copy: both hold the same
 // points, so only ICP's convergence limits it (measured: under 1e-4 deg and 1e-3 mm).
-TEST_F(FusionRegistration, KnownRigidMotionIsRecovered) {
-  const fusion::TakeCapture& n = s().takes.at("neutral");
-  const fusion::AreaPoints source = fusion::area_points(n.scan, Rigid3d::identity(), s().rig, cv::Mat(), 2);
+void known_rigid_motion_is_recovered(const Session& s) {
+  SCOPED_TRACE("KnownRigidMotionIsRecovered");
+  const fusion::TakeCapture& n = s.takes.at("neutral");
+  const fusion::AreaPoints source = fusion::area_points(n.scan, Rigid3d::identity(), s.rig, cv::Mat(), 2);
   const Eigen::Vector3d centre = source.points.rowwise().mean().cast<double>();
   const Rigid3d about_centre(Eigen::Quaterniond::Identity(), centre);
   const Rigid3d moved_from_source = about_centre *
@@ -143,9 +148,10 @@ TEST_F(FusionRegistration, KnownRigidMotionIsRecovered) {
 // +0.12 mm, over 30 % of those pixels: the scan sees the face and the front of the neck, the truth
 // also the scalp, ears and shoulders. The bound, 0.5 mm, is the final models' target
 // (docs/accuracy.md) at 1280x1024: at a quarter of that resolution registration must already meet it.
-TEST_F(FusionRegistration, AlignedDepthMatchesTrueSurface) {
-  const cv::Mat truth = test::true_depth(s().path, "neutral", s().true_rig, "photo");
-  const cv::Mat& depth = s().neutral.depth.depth;
+void aligned_depth_matches_true_surface(const Session& s) {
+  SCOPED_TRACE("AlignedDepthMatchesTrueSurface");
+  const cv::Mat truth = test::true_depth(s.path, "neutral", s.true_rig, "photo");
+  const cv::Mat& depth = s.neutral.depth.depth;
   cv::Mat surface = truth == truth;
   cv::erode(surface, surface, cv::Mat(), cv::Point(-1, -1), 2);
   double sum = 0, mean = 0;
@@ -161,7 +167,7 @@ TEST_F(FusionRegistration, AlignedDepthMatchesTrueSurface) {
       ++n;
     }
   const double rms_mm = std::sqrt(sum / double(std::max(n, 1L))) * 1000, coverage = double(n) / double(seen);
-  std::cout << s().neutral.depth.FullReport() << "  RMS " << rms_mm << " mm (mean " << mean / double(n) * 1000
+  std::cout << s.neutral.depth.FullReport() << "  RMS " << rms_mm << " mm (mean " << mean / double(n) * 1000
             << " mm) over " << n << " of " << seen << " true pixels\n";
   EXPECT_LT(rms_mm, 0.5);
   EXPECT_GT(coverage, 0.25);
@@ -180,20 +186,21 @@ cv::Rect forehead_block(const cv::Mat& depth) {
 // A hole punched into the scan on smooth skin (the forehead) is filled, close to what the scan held
 // there; the depth map without the hole is the reference (the fit's error on skin at 320x256 is
 // the scan's noise, under 0.5 mm).
-TEST_F(FusionRegistration, SmoothHoleIsFilled) {
-  structured_light::RangeScan scan = s().takes.at("neutral").scan;
+void smooth_hole_is_filled(const Session& s) {
+  SCOPED_TRACE("SmoothHoleIsFilled");
+  structured_light::RangeScan scan = s.takes.at("neutral").scan;
   scan.depth = scan.depth.clone();
   const cv::Rect block = forehead_block(scan.depth);  // range camera px
   ASSERT_EQ(cv::countNonZero(scan.depth(block) == scan.depth(block)), 9) << "the forehead is not in the scan there";
   scan.depth(block).setTo(std::numeric_limits<float>::quiet_NaN());
-  const Rigid3d motion = s().neutral.photo_scan.photo_from_scan;
-  const fusion::AlignedDepth with_hole = fusion::depth_in_photo(scan, motion, s().rig);
+  const Rigid3d motion = s.neutral.photo_scan.photo_from_scan;
+  const fusion::AlignedDepth with_hole = fusion::depth_in_photo(scan, motion, s.rig);
   ASSERT_GT(with_hole.filled_pixels, 0) << with_hole.FullReport();
-  const cv::Mat& reference = s().neutral.depth.depth;
+  const cv::Mat& reference = s.neutral.depth.depth;
   double worst = 0;
   for (int y = 0; y < reference.rows; ++y)
     for (int x = 0; x < reference.cols; ++x)
-      if (with_hole.filled.at<uchar>(y, x) && !s().neutral.depth.filled.at<uchar>(y, x))
+      if (with_hole.filled.at<uchar>(y, x) && !s.neutral.depth.filled.at<uchar>(y, x))
         worst = std::max(worst, std::abs(double(with_hole.depth.at<float>(y, x) - reference.at<float>(y, x))));
   std::cout << with_hole.FullReport() << "  worst filled error " << worst * 1000 << " mm\n";
   EXPECT_LT(worst, 0.0005);
@@ -214,41 +221,61 @@ std::string expect_take_error(const std::function<void()>& f, const std::string&
   return "";
 }
 
-TEST_F(FusionRegistration, MissingScanNamesTheTake) {
+void missing_scan_names_the_take(const Session& s) {
+  SCOPED_TRACE("MissingScanNamesTheTake");
   const test::ScratchDir dir("fusion_registration_missing");
-  fs::copy_file(s().path / "takes" / "brow_raise" / "photo.png", dir / "photo.png");
-  expect_take_error([&] { fusion::read_take(dir.path(), "brow_raise", s().rig); }, "brow_raise",
+  fs::copy_file(s.path / "takes" / "brow_raise" / "photo.png", dir / "photo.png");
+  expect_take_error([&] { fusion::read_take(dir.path(), "brow_raise", s.rig); }, "brow_raise",
                     ErrorKind::file_not_found);
 }
 
-TEST_F(FusionRegistration, UndecodableScanNamesTheTake) {
+void undecodable_scan_names_the_take(const Session& s) {
+  SCOPED_TRACE("UndecodableScanNamesTheTake");
   const test::ScratchDir dir("fusion_registration_black");
-  fs::copy(s().path / "takes" / "brow_raise", dir.path(), fs::copy_options::recursive);
+  fs::copy(s.path / "takes" / "brow_raise", dir.path(), fs::copy_options::recursive);
   for (const auto& f : fs::directory_iterator(dir / "scan" / "frames")) {
     const cv::Mat frame = read_image(f.path());
     write_image(f.path(), cv::Mat(frame.size(), frame.type(), cv::Scalar(0)));  // the projector never lit the face
   }
-  expect_take_error([&] { fusion::read_take(dir.path(), "brow_raise", s().rig); }, "brow_raise", ErrorKind::malformed);
+  expect_take_error([&] { fusion::read_take(dir.path(), "brow_raise", s.rig); }, "brow_raise", ErrorKind::malformed);
 }
 
-TEST_F(FusionRegistration, RigOfOtherSizesNamesTheTake) {
+void rig_of_other_sizes_names_the_take(const Session& s) {
+  SCOPED_TRACE("RigOfOtherSizesNamesTheTake");
   for (const char* device : {"photo", "range_camera"}) {
-    Rig other = s().rig;
+    Rig other = s.rig;
     for (RigDevice& d : other.devices)
       if (d.name == device) d.model = CameraModel(d.model.width() * 2, d.model.height() * 2, d.model.params());
     const std::string message = expect_take_error(
-        [&] { fusion::read_take(s().path / "takes" / "neutral", "neutral", other); }, "neutral", ErrorKind::inconsistent);
+        [&] { fusion::read_take(s.path / "takes" / "neutral", "neutral", other); }, "neutral", ErrorKind::inconsistent);
     EXPECT_NE(message.find(device == std::string("photo") ? "photo camera" : "range camera"), std::string::npos) << message;
   }
 }
 
-TEST_F(FusionRegistration, PhotoOfAnotherFaceIsRefused) {
-  fusion::TakeCapture take = s().takes.at("brow_raise");
+void photo_of_another_face_is_refused(const Session& s) {
+  SCOPED_TRACE("PhotoOfAnotherFaceIsRefused");
+  fusion::TakeCapture take = s.takes.at("brow_raise");
   cv::Mat other(take.photo.size(), take.photo.type(), cv::Scalar(0, 0, 0));
   cv::randu(other, cv::Scalar::all(0), cv::Scalar::all(255));  // noise: no face at all
   take.photo = other;
-  expect_take_error([&] { fusion::register_take(take, cv::Mat(), s().takes.at("neutral"), s().neutral, cv::Mat(), s().rig); },
+  expect_take_error([&] { fusion::register_take(take, cv::Mat(), s.takes.at("neutral"), s.neutral, cv::Mat(), s.rig); },
                     "brow_raise", ErrorKind::malformed);
+}
+
+// One session, rendered once for every check (CTest runs each TEST in a process of its own). Only
+// upper_bound_neutral_from_take_on_true_landmark_areas reads the true landmarks (hence the name).
+TEST(FusionRegistration, MovingSubjectWithUpperBoundOnTrueLandmarkAreas) {
+  const Session s;
+  true_head_poses_move_the_landmarks(s);
+  photo_vs_scan_motion_within_a_pixel(s);
+  upper_bound_neutral_from_take_on_true_landmark_areas(s);
+  known_rigid_motion_is_recovered(s);
+  aligned_depth_matches_true_surface(s);
+  smooth_hole_is_filled(s);
+  missing_scan_names_the_take(s);
+  undecodable_scan_names_the_take(s);
+  rig_of_other_sizes_names_the_take(s);
+  photo_of_another_face_is_refused(s);
 }
 
 }  // namespace

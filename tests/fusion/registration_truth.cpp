@@ -52,8 +52,10 @@ TakeTruth read_take_truth(const fs::path& session, const std::string& take) {
   for (const json& px : lm.at("photo").at("pixels"))
     t.photo_landmarks.push_back(px.is_null() ? Eigen::Vector2d(nan, nan)
                                              : Eigen::Vector2d(px.at(0).get<double>(), px.at(1).get<double>()));
-  for (const json& p : lm.at("photo").at("points"))
-    t.photo_points.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
+  for (const char* instant : {"photo", "scan"})
+    for (const json& p : lm.at(instant).at("points"))
+      (instant == std::string("photo") ? t.photo_points : t.scan_points)
+          .emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
   return t;
 }
 

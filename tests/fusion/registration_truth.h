@@ -17,6 +17,7 @@ struct TakeTruth {
   Rigid3d rig_from_head_photo, rig_from_head_scan;  // head_pose.json
   std::vector<Eigen::Vector2d> photo_landmarks;     // landmarks.json, photo pixels (NaN where null)
   std::vector<Eigen::Vector3d> photo_points;        // landmarks.json, rig frame at the photo's instant
+  std::vector<Eigen::Vector3d> scan_points;         // landmarks.json, rig frame at the scan's instant
 
   // The true head motions the registration estimates.
   Rigid3d photo_from_scan() const { return rig_from_head_photo * rig_from_head_scan.inverse(); }

@@ -18,7 +18,11 @@
 //     the albedo's detail both share (brows, lids, lips, nostrils, skin texture where resolved).
 //     Gauss-Newton with Huber weights over the six pose parameters plus a gain and an offset,
 //     coarse to fine (both images blurred per level), over the points the photo camera sees at the
-//     current pose (facing it, not behind the scan's own surface drawn into the photo).
+//     current pose (facing it, not behind the scan's own surface drawn into the photo) and inside
+//     the scan's outline by a margin (the head's outline is a different curve on the skin from each
+//     camera). A photo sees motion along its axis poorly (1 mm nearer at 0.7 m grows the face by
+//     0.14 %), so that motion has a Gaussian prior centred on no motion, 1 mm wide: a seated
+//     person's sway in the second between photo and scan.
 // Figures: docs/accuracy.md ("Registration").
 
 #include <opencv2/core.hpp>
@@ -30,12 +34,17 @@
 #include "facecap/structured_light/triangulate.h"
 
 namespace facecap::fusion::detail {
+// Pixel sizes are at 320 px wide and scale with the photo's width.
 struct PhotometricOptions {
-  double normalise_px = 2.0;                      // local normalisation's Gaussian sigma
+  // Local normalisation's Gaussian sigma: 2 px (6 at 1280) is finer than the shading of the nose's
+  // or the brows' relief and coarser than the albedo's marks.
+  double normalise_px = 2.0;
   std::vector<double> levels_px = {3, 1.5, 0.7};  // coarse to fine: the blur of each level
   int iterations = 15;                            // Gauss-Newton steps per level
   double depth_prior_m = 0.001;                   // sigma of the motion along the photo camera's axis
-  int margin_px = 8;                              // samples this far inside the scan's outline
+  // Samples this far inside the scan's outline: at 2 px the outline pulled the face 1.2-1.4 mm
+  // along the photo's axis (320x256); 8 px leaves the face's interior.
+  int margin_px = 8;
 };
 }  // namespace facecap::fusion::detail
 
@@ -49,7 +58,9 @@ struct PhotoScanOptions {
   // a photo and its scan (a few degrees about the neck) plus the rig's calibration error.
   double search_radius = 0.04;
   double ransac_px = 2.0;        // RANSAC and final inlier threshold, photo px
-  int min_inliers = 12;          // fewer: the features are not used, the refinement starts at no motion
+  // Fewer inliers: the features are not used and the refinement starts at no motion. 30: on the
+  // virtual face at 640x512, 13-20 inliers at ~1 px RMS started it 2-3 mm off, worse than no motion.
+  int min_inliers = 30;
   // The photometric refinement (below): local normalisation and blur levels at 320 px wide.
   detail::PhotometricOptions photometric;
   // More motion than this between a photo and its scan: the images do not show one face (refused).

@@ -9,7 +9,9 @@
 //   neutral_from_take = the rig frame at the neutral photo's instant from the one at this take's
 //   neutral_from_scan = neutral_from_take * photo_from_scan: moves RangeScan::xyz into the neutral's pose
 //
-// Accuracy on the virtual rig: docs/accuracy.md ("Registration").
+// Accuracy on the virtual rig: docs/accuracy.md ("Registration"). Threads: each call runs on the
+// calling thread (the rasteriser and OpenCV's filters use OpenCV's pool inside it) and keeps no
+// state, so takes may be registered side by side. Nothing here takes ownership of its arguments.
 
 #include <opencv2/core.hpp>
 #include <string>
