@@ -59,4 +59,11 @@ cv::Mat rigid_area_mask(const std::vector<Eigen::Vector2d>& lm, cv::Size photo_s
   return mask;
 }
 
+cv::Mat rigid_area_mask(const std::vector<cv::Point2d>& landmarks, cv::Size photo_size,
+                        const RigidAreaOptions& options) {
+  std::vector<Eigen::Vector2d> points;
+  for (const cv::Point2d& p : landmarks) points.emplace_back(p.x, p.y);
+  return rigid_area_mask(points, photo_size, options);
+}
+
 }  // namespace facecap::fusion

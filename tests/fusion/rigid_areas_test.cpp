@@ -41,6 +41,13 @@ TEST(FusionRegistrationRigidAreas, ForeheadAndNoseBridgeOnly) {
   EXPECT_FALSE(inside(mask, lm[8])) << "the chin";
 }
 
+TEST(FusionRegistrationRigidAreas, OpenCvPointsGiveTheSameMask) {
+  const auto lm = takeo_points();
+  std::vector<cv::Point2d> cv_points;
+  for (const auto& p : lm) cv_points.emplace_back(p.x(), p.y());
+  EXPECT_EQ(cv::countNonZero(fusion::rigid_area_mask(lm, {1024, 1024}) != fusion::rigid_area_mask(cv_points, {1024, 1024})), 0);
+}
+
 TEST(FusionRegistrationRigidAreas, BadLandmarksAreRefused) {
   auto lm = takeo_points();
   lm.pop_back();

@@ -32,5 +32,8 @@ struct RigidAreaOptions {
 // malformed (not 68 finite points, or a degenerate face: nose or eyes of no length).
 cv::Mat rigid_area_mask(const std::vector<Eigen::Vector2d>& landmarks, cv::Size photo_size,
                         const RigidAreaOptions& options = {});
+// The same for points as OpenCV holds them (the landmark detector's).
+cv::Mat rigid_area_mask(const std::vector<cv::Point2d>& landmarks, cv::Size photo_size,
+                        const RigidAreaOptions& options = {});
 
 }  // namespace facecap::fusion
