@@ -1,8 +1,24 @@
-# fusion: photo-range registration, wireframe fitting, texture normalisation, writing base-face
-# models. The only layer that links PCL (through structured_light_pcl, privately: PCL's headers stay
-# out of the public ones).
+# fusion: landmarks, photo-range registration, wireframe fitting, texture normalisation, wrinkle
+# regions, writing base-face models. The only layer besides structured_light_pcl that links PCL
+# (through structured_light_pcl, privately: PCL's headers stay out of fusion's public ones).
 facecap_layer(fusion
   SOURCES
+    src/colour_correction.cpp
+    src/face_box.cpp
+    src/landmark_drawing.cpp
+    src/landmark_files.cpp
+    src/landmark_net.cpp
+    src/landmark_refine.cpp
+    src/landmarks.cpp
+    src/line_traces.cpp
+    src/mesh_boundary.cpp
+    src/net_layers.cpp
+    src/ridge_map.cpp
+    src/texture_bake.cpp
+    src/texture_fill.cpp
+    src/tfjs_weights.cpp
+    src/wireframe.cpp
+    src/wrinkle_regions.cpp
     src/take_capture.cpp
     src/photo_scan_motion.cpp
     src/feature_motion.cpp
@@ -20,11 +36,14 @@ facecap_layer(fusion
     facecap::blend
     Eigen3::Eigen
     opencv_core
+    opencv_imgproc
+    opencv_objdetect
   PRIVATE_DEPENDS
+    nlohmann_json::nlohmann_json
+    opencv_ximgproc
     facecap::structured_light_pcl
     ${PCL_REGISTRATION_LIBRARIES}
     ${PCL_KDTREE_LIBRARIES}
-    opencv_imgproc
     opencv_features2d
     opencv_calib3d
 )
@@ -32,3 +51,16 @@ facecap_layer(fusion
 # load of a 3-vector as "partly outside array bounds" (a false positive: Eigen pads its unaligned
 # loads); only that file is spared the warning.
 set_source_files_properties(src/scan_alignment.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
+
+# The tool that derives the standard wireframe (assets/wireframe/) from MediaPipe's canonical face
+# mesh: scripts/derive-wireframe.sh runs it. Built in the tree, not installed: the program reads
+# the derived asset, never the source mesh.
+add_executable(facecap_derive_wireframe
+  tools/derive_wireframe.cpp
+  tools/canonical_face_mesh.cpp
+  tools/wireframe_opening.cpp
+  tools/wireframe_regions.cpp
+  tools/wireframe_preview.cpp)
+target_link_libraries(facecap_derive_wireframe PRIVATE facecap::fusion CLI11::CLI11 nlohmann_json::nlohmann_json
+                      opencv_imgcodecs)
+target_compile_options(facecap_derive_wireframe PRIVATE ${FACECAP_WARNINGS})

@@ -1,10 +1,10 @@
 #include "facecap/fusion/photo_scan_motion.h"
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "facecap/core/error.h"
+#include "facecap/fusion/face_box.h"
 #include "feature_motion.h"
 #include "photometric_alignment.h"
 
@@ -30,6 +30,7 @@ bool PhotoScanOptions::IsValid(std::string* error) const {
   else if (!(ransac_px > 0)) why = "ransac_px must be positive";
   else if (min_inliers < 6) why = "min_inliers must be 6 or more (PnP needs them)";
   else if (!(max_motion_deg > 0 && max_motion_mm > 0)) why = "max_motion_deg and max_motion_mm must be positive";
+  else if (!(min_correlation >= -1 && min_correlation < 1)) why = "min_correlation must be in [-1, 1)";
   if (error) *error = why;
   return why.empty();
 }
@@ -38,16 +39,10 @@ std::string PhotoScanMotion::FullReport() const {
   std::ostringstream o;
   o << "photo vs scan: " << scan_features << " scan and " << photo_features << " photo features, " << matches
     << " matches, " << inliers << " inliers (" << feature_rms_px << " px RMS)" << (from_features ? "" : ", not used")
-    << "; photometric: " << photometric_samples << " points, " << photometric_rms << " RMS; motion " << photo_from_scan.angle() * 180 / M_PI
+    << "; photometric: " << photometric_samples << " points, " << photometric_rms << " RMS, correlation "
+    << photometric_correlation << "; motion " << photo_from_scan.angle() * 180 / M_PI
     << " deg, " << photo_from_scan.translation.norm() * 1000 << " mm\n";
   return o.str();
-}
-
-cv::Mat grey8(const cv::Mat& image) {
-  cv::Mat grey = image;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  if (grey.depth() == CV_16U) grey.convertTo(grey, CV_8U, 1.0 / 257);
-  return grey;
 }
 
 PhotoScanMotion estimate_photo_from_scan(const cv::Mat& photo, const sl::RangeScan& scan, const Rig& rig,
@@ -63,12 +58,14 @@ PhotoScanMotion estimate_photo_from_scan(const cv::Mat& photo, const sl::RangeSc
       detail::refine_photometric(grey, scan, rig, start.value_or(Rigid3d::identity()), options.photometric);
   out.photometric_samples = refined.samples;
   out.photometric_rms = refined.rms;
+  out.photometric_correlation = refined.correlation;
   out.photo_from_scan = refined.photo_from_scan;
   const double degrees = out.photo_from_scan.angle() * 180 / M_PI, mm = out.photo_from_scan.translation.norm() * 1000;
-  if (refined.samples < 100 || degrees > options.max_motion_deg || mm > options.max_motion_mm)
+  if (refined.samples < 100 || refined.correlation < options.min_correlation || degrees > options.max_motion_deg ||
+      mm > options.max_motion_mm)
     throw Error(ErrorKind::malformed, "photo vs scan",
                 "the photo and the scan's white frame do not agree on one face (" + std::to_string(refined.samples) +
-                    " points compared, motion " + std::to_string(degrees) + " deg, " + std::to_string(mm) + " mm)");
+                    " points compared, correlation " + std::to_string(refined.correlation) + ", motion " + std::to_string(degrees) + " deg, " + std::to_string(mm) + " mm)");
   return out;
 }
 

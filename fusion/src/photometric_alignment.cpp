@@ -178,6 +178,28 @@ double solve_level(const Level& level, Rigid3d& camera_from_scan, double& gain, 
   return rms;
 }
 
+// The correlation of the photo's values at the samples' projections with the white frame's: near 1
+// where both images show one face in register, near 0 for unrelated images.
+double agreement(const Level& level, const Rigid3d& camera_from_scan) {
+  double n = 0, sp = 0, sw = 0, spp = 0, sww = 0, spw = 0;
+  const CameraModel& model = level.device.model;
+  for (std::size_t i = 0; i < level.samples.size(); ++i) {
+    if (!level.seen[i]) continue;
+    const auto px = model.project(camera_from_scan * level.samples[i].point);
+    if (!px || px->x() < 1 || px->y() < 1 || px->x() > model.width() - 3 || px->y() > model.height() - 3) continue;
+    const double p = bilinear(level.photo, px->x(), px->y()), w = level.samples[i].white;
+    n += 1;
+    sp += p;
+    sw += w;
+    spp += p * p;
+    sww += w * w;
+    spw += p * w;
+  }
+  if (n < 2) return 0;
+  const double cov = spw - sp * sw / n, vp = spp - sp * sp / n, vw = sww - sw * sw / n;
+  return vp > 0 && vw > 0 ? cov / std::sqrt(vp * vw) : 0;
+}
+
 }  // namespace
 
 PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const sl::RangeScan& scan, const Rig& rig,
@@ -205,6 +227,7 @@ PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const sl::Range
     const Level level{photo_level, photo, samples, seen, centroid, still_depth, per_area / (sigma_z * sigma_z)};
     out.rms = solve_level(level, camera_from_scan, gain, offset, options.iterations,
                           &out.samples, &out.iterations);
+    out.correlation = agreement(level, camera_from_scan);
   }
   out.photo_from_scan = photo.rig_from_device * camera_from_scan;
   return out;

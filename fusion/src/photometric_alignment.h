@@ -15,6 +15,7 @@ struct PhotometricResult {
   long samples = 0;        // scan points used at the last level
   double rms = 0;          // robust residual RMS at the last level (normalised units)
   int iterations = 0;
+  double correlation = 0;  // of the photo's and the white frame's values at the end (agreement())
 };
 
 PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const structured_light::RangeScan& scan, const Rig& rig,

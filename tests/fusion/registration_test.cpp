@@ -16,6 +16,7 @@
 
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
+#include "facecap/fusion/landmarks.h"
 #include "facecap/fusion/registration.h"
 #include "facecap/fusion/rigid_areas.h"
 #include "registration_truth.h"
@@ -114,6 +115,30 @@ void upper_bound_neutral_from_take_on_true_landmark_areas(const Session& s) {
     EXPECT_LT(e.mm, 2.0) << t;
     EXPECT_LT(r.to_neutral.rms_m, 0.0002) << t;
     EXPECT_GT(r.to_neutral.inlier_share, 0.8) << t;
+  }
+}
+
+// The same with the rigid areas from the landmark detector (fusion/landmarks.h) on each photo: the
+// pipeline as the build runs it. Measured (seed 1, 320x256): see the output; the bounds are the
+// upper bound's, since the areas sit well inside the forehead and the nose's ridge and a few
+// pixels of landmark error move them over rigid skin still.
+void neutral_from_take_on_detected_landmark_areas(const Session& s) {
+  fusion::LandmarkDetector detector = fusion::LandmarkDetector::load_default();
+  auto mask = [&](const std::string& take) {
+    const fusion::TakeCapture& t = s.takes.at(take);
+    return fusion::rigid_area_mask(detector.detect(t.photo, "take " + take).points, t.photo.size());
+  };
+  const cv::Mat neutral_mask = mask("neutral");
+  for (const auto& t : kTakes) {
+    if (t == "neutral") continue;
+    const fusion::TakeRegistration r =
+        fusion::register_take(s.takes.at(t), mask(t), s.takes.at("neutral"), s.neutral, neutral_mask, s.rig);
+    const Rigid3d truth = s.truth.at("neutral").rig_from_head_photo * s.truth.at(t).rig_from_head_photo.inverse();
+    const auto e = test::motion_error(r.neutral_from_take, truth, s.face_centre());
+    std::cout << t << " (detected areas): " << r.to_neutral.FullReport() << "  neutral_from_take error " << e.degrees
+              << " deg, " << e.mm << " mm\n";
+    EXPECT_LT(e.degrees, 0.75) << t;
+    EXPECT_LT(e.mm, 2.0) << t;
   }
 }
 
@@ -258,8 +283,10 @@ void photo_of_another_face_is_refused(const Session& s) {
   cv::Mat other(take.photo.size(), take.photo.type(), cv::Scalar(0, 0, 0));
   cv::randu(other, cv::Scalar::all(0), cv::Scalar::all(255));  // noise: no face at all
   take.photo = other;
-  expect_take_error([&] { fusion::register_take(take, cv::Mat(), s.takes.at("neutral"), s.neutral, cv::Mat(), s.rig); },
-                    "brow_raise", ErrorKind::malformed);
+  std::cout << expect_take_error(
+                   [&] { fusion::register_take(take, cv::Mat(), s.takes.at("neutral"), s.neutral, cv::Mat(), s.rig); },
+                   "brow_raise", ErrorKind::malformed)
+            << "\n";
 }
 
 // One session, rendered once for every check (CTest runs each TEST in a process of its own). Only
@@ -269,6 +296,7 @@ TEST(FusionRegistration, MovingSubjectWithUpperBoundOnTrueLandmarkAreas) {
   true_head_poses_move_the_landmarks(s);
   photo_vs_scan_motion_within_a_pixel(s);
   upper_bound_neutral_from_take_on_true_landmark_areas(s);
+  neutral_from_take_on_detected_landmark_areas(s);
   known_rigid_motion_is_recovered(s);
   aligned_depth_matches_true_surface(s);
   smooth_hole_is_filled(s);

@@ -65,6 +65,11 @@ struct PhotoScanOptions {
   detail::PhotometricOptions photometric;
   // More motion than this between a photo and its scan: the images do not show one face (refused).
   double max_motion_deg = 8, max_motion_mm = 30;
+  // Less correlation than this between the photo's and the white frame's normalised values at the
+  // final pose: the images do not show one face (refused). The virtual subject's takes give 0.71-0.82
+  // at 320x256; a photo of noise, which the refinement still fits within the motion limits at
+  // 1280x1024, gives about 0.
+  double min_correlation = 0.3;
   bool IsValid(std::string* error) const;
 };
 
@@ -78,6 +83,7 @@ struct PhotoScanMotion {
   bool from_features = false;  // the refinement started at the features' motion (else at no motion)
   long photometric_samples = 0;  // scan points compared with the photo at the last level
   double photometric_rms = 0;    // their robust residual RMS, in normalised grey levels
+  double photometric_correlation = 0;  // of the two images' normalised values there
   std::string FullReport() const;
 };
 
@@ -85,8 +91,5 @@ struct PhotoScanMotion {
 // malformed (fewer than min_inliers inliers: the images do not show one face).
 PhotoScanMotion estimate_photo_from_scan(const cv::Mat& photo, const structured_light::RangeScan& scan, const Rig& rig,
                                          const PhotoScanOptions& options = {});
-
-// The photo as 8-bit grey, whatever its depth and colour (for feature detection and tests).
-cv::Mat grey8(const cv::Mat& image);
 
 }  // namespace facecap::fusion
