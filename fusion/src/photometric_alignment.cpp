@@ -41,7 +41,8 @@ float bilinear(const cv::Mat& img, double x, double y) {
 struct Sample {
   Eigen::Vector3d point;  // rig frame at the scan's instant
   Eigen::Vector3d normal;
-  float white = 0;        // normalised white frame at the point's range pixel (at the level's blur)
+  int pixel = 0;          // its range-camera pixel, y * width + x
+  float white = 0;        // normalised white frame at that pixel (at the level's blur)
 };
 
 // The scan points with a normal, `margin_px` or more from the scan's edges: the outline of the head
@@ -57,7 +58,7 @@ std::vector<Sample> scan_samples(const sl::RangeScan& scan, int margin_px) {
       const cv::Vec3f& n = scan.normal.at<cv::Vec3f>(y, x);
       if (!std::isfinite(n[0])) continue;
       const cv::Vec3f& p = scan.xyz.at<cv::Vec3f>(y, x);
-      out.push_back({Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Vector3d(n[0], n[1], n[2]), float(y * scan.depth.cols + x)});
+      out.push_back({Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Vector3d(n[0], n[1], n[2]), y * scan.depth.cols + x, 0.f});
     }
   return out;
 }
@@ -209,8 +210,6 @@ PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const sl::Range
   const cv::Mat photo_n = normalised(photo_grey8, options.normalise_px * scale);
   const cv::Mat white_n = normalised(scan.intensity, options.normalise_px * scale);
   std::vector<Sample> samples = scan_samples(scan, int(std::lround(options.margin_px * scale)));
-  std::vector<int> pixel(samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) pixel[i] = int(samples[i].white);
   PhotometricResult out;
   Rigid3d camera_from_scan = photo.rig_from_device.inverse() * start;
   double gain = 1, offset = 0;
@@ -219,7 +218,7 @@ PhotometricResult refine_photometric(const cv::Mat& photo_grey8, const sl::Range
   const double still_depth = (photo.rig_from_device.inverse() * centroid).z();
   for (const double level_px : options.levels_px) {
     const cv::Mat white_level = blurred(white_n, level_px * scale);
-    for (std::size_t i = 0; i < samples.size(); ++i) samples[i].white = white_level.ptr<float>()[pixel[i]];
+    for (Sample& sm : samples) sm.white = white_level.ptr<float>()[sm.pixel];
     const std::vector<char> seen = seen_from_photo(samples, scan, rig, photo.rig_from_device * camera_from_scan);
     const cv::Mat photo_level = blurred(photo_n, level_px * scale);
     const double blur_px = std::hypot(level_px, options.normalise_px) * scale, per_area = 4 * blur_px * blur_px;
