@@ -1,5 +1,6 @@
 # fusion: landmarks, photo-range registration, wireframe fitting, texture normalisation, wrinkle
-# regions, writing base-face models. The only layer besides structured_light_pcl that links PCL.
+# regions, writing base-face models. The only layer besides structured_light_pcl that links PCL
+# (through structured_light_pcl, privately: PCL's headers stay out of fusion's public ones).
 facecap_layer(fusion
   SOURCES
     src/colour_correction.cpp
@@ -18,9 +19,19 @@ facecap_layer(fusion
     src/tfjs_weights.cpp
     src/wireframe.cpp
     src/wrinkle_regions.cpp
+    src/take_capture.cpp
+    src/photo_scan_motion.cpp
+    src/feature_motion.cpp
+    src/photometric_alignment.cpp
+    src/rigid_areas.cpp
+    src/scan_mesh.cpp
+    src/aligned_depth.cpp
+    src/scan_alignment.cpp
+    src/registration.cpp
   DEPENDS
     facecap::core
     facecap::devices
+    facecap::structured_light
     facecap::calib
     facecap::blend
     Eigen3::Eigen
@@ -30,7 +41,16 @@ facecap_layer(fusion
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
     opencv_ximgproc
+    facecap::structured_light_pcl
+    ${PCL_REGISTRATION_LIBRARIES}
+    ${PCL_KDTREE_LIBRARIES}
+    opencv_features2d
+    opencv_calib3d
 )
+# PCL's ICP header instantiates Eigen's umeyama() for 3xN float matrices, where GCC 12 sees an SSE
+# load of a 3-vector as "partly outside array bounds" (a false positive: Eigen pads its unaligned
+# loads); only that file is spared the warning.
+set_source_files_properties(src/scan_alignment.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 
 # The tool that derives the standard wireframe (assets/wireframe/) from MediaPipe's canonical face
 # mesh: scripts/derive-wireframe.sh runs it. Built in the tree, not installed: the program reads

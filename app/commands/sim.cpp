@@ -37,6 +37,7 @@ struct SimFlags {
   std::string subject;  // session: the subject id (default sim-subject-seed-N)
   int phase_steps = 0;
   int phase_period = 16;
+  std::vector<std::string> takes;  // session: empty for the default take list
 };
 
 constexpr const char* kDataHelp =
@@ -96,10 +97,13 @@ CommandResult recording_result(const std::string& out, const sim::RecordingSumma
 }
 
 CommandResult session_step(const SimFlags& flags) {
-  // Before the rig is built: a subject id that would reach a path is refused at once (exit 2).
+  // Before the rig is built: a subject id that would reach a path is refused at once (exit 2), and
+  // so is a take list that is not a subset of the default plan.
   if (!flags.subject.empty()) capture::require_path_safe_name(flags.subject, "--subject");
+  if (const std::string why = sim::take_subset_problem(flags.takes); !why.empty())
+    throw Error(ErrorKind::usage, "--takes", why);
   sim::VirtualRig rig(options_from(flags));
-  return recording_result(flags.out, sim::record_session(rig, flags.out, flags.subject));
+  return recording_result(flags.out, sim::record_session(rig, flags.out, flags.subject, flags.takes));
 }
 
 struct ModelFlags {
@@ -189,6 +193,10 @@ void add_session_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr
   session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
   session->add_option("--subject", flags->subject, "the session's subject id (default sim-subject-seed-SEED)");
+  session->add_option("--takes", flags->takes,
+                      "takes to record, NAME,NAME,...: a subset of the default plan's takes in its order, the "
+                      "neutral included; the others are left to do, as in an interrupted session (default: all)")
+      ->delimiter(',');
   session->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(session_step(*flags)); }; });
 }
 

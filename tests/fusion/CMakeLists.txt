@@ -53,3 +53,27 @@ facecap_test(fusion_landmark_cli_test
   DEPENDS facecap::fusion facecap_test_support_landmarks nlohmann_json::nlohmann_json
   LABELS quick)
 add_dependencies(fusion_landmark_cli_test facecap)
+
+# Photo-range registration on sessions of the virtual rig, graded by their ground truth
+# (registration_truth.h: head poses, landmarks, true surfaces drawn into a camera).
+add_library(facecap_test_support_registration STATIC registration_truth.cpp)
+target_link_libraries(facecap_test_support_registration PUBLIC facecap::core facecap::blend
+                      PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(facecap_test_support_registration PRIVATE ${FACECAP_WARNINGS})
+
+facecap_test(fusion_registration_test
+  SOURCES registration_test.cpp
+  DEPENDS facecap::fusion facecap_test_support_registration opencv_imgproc
+  LABELS slow)
+add_dependencies(fusion_registration_test facecap)
+facecap_test(fusion_registration_statue_test
+  SOURCES statue_test.cpp
+  DEPENDS facecap::fusion
+  LABELS slow)
+add_dependencies(fusion_registration_statue_test facecap)
+# The rigid-area mask and `facecap sim session --takes`: no session rendered.
+facecap_test(fusion_registration_inputs_test
+  SOURCES rigid_areas_test.cpp
+  DEPENDS facecap::fusion
+  LABELS quick)
+add_dependencies(fusion_registration_inputs_test facecap)

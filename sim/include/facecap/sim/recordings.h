@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/structured_light/sequence.h"
@@ -31,12 +32,19 @@ enum class ScanTarget { plane, face };
 RecordingSummary record_scan(VirtualRig& rig, const std::filesystem::path& dir, ScanTarget target);
 // Calibration captures (facecap-calib-captures): the board at rig.board_poses().
 RecordingSummary record_calibration(VirtualRig& rig, const std::filesystem::path& dir);
-// A whole capture session of the virtual subject following the default plan (capture/plan.h),
-// through the devices; resumes a session folder that holds some of its takes already. `subject`
-// is the session's subject id, default_sim_subject() when empty.
-RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir, const std::string& subject = "");
+// A capture session of the virtual subject following the default plan (capture/plan.h), through
+// the devices; resumes a session folder that holds some of its takes already. `subject` is the
+// session's subject id, default_sim_subject() when empty. `takes` empty records every take;
+// otherwise only those, a subset of the plan's takes in its order with the neutral, and the rest
+// are left to do as in an interrupted session. Each take's head pose is the one it has in the
+// whole plan, so a subset's takes match a whole session's. Throws facecap::Error (usage) naming
+// the first take that breaks that rule.
+RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir, const std::string& subject = "",
+                                const std::vector<std::string>& takes = {});
 // "sim-subject-seed-N".
 std::string default_sim_subject(const VirtualRig& rig);
+// Why `takes` is not a take list record_session accepts (empty when it is one).
+std::string take_subset_problem(const std::vector<std::string>& takes);
 
 // The range finder's sequence in a session's takes: the scanner's own (what `facecap scan` projects
 // on a live range finder), for a projector of the rig's size.
