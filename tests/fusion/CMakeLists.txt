@@ -63,12 +63,12 @@ target_compile_options(facecap_test_support_registration PRIVATE ${FACECAP_WARNI
 
 facecap_test(fusion_registration_test
   SOURCES registration_test.cpp
-  DEPENDS facecap::fusion facecap_test_support_registration opencv_imgproc
+  DEPENDS facecap::fusion facecap::capture facecap_test_support_registration opencv_imgproc
   LABELS slow)
 add_dependencies(fusion_registration_test facecap)
 facecap_test(fusion_registration_statue_test
   SOURCES statue_test.cpp
-  DEPENDS facecap::fusion
+  DEPENDS facecap::fusion facecap::capture
   LABELS slow)
 add_dependencies(fusion_registration_statue_test facecap)
 # The rigid-area mask and `facecap sim session --takes`: no session rendered.

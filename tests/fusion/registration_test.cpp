@@ -14,6 +14,7 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
+#include "facecap/capture/session.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/fusion/landmarks.h"
@@ -40,6 +41,7 @@ struct Session {
   fs::path path = dir / "session";
   Rig rig, true_rig;
   std::map<std::string, fusion::TakeCapture> takes;
+  std::map<std::string, fs::path> take_dirs;  // each take's counted attempt
   std::map<std::string, test::TakeTruth> truth;
   fusion::TakeRegistration neutral;
 
@@ -53,8 +55,10 @@ struct Session {
     if (r.exit_code != 0) throw std::runtime_error("calib rig: " + r.err);
     rig = read_rig_file(dir / "rig.yaml");
     true_rig = read_rig_file(path / "ground_truth" / "rig.yaml");  // grading only: drawing the true surface
+    const capture::Session recorded = capture::read_session(path);
     for (const auto& t : kTakes) {
-      takes.emplace(t, fusion::read_take(path / "takes" / t, t, rig));
+      take_dirs.emplace(t, recorded.photo_path(t).parent_path());
+      takes.emplace(t, fusion::read_take(take_dirs.at(t), t, rig));
       truth.emplace(t, test::read_take_truth(path, t));
     }
     neutral = fusion::register_neutral(takes.at("neutral"), rig);
@@ -249,7 +253,7 @@ std::string expect_take_error(const std::function<void()>& f, const std::string&
 void missing_scan_names_the_take(const Session& s) {
   SCOPED_TRACE("MissingScanNamesTheTake");
   const test::ScratchDir dir("fusion_registration_missing");
-  fs::copy_file(s.path / "takes" / "brow_raise" / "photo.png", dir / "photo.png");
+  fs::copy_file(s.take_dirs.at("brow_raise") / "photo.png", dir / "photo.png");
   expect_take_error([&] { fusion::read_take(dir.path(), "brow_raise", s.rig); }, "brow_raise",
                     ErrorKind::file_not_found);
 }
@@ -257,7 +261,7 @@ void missing_scan_names_the_take(const Session& s) {
 void undecodable_scan_names_the_take(const Session& s) {
   SCOPED_TRACE("UndecodableScanNamesTheTake");
   const test::ScratchDir dir("fusion_registration_black");
-  fs::copy(s.path / "takes" / "brow_raise", dir.path(), fs::copy_options::recursive);
+  fs::copy(s.take_dirs.at("brow_raise"), dir.path(), fs::copy_options::recursive);
   for (const auto& f : fs::directory_iterator(dir / "scan" / "frames")) {
     const cv::Mat frame = read_image(f.path());
     write_image(f.path(), cv::Mat(frame.size(), frame.type(), cv::Scalar(0)));  // the projector never lit the face
@@ -272,7 +276,7 @@ void rig_of_other_sizes_names_the_take(const Session& s) {
     for (RigDevice& d : other.devices)
       if (d.name == device) d.model = CameraModel(d.model.width() * 2, d.model.height() * 2, d.model.params());
     const std::string message = expect_take_error(
-        [&] { fusion::read_take(s.path / "takes" / "neutral", "neutral", other); }, "neutral", ErrorKind::inconsistent);
+        [&] { fusion::read_take(s.take_dirs.at("neutral"), "neutral", other); }, "neutral", ErrorKind::inconsistent);
     EXPECT_NE(message.find(device == std::string("photo") ? "photo camera" : "range camera"), std::string::npos) << message;
   }
 }

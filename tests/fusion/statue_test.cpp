@@ -8,6 +8,7 @@
 
 #include <iostream>
 
+#include "facecap/capture/session.h"
 #include "facecap/fusion/registration.h"
 #include "test_support.h"
 
@@ -32,8 +33,9 @@ struct Statue {
                            (path / "calibration").string(), "--out", (dir / "rig.yaml").string()});
     if (r.exit_code != 0) throw std::runtime_error("calib rig: " + r.err);
     rig = read_rig_file(dir / "rig.yaml");
-    neutral_take = fusion::read_take(path / "takes" / "neutral", "neutral", rig);
-    take = fusion::read_take(path / "takes" / "nose_wrinkle", "nose_wrinkle", rig);
+    const capture::Session recorded = capture::read_session(path);
+    neutral_take = fusion::read_take(recorded.photo_path("neutral").parent_path(), "neutral", rig);
+    take = fusion::read_take(recorded.photo_path("nose_wrinkle").parent_path(), "nose_wrinkle", rig);
     neutral = fusion::register_neutral(neutral_take, rig);
     registered = fusion::register_take(take, cv::Mat(), neutral_take, neutral, cv::Mat(), rig);
   }
