@@ -7,6 +7,7 @@ facecap_layer(blend
     src/gltf.cpp
     src/mesh.cpp
     src/model.cpp
+    src/part.cpp
     src/texture.cpp
     src/texture_kernel.cpp
     src/weights.cpp

@@ -3,6 +3,8 @@
 facecap_layer(fusion
   SOURCES
     src/colour_correction.cpp
+    src/eyeball.cpp
+    src/eyes_and_mouth.cpp
     src/face_box.cpp
     src/landmark_drawing.cpp
     src/landmark_files.cpp
@@ -11,8 +13,12 @@ facecap_layer(fusion
     src/landmarks.cpp
     src/line_traces.cpp
     src/mesh_boundary.cpp
+    src/mouth_interior.cpp
+    src/mouth_texture.cpp
     src/net_layers.cpp
+    src/part_geometry.cpp
     src/ridge_map.cpp
+    src/take_motion.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
     src/tfjs_weights.cpp

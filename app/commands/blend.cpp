@@ -128,10 +128,15 @@ CommandResult run_blend(const BlendArgs& a) {
     turntable.yaw_deg = a.yaw_deg;
     turntable.render = ropt;
     const int views = turntable.views;
-    const cv::Mat strip = render_turntable(mesh, texture, view_from(camera, model.neutral_mesh(), a.size), turntable);
+    // The eyeballs and the mouth interior, when the model has them, blended with the same weights.
+    const std::vector<Mesh> parts = geometry.blend_parts(weights);
+    const auto scene = with_parts(mesh, texture, parts, model);
+    const cv::Mat strip = render_turntable(mesh, texture, view_from(camera, model.neutral_mesh(), a.size), turntable,
+                                           std::span(scene).subspan(1));
     write_image(a.out, strip);
     what = views > 1 ? std::to_string(views) + "-view turntable" : "rendered view";
-    result["view"] = {{"width", strip.cols}, {"height", strip.rows}, {"views", views}, {"camera", camera ? "photo" : "framing"}};
+    result["view"] = {{"width", strip.cols}, {"height", strip.rows}, {"views", views}, {"camera", camera ? "photo" : "framing"},
+                      {"parts", parts.size()}};
   }
   return {result, a.out + ": " + what + ", " + tsum.report() + "\n", std::nullopt};
 }

@@ -171,8 +171,87 @@ GltfMesh read_glb_mesh(const std::filesystem::path& path) {
     }
   }
   for (double w : mesh.weights) out.default_weights.push_back(static_cast<float>(w));
+  for (const tinygltf::Mesh& each : m.meshes) out.mesh_names.push_back(each.name);
   return out;
 }
+
+namespace {
+
+int add_index_accessor(tinygltf::Model* m, const Eigen::Matrix3Xi& triangles) {
+  const Eigen::Matrix<std::uint32_t, 3, Eigen::Dynamic> idx = triangles.cast<std::uint32_t>();
+  tinygltf::Accessor a;
+  a.bufferView = add_view(m, idx.data(), sizeof(std::uint32_t) * static_cast<std::size_t>(idx.size()), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  a.count = static_cast<std::size_t>(idx.size());
+  a.type = TINYGLTF_TYPE_SCALAR;
+  m->accessors.push_back(a);
+  return static_cast<int>(m->accessors.size()) - 1;
+}
+
+// Embeds `texture` as PNG and adds a material that shows it; returns the material's index. The
+// parts are seen from inside (the mouth's cavity) as well as outside: they are double-sided.
+int add_textured_material(tinygltf::Model* m, const cv::Mat& texture, const std::string& name, bool double_sided) {
+  std::vector<unsigned char> png;
+  cv::imencode(".png", texture, png);  // OpenCV writes its BGR memory as RGB PNG
+  tinygltf::Image image;
+  image.name = name;
+  image.mimeType = "image/png";
+  image.bufferView = add_view(m, png.data(), png.size(), 0);
+  m->bufferViews.back().target = 0;
+  m->images.push_back(image);
+  if (m->samplers.empty()) {
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    m->samplers.push_back(sampler);
+  }
+  tinygltf::Texture gltf_texture;
+  gltf_texture.source = static_cast<int>(m->images.size()) - 1;
+  gltf_texture.sampler = 0;
+  m->textures.push_back(gltf_texture);
+  tinygltf::Material material;
+  material.name = name;
+  material.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(m->textures.size()) - 1;
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.8;
+  material.doubleSided = double_sided;
+  m->materials.push_back(material);
+  return static_cast<int>(m->materials.size()) - 1;
+}
+
+// One mesh whose base is `base` (normals included) with one morph target per entry of `targets`
+// (POSITION and NORMAL displacements), named by `target_names`, all weights 0.
+tinygltf::Mesh morph_mesh(tinygltf::Model* m, const std::string& name, const Mesh& base, const std::vector<const Eigen::Matrix3Xf*>& targets,
+                          const std::vector<std::string>& target_names, int material) {
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.indices = add_index_accessor(m, base.triangles);
+  prim.attributes["POSITION"] = add_vec_accessor(m, base.positions, true);
+  prim.attributes["NORMAL"] = add_vec_accessor(m, base.normals, false);
+  prim.attributes["TEXCOORD_0"] = add_vec_accessor(m, base.uvs, false);
+  prim.material = material;
+  tinygltf::Mesh mesh;
+  mesh.name = name;
+  tinygltf::Value::Array names;
+  Eigen::Matrix3Xf normals;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    compute_normals(*targets[i], base.triangles, &normals);
+    std::map<std::string, int> target;
+    target["POSITION"] = add_vec_accessor(m, *targets[i] - base.positions, true);
+    target["NORMAL"] = add_vec_accessor(m, normals - base.normals, false);
+    prim.targets.push_back(target);
+    names.emplace_back(target_names[i]);
+    mesh.weights.push_back(0.0);
+  }
+  mesh.primitives.push_back(prim);
+  tinygltf::Value::Object extras;
+  extras["targetNames"] = tinygltf::Value(std::move(names));
+  mesh.extras = tinygltf::Value(std::move(extras));
+  return mesh;
+}
+
+}  // namespace
 
 std::string format_basefaces_glb(const Model& model) {
   tinygltf::Model m;
@@ -180,75 +259,37 @@ std::string format_basefaces_glb(const Model& model) {
   m.asset.generator = "facecap";
   m.buffers.resize(1);
 
-  const Mesh neutral = model.neutral_mesh();
-  tinygltf::Primitive prim;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-  {
-    const Eigen::Matrix<std::uint32_t, 3, Eigen::Dynamic> idx = neutral.triangles.cast<std::uint32_t>();
-    tinygltf::Accessor a;
-    a.bufferView = add_view(&m, idx.data(), sizeof(std::uint32_t) * static_cast<std::size_t>(idx.size()), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-    a.count = static_cast<std::size_t>(idx.size());
-    a.type = TINYGLTF_TYPE_SCALAR;
-    m.accessors.push_back(a);
-    prim.indices = static_cast<int>(m.accessors.size()) - 1;
-  }
-  prim.attributes["POSITION"] = add_vec_accessor(&m, neutral.positions, true);
-  prim.attributes["NORMAL"] = add_vec_accessor(&m, neutral.normals, false);
-  prim.attributes["TEXCOORD_0"] = add_vec_accessor(&m, neutral.uvs, false);
-
-  tinygltf::Mesh mesh;
-  mesh.name = model.subject.empty() ? "basefaces" : model.subject;
-  tinygltf::Value::Array names;
-  Eigen::Matrix3Xf normals;
+  std::vector<std::string> target_names;
+  std::vector<const Eigen::Matrix3Xf*> face_targets;
   for (const Face& face : model.targets) {
-    compute_normals(face.positions, neutral.triangles, &normals);
-    std::map<std::string, int> target;
-    target["POSITION"] = add_vec_accessor(&m, face.positions - neutral.positions, true);
-    target["NORMAL"] = add_vec_accessor(&m, normals - neutral.normals, false);
-    prim.targets.push_back(target);
-    names.emplace_back(face.name);
-    mesh.weights.push_back(0.0);
+    target_names.push_back(face.name);
+    face_targets.push_back(&face.positions);
   }
-  if (!model.neutral.texture.empty()) {
-    std::vector<unsigned char> png;
-    cv::imencode(".png", model.neutral.texture, png);  // OpenCV writes its BGR memory as RGB PNG
-    tinygltf::Image image;
-    image.name = "neutral";
-    image.mimeType = "image/png";
-    image.bufferView = add_view(&m, png.data(), png.size(), 0);
-    m.bufferViews.back().target = 0;
-    m.images.push_back(image);
-    tinygltf::Sampler sampler;
-    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
-    sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
-    m.samplers.push_back(sampler);
-    tinygltf::Texture texture;
-    texture.source = 0;
-    texture.sampler = 0;
-    m.textures.push_back(texture);
-    tinygltf::Material material;
-    material.name = "skin";
-    material.pbrMetallicRoughness.baseColorTexture.index = 0;
-    material.pbrMetallicRoughness.metallicFactor = 0.0;
-    material.pbrMetallicRoughness.roughnessFactor = 0.8;
-    m.materials.push_back(material);
-    prim.material = 0;
-  }
-  mesh.primitives.push_back(prim);
-  tinygltf::Value::Object extras;
-  extras["targetNames"] = tinygltf::Value(std::move(names));
-  mesh.extras = tinygltf::Value(std::move(extras));
-  m.meshes.push_back(mesh);
+  const int skin = model.neutral.texture.empty() ? -1 : add_textured_material(&m, model.neutral.texture, "skin", false);
+  const std::string name = model.subject.empty() ? "basefaces" : model.subject;
+  m.meshes.push_back(morph_mesh(&m, name, model.neutral_mesh(), face_targets, target_names, skin));
 
   tinygltf::Node node;
   node.mesh = 0;
-  node.name = mesh.name;
+  node.name = name;
   // Vertex data stay in the rig frame (y down, z away from the camera); glTF viewers are y-up
   // with the viewer on +z, so the node turns the head half a turn about x to stand upright.
   node.rotation = {1.0, 0.0, 0.0, 0.0};
   m.nodes.push_back(node);
+  // Each part on a child node without a transform of its own: it turns with the head.
+  for (const Part& part : model.parts) {
+    Mesh base = part.mesh;
+    compute_normals(base.positions, base.triangles, &base.normals);
+    std::vector<const Eigen::Matrix3Xf*> placements;
+    for (const Eigen::Matrix3Xf& p : part.target_positions) placements.push_back(&p);
+    const int material = add_textured_material(&m, part.texture, part.name, true);
+    m.meshes.push_back(morph_mesh(&m, part.name, base, placements, target_names, material));
+    tinygltf::Node child;
+    child.mesh = static_cast<int>(m.meshes.size()) - 1;
+    child.name = part.name;
+    m.nodes.push_back(child);
+    m.nodes[0].children.push_back(static_cast<int>(m.nodes.size()) - 1);
+  }
   tinygltf::Scene scene;
   scene.nodes.push_back(0);
   m.scenes.push_back(scene);

@@ -43,6 +43,62 @@ cv::Mat read_texture(const fs::path& path) {
   return image;
 }
 
+// Reads one placement of a shape whose topology `reference` fixes (a target of the face, or of a
+// part): the same vertex count, triangles and texture coordinates, else inconsistent.
+Mesh read_same_topology(const fs::path& obj_path, const Mesh& reference, const std::string& whose) {
+  Mesh mesh = read_obj(obj_path);
+  if (mesh.vertex_count() != reference.vertex_count()) {
+    throw Error(ErrorKind::inconsistent, obj_path.string(),
+                "has " + std::to_string(mesh.vertex_count()) + " vertices, " + whose + " has " + std::to_string(reference.vertex_count()));
+  }
+  // Eigen compares element by element without checking sizes: compare the counts first.
+  if (mesh.triangles.cols() != reference.triangles.cols() || mesh.triangles != reference.triangles) {
+    throw Error(ErrorKind::inconsistent, obj_path.string(), "its triangles differ from " + whose + " (not one topology)");
+  }
+  if ((mesh.uvs - reference.uvs).cwiseAbs().maxCoeff() > 1e-6f) {
+    throw Error(ErrorKind::inconsistent, obj_path.string(), "its texture coordinates differ from " + whose + " (one layout needed)");
+  }
+  return mesh;
+}
+
+// The parts listed in the manifest (an optional array of {"name": ...}): parts/NAME.obj and
+// parts/NAME.png, and per target parts/NAME/TARGET.obj (docs/formats.md, "Model directory").
+std::vector<Part> read_parts(const json& j, const fs::path& dir, const std::vector<Face>& targets, const std::string& source) {
+  std::vector<Part> parts;
+  if (!j.contains("parts")) return parts;
+  if (!j["parts"].is_array()) throw Error(ErrorKind::malformed, source, "'parts' must be an array");
+  for (const json& entry : j["parts"]) {
+    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) throw Error(ErrorKind::malformed, source, "every part needs a string 'name'");
+    Part part;
+    part.name = entry["name"].get<std::string>();
+    if (!valid_name(part.name)) throw Error(ErrorKind::malformed, source, "part name '" + part.name + "' is not allowed");
+    for (const Part& earlier : parts)
+      if (earlier.name == part.name) throw Error(ErrorKind::inconsistent, source, "part '" + part.name + "' appears twice");
+    part.mesh = read_obj(dir / "parts" / (part.name + ".obj"));
+    part.texture = read_texture(dir / "parts" / (part.name + ".png"));
+    for (const Face& t : targets) {
+      const std::string whose = "part '" + part.name + "' of the neutral";
+      part.target_positions.push_back(read_same_topology(dir / "parts" / part.name / (t.name + ".obj"), part.mesh, whose).positions);
+    }
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+// parts/NAME.obj (the neutral's placement), parts/NAME.png and parts/NAME/TARGET.obj.
+void write_part(const Part& part, const std::vector<Face>& targets, const fs::path& dir) {
+  ensure_directory(dir / "parts" / part.name);
+  Mesh mesh = part.mesh;
+  compute_normals(mesh.positions, mesh.triangles, &mesh.normals);
+  write_obj(mesh, dir / "parts" / (part.name + ".obj"));
+  write_image(dir / "parts" / (part.name + ".png"), part.texture);
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    mesh.positions = part.target_positions[i];
+    compute_normals(mesh.positions, mesh.triangles, &mesh.normals);
+    write_obj(mesh, dir / "parts" / part.name / (targets[i].name + ".obj"));
+  }
+}
+
 }  // namespace
 
 int Model::find(std::string_view name) const {
@@ -122,6 +178,12 @@ std::string Model::validate() const {
       if (std::string why = check_line(r.name, name, line); !why.empty()) return why;
     }
   }
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (!valid_name(parts[i].name)) return "part name '" + parts[i].name + "' is not allowed (letters, digits, '_')";
+    for (std::size_t j = 0; j < i; ++j)
+      if (parts[j].name == parts[i].name) return "part '" + parts[i].name + "' appears twice";
+    if (std::string why = validate_part(parts[i], targets.size()); !why.empty()) return why;
+  }
   return {};
 }
 
@@ -157,17 +219,7 @@ Model read_model_dir(const fs::path& dir) {
     if (model.find(name) >= 0) throw Error(ErrorKind::inconsistent, source, "target '" + name + "' appears twice");
     const std::string kind = t.value("kind", std::string());
     if (kind != "base" && kind != "viseme") throw Error(ErrorKind::malformed, source, "target '" + name + "' has kind '" + kind + "' (base or viseme)");
-    const fs::path obj_path = dir / "meshes" / (name + ".obj");
-    Mesh mesh = read_obj(obj_path);
-    if (mesh.vertex_count() != neutral_mesh.vertex_count()) {
-      throw Error(ErrorKind::inconsistent, obj_path.string(),
-                  "has " + std::to_string(mesh.vertex_count()) + " vertices, the neutral has " + std::to_string(neutral_mesh.vertex_count()));
-    }
-    // Eigen compares element by element without checking sizes: compare the counts first.
-    if (mesh.triangles.cols() != neutral_mesh.triangles.cols() || mesh.triangles != neutral_mesh.triangles) throw Error(ErrorKind::inconsistent, obj_path.string(), "its triangles differ from the neutral's (not one topology)");
-    if ((mesh.uvs - neutral_mesh.uvs).cwiseAbs().maxCoeff() > 1e-6f) {
-      throw Error(ErrorKind::inconsistent, obj_path.string(), "its texture coordinates differ from the neutral's (textures must share one layout)");
-    }
+    Mesh mesh = read_same_topology(dir / "meshes" / (name + ".obj"), neutral_mesh, "the neutral");
     const fs::path png = dir / "textures" / (name + ".png");
     Face face = make_face(name, std::move(mesh.positions), read_texture(png));
     face.kind = kind == "viseme" ? TargetKind::viseme : TargetKind::base;
@@ -180,6 +232,7 @@ Model read_model_dir(const fs::path& dir) {
     model.targets.push_back(std::move(face));
   }
   model.wrinkles = read_wrinkles(dir / "wrinkles.json");
+  model.parts = read_parts(j, dir, model.targets, source);
 
   const fs::path glb = dir / "basefaces.glb";
   const GltfMesh gltf = read_glb_mesh(glb);
@@ -188,6 +241,11 @@ Model read_model_dir(const fs::path& dir) {
   if (gltf.mesh.vertex_count() != neutral_mesh.vertex_count() || gltf.target_names != names) {
     throw Error(ErrorKind::inconsistent, glb.string(), "its vertices or morph target names do not match model.json");
   }
+  // The face is the first mesh; each part follows as a mesh of its own name.
+  std::vector<std::string> part_meshes(gltf.mesh_names.begin() + (gltf.mesh_names.empty() ? 0 : 1), gltf.mesh_names.end());
+  std::vector<std::string> part_names;
+  for (const Part& p : model.parts) part_names.push_back(p.name);
+  if (part_meshes != part_names) throw Error(ErrorKind::inconsistent, glb.string(), "its part meshes do not match the parts of model.json");
   if (const std::string why = model.validate(); !why.empty()) throw Error(ErrorKind::inconsistent, dir.string(), why);
   return model;
 }
@@ -213,8 +271,13 @@ void write_model_dir(const Model& model, const fs::path& dir) {
   wrinkles.texture_width = model.neutral.texture.cols;
   wrinkles.texture_height = model.neutral.texture.rows;
   write_wrinkles(wrinkles, dir / "wrinkles.json");
+  json parts = json::array();
+  for (const Part& part : model.parts) {
+    write_part(part, model.targets, dir);
+    parts.push_back({{"name", part.name}, {"vertex_count", part.mesh.vertex_count()}, {"triangle_count", part.mesh.triangle_count()}});
+  }
   write_file_atomic(dir / "basefaces.glb", format_basefaces_glb(model));
-  const json manifest = {{"format", "facecap-model"},
+  json manifest = {{"format", "facecap-model"},
                          {"version", Model::kVersion},
                          {"subject", model.subject},
                          {"units", "metres, rig frame (the photo camera's frame)"},
@@ -223,6 +286,7 @@ void write_model_dir(const Model& model, const fs::path& dir) {
                          {"texture_width", model.neutral.texture.cols},
                          {"texture_height", model.neutral.texture.rows},
                          {"targets", targets}};
+  if (!model.parts.empty()) manifest["parts"] = parts;
   write_file_atomic(dir / "model.json", manifest.dump(1) + "\n");
 }
 

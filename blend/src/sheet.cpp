@@ -24,6 +24,12 @@ void put_label(cv::Mat& image, const std::string& text, cv::Point origin, double
 
 }  // namespace
 
+std::vector<render::TexturedMesh> with_parts(const Mesh& face, const cv::Mat& texture, const std::vector<Mesh>& parts, const Model& model) {
+  std::vector<render::TexturedMesh> scene{{&face, &texture}};
+  for (std::size_t i = 0; i < parts.size(); ++i) scene.push_back({&parts[i], &model.parts[i].texture});
+  return scene;
+}
+
 std::vector<SheetEntry> default_sheet_entries(const Model& model) {
   std::vector<SheetEntry> entries;
   const std::vector<float> zero(model.targets.size(), 0.0f);
@@ -109,6 +115,7 @@ cv::Mat make_contact_sheet(const Model& model, const std::vector<SheetEntry>& en
   Mesh mesh;
   for (std::size_t r = 0; r < entries.size(); ++r) {
     geometry.blend(entries[r].weights, &mesh);
+    const std::vector<Mesh> parts = geometry.blend_parts(entries[r].weights);
     const int y = header_h + static_cast<int>(r) * cell_h;
     // Long mixture labels wrap at " + ".
     std::string rest = entries[r].label;
@@ -123,7 +130,7 @@ cv::Mat make_contact_sheet(const Model& model, const std::vector<SheetEntry>& en
       TextureBlendOptions topt = options.texture;
       topt.method = options.methods[static_cast<std::size_t>(c)];
       const cv::Mat texture = blend_texture(model, entries[r].weights, topt);
-      const cv::Mat view = render::render_mesh(mesh, texture, camera, pose, options.render);
+      const cv::Mat view = render::render_meshes(with_parts(mesh, texture, parts, model), camera, pose, options.render);
       view.copyTo(sheet(cv::Rect(label_w + c * cell_w, y, cell_w, cell_h)));
     }
   }

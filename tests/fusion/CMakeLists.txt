@@ -53,3 +53,9 @@ facecap_test(fusion_landmark_cli_test
   DEPENDS facecap::fusion facecap_test_support_landmarks nlohmann_json::nlohmann_json
   LABELS quick)
 add_dependencies(fusion_landmark_cli_test facecap)
+
+# Eyeballs and the mouth interior on the standard wireframe, photographed by blend's renderer.
+facecap_test(fusion_eyes_and_mouth_test
+  SOURCES eyes_and_mouth_test.cpp
+  DEPENDS facecap::fusion opencv_imgproc
+  LABELS quick)

@@ -110,10 +110,46 @@ CameraView view_of(const Mesh& mesh, const CameraModel::Params& params, const Ri
   return view;
 }
 
-// The preview's shading pass: the texture sampled at the pixel's uv, lit (optionally) by ambient
-// light plus a headlight along the view ray.
-cv::Mat shade_preview(const GBuffer& g, const Mesh& mesh, const CameraView& view, const cv::Mat& texture,
+// The meshes of a scene as one: positions, normals, uvs and triangles concatenated, and for every
+// triangle the mesh it came from (so that the shading picks that mesh's texture).
+struct Combined {
+  Mesh mesh;
+  std::vector<int> owner;
+};
+
+Combined combine(std::span<const TexturedMesh> meshes) {
+  Combined c;
+  int vertices = 0, triangles = 0;
+  bool all_normals = true;
+  for (const TexturedMesh& m : meshes) {
+    vertices += m.mesh->vertex_count();
+    triangles += m.mesh->triangle_count();
+    all_normals = all_normals && m.mesh->normals.cols() == m.mesh->vertex_count();
+  }
+  c.mesh.positions.resize(3, vertices);
+  c.mesh.uvs.resize(2, vertices);
+  c.mesh.triangles.resize(3, triangles);
+  if (all_normals) c.mesh.normals.resize(3, vertices);
+  c.owner.reserve(static_cast<std::size_t>(triangles));
+  int v0 = 0, t0 = 0;
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const Mesh& m = *meshes[i].mesh;
+    c.mesh.positions.middleCols(v0, m.vertex_count()) = m.positions;
+    c.mesh.uvs.middleCols(v0, m.vertex_count()) = m.uvs;
+    if (all_normals) c.mesh.normals.middleCols(v0, m.vertex_count()) = m.normals;
+    c.mesh.triangles.middleCols(t0, m.triangle_count()) = m.triangles.array() + v0;
+    c.owner.insert(c.owner.end(), static_cast<std::size_t>(m.triangle_count()), static_cast<int>(i));
+    v0 += m.vertex_count();
+    t0 += m.triangle_count();
+  }
+  return c;
+}
+
+// The preview's shading pass: each pixel's texture (its triangle's mesh's) sampled at the pixel's
+// uv, lit (optionally) by ambient light plus a headlight along the view ray.
+cv::Mat shade_preview(const GBuffer& g, const Combined& scene, const CameraView& view, std::span<const TexturedMesh> meshes,
                       const RenderOptions& options) {
+  const Mesh& mesh = scene.mesh;
   cv::Mat color(g.triangle.size(), CV_8UC3, options.background);
   cv::parallel_for_(cv::Range(0, g.triangle.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
@@ -124,6 +160,7 @@ cv::Mat shade_preview(const GBuffer& g, const Mesh& mesh, const CameraView& view
         if (tri[x] < 0) continue;
         const int ia = mesh.triangles(0, tri[x]), ib = mesh.triangles(1, tri[x]), ic = mesh.triangles(2, tri[x]);
         const Eigen::Vector2f uv = mix_corners<Eigen::Vector2f>(bary[x], mesh.uvs.col(ia), mesh.uvs.col(ib), mesh.uvs.col(ic));
+        const cv::Mat& texture = *meshes[static_cast<std::size_t>(scene.owner[static_cast<std::size_t>(tri[x])])].texture;
         cv::Vec3f rgb = sample_bilinear(texture, uv.x(), uv.y());
         if (options.shading) {
           const Eigen::Vector3f normal =
@@ -160,16 +197,26 @@ void summarise(const GBuffer& g, int triangle_count, RenderSummary* summary) {
 
 cv::Mat render_mesh(const Mesh& mesh, const cv::Mat& texture, const CameraModel& camera, const Rigid3d& camera_from_mesh,
                     const RenderOptions& options, RenderSummary* summary) {
+  const TexturedMesh one{&mesh, &texture};
+  return render_meshes(std::span<const TexturedMesh>(&one, 1), camera, camera_from_mesh, options, summary);
+}
+
+cv::Mat render_meshes(std::span<const TexturedMesh> meshes, const CameraModel& camera, const Rigid3d& camera_from_mesh,
+                      const RenderOptions& options, RenderSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  check_render_inputs(mesh, texture, camera, options);
+  for (const TexturedMesh& m : meshes) {
+    if (!m.mesh || !m.texture) throw Error(ErrorKind::internal, "render", "a scene mesh without its mesh or texture");
+    check_render_inputs(*m.mesh, *m.texture, camera, options);
+  }
+  const Combined scene = combine(meshes);
   const int k = options.supersample;
-  const CameraView view = view_of(mesh, supersampled(camera, k), camera_from_mesh);
-  const GBuffer g = rasterize_gbuffer(view.screen, mesh.triangles, camera.width() * k, camera.height() * k);
-  const cv::Mat color = shade_preview(g, mesh, view, texture, options);
+  const CameraView view = view_of(scene.mesh, supersampled(camera, k), camera_from_mesh);
+  const GBuffer g = rasterize_gbuffer(view.screen, scene.mesh.triangles, camera.width() * k, camera.height() * k);
+  const cv::Mat color = shade_preview(g, scene, view, meshes, options);
   cv::Mat out = color;
   if (k > 1) cv::resize(color, out, cv::Size(camera.width(), camera.height()), 0, 0, cv::INTER_AREA);
   if (summary) {
-    summarise(g, mesh.triangle_count(), summary);
+    summarise(g, scene.mesh.triangle_count(), summary);
     summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return out;

@@ -19,6 +19,7 @@ struct GltfMesh {
   std::vector<std::string> target_names;       // mesh.extras.targetNames, when present
   std::vector<Eigen::Matrix3Xf> target_deltas; // morph target POSITION displacements
   std::vector<float> default_weights;          // mesh.weights, when present
+  std::vector<std::string> mesh_names;         // the names of all the file's meshes, in order
 };
 
 // Reads the first primitive of the first mesh (triangles; POSITION, TEXCOORD_0, optional NORMAL;
@@ -28,7 +29,9 @@ GltfMesh read_glb_mesh(const std::filesystem::path& path);
 
 // The bytes of basefaces.glb for a model: positions and normals in metres (rig frame), UVs, the
 // neutral's texture embedded as PNG, one morph target per model target (POSITION and NORMAL
-// deltas). Throws facecap::Error (internal) if tinygltf cannot serialise.
+// deltas); then each of the model's parts as a mesh of its own (its texture, the same morph target
+// names) on a child node of the face's. Throws facecap::Error (internal) if tinygltf cannot
+// serialise.
 std::string format_basefaces_glb(const Model& model);
 
 }  // namespace facecap::blend

@@ -1,8 +1,9 @@
 #pragma once
 // The base-face model: the neutral face and its targets (the eleven base faces and the visemes),
 // every one a whole mesh of one shared topology (rig frame, metres) with a texture normalised to
-// the neutral's layout (one size, pixel-aligned), plus the wrinkle regions. On disk it is the
-// model directory laid out in docs/formats.md ("Model directory").
+// the neutral's layout (one size, pixel-aligned), plus the wrinkle regions and, optionally, parts
+// beside the face (eyeballs, the mouth interior: part.h). On disk it is the model directory laid
+// out in docs/formats.md ("Model directory").
 //
 // Fusion writes models with write_model_dir, the simulator writes its ground-truth models the
 // same way, and blending reads them with read_model_dir, which refuses an inconsistent model.
@@ -16,6 +17,7 @@
 
 #include "facecap/blend/expressions.h"
 #include "facecap/blend/mesh.h"
+#include "facecap/blend/part.h"
 #include "facecap/blend/wrinkles.h"
 
 namespace facecap::blend {
@@ -37,6 +39,7 @@ struct Model {
   std::vector<Face> targets;     // base faces and visemes, in the manifest's order
   WrinkleSet wrinkles;           // may have no regions
   std::string subject;           // free text (a subject id); may be empty
+  std::vector<Part> parts;       // eyeballs, mouth interior; may be empty
 
   // Index into `targets`, or -1.
   int find(std::string_view name) const;
@@ -53,11 +56,12 @@ Face make_face(const std::string& name, Eigen::Matrix3Xf positions, cv::Mat text
 
 // Reads and validates a model directory. Throws facecap::Error: file_not_found (no model.json,
 // a missing mesh or texture), malformed, unsupported_version (format or version), inconsistent
-// (topologies, vertex counts, texture sizes, wrinkle targets that are not in the model).
+// (topologies, vertex counts, texture sizes, wrinkle targets that are not in the model, parts
+// whose placements disagree with their mesh or the targets).
 Model read_model_dir(const std::filesystem::path& dir);
 
-// Writes a whole model directory: model.json, meshes/, textures/, wrinkles.json and
-// basefaces.glb. Every file is written atomically, model.json last, so a reader never sees a
+// Writes a whole model directory: model.json, meshes/, textures/, wrinkles.json, parts/ (when
+// the model has parts) and basefaces.glb. Every file is written atomically, model.json last, so a reader never sees a
 // manifest whose files are not all there. Validates first: throws facecap::Error (inconsistent)
 // for a model read_model_dir would refuse, io when a file cannot be written.
 void write_model_dir(const Model& model, const std::filesystem::path& dir);

@@ -37,9 +37,14 @@ struct SheetOptions {
   bool IsValid(std::string* error) const;
 };
 
-// The sheet as one CV_8UC3 image, labelled. Throws facecap::Error (usage) for invalid options or
+// The sheet as one CV_8UC3 image, labelled; the model's parts are drawn with the face. Throws facecap::Error (usage) for invalid options or
 // weights.
 cv::Mat make_contact_sheet(const Model& model, const std::vector<SheetEntry>& entries, const SheetOptions& options);
+
+// The scene of one blended expression: the face with `texture`, then `parts` (GeometryBlender::
+// blend_parts, model.parts order) with the parts' own textures. Refers to its arguments.
+std::vector<render::TexturedMesh> with_parts(const Mesh& face, const cv::Mat& texture, const std::vector<Mesh>& parts,
+                                             const Model& model);
 
 // A camera scaled so that its whole image fits `max_side` pixels on its longer side.
 CameraModel scale_camera(const CameraModel& camera, int max_side);

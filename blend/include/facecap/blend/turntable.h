@@ -30,10 +30,11 @@ struct TurntableOptions {
 };
 
 // The views of `mesh` with `texture` from `viewpoint`, turned about the head's vertical axis
-// (render::turntable_pose), side by side: a CV_8UC3 image views x camera width wide. Throws
-// facecap::Error: usage (fewer than 1 view, a yaw or sweep that is not finite), and what
-// render::render_mesh throws.
+// (render::turntable_pose), side by side: a CV_8UC3 image views x camera width wide. `parts`
+// (the model's eyeballs and mouth interior, blended alike) are drawn with the face, depth-tested.
+// Throws facecap::Error: usage (fewer than 1 view, a yaw or sweep that is not finite), and what
+// render::render_meshes throws.
 cv::Mat render_turntable(const Mesh& mesh, const cv::Mat& texture, const Viewpoint& viewpoint,
-                         const TurntableOptions& options = {});
+                         const TurntableOptions& options = {}, std::span<const render::TexturedMesh> parts = {});
 
 }  // namespace facecap::blend

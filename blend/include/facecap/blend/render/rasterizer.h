@@ -8,6 +8,7 @@
 // and, optionally, lights it with ambient light plus a headlight at the camera so that shape
 // shows in a preview. Nothing is shared between calls.
 
+#include <span>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -40,6 +41,19 @@ struct RenderSummary {
 // that fails Mesh::validate or an empty texture.
 cv::Mat render_mesh(const Mesh& mesh, const cv::Mat& texture, const CameraModel& camera, const Rigid3d& camera_from_mesh,
                     const RenderOptions& options = {}, RenderSummary* summary = nullptr);
+
+// One mesh of a scene and the texture its uvs address. Does not own either.
+struct TexturedMesh {
+  const Mesh* mesh = nullptr;
+  const cv::Mat* texture = nullptr;
+};
+
+// Renders several meshes together, depth-tested against each other in one G-buffer (a face and
+// its parts: the eyeballs behind the lids, the mouth interior behind the lips), each shaded with
+// its own texture. Same frame, camera, options and errors as render_mesh; the summary counts the
+// triangles of all meshes.
+cv::Mat render_meshes(std::span<const TexturedMesh> meshes, const CameraModel& camera, const Rigid3d& camera_from_mesh,
+                      const RenderOptions& options = {}, RenderSummary* summary = nullptr);
 
 // A distortion-free camera of `width` x `height` looking along +z (the rig frame's forward) at
 // the mesh's centre from far enough to see all of it, filling about 90% of the shorter side.
