@@ -98,6 +98,30 @@ TEST(Rasterizer, NearerSurfaceWinsWhateverTheDrawOrder) {
   }
 }
 
+// A face with a hole (two quads side by side, a gap between them) and a part behind it: the part
+// shows through the hole and nowhere else; moved in front, it hides the face. Each keeps its own
+// texture.
+TEST(Rasterizer, PartsAreDepthTestedWithTheFace) {
+  Mesh left = quad({-0.15f, 0, 1.0f}, 0.2f, 0), right = quad({0.15f, 0, 1.0f}, 0.2f, 0);
+  Mesh face;
+  face.positions.resize(3, 8);
+  face.positions << left.positions, right.positions;
+  face.uvs.resize(2, 8);
+  face.uvs << left.uvs, right.uvs;
+  face.triangles.resize(3, 4);
+  face.triangles << left.triangles, (right.triangles.array() + 4).matrix();
+  const cv::Mat skin(8, 8, CV_8UC3, cv::Scalar(120, 150, 200));
+  const cv::Mat dark(8, 8, CV_8UC3, cv::Scalar(10, 10, 60));
+  for (const float z : {1.3f, 0.8f}) {
+    const Mesh part = quad({0, 0, z}, 0.5f, 0);
+    const std::vector<TexturedMesh> scene{{&face, &skin}, {&part, &dark}};
+    const cv::Mat image = render_meshes(scene, kCamera, Rigid3d::identity(), flat());
+    const cv::Vec3b hole = image.at<cv::Vec3b>(240, 320), on_face = image.at<cv::Vec3b>(240, 320 + 90);
+    EXPECT_EQ(hole, cv::Vec3b(10, 10, 60)) << "z " << z;
+    EXPECT_EQ(on_face, z > 1 ? cv::Vec3b(120, 150, 200) : cv::Vec3b(10, 10, 60)) << "z " << z;
+  }
+}
+
 // Triangles whose outward normal (the mean of its vertices' normals) points towards the camera.
 int camera_facing_triangles(const Mesh& mesh, const Rigid3d& camera_from_mesh) {
   const Eigen::Matrix3d rotation = camera_from_mesh.rotation.toRotationMatrix();

@@ -59,3 +59,4 @@ facecap_test(fusion_eyes_and_mouth_test
   SOURCES eyes_and_mouth_test.cpp
   DEPENDS facecap::fusion opencv_imgproc
   LABELS quick)
+add_dependencies(fusion_eyes_and_mouth_test facecap)

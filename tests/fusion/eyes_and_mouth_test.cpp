@@ -10,6 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "facecap/blend/model.h"
 #include "facecap/blend/render/rasterizer.h"
 #include "facecap/core/image_io.h"
 #include "facecap/fusion/eyes_and_mouth.h"
@@ -235,6 +236,53 @@ TEST(EyesAndMouth, AnOpenMouthShowsTeethAndADarkCavity) {
   EXPECT_EQ(background, 0);
   EXPECT_GT(static_cast<double>(dark) / pixels, 0.3);
   EXPECT_GT(static_cast<double>(teeth) / pixels, 0.05);
+}
+
+// The parts in a model directory: written and read back by blend's model format with the face
+// (the wireframe's neutral and the open mouth as "mouth_open_wide"), and drawn by `facecap blend`
+// in its rendered view: the open mouth shows no background.
+TEST(EyesAndMouth, AModelWithPartsRoundTripsAndFacecapBlendDrawsThem) {
+  const Scene& s = scene();
+  blend::Model model;
+  model.topology = s.wireframe.mesh;
+  model.neutral = blend::make_face("neutral", s.wireframe.mesh.positions, cv::Mat(64, 64, CV_8UC3, cv::Scalar(kSkin[0], kSkin[1], kSkin[2])));
+  model.targets.push_back(blend::make_face("mouth_open_wide", s.targets[0], model.neutral.texture.clone()));
+  model.parts = s.parts;
+  // The model's frame is the camera's (docs/formats.md): move the wireframe's meshes into it.
+  const Eigen::Matrix3f r = kCameraFromMesh.rotation.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = kCameraFromMesh.translation.cast<float>();
+  auto to_camera = [&](Eigen::Matrix3Xf& p) { p = (r * p).colwise() + t; };
+  to_camera(model.neutral.positions);
+  to_camera(model.targets[0].positions);
+  for (blend::Part& part : model.parts) {
+    to_camera(part.mesh.positions);
+    for (Eigen::Matrix3Xf& p : part.target_positions) to_camera(p);
+  }
+  test::ScratchDir dir("eyes-and-mouth-model");
+  const char* keep = std::getenv("FACECAP_TEST_IMAGES");
+  const std::filesystem::path out = keep ? std::filesystem::path(keep) / "model" : dir.path();
+  blend::write_model_dir(model, out);
+  const blend::Model back = blend::read_model_dir(out);
+  ASSERT_EQ(back.parts.size(), 3u);
+  EXPECT_EQ(back.parts[2].mesh.triangles, s.parts[2].mesh.triangles);
+  EXPECT_EQ(cv::norm(back.parts[0].texture, s.parts[0].texture, cv::NORM_INF), 0.0);
+
+  const auto view = test::run_facecap({"blend", "--model", out.string(), "--weights", "mouth_open_wide=1", "--method", "rgb",
+                                       "--unlit", "--size", "640", "--out", (out / "open.png").string()});
+  ASSERT_EQ(view.exit_code, 0) << view.err;
+  const cv::Mat image = read_image(out / "open.png");
+  // Without a rig the view frames the neutral from the front: the mouth lies below the image's
+  // centre. Down the middle column, the first run of pixels that are not skin is the open mouth
+  // (the face's outline is further down): none of it is the background's grey.
+  auto is_skin = [](const cv::Vec3b& c) { return colour_distance(cv::Vec3f(c[0], c[1], c[2]), kSkin) < 20; };
+  int y = image.rows / 2;
+  const int x = image.cols / 2;
+  while (y < image.rows && is_skin(image.at<cv::Vec3b>(y, x))) ++y;
+  int inside = 0, grey = 0;
+  for (; y < image.rows && !is_skin(image.at<cv::Vec3b>(y, x)); ++y, ++inside)
+    grey += colour_distance(cv::Vec3f(48, 48, 48), image.at<cv::Vec3b>(y, x)) < 4;
+  EXPECT_GT(inside, 10);  // the open mouth, ~15 mm tall
+  EXPECT_EQ(grey, 0);
 }
 
 TEST(EyesAndMouth, BadInputIsRefused) {
