@@ -161,7 +161,8 @@ void add_blend_command(CLI::App& root, Context& ctx) {
       "emphasis (rgb over the pixels whose luminance differs from the neutral's by more than --threshold),\n"
       "wrinkle (wrinkle-strip templates pasted along the weighted axes of wrinkles.json).\n"
       "Without --texture, --out is a rendered view from the photo camera (--rig, else MODEL_DIR/rig.yaml,\n"
-      "else a frontal camera).");
+      "else a frontal camera), with the model's parts (eyeballs, mouth interior) when it has them;\n"
+      "--mesh writes the face alone.");
   cmd->add_option("--model", a->model, "the model directory (model.json, meshes/, textures/, wrinkles.json)")->required();
   cmd->add_option("--weights", a->weights, "NAME=W[,NAME=W...], each W in [0, 1]");
   cmd->add_option("--method", a->method, "texture rule")->check(CLI::IsMember({"rgb", "diff", "emphasis", "wrinkle"}));

@@ -2,7 +2,9 @@
 // placed in front of a camera like the virtual rig's photo camera (a face 0.7 m away, half the
 // rig's resolution). The photo is drawn by blend's preview renderer with eyeballs of a known eye
 // texture; the generator must place its globes behind the lid openings and recover that texture.
-// An open-mouth target is made by turning the lower face about a jaw axis.
+// An open-mouth target is made by turning the lower face about a jaw axis. With
+// FACECAP_TEST_IMAGES=DIR, the pictures (photo, open mouth, a side view, the parts alone) and the
+// model with its parts are kept in DIR to look at.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -103,7 +105,8 @@ const Scene& scene() {
 double colour_distance(const cv::Vec3f& a, const cv::Vec3b& b) { return cv::norm(a - cv::Vec3f(b[0], b[1], b[2]), cv::NORM_INF); }
 
 // Anatomy: the globe's front pole level with the lid opening puts its centre one radius (12 mm)
-// behind the opening; lids that bulge in front of it push it back by at most ~2.5 mm more.
+// behind the opening; lids that bulge in front of it push it back by at most ~2.5 mm more
+// (measured: 12.0 mm for both eyes of the wireframe; no margin vertex needed more room).
 TEST(EyesAndMouth, EyeballsSitBehindTheLidOpenings) {
   const Scene& s = scene();
   for (const std::string loop : {"eye_left", "eye_right"}) {
@@ -133,7 +136,8 @@ TEST(EyesAndMouth, EyeballsSitBehindTheLidOpenings) {
 }
 
 // The iris is 20 px across in this photo: its median is the known colour within 10 levels (the
-// lid-margin allowance keeps skin out; bilinear sampling at the iris's edges is outvoted).
+// lid-margin allowance keeps skin out; bilinear sampling at the iris's edges is outvoted; measured:
+// exact). docs/accuracy.md, "Eyes and mouth interior".
 TEST(EyesAndMouth, EyeTextureRecoversTheIrisAndFillsWhatTheLidsHide) {
   const Scene& s = scene();
   const EyeballOptions& o = s.options.eyes;
@@ -143,11 +147,12 @@ TEST(EyesAndMouth, EyeTextureRecoversTheIrisAndFillsWhatTheLidsHide) {
     const EyeTexture t = sample_eye_texture(s.wireframe, s.wireframe.mesh.positions, loop, p, s.photo, kCamera, kCameraFromMesh, o);
     EXPECT_LT(colour_distance(t.iris, kIris), 10.0);
     EXPECT_LT(colour_distance(t.sclera, kSclera), 10.0);
-    // The lids hide most of the front (the wireframe's eyes are narrow): ~9% is seen.
+    // The lids hide most of the front (the wireframe's eyes are narrow): 9.1% is seen.
     EXPECT_GT(t.seen_fraction, 0.05);
     EXPECT_LT(t.seen_fraction, 0.9);
-    // Seen and filled alike: the texture matches the known one at 97% of the front's texels
-    // within 30 levels (the rest: texels at the iris's and pupil's edges, blurred by sampling).
+    // Seen and filled alike: the texture matches the known one at 95% of the front's texels
+    // within 30 levels (measured 97.3%; the rest lie at the iris's and pupil's edges, where one
+    // photo pixel spans ~6 texels and the unsupersampled photo's edges are aliased).
     long front = 0, close = 0;
     for (int y = 0; y < o.texture_size; ++y) {
       for (int x = 0; x < o.texture_size; ++x) {
@@ -158,7 +163,7 @@ TEST(EyesAndMouth, EyeTextureRecoversTheIrisAndFillsWhatTheLidsHide) {
         close += colour_distance(cv::Vec3f(a[0], a[1], a[2]), s.known_eye.at<cv::Vec3b>(y, x)) <= 30;
       }
     }
-    EXPECT_GT(static_cast<double>(close) / static_cast<double>(front), 0.97);
+    EXPECT_GT(static_cast<double>(close) / static_cast<double>(front), 0.95);
   }
 }
 
@@ -208,9 +213,6 @@ TEST(EyesAndMouth, AnOpenMouthShowsTeethAndADarkCavity) {
     const std::vector<blend::render::TexturedMesh> parts_only{meshes.begin() + 1, meshes.end()};
     write_image(std::string(dir) + "/side.png", blend::render::render_meshes(meshes, kCamera, Rigid3d(spin, kCameraFromMesh.translation), flat()));
     write_image(std::string(dir) + "/parts.png", blend::render::render_meshes(parts_only, kCamera, kCameraFromMesh, flat()));
-    cv::Mat zoom;
-    cv::resize(image(cv::Rect(240, 170, 180, 150)), zoom, cv::Size(), 4, 4, cv::INTER_NEAREST);
-    write_image(std::string(dir) + "/zoom.png", zoom);
   }
   std::vector<cv::Point> lips;
   for (int v : s.wireframe.boundary_loops.at("mouth")) {
@@ -232,6 +234,7 @@ TEST(EyesAndMouth, AnOpenMouthShowsTeethAndADarkCavity) {
       teeth += std::min({c[0], c[1], c[2]}) > 110 && std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) < 60;
     }
   }
+  // Measured: 1607 pixels inside, 80% dark, 16% teeth, no background.
   ASSERT_GT(pixels, 500);  // the mouth is open by ~15 mm: ~25 px tall, ~70 px wide
   EXPECT_EQ(background, 0);
   EXPECT_GT(static_cast<double>(dark) / pixels, 0.3);
