@@ -76,10 +76,9 @@ std::vector<Part> read_parts(const json& j, const fs::path& dir, const std::vect
       if (earlier.name == part.name) throw Error(ErrorKind::inconsistent, source, "part '" + part.name + "' appears twice");
     part.mesh = read_obj(dir / "parts" / (part.name + ".obj"));
     part.texture = read_texture(dir / "parts" / (part.name + ".png"));
-    for (const Face& t : targets) {
-      const std::string whose = "part '" + part.name + "' of the neutral";
+    const std::string whose = "parts/" + part.name + ".obj";
+    for (const Face& t : targets)
       part.target_positions.push_back(read_same_topology(dir / "parts" / part.name / (t.name + ".obj"), part.mesh, whose).positions);
-    }
     parts.push_back(std::move(part));
   }
   return parts;
@@ -278,14 +277,14 @@ void write_model_dir(const Model& model, const fs::path& dir) {
   }
   write_file_atomic(dir / "basefaces.glb", format_basefaces_glb(model));
   json manifest = {{"format", "facecap-model"},
-                         {"version", Model::kVersion},
-                         {"subject", model.subject},
-                         {"units", "metres, rig frame (the photo camera's frame)"},
-                         {"vertex_count", model.neutral.positions.cols()},
-                         {"triangle_count", model.topology.triangles.cols()},
-                         {"texture_width", model.neutral.texture.cols},
-                         {"texture_height", model.neutral.texture.rows},
-                         {"targets", targets}};
+                   {"version", Model::kVersion},
+                   {"subject", model.subject},
+                   {"units", "metres, rig frame (the photo camera's frame)"},
+                   {"vertex_count", model.neutral.positions.cols()},
+                   {"triangle_count", model.topology.triangles.cols()},
+                   {"texture_width", model.neutral.texture.cols},
+                   {"texture_height", model.neutral.texture.rows},
+                   {"targets", targets}};
   if (!model.parts.empty()) manifest["parts"] = parts;
   write_file_atomic(dir / "model.json", manifest.dump(1) + "\n");
 }

@@ -12,6 +12,16 @@ double luminance(const cv::Vec3b& bgr) { return std::round(0.299 * bgr[2] + 0.58
 
 }  // namespace
 
+ErrorKind model_read_error(const std::filesystem::path& dir, std::string* message) {
+  try {
+    blend::read_model_dir(dir);
+  } catch (const Error& e) {
+    *message = e.what();
+    return e.kind();
+  }
+  return ErrorKind::internal;
+}
+
 cv::Mat reference_texture_rule(blend::TextureMethod method, const cv::Mat& n, const std::vector<cv::Mat>& faces,
                                const std::vector<float>& w, double threshold) {
   cv::Mat out(n.size(), CV_8UC3);

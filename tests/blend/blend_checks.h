@@ -3,6 +3,8 @@
 // it: the texture rules recomputed from their formulas (blend/texture.h) (independently of the SIMD kernel), and
 // the measures of where a wrinkle lies in a texture and whether a strip shows a seam.
 
+#include <filesystem>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -12,7 +14,13 @@
 #include "facecap/blend/texture.h"
 #include "facecap/blend/wrinkles.h"
 
+#include "facecap/core/error.h"
+
 namespace facecap::test {
+
+// The kind of error read_model_dir throws for `dir`, its message in `message`; internal when it
+// reads the model without complaint (so that the caller's expectation of a kind fails).
+ErrorKind model_read_error(const std::filesystem::path& dir, std::string* message);
 
 // rgb, diff or emphasis straight from the formulas of blend/texture.h, in double precision pixel by pixel.
 cv::Mat reference_texture_rule(blend::TextureMethod method, const cv::Mat& neutral, const std::vector<cv::Mat>& faces,

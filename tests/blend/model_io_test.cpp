@@ -11,6 +11,7 @@
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
 #include "truth_model_cache.h"
+#include "blend_checks.h"
 #include "test_support.h"
 
 namespace facecap::blend {
@@ -23,15 +24,7 @@ const Model& full_model() { return test::cached_truth_model(test::kSmallTextureS
 // 12 faces' files to write instead of 27 (each face's OBJ holds the subject's whole coarse mesh).
 const Model& base_face_model() { return test::cached_truth_model(test::kSmallTextureSize, /*with_visemes=*/false); }
 
-ErrorKind read_error(const fs::path& dir, std::string* message) {
-  try {
-    read_model_dir(dir);
-  } catch (const Error& e) {
-    *message = e.what();
-    return e.kind();
-  }
-  return ErrorKind::internal;  // not refused: the caller's EXPECT fails
-}
+ErrorKind read_error(const fs::path& dir, std::string* message) { return test::model_read_error(dir, message); }
 
 TEST(ModelIo, WriteThenReadGivesTheSameModel) {
   test::ScratchDir dir("model-roundtrip");

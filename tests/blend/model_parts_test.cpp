@@ -11,6 +11,7 @@
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
+#include "blend_checks.h"
 #include "test_support.h"
 #include "truth_model_cache.h"
 
@@ -46,15 +47,7 @@ Model model_with_parts() {
   return m;
 }
 
-ErrorKind read_error(const fs::path& dir, std::string* message) {
-  try {
-    read_model_dir(dir);
-  } catch (const Error& e) {
-    *message = e.what();
-    return e.kind();
-  }
-  return ErrorKind::internal;  // not refused: the caller's EXPECT fails
-}
+ErrorKind read_error(const fs::path& dir, std::string* message) { return test::model_read_error(dir, message); }
 
 TEST(ModelParts, RoundTripAndBasefacesGlbHoldThem) {
   test::ScratchDir dir("model-parts");

@@ -31,6 +31,18 @@ Mesh quad(const Eigen::Vector3f& centre, float size, float yaw) {
   return m;
 }
 
+// Two quads as one mesh, `first`'s triangles first.
+Mesh side_by_side(const Mesh& first, const Mesh& second) {
+  Mesh both;
+  both.positions.resize(3, 8);
+  both.positions << first.positions, second.positions;
+  both.uvs.resize(2, 8);
+  both.uvs << first.uvs, second.uvs;
+  both.triangles.resize(3, 4);
+  both.triangles << first.triangles, (second.triangles.array() + 4).matrix();
+  return both;
+}
+
 const CameraModel kCamera(640, 480, {600, 600, 319.5, 239.5, 0, 0, 0, 0, 0});
 
 RenderOptions flat() {
@@ -80,15 +92,7 @@ TEST(Rasterizer, NearerSurfaceWinsWhateverTheDrawOrder) {
     two(cv::Rect(8, 0, 8, 8)).setTo(cv::Scalar(0, 0, 255));
     a.uvs.row(0) *= 0.4f;
     b.uvs.row(0) = (b.uvs.row(0).array() * 0.4f + 0.6f).matrix();
-    const Mesh& first = near_first ? a : b;
-    const Mesh& second = near_first ? b : a;
-    Mesh both;
-    both.positions.resize(3, 8);
-    both.positions << first.positions, second.positions;
-    both.uvs.resize(2, 8);
-    both.uvs << first.uvs, second.uvs;
-    both.triangles.resize(3, 4);
-    both.triangles << first.triangles, (second.triangles.array() + 4).matrix();
+    const Mesh both = near_first ? side_by_side(a, b) : side_by_side(b, a);
     const cv::Mat image = render_mesh(both, two, kCamera, Rigid3d::identity(), flat());
     const cv::Vec3b centre = image.at<cv::Vec3b>(240, 320);
     EXPECT_GT(centre[1], 200) << "near quad (green) hidden, near_first=" << near_first;
@@ -102,14 +106,7 @@ TEST(Rasterizer, NearerSurfaceWinsWhateverTheDrawOrder) {
 // shows through the hole and nowhere else; moved in front, it hides the face. Each keeps its own
 // texture.
 TEST(Rasterizer, PartsAreDepthTestedWithTheFace) {
-  Mesh left = quad({-0.15f, 0, 1.0f}, 0.2f, 0), right = quad({0.15f, 0, 1.0f}, 0.2f, 0);
-  Mesh face;
-  face.positions.resize(3, 8);
-  face.positions << left.positions, right.positions;
-  face.uvs.resize(2, 8);
-  face.uvs << left.uvs, right.uvs;
-  face.triangles.resize(3, 4);
-  face.triangles << left.triangles, (right.triangles.array() + 4).matrix();
+  const Mesh face = side_by_side(quad({-0.15f, 0, 1.0f}, 0.2f, 0), quad({0.15f, 0, 1.0f}, 0.2f, 0));
   const cv::Mat skin(8, 8, CV_8UC3, cv::Scalar(120, 150, 200));
   const cv::Mat dark(8, 8, CV_8UC3, cv::Scalar(10, 10, 60));
   for (const float z : {1.3f, 0.8f}) {
