@@ -136,6 +136,76 @@ std::vector<cv::Point2f> projected_loop(const Eigen::Matrix3Xd& margin, const Ca
 
 }  // namespace
 
+namespace {
+
+// The seen texels' colours, gathered by ring about the axis (two texels wide over the globe) and,
+// for the iris's and the sclera's medians, by anatomy.
+struct RingSamples {
+  int rings = 8;
+  std::vector<std::vector<cv::Vec3f>> by_ring;
+  std::vector<cv::Vec3f> iris, sclera;
+  explicit RingSamples(int texture_size) : rings(std::max(8, static_cast<int>(kSphereRho * texture_size / 4))), by_ring(static_cast<std::size_t>(rings)) {}
+  int ring_of(double rho) const { return std::min(rings - 1, static_cast<int>(rho / kSphereRho * rings)); }
+};
+
+double texel_rho(int x, int y, int n) { return std::hypot((x + 0.5) / n * 2 - 1, (y + 0.5) / n * 2 - 1); }
+
+// Samples the photo at every texel of the globe's front that the camera sees through `opening`
+// (the projected lid margin) at least lid_margin_px inside it; returns the fraction of the front seen.
+double sample_seen_texels(const EyeballPlacement& placement, const std::vector<cv::Point2f>& opening, const cv::Mat& photo,
+                          const CameraModel& camera, const Rigid3d& camera_from_mesh, const EyeballOptions& options,
+                          cv::Mat* colour, cv::Mat* seen, RingSamples* samples) {
+  const int n = options.texture_size;
+  const double theta_pupil = std::asin(options.pupil_diameter_m / 2 / placement.radius);
+  const double theta_iris = std::asin(options.iris_diameter_m / 2 / placement.radius);
+  long front = 0, count = 0;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double rho = texel_rho(x, y, n);
+      if (rho > kSphereRho) continue;
+      const double theta = theta_of_rho(rho);
+      if (theta < 90 * kDeg) ++front;
+      const Eigen::Vector3d on_globe = eyeball_surface_point(placement, Eigen::Vector2d((x + 0.5) / n, (y + 0.5) / n));
+      const Eigen::Vector3d point = camera_from_mesh * on_globe;
+      if ((camera_from_mesh.rotation * (on_globe - placement.centre)).dot(point) >= 0) continue;  // faces away
+      const auto pixel = camera.project(point);
+      if (!pixel || opening.size() < 3) continue;
+      const cv::Point2f at(static_cast<float>(pixel->x()), static_cast<float>(pixel->y()));
+      if (cv::pointPolygonTest(opening, at, true) < options.lid_margin_px) continue;
+      const cv::Vec3f c = photo_colour(photo, *pixel);
+      colour->at<cv::Vec3f>(y, x) = c;
+      seen->at<uchar>(y, x) = 255;
+      ++count;
+      samples->by_ring[static_cast<std::size_t>(samples->ring_of(rho))].push_back(c);
+      if (theta > theta_pupil + 3 * kDeg && theta < theta_iris - 3 * kDeg) samples->iris.push_back(c);
+      if (theta > theta_iris + 8 * kDeg && theta < 90 * kDeg) samples->sclera.push_back(c);
+    }
+  }
+  return front > 0 ? static_cast<double>(count) / static_cast<double>(front) : 0.0;
+}
+
+// Fills the texels the photo does not show: each ring its seen median, else the iris's or the
+// sclera's colour by where the ring lies; the skirt the sclera in shadow.
+void fill_hidden_texels(const RingSamples& samples, double theta_iris, const EyeTexture& eye, cv::Mat* colour) {
+  std::vector<cv::Vec3f> ring_colour(static_cast<std::size_t>(samples.rings));
+  for (int k = 0; k < samples.rings; ++k) {
+    const auto& s = samples.by_ring[static_cast<std::size_t>(k)];
+    const double theta = theta_of_rho((k + 0.5) / samples.rings * kSphereRho);
+    ring_colour[static_cast<std::size_t>(k)] = s.size() >= 6 ? median_colour(s) : (theta < theta_iris ? eye.iris : eye.sclera);
+  }
+  const cv::Vec3f skirt = (1 - kSkirtTint) * kSkirtShade * eye.sclera + kSkirtTint * kConjunctiva;
+  const int n = colour->rows;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      if (eye.seen.at<uchar>(y, x)) continue;
+      const double rho = texel_rho(x, y, n);
+      colour->at<cv::Vec3f>(y, x) = rho <= kSphereRho ? ring_colour[static_cast<std::size_t>(samples.ring_of(rho))] : skirt;
+    }
+  }
+}
+
+}  // namespace
+
 EyeTexture sample_eye_texture(const StandardWireframe& wireframe, const Eigen::Matrix3Xf& positions, const std::string& loop,
                               const EyeballPlacement& placement, const cv::Mat& photo, const CameraModel& camera,
                               const Rigid3d& camera_from_mesh, const EyeballOptions& options) {
@@ -145,58 +215,14 @@ EyeTexture sample_eye_texture(const StandardWireframe& wireframe, const Eigen::M
     throw Error(ErrorKind::inconsistent, "eyeball", "the photo must be 8-bit RGB of the camera's size");
   const std::vector<cv::Point2f> opening = projected_loop(gather(positions, eye_loop(wireframe, loop)), camera, camera_from_mesh);
   const int n = options.texture_size;
-  const double r = placement.radius;
-  const double theta_pupil = std::asin(options.pupil_diameter_m / 2 / r), theta_iris = std::asin(options.iris_diameter_m / 2 / r);
-  // Rings about the axis, two texels wide, over the globe.
-  const int rings = std::max(8, static_cast<int>(kSphereRho * n / 4));
-  auto ring_of = [&](double rho) { return std::min(rings - 1, static_cast<int>(rho / kSphereRho * rings)); };
-  std::vector<std::vector<cv::Vec3f>> ring_samples(static_cast<std::size_t>(rings));
-  std::vector<cv::Vec3f> iris_samples, sclera_samples;
   EyeTexture out;
   cv::Mat colour(n, n, CV_32FC3, cv::Scalar(0, 0, 0));
   out.seen = cv::Mat(n, n, CV_8U, cv::Scalar(0));
-  long front = 0, seen = 0;
-  for (int y = 0; y < n; ++y) {
-    for (int x = 0; x < n; ++x) {
-      const Eigen::Vector2d uv((x + 0.5) / n, (y + 0.5) / n);
-      const double rho = (2.0 * uv - Eigen::Vector2d(1, 1)).norm();
-      if (rho > kSphereRho) continue;
-      const double theta = theta_of_rho(rho);
-      if (theta < 90 * kDeg) ++front;
-      const Eigen::Vector3d point = camera_from_mesh * eyeball_surface_point(placement, uv);
-      const Eigen::Vector3d normal = camera_from_mesh.rotation * (eyeball_surface_point(placement, uv) - placement.centre);
-      if (normal.dot(point) >= 0) continue;  // faces away from the camera
-      const auto pixel = camera.project(point);
-      if (!pixel || opening.size() < 3) continue;
-      const cv::Point2f at(static_cast<float>(pixel->x()), static_cast<float>(pixel->y()));
-      if (cv::pointPolygonTest(opening, at, true) < options.lid_margin_px) continue;
-      const cv::Vec3f c = photo_colour(photo, *pixel);
-      colour.at<cv::Vec3f>(y, x) = c;
-      out.seen.at<uchar>(y, x) = 255;
-      ++seen;
-      ring_samples[static_cast<std::size_t>(ring_of(rho))].push_back(c);
-      if (theta > theta_pupil + 3 * kDeg && theta < theta_iris - 3 * kDeg) iris_samples.push_back(c);
-      if (theta > theta_iris + 8 * kDeg && theta < 90 * kDeg) sclera_samples.push_back(c);
-    }
-  }
-  out.seen_fraction = front > 0 ? static_cast<double>(seen) / static_cast<double>(front) : 0.0;
-  out.sclera = sclera_samples.size() >= 10 ? median_colour(sclera_samples) : kDefaultSclera;
-  out.iris = iris_samples.size() >= 10 ? median_colour(iris_samples) : kDefaultIris;
-  // Each ring's colour: its seen median, else the iris's or the sclera's by where the ring lies.
-  std::vector<cv::Vec3f> ring_colour(static_cast<std::size_t>(rings));
-  for (int k = 0; k < rings; ++k) {
-    const auto& s = ring_samples[static_cast<std::size_t>(k)];
-    const double theta = theta_of_rho((k + 0.5) / rings * kSphereRho);
-    ring_colour[static_cast<std::size_t>(k)] = s.size() >= 6 ? median_colour(s) : (theta < theta_iris ? out.iris : out.sclera);
-  }
-  const cv::Vec3f skirt = (1 - kSkirtTint) * kSkirtShade * out.sclera + kSkirtTint * kConjunctiva;
-  for (int y = 0; y < n; ++y) {
-    for (int x = 0; x < n; ++x) {
-      if (out.seen.at<uchar>(y, x)) continue;
-      const double rho = (Eigen::Vector2d((x + 0.5) / n, (y + 0.5) / n) * 2.0 - Eigen::Vector2d(1, 1)).norm();
-      colour.at<cv::Vec3f>(y, x) = rho <= kSphereRho ? ring_colour[static_cast<std::size_t>(ring_of(rho))] : skirt;
-    }
-  }
+  RingSamples samples(n);
+  out.seen_fraction = sample_seen_texels(placement, opening, photo, camera, camera_from_mesh, options, &colour, &out.seen, &samples);
+  out.sclera = samples.sclera.size() >= 10 ? median_colour(samples.sclera) : kDefaultSclera;
+  out.iris = samples.iris.size() >= 10 ? median_colour(samples.iris) : kDefaultIris;
+  fill_hidden_texels(samples, std::asin(options.iris_diameter_m / 2 / placement.radius), out, &colour);
   colour.convertTo(out.texture, CV_8UC3);
   return out;
 }
