@@ -37,6 +37,25 @@ constexpr Strip kUpperTeeth{0.40, 0.004, 0.014, {-0.010, -0.0065, 0.0005}, -0.00
 constexpr Strip kLowerTeeth{0.37, 0.0055, 0.013, {0.010, 0.0065, -0.0005}, 0.0015};
 constexpr int kStripColumns = 24;
 
+// The tongue: a domed sheet on the cavity's floor behind the lower teeth, moving with the jaw.
+// Across: half-width from 0.24 W at the tip to 0.32 W at the back; along: from 8 to 36 mm behind
+// the margin; its top 5 mm below the axis in the middle, 4 mm lower at its sides, humped 1.5 mm.
+constexpr int kTongueColumns = kMouthTongueColumns, kTongueRows = kMouthTongueRows;
+
+Eigen::Matrix3Xf tongue_positions(const MouthFrame& f, const Rigid3d& target_from_neutral) {
+  Eigen::Matrix3Xf out(3, (kTongueRows + 1) * (kTongueColumns + 1));
+  for (int r = 0; r <= kTongueRows; ++r) {
+    const double t = static_cast<double>(r) / kTongueRows;
+    for (int c = 0; c <= kTongueColumns; ++c) {
+      const double a = -1 + 2.0 * c / kTongueColumns;
+      const double down = 0.005 + 0.004 * a * a - 0.0015 * std::sin(kPi * t) * (1 - a * a);
+      const Eigen::Vector3d p = f.origin + a * (0.24 + 0.08 * t) * f.width * f.right + down * f.down - (0.008 + 0.028 * t) * f.forward;
+      out.col(r * (kTongueColumns + 1) + c) = (target_from_neutral * p).cast<float>();
+    }
+  }
+  return out;
+}
+
 int loop_position(const std::vector<int>& loop, int vertex) {
   const auto it = std::find(loop.begin(), loop.end(), vertex);
   if (it == loop.end()) throw Error(ErrorKind::internal, "mouth interior", "an inner lip point is not on the mouth's boundary loop");
@@ -169,8 +188,9 @@ blend::Part make_mouth_interior(const StandardWireframe& wireframe, const Eigen:
     const Eigen::Matrix3Xf cavity = cavity_positions(wireframe, take, f, psi, along, motion, options.cavity_depth_m);
     const Eigen::Matrix3Xf upper = strip_positions(kUpperTeeth, f, motion.target_from_neutral_head);
     const Eigen::Matrix3Xf lower = strip_positions(kLowerTeeth, f, motion.target_from_neutral_jaw);
-    Eigen::Matrix3Xf all(3, cavity.cols() + upper.cols() + lower.cols());
-    all << cavity, upper, lower;
+    const Eigen::Matrix3Xf tongue = tongue_positions(f, motion.target_from_neutral_jaw);
+    Eigen::Matrix3Xf all(3, cavity.cols() + upper.cols() + lower.cols() + tongue.cols());
+    all << cavity, upper, lower, tongue;
     return all;
   };
   blend::Part part;
@@ -178,7 +198,7 @@ blend::Part make_mouth_interior(const StandardWireframe& wireframe, const Eigen:
   part.mesh.positions = take_positions(neutral, TakeMotion{});
   const Eigen::Matrix3Xf upper = strip_positions(kUpperTeeth, f, Rigid3d::identity());
   const Eigen::Matrix3Xf lower = strip_positions(kLowerTeeth, f, Rigid3d::identity());
-  const MouthAtlas atlas{static_cast<int>(kRings.size()), n, kStripColumns, strip_arc_length(upper), strip_arc_length(lower),
+  const MouthAtlas atlas{static_cast<int>(kRings.size()), n, kStripColumns, kTongueColumns, kTongueRows, strip_arc_length(upper), strip_arc_length(lower),
                          kUpperTeeth.rows, kLowerTeeth.rows};
   mouth_mesh_layout(atlas, &part.mesh);
   // Triangles face the inside of the cavity and the front of the teeth: what the camera sees
@@ -192,6 +212,16 @@ blend::Part make_mouth_interior(const StandardWireframe& wireframe, const Eigen:
   part.texture = draw_mouth_texture(atlas, options.texture_size);
   for (std::size_t t = 0; t < targets.size(); ++t) part.target_positions.push_back(take_positions(targets[t], motions[t]));
   return part;
+}
+
+MouthLayout mouth_layout(const StandardWireframe& wireframe) {
+  const int margin = static_cast<int>(wireframe.boundary_loops.at("mouth").size());
+  MouthLayout l;
+  l.upper_teeth = static_cast<int>(kRings.size()) * (margin + 1) + 1;
+  l.lower_teeth = l.upper_teeth + 3 * (kStripColumns + 1);
+  l.tongue = l.lower_teeth + 3 * (kStripColumns + 1);
+  l.end = l.tongue + (kTongueRows + 1) * (kTongueColumns + 1);
+  return l;
 }
 
 }  // namespace facecap::fusion

@@ -11,10 +11,13 @@
 
 namespace facecap::fusion {
 
+inline constexpr int kMouthTongueColumns = 8, kMouthTongueRows = 6;
+
 struct MouthAtlas {
   int cavity_rings;    // rings of (margin_vertices + 1) vertices, then one back point
   int margin_vertices;
   int strip_columns;   // each strip: 3 rows of (strip_columns + 1) vertices
+  int tongue_columns, tongue_rows;  // the tongue: (rows + 1) x (columns + 1) vertices, after the strips
   std::vector<double> upper_arc, lower_arc;  // arc length along each strip's edge at each column (m)
   std::array<double, 3> upper_rows, lower_rows;  // each strip's rows, in vertex order (m, down positive)
 };

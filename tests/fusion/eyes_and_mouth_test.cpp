@@ -30,6 +30,8 @@ const Rigid3d kCameraFromMesh(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0,
 const cv::Vec3b kIris(170, 95, 40), kPupil(20, 20, 20), kSclera(225, 230, 235), kSkin(120, 150, 200);
 const cv::Scalar kBackground(0, 255, 0);
 constexpr double kJawTurnDeg = 14;
+// The jaw's hinge in the wireframe's frame: level with the nose's base, 3 cm behind the origin.
+const Eigen::Vector3f kHinge(0, 0.005f, 0.03f);
 
 // The known eye texture in the generator's layout (eyeball.h): pupil and iris by the angle from the axis.
 cv::Mat known_eye_texture(const EyeballOptions& o) {
@@ -62,13 +64,12 @@ blend::render::RenderOptions flat() {
 Eigen::Matrix3Xf open_mouth(const StandardWireframe& w) {
   const Eigen::Matrix3Xf& p = w.mesh.positions;
   const float mouth_y = p.col(w.ibug68[62]).y() / 2 + p.col(w.ibug68[66]).y() / 2;
-  const Eigen::Vector3f hinge(0, 0.005f, 0.03f);
   const Eigen::Matrix3f turn = Eigen::AngleAxisf(static_cast<float>(kJawTurnDeg * kDeg), Eigen::Vector3f::UnitX()).toRotationMatrix();
   Eigen::Matrix3Xf out = p;
   for (int i = 0; i < p.cols(); ++i) {
     const float below = std::clamp((p(1, i) - mouth_y + 0.001f) / 0.004f, 0.0f, 1.0f);
     const float inside = std::clamp((0.075f - std::abs(p(0, i))) / 0.02f, 0.0f, 1.0f);
-    const Eigen::Vector3f turned = turn * (p.col(i) - hinge) + hinge;
+    const Eigen::Vector3f turned = turn * (p.col(i) - kHinge) + kHinge;
     out.col(i) = p.col(i) + below * inside * (turned - p.col(i));
   }
   return out;
@@ -184,19 +185,26 @@ TEST(EyesAndMouth, PartsHaveOnePlacementPerTargetAndAreDeterministic) {
 }
 
 // The chin region is turned rigidly by the test's jaw: its fitted motion is that turn (to 0.05
-// deg, float rounding), and the lower teeth go with it while the upper teeth stay.
+// deg, float rounding), and the lower teeth and the tongue go with it while the upper teeth stay.
 TEST(EyesAndMouth, LowerTeethFollowTheJaw) {
   const Scene& s = scene();
   EXPECT_NEAR(s.summary.widest_jaw_opening_deg, kJawTurnDeg, 0.05);
   const blend::Part& mouth = s.parts[2];
   const Eigen::Matrix3Xf moved = mouth.target_positions[0] - mouth.mesh.positions;
-  const long n = mouth.mesh.vertex_count(), strip = 3 * 25;
-  EXPECT_LT(moved.middleCols(n - 2 * strip, strip).cwiseAbs().maxCoeff(), 1e-6f);  // upper teeth
-  EXPECT_GT(moved.rightCols(strip).colwise().norm().minCoeff(), 0.005f);           // lower teeth: > 5 mm
+  const MouthLayout l = mouth_layout(s.wireframe);
+  ASSERT_EQ(l.end, mouth.mesh.vertex_count());
+  EXPECT_LT(moved.middleCols(l.upper_teeth, l.lower_teeth - l.upper_teeth).cwiseAbs().maxCoeff(), 1e-6f);
+  // The lower teeth and the tongue turn with the jaw: each vertex exactly as the test's turn moves it.
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(static_cast<float>(kJawTurnDeg * kDeg), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  for (int v = l.lower_teeth; v < l.end; ++v) {
+    const Eigen::Vector3f expected = turn * (mouth.mesh.positions.col(v) - kHinge) + kHinge;
+    EXPECT_LT((mouth.target_positions[0].col(v) - expected).norm(), 2e-5f) << v;  // float rounding of the fit
+  }
+  EXPECT_GT(moved.middleCols(l.lower_teeth, l.end - l.lower_teeth).colwise().norm().minCoeff(), 0.005f);  // > 5 mm
 }
 
 // The open mouth rendered with its parts: inside the lip margin no background shows; the
-// cavity's dark red and black and the teeth's white do.
+// cavity's dark red and black, the teeth's white and the tongue do.
 TEST(EyesAndMouth, AnOpenMouthShowsTeethAndADarkCavity) {
   const Scene& s = scene();
   blend::Mesh face = s.wireframe.mesh;
@@ -234,7 +242,7 @@ TEST(EyesAndMouth, AnOpenMouthShowsTeethAndADarkCavity) {
       teeth += std::min({c[0], c[1], c[2]}) > 110 && std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) < 60;
     }
   }
-  // Measured: 1607 pixels inside, 80% dark, 16% teeth, no background.
+  // Measured: 1607 pixels inside, 62% dark, 16% teeth (the rest the tongue), no background.
   ASSERT_GT(pixels, 500);  // the mouth is open by ~15 mm: ~25 px tall, ~70 px wide
   EXPECT_EQ(background, 0);
   EXPECT_GT(static_cast<double>(dark) / pixels, 0.3);

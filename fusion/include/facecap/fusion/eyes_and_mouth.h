@@ -3,7 +3,8 @@
 // show eyeballs, teeth and a dark mouth instead of holes: "eye_left" and "eye_right" (eyeball.h),
 // placed from the neutral fit's lid margins and textured from the neutral's photo, moving rigidly
 // with the head in every target; and "mouth" (mouth_interior.h), whose lower half follows the jaw.
-// Per target the head's and the jaw's motions come from the target's fit (take_motion.h).
+// Per target the head's and the jaw's motions come from the target's fit (take_motion.h). The
+// parts' layouts and placements are in docs/formats.md, "Eyes and mouth interior".
 
 #include <string>
 #include <vector>

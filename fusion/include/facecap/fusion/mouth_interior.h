@@ -1,18 +1,18 @@
 #pragma once
 // The mouth interior behind the standard wireframe's open lips: a dark cavity attached to the
 // inner lip margin (the "mouth" boundary loop) and reaching back into the head, and the upper and
-// lower teeth as curved strips along a dental arch, one textured mesh ("mouth") with one placement
+// lower teeth as curved strips along a dental arch, and a tongue behind the lower teeth, one textured mesh ("mouth") with one placement
 // per target, so that an open viseme shows teeth and a dark mouth instead of a hole.
 //
 // Everything is laid out in the mouth's frame on the neutral (MouthFrame): the cavity's first ring
 // is the lip margin itself, its later rings blend from the margin's shape into an ellipse about
 // the frame's axis and close behind it; the teeth follow a parabolic arch behind the lips. Per
 // target, the upper half (upper teeth, the cavity's roof) moves with the head, the lower half
-// (lower teeth, the cavity's floor) with the jaw (take_motion.h), and the cavity's first rings
+// (lower teeth, tongue, the cavity's floor) with the jaw (take_motion.h), and the cavity's first rings
 // with the target's lip margin, so the cavity stays sealed to the lips however the mouth opens.
 //
 // Texture atlas (one image): the left half the cavity (u round the margin, v into the mouth: dark
-// red at the lips to near black at the back), the right half the teeth (upper above, lower below:
+// red at the lips to near black at the back) beside a narrow column for the tongue, the right half the teeth (upper above, lower below:
 // u along the arch, v from root to edge), drawn procedurally: enamel with dark gaps between the
 // teeth at typical adult widths, scalloped gums, darker towards the back of the mouth.
 
@@ -47,6 +47,13 @@ struct MouthFrame {
 
 // Throws facecap::Error (inconsistent) for positions of another vertex count than the wireframe's.
 MouthFrame mouth_frame(const StandardWireframe& wireframe, const Eigen::Matrix3Xf& positions);
+
+// Where each piece's vertices lie in the part's mesh: the cavity from 0, then the upper teeth, the
+// lower teeth and the tongue, up to `end`.
+struct MouthLayout {
+  int upper_teeth = 0, lower_teeth = 0, tongue = 0, end = 0;
+};
+MouthLayout mouth_layout(const StandardWireframe& wireframe);
 
 // The part "mouth" for the `neutral` fit and one placement per `targets` entry (`motions[i]` is
 // take_motion of targets[i]). Deterministic. Throws facecap::Error: usage (invalid options),
