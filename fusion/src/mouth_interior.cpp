@@ -26,7 +26,7 @@ constexpr std::array<Ring, 7> kRings{{{0, 0, 1}, {0.06, 0.2, 0.9}, {0.16, 0.5, 0
 constexpr double kRoofHeight = 0.22, kFloorDepth = 0.30;
 
 // Teeth strips in the mouth frame, metres: half-width as a fraction of the mouth's width, how far
-// behind the margin the arch's front lies and how much further back its ends, and the rows from
+// behind the frame's origin the arch's front lies and how much further back its ends, and the rows from
 // the root to the edge (down positive; the edge rises by `edge_rise` towards the ends).
 struct Strip {
   double half_width, front, curve;
@@ -39,7 +39,7 @@ constexpr int kStripColumns = 24;
 
 // The tongue: a domed sheet on the cavity's floor behind the lower teeth, moving with the jaw.
 // Across: half-width from 0.24 W at the tip to 0.32 W at the back; along: from 8 to 36 mm behind
-// the margin; its top 5 mm below the axis in the middle, 4 mm lower at its sides, humped 1.5 mm.
+// the frame's origin; its top 5 mm below the axis in the middle, 4 mm lower at its sides, humped 1.5 mm.
 constexpr int kTongueColumns = kMouthTongueColumns, kTongueRows = kMouthTongueRows;
 
 Eigen::Matrix3Xf tongue_positions(const MouthFrame& f, const Rigid3d& target_from_neutral) {
