@@ -128,10 +128,15 @@ CommandResult run_blend(const BlendArgs& a) {
     turntable.yaw_deg = a.yaw_deg;
     turntable.render = ropt;
     const int views = turntable.views;
-    const cv::Mat strip = render_turntable(mesh, texture, view_from(camera, model.neutral_mesh(), a.size), turntable);
+    // The eyeballs and the mouth interior, when the model has them, blended with the same weights.
+    const std::vector<Mesh> parts = geometry.blend_parts(weights);
+    const auto scene = with_parts(mesh, texture, parts, model);
+    const cv::Mat strip = render_turntable(mesh, texture, view_from(camera, model.neutral_mesh(), a.size), turntable,
+                                           std::span(scene).subspan(1));
     write_image(a.out, strip);
     what = views > 1 ? std::to_string(views) + "-view turntable" : "rendered view";
-    result["view"] = {{"width", strip.cols}, {"height", strip.rows}, {"views", views}, {"camera", camera ? "photo" : "framing"}};
+    result["view"] = {{"width", strip.cols}, {"height", strip.rows}, {"views", views}, {"camera", camera ? "photo" : "framing"},
+                      {"parts", parts.size()}};
   }
   return {result, a.out + ": " + what + ", " + tsum.report() + "\n", std::nullopt};
 }
@@ -156,7 +161,8 @@ void add_blend_command(CLI::App& root, Context& ctx) {
       "emphasis (rgb over the pixels whose luminance differs from the neutral's by more than --threshold),\n"
       "wrinkle (wrinkle-strip templates pasted along the weighted axes of wrinkles.json).\n"
       "Without --texture, --out is a rendered view from the photo camera (--rig, else MODEL_DIR/rig.yaml,\n"
-      "else a frontal camera).");
+      "else a frontal camera), with the model's parts (eyeballs, mouth interior) when it has them;\n"
+      "--mesh writes the face alone.");
   cmd->add_option("--model", a->model, "the model directory (model.json, meshes/, textures/, wrinkles.json)")->required();
   cmd->add_option("--weights", a->weights, "NAME=W[,NAME=W...], each W in [0, 1]");
   cmd->add_option("--method", a->method, "texture rule")->check(CLI::IsMember({"rgb", "diff", "emphasis", "wrinkle"}));

@@ -77,3 +77,10 @@ facecap_test(fusion_registration_inputs_test
   DEPENDS facecap::fusion
   LABELS quick)
 add_dependencies(fusion_registration_inputs_test facecap)
+
+# Eyeballs and the mouth interior on the standard wireframe, photographed by blend's renderer.
+facecap_test(fusion_eyes_and_mouth_test
+  SOURCES eyes_and_mouth_test.cpp
+  DEPENDS facecap::fusion opencv_imgproc
+  LABELS quick)
+add_dependencies(fusion_eyes_and_mouth_test facecap)
