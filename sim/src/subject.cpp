@@ -4,7 +4,6 @@
 #include <Eigen/LU>
 #include <array>
 #include <cmath>
-#include <complex>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -28,14 +27,6 @@ constexpr double kMmPx = kRefFocal / (kRefDistance * 1000);  // pixels per milli
 constexpr float kScanScale = 0.052f;
 constexpr float kTiltDeg = 12.f;
 
-// Anchors read off a frontal render in the reference view (iBUG index, pixel).
-struct Anchor {
-  int index;
-  double u, v;
-};
-constexpr Anchor kAnchors[] = {{36, 499, 397}, {39, 596, 397}, {42, 695, 397}, {45, 789, 397},
-                               {30, 643, 517}, {48, 573, 617}, {54, 726, 617}, {8, 648, 731}};
-
 std::vector<cv::Point2d> read_pts(const std::filesystem::path& path) {
   std::istringstream in(read_file(path, 1 << 20));
   std::string line;
@@ -50,6 +41,8 @@ std::vector<cv::Point2d> read_pts(const std::filesystem::path& path) {
     if (ls >> x >> y) pts.emplace_back(x, y);
   }
   if (pts.size() != 68) throw Error(ErrorKind::malformed, path.string(), "expected 68 iBUG points");
+  // iBUG coordinates are 1-based; the reference view's pixels, like every image here, are not.
+  for (cv::Point2d& p : pts) p -= cv::Point2d(1, 1);
   return pts;
 }
 
@@ -180,7 +173,7 @@ ExpressionDef definition(const std::string& name) {
 Subject::Subject(const SubjectOptions& options) {
   load_scan(options);
   see_reference_view();
-  fit_landmarks(options.landmark_template);
+  fit_landmarks(options.landmark_annotation);
   morph_identity();
   load_albedo(options);
   build_mouth();
@@ -234,32 +227,19 @@ void Subject::see_reference_view() {
   reference_bary_ = g.bary;
 }
 
-// Landmarks: the annotation of a real face, fitted to the anchors, cast onto the mesh.
-void Subject::fit_landmarks(const std::filesystem::path& landmark_template) {
-  const auto pts = read_pts(landmark_template);
-  // Least-squares similarity (rotation, scale, shift) as complex numbers: dst = a * src + b.
-  std::complex<double> ms, md;
-  for (const Anchor& a : kAnchors) ms += std::complex<double>(pts[a.index].x, pts[a.index].y), md += std::complex<double>(a.u, a.v);
-  ms /= double(std::size(kAnchors)), md /= double(std::size(kAnchors));
-  std::complex<double> num;
-  double den = 0;
-  for (const Anchor& a : kAnchors) {
-    const std::complex<double> sc = std::complex<double>(pts[a.index].x, pts[a.index].y) - ms;
-    num += (std::complex<double>(a.u, a.v) - md) * std::conj(sc);
-    den += std::norm(sc);
-  }
-  const std::complex<double> scale_rot = num / den, shift = md - scale_rot * ms;
-  for (const auto& p : pts) {
-    const std::complex<double> q = scale_rot * std::complex<double>(p.x, p.y) + shift;
-    landmark_pixels_.emplace_back(q.real(), q.imag());
-    SurfacePoint hit = cast(landmark_pixels_.back());
-    // Contour points of a template face may fall off this head's silhouette: walk towards the
-    // nose tip until the ray meets the head.
-    const cv::Point2d towards = cv::Point2d(kAnchors[4].u, kAnchors[4].v) - landmark_pixels_.back();
+// Landmarks: the subject's annotation in the reference view, cast onto the mesh.
+void Subject::fit_landmarks(const std::filesystem::path& annotation) {
+  landmark_pixels_ = read_pts(annotation);
+  const cv::Point2d nose_tip = landmark_pixels_[30];
+  for (cv::Point2d& pixel : landmark_pixels_) {
+    SurfacePoint hit = cast(pixel);
+    // A jaw contour point placed on the silhouette may miss the head by a pixel: walk towards the
+    // nose tip until the ray meets it.
+    const cv::Point2d towards = nose_tip - pixel;
     for (int step = 1; hit.triangle < 0 && step < 200; ++step) {
-      const cv::Point2d near = landmark_pixels_.back() + towards * (step / cv::norm(towards));
+      const cv::Point2d near = pixel + towards * (step / cv::norm(towards));
       hit = cast(near);
-      if (hit.triangle >= 0) landmark_pixels_.back() = near;
+      if (hit.triangle >= 0) pixel = near;
     }
     landmarks_.push_back(hit);
     if (landmarks_.back().triangle < 0)
@@ -482,8 +462,10 @@ std::vector<float> Subject::jaw_weights() const {
     }
     return true;
   };
-  const bool apart = flood(rest_.triangles(0, landmarks_[62].triangle), 1) &&
-                     flood(rest_.triangles(0, landmarks_[66].triangle), 2);
+  // Seeded from the outer lip points' middles (iBUG 51 and 57), which lie well inside each sheet
+  // at every subdivision level; the inner ones sit on the seam where the two sheets meet.
+  const bool apart = flood(rest_.triangles(0, landmarks_[51].triangle), 1) &&
+                     flood(rest_.triangles(0, landmarks_[57].triangle), 2);
   if (!apart) throw Error(ErrorKind::internal, "sim subject", "the head scan's lips are not two sheets");
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (sheet[i] == 0) continue;

@@ -22,6 +22,27 @@ GBuffer rasterized_in_texture(const blend::Mesh& mesh, int texels) {
   return rasterize(in_texture, mesh.triangles, {1, 1, 0, 0, texels, texels});
 }
 
+// The landmarks in groups drawn one group at a time so that their marks stay apart: greedily, each
+// joins the first group where the mark it draws (radius[i], metres on the skin) is at least 1 mm
+// from every member's. A closed mouth's inner lip points lie a millimetre apart, so a fixed
+// stride through the iBUG order would not do.
+std::vector<std::vector<int>> spaced_groups(const std::vector<Eigen::Vector3f>& at, const std::vector<float>& radius,
+                                            const std::vector<bool>& use) {
+  std::vector<std::vector<int>> groups;
+  for (int i = 0; i < int(at.size()); ++i) {
+    if (!use[std::size_t(i)]) continue;
+    auto fits = [&](const std::vector<int>& g) {
+      return std::all_of(g.begin(), g.end(), [&](int j) {
+        return (at[std::size_t(i)] - at[std::size_t(j)]).norm() >= radius[std::size_t(i)] + radius[std::size_t(j)] + 0.001f;
+      });
+    };
+    auto it = std::find_if(groups.begin(), groups.end(), fits);
+    if (it == groups.end()) groups.push_back({i});
+    else it->push_back(i);
+  }
+  return groups;
+}
+
 TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
   SimOptions o;
   o.set_noise(false);
@@ -51,11 +72,14 @@ TEST(SimLandmarks, MarkersDrawnAtTrueLandmarksAreFoundWhereTheRigProjectsThem) {
                            sp.bary[2] * mesh.positions.col(t[2]));
   };
   std::vector<double> firm, all;  // brows and nose (iBUG 17-35); the rest
-  for (int group = 0; group < 3; ++group) {  // every third landmark at a time, so markers stay apart
+  // A mark is found within 6 px (2 mm) of its prediction: marks 2 mm apart stay apart.
+  std::vector<Eigen::Vector3f> rest_points;
+  for (const SurfacePoint& sp : face.landmarks) rest_points.push_back(rest_point(sp));
+  for (const std::vector<int>& group : spaced_groups(rest_points, std::vector<float>(68, 0.002f), std::vector<bool>(68, true))) {
     FaceState marked = face;
     marked.albedo = cv::Mat(tex, tex, CV_32FC3, cv::Scalar::all(0.0));
     std::vector<int> ids;
-    for (int i = group; i < 68; i += 3) {
+    for (const int i : group) {
       // A disc 1.2 mm across on the skin: every texel whose rest position lies within 0.6 mm
       // of the landmark's, whatever the texture's own scale and seams do there.
       const Eigen::Vector3f centre = rest_point(face.landmarks[i]);
@@ -165,16 +189,23 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
   std::vector<float> own_facing(68, 0.f), slope_of(68, kSlope);
   std::vector<Found> found;
   int checked = 0;
-  for (int group = 0; group < 3; ++group) {  // every third landmark at a time: patches stay apart
+  // Skin seen obliquely is foreshortened: a wider patch, so the 5x5 pixels still see it.
+  std::vector<float> patch_radius(68, kRadius);
+  std::vector<Eigen::Vector3f> centres;
+  for (int i = 0; i < 68; ++i) {
+    own_facing[std::size_t(i)] = facing(on(face.landmarks[i], face.positions), on(face.landmarks[i], face.normals));
+    patch_radius[std::size_t(i)] = std::min(0.008f, kRadius / std::sqrt(std::max(own_facing[std::size_t(i)], 0.05f)));
+    centres.push_back(on(face.landmarks[i], mesh.positions));
+  }
+  for (const std::vector<int>& group : spaced_groups(centres, patch_radius, visible)) {
     FaceState coded = face;
     coded.albedo = cv::Mat(tex, tex, CV_32FC3, cv::Scalar::all(0.0));
     std::vector<int> ids;
-    for (int i = group; i < 68; i += 3) {
-      if (!visible[i]) continue;
+    for (const int i : group) {
       const Eigen::Vector3f centre = on(face.landmarks[i], mesh.positions);
       const Eigen::Vector3f moved = on(face.landmarks[i], face.positions) - centre;
       const Eigen::Vector3f n = on(face.landmarks[i], mesh.normals).normalized();
-      const float own = own_facing[i] = facing(on(face.landmarks[i], face.positions), on(face.landmarks[i], face.normals));
+      const float own = own_facing[i];
       const Eigen::Vector3f t1 = (Eigen::Vector3f::UnitX() - n * n.x()).normalized(), t2 = n.cross(t1);
       // The renderer draws flat triangles: how squarely the camera sees one of them.
       auto facet_facing = [&](int triangle) {
@@ -185,8 +216,7 @@ TEST_P(SkinCoded, PhotoDrawsEveryVisibleLandmarkWhereTheRigProjectsIt) {
         return std::abs(facing(mid, fn.normalized()));
       };
       const float own_facet = facet_facing(face.landmarks[i].triangle);
-      // Skin seen obliquely is foreshortened: a wider patch, so the 5x5 pixels still see it.
-      const float radius = std::min(0.008f, kRadius / std::sqrt(std::max(own, 0.05f)));
+      const float radius = patch_radius[i];
       const float slope = slope_of[i] = kSlope * kRadius / radius;  // the code stays within 0.5 +- 0.375
       const bool lid = i >= 36 && i <= 47;
       const Eigen::Vector2f uv = subject.uv(face.landmarks[i]);
