@@ -3,11 +3,17 @@
 facecap_layer(fusion
   SOURCES
     src/colour_correction.cpp
+    src/fitting.cpp
+    src/initial_warp.cpp
     src/line_traces.cpp
     src/mesh_boundary.cpp
+    src/mesh_laplacian.cpp
+    src/photo_flow.cpp
+    src/range_surface.cpp
     src/ridge_map.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
+    src/thin_plate_spline.cpp
     src/wireframe.cpp
     src/wrinkle_regions.cpp
   DEPENDS
@@ -19,7 +25,9 @@ facecap_layer(fusion
     opencv_imgproc
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
+    opencv_video
     opencv_ximgproc
+    Ceres::ceres
 )
 
 # The tool that derives the standard wireframe (assets/wireframe/) from MediaPipe's canonical face

@@ -20,3 +20,17 @@ facecap_test(fusion_wrinkle_test
   SOURCES wrinkle_regions_test.cpp
   DEPENDS facecap::fusion facecap_test_support_blend
   LABELS quick)
+
+# The wireframe fitting on the virtual rig at 640x512 (three takes rendered once per process),
+# graded against the rig's in-process ground truth; the inputs that do not come from truth are
+# the real scans (RealScan), so every other test is named UpperBound.
+facecap_test(fusion_fitting_sim_test
+  SOURCES fitting_sim_test.cpp mesh_closest_point.cpp
+  DEPENDS facecap::fusion facecap::sim facecap::structured_light
+  LABELS slow)
+
+# The fitting's inputs and failures on small synthetic data.
+facecap_test(fusion_fitting_test
+  SOURCES fitting_inputs_test.cpp
+  DEPENDS facecap::fusion
+  LABELS quick)
