@@ -55,9 +55,9 @@ void check_inputs(const StandardWireframe& wireframe, const FitInputs& in) {
   if (inner < 6) throw Error(ErrorKind::inconsistent, "landmarks", std::to_string(inner) + " valid inner landmarks; the fit needs at least 6");
 }
 
-// The edge vectors the smoothness term keeps: the reference shape's (the template for the neutral,
-// the fitted neutral for another take), turned and scaled onto the take by the similarity that
-// best maps the reference onto the initial warp over `anchor` vertices. One column per edge
+// The edge vectors of a reference shape (the template, or the fitted neutral for another take),
+// turned and scaled onto the take by the similarity that best maps the reference onto the initial
+// warp over `anchor` vertices. One column per edge
 // (i, j) of `edges`: reference_i - reference_j.
 Eigen::Matrix3Xd reference_edges(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& initial, const std::vector<int>& anchor,
                                  const std::vector<std::pair<int, int>>& edges) {
@@ -101,9 +101,9 @@ std::vector<int> alignment_anchor(const StandardWireframe& wireframe, const std:
 // The neutral's smoothness reference: its own initial warp along the edges it has on the scan
 // (the landmarks' and the scan's shape, spread as the thin-plate spline spreads the template), and
 // the template's shape, fitted onto the warp by a similarity, along the edges that reach a vertex
-// off the scan, whose initial depth is only the harmonic fill's guess.
-// The template's edges are held more loosely (`off_scan_sigma_m` in `sigmas`): they only shape
-// what the scan cannot, and should not pull the observed vertices towards the template's identity.
+// off the scan, whose initial depth is only the harmonic fill's guess. The template's edges are held
+// more loosely (`off_scan_sigma_m` in `sigmas`): they shape what the scan cannot, and should not
+// pull the observed vertices towards the template's identity.
 Eigen::Matrix3Xd neutral_reference_edges(const StandardWireframe& wireframe, const InitialWarp& warp,
                                          const std::vector<std::pair<int, int>>& edges, double on_scan_sigma_m,
                                          double off_scan_sigma_m, std::vector<double>* sigmas) {

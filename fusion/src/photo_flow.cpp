@@ -16,6 +16,7 @@ cv::Mat grey(const cv::Mat& photo) {
 
 cv::Mat dense_flow(const cv::Mat& from, const cv::Mat& to) {
   cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
+  dis->setFinestScale(0);  // patches searched at full resolution too: skin moves by fractions of a pixel
   cv::Mat flow;
   dis->calc(from, to, flow);
   return flow;  // CV_32FC2: from(x, y) is to(x + u, y + v)
@@ -48,8 +49,9 @@ std::vector<FlowTarget> flow_targets(const FitResult& neutral, const cv::Mat& ne
   for (int i = 0; i < neutral.mesh.vertex_count(); ++i) {
     if (neutral.sources[i] != VertexSource::scan) continue;
     const Eigen::Vector3d v = neutral.mesh.positions.col(i).cast<double>();
-    // Facing the camera by more than ~10 degrees: grazing skin moves unreliably in the flow.
-    if (normals.col(i).cast<double>().dot(v.normalized()) > -0.17) continue;
+    // Facing the camera by more than ~10 degrees: grazing skin moves unreliably in the flow. (A
+    // stricter 60 degrees helps the jaw of an open mouth but loses more elsewhere.)
+    if (normals.col(i).cast<double>().normalized().dot(v.normalized()) > -0.17) continue;
     const auto p = camera.project(v);
     Eigen::Vector2d f, b;
     if (!p || !flow_at(forward, *p, &f) || !flow_at(backward, *p + f, &b)) continue;

@@ -22,8 +22,9 @@ facecap_test(fusion_wrinkle_test
   LABELS quick)
 
 # The wireframe fitting on the virtual rig at 640x512 (three takes rendered once per process),
-# graded against the rig's in-process ground truth; the inputs that do not come from truth are
-# the real scans (RealScan), so every other test is named UpperBound.
+# graded against the rig's in-process ground truth. Landmarks come from the truth in every test
+# (named so); the range surface is the true one in the UpperBound tests and the decoded scan in
+# the RealScan one.
 facecap_test(fusion_fitting_sim_test
   SOURCES fitting_sim_test.cpp mesh_closest_point.cpp
   DEPENDS facecap::fusion facecap::sim facecap::structured_light

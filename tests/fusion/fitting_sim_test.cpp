@@ -2,20 +2,22 @@
 // ground truth the rig knows in-process (the true surfaces, their one topology, the true 3D
 // landmarks). Targets at 1280x1024 (docs/accuracy.md, "Wireframe fitting"): surface RMS 0.5 mm,
 // correspondence RMS 1.0 mm, inner landmarks 2.5 mm RMS. At 640x512 a photo pixel spans twice the
-// skin (~0.29 mm at 0.7 m with the 1200 px focal length), so the terms that rest on pixels (the
-// flow's correspondence, the landmarks' reprojection) are allowed twice the millimetres; the
-// surface term rests on the range surface's depth, not on pixels, and keeps its target.
+// skin (0.58 mm at 0.7 m with the 1200 px focal length), so the correspondence, which rests on the
+// optical flow's pixels, is allowed twice the millimetres; the surface and landmark targets are
+// kept. (At 1280x1024 the open mouth misses the correspondence target: docs/accuracy.md.)
 //
 // Inputs: landmark pixels are the true ones in every test here (the detector is a separate part).
 // The UpperBound tests take the true surface, rasterised into the photo camera, as the range
 // surface; the RealScan tests take the take's real range scan, decoded and triangulated by
 // structured_light from the range camera's frames and moved into the photo camera's frame by the
-// rig's extrinsics, ignoring the head's small sway between photo and scan (up to 0.4 degrees and
+// rig's extrinsics (the true rig file here, as the session's calibration would give it within the
+// calibration targets of docs/accuracy.md), ignoring the head's small sway between photo and scan (up to 0.4 degrees and
 // 0.8 mm), which the registration would remove.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -54,11 +56,20 @@ struct Scene {
   std::vector<Take> takes;
 };
 
+// The photo's width: 640 in the suite; FACECAP_FITTING_TEST_WIDTH=1280 runs the same checks at
+// 1280x1024 by hand (the figures in docs/accuracy.md), with the tolerances that size allows.
+int photo_width() {
+  const char* width = std::getenv("FACECAP_FITTING_TEST_WIDTH");
+  return width && std::string(width) == "1280" ? 1280 : 640;
+}
+// The correspondence target (1.0 mm at 1280x1024) scaled with the skin a photo pixel spans.
+double correspondence_target_mm() { return 1.0 * 1280.0 / photo_width(); }
+
 Scene& scene() {
   static Scene* s = [] {
     auto* out = new Scene;
     sim::SimOptions options;
-    options.rig.set_camera_size(640, 512);
+    options.rig.set_camera_size(photo_width(), photo_width() * 4 / 5);
     options.phase_steps = 8;  // the scanner's own sequence (structured_light/scanner.h)
     out->rig = std::make_unique<sim::VirtualRig>(options);
     out->wireframe = load_standard_wireframe();
@@ -136,7 +147,7 @@ Grades grade(const Take& take, const FitResult& fit) {
   const int n = fit.mesh.vertex_count();
   for (int v = 0; v < n; ++v) {
     const int k = fit.sources[v] == VertexSource::scan ? 0 : 1;
-    sum[k] += std::pow(take.truth->closest(fit.mesh.positions.col(v).cast<double>(), 6).distance, 2);
+    sum[k] += std::pow(take.truth->closest(fit.mesh.positions.col(v).cast<double>(), 4).distance, 2);
     ++count[k];
   }
   g.surface_rms_mm = 1e3 * std::sqrt((sum[0] + sum[1]) / n);
@@ -212,18 +223,18 @@ void fit_and_grade(const std::function<RangeSurface(const Take&, int)>& range_of
 TEST(FittingUpperBound, TrueLandmarksAndTrueSurface) {
   // Tolerances: the surface and landmark targets as they are, the correspondence target doubled
   // for 640x512 (top of the file). Measured (neutral, brow_raise, viseme_aa): surface RMS 0.27,
-  // 0.31, 0.25 mm; correspondence 0.53, 1.80 mm; inner landmarks 0.49, 0.63, 0.71 mm.
-  fit_and_grade([](const Take& t, int) { return true_range_surface(t); }, 0.5, 2.0, 2.5);
+  // 0.30, 0.25 mm; correspondence 0.42, 1.64 mm; inner landmarks 0.49, 0.55, 0.71 mm.
+  fit_and_grade([](const Take& t, int) { return true_range_surface(t); }, 0.5, correspondence_target_mm(), 2.5);
 }
 
-TEST(FittingRealScanTrueLandmarks, MeasuredScans) {
+TEST(FittingRealScanTrueRigAndLandmarks, MeasuredScans) {
   // The measured scans add the range finder's noise (0.3 mm RMS at 1280x1024, more at 640x512) and
   // the photo-scan sway the registration would remove (up to 0.8 mm at the face), which also sets
   // the scan against the photo's landmarks and flow: the surface and correspondence tolerances get
   // 0.3 and 0.5 mm more than the UpperBound's for it; landmarks as there. Measured (neutral,
-  // brow_raise, viseme_aa): surface RMS 0.67, 0.69, 0.63 mm; correspondence 0.92, 2.08 mm; inner
-  // landmarks 1.49, 1.35, 1.55 mm.
-  fit_and_grade([](const Take& t, int i) { return measured_range_surface(t, i); }, 0.8, 2.5, 2.5);
+  // brow_raise, viseme_aa): surface RMS 0.67, 0.68, 0.63 mm; correspondence 0.88, 1.89 mm; inner
+  // landmarks 1.49, 1.30, 1.53 mm.
+  fit_and_grade([](const Take& t, int i) { return measured_range_surface(t, i); }, 0.8, correspondence_target_mm() + 0.5, 2.5);
 }
 
 TEST(FittingInitialWarpUpperBound, PutsLandmarkVerticesOnTheirPixels) {

@@ -10,7 +10,8 @@
 //     Laplacian;
 //  2. the joint refinement (Ceres): landmark reprojection (the 51 inner iBUG points; the jaw
 //     outline weakly, being a silhouette rather than a point of the skin), point-to-plane distance
-//     to the range surface along each vertex's ray (Huber loss, re-sampled between rounds), edge
+//     to the range surface along each vertex's ray, or at the nearest scan point where the ray just
+//     misses it (Huber loss, re-sampled between rounds), edge
 //     smoothness (each edge's vector kept near the reference shape's, turned and scaled onto the
 //     take by a similarity: the initial warp for the neutral, the fitted neutral for any other take;
 //     edges rather than the umbrella Laplacian keep the normal equations to the mesh's 1-ring, so
@@ -44,7 +45,7 @@ struct PhotoLandmarks {
 
 // Where a fitted vertex's position comes from.
 enum class VertexSource : std::uint8_t {
-  scan = 0,          // its ray meets the range surface
+  scan = 0,          // its ray meets the range surface, or a scan point lies within a few pixels and max_scan_gap_m
   interpolated = 1,  // off the scan (ears and edges, holes, the eyes' and mouth's openings): from its neighbours
 };
 
@@ -52,7 +53,7 @@ struct FitSummary {
   int landmarks_used = 0;            // valid inner landmarks (iBUG 18-68)
   double landmark_rms_px = 0;        // their reprojection RMS after the fit
   double initial_landmark_rms_px = 0;  // the same after the initial warp
-  int scan_vertices = 0;             // vertices whose ray meets the range surface
+  int scan_vertices = 0;             // vertices with VertexSource::scan
   int interpolated_vertices = 0;
   double scan_rms_mm = 0;            // point-to-plane RMS of the scan vertices after the fit
   int flow_vertices = 0;             // vertices held by the optical flow (0 for the neutral)
