@@ -121,6 +121,26 @@ Eigen::Matrix3Xd neutral_reference_edges(const StandardWireframe& wireframe, con
   return result;
 }
 
+// A take's smoothness reference: the fitted neutral's edges, turned onto the take by the skull's
+// similarity (aligned on the rigid regions), except within the jaw and the chin, which turn with
+// the jaw: there by the similarity of the neutral's jaw and chin onto the take's initial warp.
+Eigen::Matrix3Xd take_reference_edges(const StandardWireframe& wireframe, const Eigen::Matrix3Xd& neutral, const InitialWarp& warp,
+                                      const std::vector<std::pair<int, int>>& edges) {
+  const auto on_jaw = [&](int v) {
+    const FaceRegion r = wireframe.vertex_regions[v];
+    return r == FaceRegion::jaw || r == FaceRegion::chin;
+  };
+  std::vector<int> jaw_anchor;
+  for (int v = 0; v < wireframe.vertex_count(); ++v)
+    if (on_jaw(v) && warp.sources[v] == VertexSource::scan) jaw_anchor.push_back(v);
+  Eigen::Matrix3Xd result = reference_edges(neutral, warp.positions, alignment_anchor(wireframe, warp.sources, true), edges);
+  if (jaw_anchor.size() < 20) return result;
+  const Eigen::Matrix3Xd jaw = reference_edges(neutral, warp.positions, jaw_anchor, edges);
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    if (on_jaw(edges[e].first) && on_jaw(edges[e].second)) result.col(static_cast<Eigen::Index>(e)) = jaw.col(static_cast<Eigen::Index>(e));
+  return result;
+}
+
 struct Refinement {
   const FitInputs& in;
   const FitOptions& options;
@@ -158,6 +178,9 @@ struct Refinement {
     solver.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
+    // Every residual is finite for finite inputs and the inputs were checked, so a solve that
+    // leaves no usable solution is a bug here, not bad data.
+    if (!summary.IsSolutionUsable()) throw Error(ErrorKind::internal, "wireframe fitting", "Ceres: " + summary.message);
     return static_cast<int>(summary.iterations.size());
   }
 
@@ -251,8 +274,7 @@ FitResult fit_wireframe(const StandardWireframe& wireframe, const FitInputs& in,
   const auto edges = mesh_edges(neighbours);
   std::vector<double> edge_sigmas(edges.size(), options.take_smoothness_sigma_m);
   const Eigen::Matrix3Xd edge_vectors =
-      take ? reference_edges(in.neutral->mesh.positions.cast<double>(), warp.positions,
-                             alignment_anchor(wireframe, warp.sources, true), edges)
+      take ? take_reference_edges(wireframe, in.neutral->mesh.positions.cast<double>(), warp, edges)
            : neutral_reference_edges(wireframe, warp, edges, options.smoothness_sigma_m, options.take_smoothness_sigma_m, &edge_sigmas);
   const std::vector<FlowTarget> flow =
       take ? flow_targets(*in.neutral, in.neutral_photo, in.photo, in.camera, options.flow_consistency_px)

@@ -223,7 +223,7 @@ void fit_and_grade(const std::function<RangeSurface(const Take&, int)>& range_of
 TEST(FittingUpperBound, TrueLandmarksAndTrueSurface) {
   // Tolerances: the surface and landmark targets as they are, the correspondence target doubled
   // for 640x512 (top of the file). Measured (neutral, brow_raise, viseme_aa): surface RMS 0.27,
-  // 0.30, 0.25 mm; correspondence 0.42, 1.64 mm; inner landmarks 0.49, 0.55, 0.71 mm.
+  // 0.28, 0.20 mm; correspondence 0.42, 1.42 mm; inner landmarks 0.49, 0.55, 0.71 mm.
   fit_and_grade([](const Take& t, int) { return true_range_surface(t); }, 0.5, correspondence_target_mm(), 2.5);
 }
 
@@ -232,7 +232,7 @@ TEST(FittingRealScanTrueRigAndLandmarks, MeasuredScans) {
   // the photo-scan sway the registration would remove (up to 0.8 mm at the face), which also sets
   // the scan against the photo's landmarks and flow: the surface and correspondence tolerances get
   // 0.3 and 0.5 mm more than the UpperBound's for it; landmarks as there. Measured (neutral,
-  // brow_raise, viseme_aa): surface RMS 0.67, 0.68, 0.63 mm; correspondence 0.88, 1.89 mm; inner
+  // brow_raise, viseme_aa): surface RMS 0.67, 0.66, 0.60 mm; correspondence 0.89, 1.79 mm; inner
   // landmarks 1.49, 1.30, 1.53 mm.
   fit_and_grade([](const Take& t, int i) { return measured_range_surface(t, i); }, 0.8, correspondence_target_mm() + 0.5, 2.5);
 }

@@ -9,16 +9,16 @@
 //     the range surface along its pixel's ray, the vertices off the scan filled in by the mesh
 //     Laplacian;
 //  2. the joint refinement (Ceres): landmark reprojection (the 51 inner iBUG points; the jaw
-//     outline weakly, being a silhouette rather than a point of the skin), point-to-plane distance
+//     outline weakly, being a silhouette rather than a point of the skin); point-to-plane distance
 //     to the range surface along each vertex's ray, or at the nearest scan point where the ray just
-//     misses it (Huber loss, re-sampled between rounds), edge
-//     smoothness (each edge's vector kept near the reference shape's, turned and scaled onto the
-//     take by a similarity: the initial warp for the neutral, the fitted neutral for any other take;
-//     edges rather than the umbrella Laplacian keep the normal equations to the mesh's 1-ring, so
-//     each Cholesky step costs a fraction), and, for a take other than the neutral,
-//     photo-consistency: a vertex seen at pixel p in the neutral's photo projects to p + flow(p)
-//     in the take's, with OpenCV's DIS optical flow from the neutral's photo to the take's (kept
-//     where the flow back agrees).
+//     misses it (Huber loss, re-sampled between rounds); edge smoothness, each edge's vector kept
+//     near a reference shape's turned and scaled onto the take (the initial warp for the neutral;
+//     for another take the fitted neutral, turned with the skull, and within the jaw and the chin
+//     with the jaw), edges rather than the umbrella Laplacian so that the normal equations stay
+//     within the mesh's 1-ring and each Cholesky step costs a fraction; and, for a take other than
+//     the neutral, photo-consistency: a vertex seen at pixel p in the neutral's photo projects to
+//     p + flow(p) in the take's, with OpenCV's DIS optical flow from the neutral's photo to the
+//     take's (kept where the flow back agrees).
 // Figures of the virtual rig are in docs/accuracy.md ("Wireframe fitting").
 
 #include <array>
