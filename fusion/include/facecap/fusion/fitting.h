@@ -105,21 +105,22 @@ struct FitOptions {
   // A vertex whose scan depth differs from the initial warp's template-shaped depth by more than
   // this is off the face (a ray through the mouth's or eyes' opening, the hair, the background).
   double max_template_depth_gap_m = 0.02;
-  // In the refinement, a vertex farther than this from the scan's tangent plane along its ray is
-  // left to the smoothness term (it sits at a hole's or an opening's edge).
+  // In the refinement, a vertex farther than this from its scan sample (along its ray, or the
+  // nearest scan point) is left to the smoothness term (it sits at a hole's or an opening's edge).
   double max_scan_gap_m = 0.005;
   // A scan sample whose four pixels span more than this in depth straddles a step (a silhouette, a
   // hole's edge) and is not used; steep skin at the face's sides spans several millimetres per
   // pixel at 640x512, a silhouette against the cheek centimetres.
   double max_depth_step_m = 0.01;
 
+  // True when usable; otherwise false and, when `error` is given, what is wrong (naming the field).
   bool IsValid(std::string* error) const;
 };
 
 // Fits the wireframe to one take. Throws facecap::Error: usage (invalid options), inconsistent
 // (photo and camera of different sizes, no range surface, fewer than six valid inner landmarks,
 // a neutral fit of another topology, a neutral fit without its photo), malformed (no vertex of
-// the initial warp lands on the scan).
+// the initial warp lands on the scan), internal (Ceres left no usable solution: a bug).
 FitResult fit_wireframe(const StandardWireframe& wireframe, const FitInputs& inputs, const FitOptions& options = {});
 
 }  // namespace facecap::fusion
