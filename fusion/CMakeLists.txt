@@ -3,10 +3,14 @@
 # (through structured_light_pcl, privately: PCL's headers stay out of fusion's public ones).
 facecap_layer(fusion
   SOURCES
+    src/aligned_depth.cpp
     src/colour_correction.cpp
     src/eyeball.cpp
     src/eyes_and_mouth.cpp
     src/face_box.cpp
+    src/feature_motion.cpp
+    src/fitting.cpp
+    src/initial_warp.cpp
     src/landmark_drawing.cpp
     src/landmark_files.cpp
     src/landmark_net.cpp
@@ -14,26 +18,28 @@ facecap_layer(fusion
     src/landmarks.cpp
     src/line_traces.cpp
     src/mesh_boundary.cpp
+    src/mesh_laplacian.cpp
     src/mouth_interior.cpp
     src/mouth_texture.cpp
     src/net_layers.cpp
     src/part_geometry.cpp
+    src/photo_flow.cpp
+    src/photo_scan_motion.cpp
+    src/photometric_alignment.cpp
+    src/range_surface.cpp
+    src/registration.cpp
     src/ridge_map.cpp
+    src/rigid_areas.cpp
+    src/scan_alignment.cpp
+    src/scan_mesh.cpp
+    src/take_capture.cpp
     src/take_motion.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
     src/tfjs_weights.cpp
+    src/thin_plate_spline.cpp
     src/wireframe.cpp
     src/wrinkle_regions.cpp
-    src/take_capture.cpp
-    src/photo_scan_motion.cpp
-    src/feature_motion.cpp
-    src/photometric_alignment.cpp
-    src/rigid_areas.cpp
-    src/scan_mesh.cpp
-    src/aligned_depth.cpp
-    src/scan_alignment.cpp
-    src/registration.cpp
   DEPENDS
     facecap::core
     facecap::devices
@@ -46,12 +52,14 @@ facecap_layer(fusion
     opencv_objdetect
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
+    opencv_video
     opencv_ximgproc
     facecap::structured_light_pcl
     ${PCL_REGISTRATION_LIBRARIES}
     ${PCL_KDTREE_LIBRARIES}
     opencv_features2d
     opencv_calib3d
+    Ceres::ceres
 )
 # PCL's ICP header instantiates Eigen's umeyama() for 3xN float matrices, where GCC 12 sees an SSE
 # load of a 3-vector as "partly outside array bounds" (a false positive: Eigen pads its unaligned

@@ -84,3 +84,18 @@ facecap_test(fusion_eyes_and_mouth_test
   DEPENDS facecap::fusion opencv_imgproc
   LABELS quick)
 add_dependencies(fusion_eyes_and_mouth_test facecap)
+
+# The wireframe fitting on the virtual rig at 640x512 (three takes rendered once per process),
+# graded against the rig's in-process ground truth. Landmarks come from the truth in every test
+# (named so); the range surface is the true one in the UpperBound tests and the decoded scan in
+# the RealScan one.
+facecap_test(fusion_fitting_sim_test
+  SOURCES fitting_sim_test.cpp mesh_closest_point.cpp
+  DEPENDS facecap::fusion facecap::sim facecap::structured_light
+  LABELS slow)
+
+# The fitting's inputs and failures on small synthetic data.
+facecap_test(fusion_fitting_test
+  SOURCES fitting_inputs_test.cpp
+  DEPENDS facecap::fusion
+  LABELS quick)
