@@ -63,15 +63,3 @@ function(facecap_test name)
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77 ${extra_properties}
     DISCOVERY_TIMEOUT 60)
 endfunction()
-
-# facecap_interface_layer(NAME DEPENDS ...): a layer that has no compiled code yet, so that the
-# layers after it can already name it and the dependency order stays written down in one place.
-function(facecap_interface_layer name)
-  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
-  add_library(facecap_${name} INTERFACE)
-  add_library(facecap::${name} ALIAS facecap_${name})
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/include")
-    target_include_directories(facecap_${name} INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/include")
-  endif()
-  target_link_libraries(facecap_${name} INTERFACE ${ARG_DEPENDS})
-endfunction()
