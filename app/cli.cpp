@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <iostream>
+#include <opencv2/core/ocl.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <spdlog/spdlog.h>
 
@@ -76,6 +77,10 @@ int run(int argc, char** argv) {
   Context ctx;
   // Libraries must not talk on the terminal behind the error policy's back.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  // facecap's image work runs on the CPU. OpenCV would otherwise load the OpenCL runtime the first
+  // time a function that has an OpenCL path runs (the face cascade): a probe of the machine's
+  // devices at every start, and a library whose thread-local storage LeakSanitizer cannot scan.
+  cv::ocl::setUseOpenCL(false);
   // Under a file-size limit (ulimit -f) a write past it then fails with EFBIG and is reported like
   // a full disk (io, exit 3, one line) instead of the signal killing the process.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -62,7 +62,7 @@ void expect_finished(const fs::path& dir, std::size_t take_count = 0) {
 // a run's first six): a run is killed within its first two and a half attempts' time, so most runs
 // die in the middle of an attempt's files or its commit while others get attempts committed. The
 // machine is shared, so the scale follows what happens: doubled after five kills in a row that
-// committed nothing, halved when a run finishes its session unkilled (the next run then starts a
+// committed nothing (before the manifest was written, too), halved when a run finishes its session unkilled (the next run then starts a
 // new session). The test ends after the 50th kill, and finishes the session it was in.
 TEST(SessionCrash, KilledAtFiftyRandomInstantsAndResumedEveryTakeCountsOnce) {
   test::ScratchDir first("session_crash_six"), dir("session_crash");
@@ -86,7 +86,12 @@ TEST(SessionCrash, KilledAtFiftyRandomInstantsAndResumedEveryTakeCountsOnce) {
       continue;
     }
     ++killed;
-    if (!fs::exists(session / "session.json")) continue;  // killed before the manifest was in place
+    if (!fs::exists(session / "session.json")) {  // killed before the manifest was in place
+      // A start slower than the scale allows (a sanitizer's start-up): the scale grows as for a
+      // stall, or no run would ever reach an attempt.
+      if (++stalled == 5) scale *= 2, stalled = 0;
+      continue;
+    }
     if (killed_while_writing_frames(session)) ++mid_frames;
     const SessionCheck check = check_session(session);
     EXPECT_TRUE(check.problems.empty()) << "after run " << run << ": " << check.problems.front();
