@@ -24,6 +24,7 @@ facecap_layer(sim
     facecap::devices
     facecap::calib
     facecap::blend
+    facecap::fusion
     facecap::capture
     facecap::structured_light
     opencv_imgproc

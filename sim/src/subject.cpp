@@ -6,12 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
 #include "facecap/blend/expressions.h"
 #include "facecap/blend/gltf.h"
 #include "facecap/core/error.h"
-#include "facecap/core/file_io.h"
+#include "facecap/fusion/landmark_files.h"
 #include "facecap/core/image_io.h"
 #include "facecap/sim/raster.h"
 
@@ -27,22 +26,14 @@ constexpr double kMmPx = kRefFocal / (kRefDistance * 1000);  // pixels per milli
 constexpr float kScanScale = 0.052f;
 constexpr float kTiltDeg = 12.f;
 
-std::vector<cv::Point2d> read_pts(const std::filesystem::path& path) {
-  std::istringstream in(read_file(path, 1 << 20));
-  std::string line;
+// The annotation's 68 points in the project's pixel convention (fusion's .pts reader shifts the
+// format's 1-based coordinates); a point left out would leave a landmark without its place.
+std::vector<cv::Point2d> read_annotation(const std::filesystem::path& path) {
   std::vector<cv::Point2d> pts;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (line.find('{') != std::string::npos) { inside = true; continue; }
-    if (line.find('}') != std::string::npos) break;
-    if (!inside) continue;
-    std::istringstream ls(line);
-    double x, y;
-    if (ls >> x >> y) pts.emplace_back(x, y);
+  for (const std::optional<cv::Point2d>& p : fusion::read_pts(path)) {
+    if (!p) throw Error(ErrorKind::malformed, path.string(), "every one of the 68 iBUG points must be given");
+    pts.push_back(*p);
   }
-  if (pts.size() != 68) throw Error(ErrorKind::malformed, path.string(), "expected 68 iBUG points");
-  // iBUG coordinates are 1-based; the reference view's pixels, like every image here, are not.
-  for (cv::Point2d& p : pts) p -= cv::Point2d(1, 1);
   return pts;
 }
 
@@ -229,7 +220,7 @@ void Subject::see_reference_view() {
 
 // Landmarks: the subject's annotation in the reference view, cast onto the mesh.
 void Subject::fit_landmarks(const std::filesystem::path& annotation) {
-  landmark_pixels_ = read_pts(annotation);
+  landmark_pixels_ = read_annotation(annotation);
   const cv::Point2d nose_tip = landmark_pixels_[30];
   for (cv::Point2d& pixel : landmark_pixels_) {
     SurfacePoint hit = cast(pixel);
