@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "steps.h"
-#include "facecap/capture/session.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session.h"
+#include "facecap/session/session_store.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
@@ -14,7 +14,7 @@ namespace facecap::app {
 
 namespace {
 
-nlohmann::json counted_json(const capture::Session& s) {
+nlohmann::json counted_json(const session::Session& s) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& t : s.takes)
     if (const auto* a = t.counted()) out[t.name] = a->number;
@@ -24,8 +24,8 @@ nlohmann::json counted_json(const capture::Session& s) {
 }  // namespace
 
 CommandResult session_check_step(const std::string& dir) {
-  const capture::SessionCheck check = capture::check_session(dir);
-  const capture::Session& session = check.session;
+  const session::SessionCheck check = session::check_session(dir);
+  const session::Session& session = check.session;
   const auto& problems = check.problems;
   const std::size_t counted = session.takes.size() - session.remaining().size();
   CommandResult r;
@@ -63,7 +63,7 @@ CommandResult session_check_step(const std::string& dir) {
 namespace {
 
 CommandResult count_step(const std::string& dir, const std::string& take, int attempt) {
-  capture::SessionStore store(dir);
+  session::SessionStore store(dir);
   store.mark_counted(take, attempt);
   CommandResult r;
   r.json = {{"session", dir}, {"take", take}, {"counted", attempt}};
@@ -73,7 +73,7 @@ CommandResult count_step(const std::string& dir, const std::string& take, int at
 
 CommandResult edit_step(const std::string& dir, const std::string& take, const std::string& file) {
   const std::string bytes = read_file(file, 64u << 20);
-  capture::SessionStore store(dir);
+  session::SessionStore store(dir);
   const std::string name = std::filesystem::path(file).filename().string();
   const auto stored = store.add_edit(take, name, bytes, "file:" + file);
   CommandResult r;

@@ -6,7 +6,7 @@
 
 #include "steps.h"
 #include "facecap/calib/board.h"
-#include "facecap/capture/path_names.h"
+#include "facecap/session/path_names.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/sim/contact_sheet.h"
@@ -99,7 +99,7 @@ CommandResult recording_result(const std::string& out, const sim::RecordingSumma
 CommandResult session_step(const SimFlags& flags) {
   // Before the rig is built: a subject id that would reach a path is refused at once (exit 2), and
   // so is a take list that is not a subset of the default plan.
-  if (!flags.subject.empty()) capture::require_path_safe_name(flags.subject, "--subject");
+  if (!flags.subject.empty()) session::require_path_safe_name(flags.subject, "--subject");
   if (const std::string why = sim::take_subset_problem(flags.takes); !why.empty())
     throw Error(ErrorKind::usage, "--takes", why);
   sim::VirtualRig rig(options_from(flags));

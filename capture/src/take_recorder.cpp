@@ -43,7 +43,7 @@ nlohmann::json describe_devices(const RigDevices& devices) {
   return out;
 }
 
-TakeRecorder::TakeRecorder(SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
+TakeRecorder::TakeRecorder(session::SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
                            const PhotoAndScanOptions& options, CaptureHooks* hooks)
     : store_(store), capture_(devices, sequence, options, "take recorder"), hooks_(hooks ? hooks : &no_hooks_) {
   store_.record_devices(with_settings(describe_devices(devices), sequence, options));
@@ -51,7 +51,7 @@ TakeRecorder::TakeRecorder(SessionStore& store, const RigDevices& devices, struc
 
 int TakeRecorder::plan_index(const std::string& name) const {
   const auto& takes = store_.session().plan.takes;
-  const auto it = std::find_if(takes.begin(), takes.end(), [&](const PlanTake& t) { return t.name == name; });
+  const auto it = std::find_if(takes.begin(), takes.end(), [&](const session::PlanTake& t) { return t.name == name; });
   if (it == takes.end()) throw Error(ErrorKind::usage, name, "is not a take of the session's plan");
   return static_cast<int>(it - takes.begin());
 }
@@ -60,7 +60,7 @@ std::vector<std::string> TakeRecorder::remaining() const { return store_.session
 
 CaptureSummary TakeRecorder::record(const std::string& name) {
   const int index = plan_index(name);
-  const PendingAttempt attempt = store_.begin_attempt(name);
+  const session::PendingAttempt attempt = store_.begin_attempt(name);
   bool committed = false;
   try {
     return capture_.record(attempt.dir, "scan", name, index, *hooks_, [&] {

@@ -2,7 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "facecap/capture/plan.h"
+#include "facecap/session/plan.h"
 #include "seeds.h"
 
 namespace facecap::sim {
@@ -23,7 +23,7 @@ cv::Mat contact_sheet(VirtualRig& rig, int tile_width) {
                 cv::LINE_AA);
     tiles.push_back(tile);
   };
-  const auto names = capture::default_take_names();
+  const auto names = session::default_take_names();
   for (std::size_t i = 0; i < names.size(); ++i) {
     const Surface surface = s.surface(s.face(names[i]), rig.head_pose(int(i), false));
     crop(rig.photo(surface, seed_for(rig.options().seed, kPhoto, i)), names[i]);

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "facecap/capture/calibration_recorder.h"
-#include "facecap/capture/plan.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/plan.h"
+#include "facecap/session/session_store.h"
 #include "facecap/capture/take_recorder.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
@@ -171,7 +171,7 @@ structured_light::PatternSequence session_scan_sequence(const VirtualRig& rig) {
 namespace {
 
 const std::vector<std::string>& default_takes() {
-  static const std::vector<std::string> names = capture::default_take_names();
+  static const std::vector<std::string> names = session::default_take_names();
   return names;
 }
 
@@ -237,14 +237,14 @@ RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std:
   const auto t0 = std::chrono::steady_clock::now();
   RecordingSummary sum{"session", 0, 0, 0, 0};
   if (const std::string why = take_subset_problem(takes); !why.empty()) throw Error(ErrorKind::usage, "takes", why);
-  capture::SessionStart start;
+  session::SessionStart start;
   start.subject = subject.empty() ? default_sim_subject(rig) : subject;
   start.operator_name = "facecap sim";
   // No person sits in front of the virtual rig; the default plan still asks for a reference.
   start.consent = "virtual-subject";
-  start.plan_text = capture::builtin_plan_text("default");
+  start.plan_text = session::builtin_plan_text("default");
   start.plan_source = "fixtures/plans/default.yaml";
-  capture::SessionStore store(dir, start);
+  session::SessionStore store(dir, start);
   const fs::path truth = dir / "ground_truth";
   write_rig_file(rig.rig(), truth / "rig.yaml");
 

@@ -2,8 +2,8 @@
 // from a recorded session (replay://), commits only whole takes, and calls its hooks in order.
 #include <gtest/gtest.h>
 
-#include "facecap/capture/session.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session.h"
+#include "facecap/session/session_store.h"
 #include "facecap/capture/take_recorder.h"
 #include "facecap/core/error.h"
 #include "recorder_rigs.h"
@@ -14,6 +14,7 @@ namespace facecap::capture {
 namespace {
 namespace fs = std::filesystem;
 namespace sl = structured_light;
+using namespace facecap::session;
 using rigs::RecorderRig;
 
 // A plane and small frames (and small_sequence()) keep a take to a second or so.

@@ -14,7 +14,7 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
-#include "facecap/capture/session.h"
+#include "facecap/session/session.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/fusion/landmarks.h"
@@ -55,7 +55,7 @@ struct Session {
     if (r.exit_code != 0) throw std::runtime_error("calib rig: " + r.err);
     rig = read_rig_file(dir / "rig.yaml");
     true_rig = read_rig_file(path / "ground_truth" / "rig.yaml");  // grading only: drawing the true surface
-    const capture::Session recorded = capture::read_session(path);
+    const session::Session recorded = session::read_session(path);
     for (const auto& t : kTakes) {
       take_dirs.emplace(t, recorded.photo_path(t).parent_path());
       takes.emplace(t, fusion::read_take(take_dirs.at(t), t, rig));

@@ -8,7 +8,7 @@
 
 #include <iostream>
 
-#include "facecap/capture/session.h"
+#include "facecap/session/session.h"
 #include "facecap/fusion/registration.h"
 #include "test_support.h"
 
@@ -33,7 +33,7 @@ struct Statue {
                            (path / "calibration").string(), "--out", (dir / "rig.yaml").string()});
     if (r.exit_code != 0) throw std::runtime_error("calib rig: " + r.err);
     rig = read_rig_file(dir / "rig.yaml");
-    const capture::Session recorded = capture::read_session(path);
+    const session::Session recorded = session::read_session(path);
     neutral_take = fusion::read_take(recorded.photo_path("neutral").parent_path(), "neutral", rig);
     take = fusion::read_take(recorded.photo_path("nose_wrinkle").parent_path(), "nose_wrinkle", rig);
     neutral = fusion::register_neutral(neutral_take, rig);

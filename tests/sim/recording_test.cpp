@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "facecap/capture/session.h"
+#include "facecap/session/session.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
 #include "facecap/core/rig.h"
@@ -167,7 +167,7 @@ TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
   ScratchDir dir("sim_session");
   const auto r = run_facecap({"sim", "session", "--out", dir.path().string(), "--size", "160x128", "--poses", "1"}, 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const capture::Session s = capture::read_session(dir.path());
+  const session::Session s = session::read_session(dir.path());
   ASSERT_EQ(s.takes.size(), 27u);  // the default plan: neutral, eleven base faces, fifteen visemes
   EXPECT_TRUE(s.remaining().empty());
   for (const auto& take : s.takes) EXPECT_EQ(take.counted()->number, 1) << take.name;
@@ -175,7 +175,7 @@ TEST(SimRecording, SessionHoldsEveryTakeWithChecksumsAndGroundTruth) {
   EXPECT_FALSE(s.manifest.consent.empty());  // the default plan requires a consent reference
   ASSERT_TRUE(s.calibration_dir().has_value());
   EXPECT_EQ(s.devices["photo"]["uri"], "sim://rig");
-  EXPECT_TRUE(capture::verify_session(dir.path()).empty());
+  EXPECT_TRUE(session::verify_session(dir.path()).empty());
   // Recording into the finished session again resumes it: nothing is left to record, nothing changes.
   const std::string journal = read_file(dir / "journal.jsonl");
   ASSERT_EQ(run_facecap({"sim", "session", "--out", dir.path().string(), "--size", "160x128", "--poses", "1"}).exit_code, 0);

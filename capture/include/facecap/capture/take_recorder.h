@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "facecap/capture/photo_and_scan.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session_store.h"
 #include "facecap/structured_light/sequence.h"
 
 namespace facecap::capture {
@@ -30,7 +30,7 @@ class TakeRecorder {
   // size. Journals the devices (describe_devices) with what the recorder sets on them (the
   // sequence, the range camera's exposure) when they differ from the journal's last. Throws facecap::Error: usage (options, a device
   // missing), inconsistent (sizes), io.
-  TakeRecorder(SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
+  TakeRecorder(session::SessionStore& store, const RigDevices& devices, structured_light::PatternSequence sequence,
                const PhotoAndScanOptions& options = {}, CaptureHooks* hooks = nullptr);
 
   // Records a new attempt of take `name` of the plan and commits it; a retake keeps the earlier
@@ -46,7 +46,7 @@ class TakeRecorder {
  private:
   int plan_index(const std::string& name) const;
 
-  SessionStore& store_;
+  session::SessionStore& store_;
   PhotoAndScan capture_;
   CaptureHooks* hooks_;
   CaptureHooks no_hooks_;

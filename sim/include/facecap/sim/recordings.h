@@ -32,7 +32,7 @@ enum class ScanTarget { plane, face };
 RecordingSummary record_scan(VirtualRig& rig, const std::filesystem::path& dir, ScanTarget target);
 // Calibration captures (facecap-calib-captures): the board at rig.board_poses().
 RecordingSummary record_calibration(VirtualRig& rig, const std::filesystem::path& dir);
-// A capture session of the virtual subject following the default plan (capture/plan.h), through
+// A capture session of the virtual subject following the default plan (session/plan.h), through
 // the devices; resumes a session folder that holds some of its takes already. `subject` is the
 // session's subject id, default_sim_subject() when empty. `takes` empty records every take;
 // otherwise only those, a subset of the plan's takes in its order with the neutral, and the rest

@@ -1,14 +1,14 @@
-#include "facecap/capture/session.h"
+#include "facecap/session/session.h"
 
 #include <algorithm>
 #include <set>
 
-#include "facecap/capture/session_journal.h"
-#include "facecap/capture/session_layout.h"
+#include "facecap/session/session_journal.h"
+#include "facecap/session/session_layout.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -310,4 +310,4 @@ SessionCheck check_session(const fs::path& dir) {
 
 std::vector<std::string> verify_session(const fs::path& dir) { return check_session(dir).problems; }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

@@ -4,15 +4,15 @@
 // removed on opening, and names that would reach paths are refused.
 #include <gtest/gtest.h>
 
-#include "facecap/capture/session.h"
-#include "facecap/capture/session_layout.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session.h"
+#include "facecap/session/session_layout.h"
+#include "facecap/session/session_store.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "session_fixtures.h"
 #include "test_support.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace {
 namespace fs = std::filesystem;
 using test::thrown_kind;
@@ -204,4 +204,4 @@ TEST(SessionStore, OtherVersionsAndDamagedManifestsAreRefused) {
 }
 
 }  // namespace
-}  // namespace facecap::capture
+}  // namespace facecap::session

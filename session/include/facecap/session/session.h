@@ -5,7 +5,7 @@
 //
 //   SESSION/session.json                  manifest, written once: subject, operator, consent, rig
 //                                         file and hash, the plan's name and hash
-//   SESSION/plan.yaml                     the plan the session follows (capture/plan.h), a copy
+//   SESSION/plan.yaml                     the plan the session follows (session/plan.h), a copy
 //   SESSION/journal.jsonl                 append-only, the truth: attempts, marks, edits, devices,
 //                                         calibration captures (session_journal.h)
 //   SESSION/takes/NAME/attempt-N/         a committed attempt: photo.png, scan/ (a raw scan folder)
@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
-#include "facecap/capture/file_digest.h"
-#include "facecap/capture/plan.h"
+#include "facecap/session/file_digest.h"
+#include "facecap/session/plan.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 
 struct SessionManifest {
   static constexpr int kVersion = 2;
@@ -127,4 +127,4 @@ struct SessionCheck {
 SessionCheck check_session(const std::filesystem::path& dir);
 std::vector<std::string> verify_session(const std::filesystem::path& dir);
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

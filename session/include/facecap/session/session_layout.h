@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace facecap::capture {
+namespace facecap::session {
 
 struct Session;
 
@@ -31,4 +31,4 @@ std::string session_relative_path(const std::string& path, const std::string& wh
 // folders that no journal line names. The writer removes them when it opens the session.
 std::vector<std::filesystem::path> uncommitted_leftovers(const Session& session);
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

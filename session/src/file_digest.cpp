@@ -1,4 +1,4 @@
-#include "facecap/capture/file_digest.h"
+#include "facecap/session/file_digest.h"
 
 #include <openssl/evp.h>
 
@@ -9,7 +9,7 @@
 
 #include "facecap/core/error.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace fs = std::filesystem;
 namespace {
 
@@ -82,4 +82,4 @@ std::vector<FileDigest> digest_tree(const fs::path& root, const fs::path& relati
   return out;
 }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

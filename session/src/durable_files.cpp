@@ -1,4 +1,4 @@
-#include "facecap/capture/durable_files.h"
+#include "facecap/session/durable_files.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 
 #include "facecap/core/error.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace fs = std::filesystem;
 
 void sync_path(const fs::path& path) {
@@ -49,4 +49,4 @@ void rename_durably(const fs::path& from, const fs::path& to) {
   if (from.parent_path() != to.parent_path()) sync_path(from.parent_path());
 }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

@@ -1,8 +1,8 @@
-#include "facecap/capture/path_names.h"
+#include "facecap/session/path_names.h"
 
 #include "facecap/core/error.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 
 void require_path_safe_name(const std::string& name, const std::string& what) {
   auto refuse = [&](const std::string& why) { throw Error(ErrorKind::usage, what, why); };
@@ -16,4 +16,4 @@ void require_path_safe_name(const std::string& name, const std::string& what) {
   if (name.front() == ' ' || name.back() == ' ') refuse("'" + name + "' must not start or end with a space");
 }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

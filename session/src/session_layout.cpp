@@ -1,11 +1,11 @@
-#include "facecap/capture/session_layout.h"
+#include "facecap/session/session_layout.h"
 
 #include <set>
 
-#include "facecap/capture/session.h"
+#include "facecap/session/session.h"
 #include "facecap/core/error.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace fs = std::filesystem;
 
 std::string attempt_folder(const std::string& take, int number) {
@@ -59,4 +59,4 @@ std::vector<fs::path> uncommitted_leftovers(const Session& s) {
   return out;
 }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

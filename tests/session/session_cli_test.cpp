@@ -4,13 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "facecap/capture/session.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session.h"
+#include "facecap/session/session_store.h"
 #include "facecap/core/file_io.h"
 #include "session_fixtures.h"
 #include "test_support.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace {
 namespace fs = std::filesystem;
 using test::run_facecap;
@@ -106,4 +106,4 @@ TEST(SessionCli, AWriteLimitIsExitThreeAndTheSessionTakesTheEditAfterwards) {
 }
 
 }  // namespace
-}  // namespace facecap::capture
+}  // namespace facecap::session

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace facecap::capture {
+namespace facecap::session {
 
 struct FileDigest {
   std::string path;  // relative to the session folder, '/' separators
@@ -23,4 +23,4 @@ FileDigest digest_file(const std::filesystem::path& root, const std::filesystem:
 // relative to root. Throws facecap::Error: file_not_found, io.
 std::vector<FileDigest> digest_tree(const std::filesystem::path& root, const std::filesystem::path& relative);
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

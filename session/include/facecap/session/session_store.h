@@ -18,10 +18,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "facecap/capture/session.h"
-#include "facecap/capture/session_journal.h"
+#include "facecap/session/session.h"
+#include "facecap/session/session_journal.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 
 // What a new session records in its manifest.
 struct SessionStart {
@@ -93,4 +93,4 @@ class SessionStore {
   std::unique_ptr<SessionJournal> journal_;
 };
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

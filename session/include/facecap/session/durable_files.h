@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-namespace facecap::capture {
+namespace facecap::session {
 
 // fsync of one file or folder. Throws facecap::Error (io) naming it.
 void sync_path(const std::filesystem::path& path);
@@ -15,4 +15,4 @@ void sync_tree(const std::filesystem::path& dir);
 // facecap::Error (io).
 void rename_durably(const std::filesystem::path& from, const std::filesystem::path& to);
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

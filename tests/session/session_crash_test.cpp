@@ -10,11 +10,11 @@
 #include <chrono>
 #include <random>
 
-#include "facecap/capture/session.h"
+#include "facecap/session/session.h"
 #include "session_fixtures.h"
 #include "test_support.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace {
 namespace fs = std::filesystem;
 
@@ -151,4 +151,4 @@ TEST(SessionCrash, AFullDiskIsExitThreeKeepsEarlierAttemptsAndResumesLater) {
 }
 
 }  // namespace
-}  // namespace facecap::capture
+}  // namespace facecap::session

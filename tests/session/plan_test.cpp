@@ -1,14 +1,14 @@
-// Capture plans (capture/plan.h): the three shipped plans load and say what docs/formats.md says;
+// Capture plans (session/plan.h): the three shipped plans load and say what docs/formats.md says;
 // a malformed plan is refused naming the file's line and the entry and key that are wrong.
 #include <gtest/gtest.h>
 
 #include "facecap/blend/expressions.h"
-#include "facecap/capture/plan.h"
+#include "facecap/session/plan.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "test_support.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace {
 
 TEST(Plan, TheShippedPlansAreTheFilesInFixturesAndLoad) {
@@ -115,4 +115,4 @@ TEST(Plan, AMissingPlanFileAndAnUnknownBuiltInPlan) {
 }
 
 }  // namespace
-}  // namespace facecap::capture
+}  // namespace facecap::session

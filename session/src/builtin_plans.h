@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace facecap::capture::detail {
+namespace facecap::session::detail {
 
 struct BuiltinPlan {
   std::string name;  // the file's name without .yaml
@@ -14,4 +14,4 @@ struct BuiltinPlan {
 
 const std::vector<BuiltinPlan>& builtin_plans();
 
-}  // namespace facecap::capture::detail
+}  // namespace facecap::session::detail

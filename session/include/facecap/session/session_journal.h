@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace facecap::capture {
+namespace facecap::session {
 
 struct JournalContents {
   std::vector<nlohmann::json> entries;  // the good lines, `seq` and `line_sha256` removed
@@ -47,4 +47,4 @@ class SessionJournal {
   std::uint64_t size_ = 0;
 };
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

@@ -1,4 +1,4 @@
-#include "facecap/capture/session_journal.h"
+#include "facecap/session/session_journal.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -6,12 +6,12 @@
 #include <cerrno>
 #include <cstring>
 
-#include "facecap/capture/durable_files.h"
-#include "facecap/capture/file_digest.h"
+#include "facecap/session/durable_files.h"
+#include "facecap/session/file_digest.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -111,4 +111,4 @@ void SessionJournal::append(json entry) {
   entries_.push_back(std::move(entry));
 }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "facecap/capture/plan.h"
-#include "facecap/capture/session_store.h"
+#include "facecap/session/plan.h"
+#include "facecap/session/session_store.h"
 
-namespace facecap::capture::fixtures {
+namespace facecap::session::fixtures {
 
 // A plan (docs/formats.md "Capture plan") of `takes`, each keeping up to `max_attempts` attempts.
 inline std::string plan_of(const std::vector<std::string>& takes, int max_attempts = 3) {
@@ -41,4 +41,4 @@ inline SessionStart start_of(const std::vector<std::string>& takes, const std::s
   return start;
 }
 
-}  // namespace facecap::capture::fixtures
+}  // namespace facecap::session::fixtures

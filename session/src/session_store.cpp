@@ -1,14 +1,14 @@
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session_store.h"
 
 #include <algorithm>
 
-#include "facecap/capture/durable_files.h"
-#include "facecap/capture/path_names.h"
-#include "facecap/capture/session_layout.h"
+#include "facecap/session/durable_files.h"
+#include "facecap/session/path_names.h"
+#include "facecap/session/session_layout.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -200,4 +200,4 @@ void SessionStore::record_devices(const json& devices) {
   append({{"event", "devices"}, {"devices", devices}});
 }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

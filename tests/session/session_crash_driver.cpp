@@ -2,7 +2,7 @@
 // loop, with files of a real take's sizes, resuming whatever the folder holds. The tests kill it
 // at random instants (session_crash_test.cpp) or run it under a file-size limit.
 //
-//   capture_session_crash_driver DIR [--fsize-limit BYTES] [--stop-after N] [--takes N]
+//   session_crash_driver DIR [--fsize-limit BYTES] [--stop-after N] [--takes N]
 //
 // The plan is the default plan's takes (fixtures::crash_takes), or its first N with --takes.
 // Takes at even places of the plan are taken twice and the operator then marks the first attempt
@@ -17,14 +17,14 @@
 #include <random>
 #include <string>
 
-#include "facecap/capture/session_store.h"
+#include "facecap/session/session_store.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "session_fixtures.h"
 
 namespace {
 using namespace facecap;
-using namespace facecap::capture;
+using namespace facecap::session;
 namespace fs = std::filesystem;
 
 // A 1280x1024 photo's PNG is about 1 MiB and a range camera frame's a few hundred KiB; a real
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
   try {
     return run(argv[1], stop_after, take_count);
   } catch (const Error& e) {
-    std::fprintf(stderr, "capture_session_crash_driver: error: %s\n", e.what());
+    std::fprintf(stderr, "session_crash_driver: error: %s\n", e.what());
     return exit_code_for(e.kind());
   }
 }

@@ -1,4 +1,4 @@
-#include "facecap/capture/plan.h"
+#include "facecap/session/plan.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,7 +13,7 @@
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 
-namespace facecap::capture {
+namespace facecap::session {
 namespace {
 
 std::string format_number(double v) {
@@ -241,4 +241,4 @@ Plan builtin_plan(const std::string& name) {
 
 std::vector<std::string> default_take_names() { return builtin_plan("default").take_names(); }
 
-}  // namespace facecap::capture
+}  // namespace facecap::session

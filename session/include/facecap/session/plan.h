@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-namespace facecap::capture {
+namespace facecap::session {
 
 enum class CaptureKind { photo, scan, both };
 std::string_view to_string(CaptureKind kind);
@@ -74,4 +74,4 @@ Plan builtin_plan(const std::string& name);
 // base faces in their fixed order, then the fifteen visemes.
 std::vector<std::string> default_take_names();
 
-}  // namespace facecap::capture
+}  // namespace facecap::session
