@@ -23,8 +23,8 @@ facecap_layer(blend
     opencv_core
     opencv_imgproc
     opencv_imgcodecs
-  PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
+  PRIVATE_DEPENDS
     TinyGLTF::TinyGLTF
 )
 

@@ -1,5 +1,6 @@
 #include "facecap/blend/model.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "facecap/blend/gltf.h"
@@ -98,6 +99,22 @@ void write_part(const Part& part, const std::vector<Face>& targets, const fs::pa
   }
 }
 
+
+// Every vertex inside the topology, none twice; "ibug68" names all 68 points.
+std::string validate_landmarks(const ModelLandmarks& landmarks, long vertex_count) {
+  if (landmarks.scheme.empty()) return "the landmarks have no scheme";
+  if (landmarks.scheme == "ibug68" && landmarks.vertices.size() != 68)
+    return "the ibug68 landmarks list " + std::to_string(landmarks.vertices.size()) + " vertices, not 68";
+  std::vector<int> sorted = landmarks.vertices;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    if (sorted[i] < 0 || sorted[i] >= vertex_count)
+      return "landmark vertex " + std::to_string(sorted[i]) + " is outside the mesh's " + std::to_string(vertex_count);
+    if (i > 0 && sorted[i] == sorted[i - 1]) return "landmark vertex " + std::to_string(sorted[i]) + " appears twice";
+  }
+  return {};
+}
+
 }  // namespace
 
 int Model::find(std::string_view name) const {
@@ -177,6 +194,10 @@ std::string Model::validate() const {
       if (std::string why = check_line(r.name, name, line); !why.empty()) return why;
     }
   }
+  if (landmarks) {
+    if (std::string why = validate_landmarks(*landmarks, neutral.positions.cols()); !why.empty()) return why;
+  }
+  if (!provenance.is_object()) return "provenance must be a JSON object";
   for (std::size_t i = 0; i < parts.size(); ++i) {
     if (!valid_name(parts[i].name)) return "part name '" + parts[i].name + "' is not allowed (letters, digits, '_')";
     for (std::size_t j = 0; j < i; ++j)
@@ -184,6 +205,20 @@ std::string Model::validate() const {
     if (std::string why = validate_part(parts[i], targets.size()); !why.empty()) return why;
   }
   return {};
+}
+
+// The manifest's optional "landmarks": {"scheme": NAME, "vertices": [...]}.
+std::optional<ModelLandmarks> read_landmarks(const json& j, const std::string& source) {
+  if (!j.contains("landmarks")) return std::nullopt;
+  const json& l = j["landmarks"];
+  if (!l.is_object() || !l.contains("scheme") || !l["scheme"].is_string() || !l.contains("vertices") || !l["vertices"].is_array())
+    throw Error(ErrorKind::malformed, source, "'landmarks' must be {\"scheme\": NAME, \"vertices\": [...]}");
+  ModelLandmarks out{l["scheme"].get<std::string>(), {}};
+  for (const json& v : l["vertices"]) {
+    if (!v.is_number_integer()) throw Error(ErrorKind::malformed, source, "'landmarks' vertices must be integers");
+    out.vertices.push_back(v.get<int>());
+  }
+  return out;
 }
 
 Model read_model_dir(const fs::path& dir) {
@@ -232,6 +267,8 @@ Model read_model_dir(const fs::path& dir) {
   }
   model.wrinkles = read_wrinkles(dir / "wrinkles.json");
   model.parts = read_parts(j, dir, model.targets, source);
+  model.landmarks = read_landmarks(j, source);
+  if (j.contains("provenance")) model.provenance = j["provenance"];
 
   const fs::path glb = dir / "basefaces.glb";
   const GltfMesh gltf = read_glb_mesh(glb);
@@ -286,6 +323,8 @@ void write_model_dir(const Model& model, const fs::path& dir) {
                    {"texture_height", model.neutral.texture.rows},
                    {"targets", targets}};
   if (!model.parts.empty()) manifest["parts"] = parts;
+  if (model.landmarks) manifest["landmarks"] = {{"scheme", model.landmarks->scheme}, {"vertices", model.landmarks->vertices}};
+  if (!model.provenance.empty()) manifest["provenance"] = model.provenance;
   write_file_atomic(dir / "model.json", manifest.dump(1) + "\n");
 }
 

@@ -132,6 +132,40 @@ TEST(ModelIo, WrinklesNamingAnUnknownTargetAreRefused) {
   EXPECT_FALSE(fs::exists(dir / "model.json"));
 }
 
+// The landmark vertices and the provenance a builder records come back as written; landmark
+// vertices outside the mesh, repeated, or an ibug68 list of another length are refused.
+TEST(ModelIo, LandmarkVerticesAndProvenanceRoundTripAndBadOnesAreRefused) {
+  Model model = base_face_model();
+  ModelLandmarks landmarks{"ibug68", {}};
+  for (int i = 0; i < 68; ++i) landmarks.vertices.push_back(3 * i);
+  model.landmarks = landmarks;
+  model.provenance = {{"session", {{"id", "S001"}}}, {"facecap_version", "0.1.0"}};
+  test::ScratchDir dir("model-landmarks");
+  write_model_dir(model, dir.path());
+  const Model back = read_model_dir(dir.path());
+  ASSERT_TRUE(back.landmarks.has_value());
+  EXPECT_EQ(back.landmarks->scheme, "ibug68");
+  EXPECT_EQ(back.landmarks->vertices, landmarks.vertices);
+  EXPECT_EQ(back.provenance, model.provenance);
+
+  Model outside = model;
+  outside.landmarks->vertices[5] = static_cast<int>(model.neutral.positions.cols());
+  EXPECT_NE(outside.validate().find("outside the mesh"), std::string::npos) << outside.validate();
+  Model twice = model;
+  twice.landmarks->vertices[5] = twice.landmarks->vertices[4];
+  EXPECT_NE(twice.validate().find("twice"), std::string::npos) << twice.validate();
+  Model short_list = model;
+  short_list.landmarks->vertices.pop_back();
+  EXPECT_NE(short_list.validate().find("not 68"), std::string::npos) << short_list.validate();
+
+  auto manifest = nlohmann::json::parse(read_file(dir / "model.json"));
+  manifest["landmarks"]["vertices"][0] = "nose";
+  write_file_atomic(dir / "model.json", manifest.dump());
+  std::string message;
+  EXPECT_EQ(read_error(dir.path(), &message), ErrorKind::malformed);
+  EXPECT_NE(message.find("landmarks"), std::string::npos) << message;
+}
+
 TEST(ModelIo, ObjParserRefusesBrokenFilesWithTheLine) {
   const std::string good = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n";
   EXPECT_EQ(parse_obj(good, "ok.obj").vertex_count(), 3);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "facecap/blend/expressions.h"
@@ -32,6 +33,13 @@ struct Face {
   cv::Mat texture;        // CV_8UC3 (BGR in memory, RGB in the PNG), the neutral's size
 };
 
+// Which vertices of the topology are a landmark scheme's points, in the scheme's order: for
+// "ibug68" the 68 iBUG 300-W points (fusion's standard wireframe keeps them as vertices).
+struct ModelLandmarks {
+  std::string scheme;
+  std::vector<int> vertices;
+};
+
 struct Model {
   static constexpr int kVersion = 1;
   Face neutral;                  // kind neutral
@@ -40,6 +48,10 @@ struct Model {
   WrinkleSet wrinkles;           // may have no regions
   std::string subject;           // free text (a subject id); may be empty
   std::vector<Part> parts;       // eyeballs, mouth interior; may be empty
+  std::optional<ModelLandmarks> landmarks;  // absent for a mesh without named landmark vertices
+  // Where the model came from (the session, the rig, the program and its options), as the builder
+  // records it: a JSON object written as model.json's "provenance"; empty for none.
+  nlohmann::json provenance = nlohmann::json::object();
 
   // Index into `targets`, or -1.
   int find(std::string_view name) const;
