@@ -3,8 +3,9 @@ add_library(facecap_cli STATIC
   cli.cpp
   commands/blend.cpp
   commands/board.cpp
-  commands/decode.cpp
+  commands/build.cpp
   commands/calib.cpp
+  commands/decode.cpp
   commands/demo.cpp
   commands/devices.cpp
   commands/landmarks.cpp

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <glog/logging.h>
 #include <iostream>
 #include <opencv2/core/ocl.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -73,6 +74,8 @@ int Context::finish(const CommandResult& result) const {
   return 0;
 }
 
+void quiet_solver_logs() { FLAGS_minloglevel = google::GLOG_FATAL; }
+
 int run(int argc, char** argv) {
   Context ctx;
   // Libraries must not talk on the terminal behind the error policy's back.
@@ -111,6 +114,7 @@ int run(int argc, char** argv) {
   add_board_commands(root, ctx);
   add_calib_commands(root, ctx);
   add_landmarks_command(root, ctx);
+  add_build_command(root, ctx);
   add_sim_commands(root, ctx);
 
   try {

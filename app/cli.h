@@ -38,6 +38,10 @@ struct Context {
   int finish(const CommandResult& result) const;
 };
 
+// Ceres talks through glog on stderr (rank-deficiency warnings and the like); facecap reports those
+// findings itself, and stderr is for facecap's own lines (docs/cli.md). Commands that solve call it.
+void quiet_solver_logs();
+
 // Each file under app/commands/ adds one subcommand (or a group) to the root.
 void add_rig_commands(CLI::App& root, Context& ctx);
 void add_demo_command(CLI::App& root, Context& ctx);
@@ -51,6 +55,7 @@ void add_board_commands(CLI::App& root, Context& ctx);
 void add_calib_commands(CLI::App& root, Context& ctx);
 void add_sim_commands(CLI::App& root, Context& ctx);
 void add_landmarks_command(CLI::App& root, Context& ctx);
+void add_build_command(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);

@@ -13,6 +13,7 @@ facecap_layer(calib
     src/rig_calibration.cpp
     src/captures.cpp
     src/rig_check.cpp
+    src/rig_from_captures.cpp
     src/rig_inputs.cpp
     src/rig_update.cpp
     src/report.cpp

@@ -4,6 +4,8 @@
 facecap_layer(fusion
   SOURCES
     src/aligned_depth.cpp
+    src/build_report.cpp
+    src/build_rig.cpp
     src/colour_correction.cpp
     src/eyeball.cpp
     src/eyes_and_mouth.cpp
@@ -32,7 +34,9 @@ facecap_layer(fusion
     src/rigid_areas.cpp
     src/scan_alignment.cpp
     src/scan_mesh.cpp
+    src/session_build.cpp
     src/take_capture.cpp
+    src/take_landmarks.cpp
     src/take_motion.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
@@ -46,12 +50,12 @@ facecap_layer(fusion
     facecap::structured_light
     facecap::calib
     facecap::blend
+    facecap::session
     Eigen3::Eigen
     opencv_core
     opencv_imgproc
     opencv_objdetect
   PRIVATE_DEPENDS
-    nlohmann_json::nlohmann_json
     opencv_video
     opencv_ximgproc
     facecap::structured_light_pcl

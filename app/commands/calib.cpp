@@ -1,7 +1,6 @@
 // facecap calib camera|rig|check: calibration commands (wiring only; the work is in calib/).
 #include <Eigen/Geometry>
 #include <cmath>
-#include <glog/logging.h>
 #include <sstream>
 #include <spdlog/spdlog.h>
 
@@ -12,6 +11,7 @@
 #include "facecap/calib/report.h"
 #include "facecap/calib/rig_calibration.h"
 #include "facecap/calib/rig_check.h"
+#include "facecap/calib/rig_from_captures.h"
 #include "facecap/calib/rig_inputs.h"
 #include "facecap/calib/rig_update.h"
 #include "facecap/calib/views.h"
@@ -21,10 +21,6 @@
 
 namespace facecap::app {
 namespace {
-
-// Ceres talks through glog on stderr (rank-deficiency warnings and the like); facecap reports those
-// findings itself, and stderr is for facecap's own lines (docs/cli.md).
-void quiet_solver_logs() { FLAGS_minloglevel = google::GLOG_FATAL; }
 
 const char* const kParamNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
 
@@ -175,20 +171,12 @@ nlohmann::json rig_result_json(const std::string& out_path, const calib::RigCali
 
 CommandResult calib_rig_step(const CalibRigArgs& args) {
   quiet_solver_logs();
-  const calib::BoardSpec spec = calib::read_board_file(args.board);
   const auto projector = parse_size(args.projector, "--projector");
-  const calib::Captures captures = calib::read_captures(args.captures);
-  const auto observed = calib::observe_poses(spec, captures, projector.first, projector.second);
-  const std::vector<calib::RigDeviceInput> devices = calib::standard_rig_inputs(captures, observed);
-  calib::RigCalibrationOptions rig_options;
-  rig_options.solve_board_bow = true;  // hand-held boards bend (the virtual rig's do too)
-  const calib::RigCalibrationSummary s = calib::calibrate_rig(spec, devices, rig_options);
+  const calib::RigFromCaptures solved = calib::solve_rig_from_captures(args.board, args.captures, projector.first, projector.second);
+  const calib::RigCalibrationSummary& s = solved.summary;
   if (!s.usable)
     return unusable_solve({{"out", args.out}, {"rms_px", s.rms_px}, {"iterations", s.iterations}}, s, args.captures);
-  Rig rig = s.rig();
-  calib::drop_undetermined_sigmas(rig);
-  calib::stamp_provenance(rig, "facecap calib rig (" + std::to_string(captures.poses.size()) + " poses of " +
-                                   args.captures + ")");
+  const Rig& rig = solved.rig;
   write_rig_file(rig, args.out);
   if (!args.report.empty()) {
     std::vector<calib::ReportDevice> report;
