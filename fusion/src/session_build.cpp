@@ -1,6 +1,10 @@
 #include "facecap/fusion/session_build.h"
 
 #include <chrono>
+#include <exception>
+#include <functional>
+
+#include <opencv2/core/utility.hpp>
 
 #include "facecap/blend/expressions.h"
 #include "facecap/core/error.h"
@@ -134,6 +138,25 @@ WrinkleFinderOptions wrinkle_options(const BuildOptions& options, const TextureB
   return out;
 }
 
+// Runs `work(i)` for the takes first..last-1 side by side on OpenCV's threads (a nested
+// parallel_for_ inside runs serially, so the cores are not oversubscribed). The first failure in
+// take order is rethrown once all have ended, so the error does not depend on the timing.
+void for_each_take(std::size_t first, std::size_t last, const std::function<void(std::size_t)>& work) {
+  if (first >= last) return;
+  std::vector<std::exception_ptr> failures(last - first);
+  cv::parallel_for_(cv::Range(int(first), int(last)), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      try {
+        work(std::size_t(i));
+      } catch (...) {
+        failures[std::size_t(i) - first] = std::current_exception();
+      }
+    }
+  }, double(last - first));
+  for (const auto& f : failures)
+    if (f) std::rethrow_exception(f);
+}
+
 // The stages over all takes; `built` gathers what each take gives.
 class SessionBuild {
  public:
@@ -202,50 +225,62 @@ class SessionBuild {
     const cv::Mat neutral_mask = rigid_area_mask(out_.takes[0].landmarks.points, size);
     out_.takes[0].registration = register_neutral(captures_[0], out_.rig, options_.registration);
     progress.step();
-    for (std::size_t i = 1; i < names_.size(); ++i) {
+    for_each_take(1, names_.size(), [&](std::size_t i) {
       const cv::Mat mask = rigid_area_mask(out_.takes[i].landmarks.points, size);
       out_.takes[i].registration = register_take(captures_[i], mask, captures_[0], out_.takes[0].registration, neutral_mask,
                                                  out_.rig, options_.registration);
       progress.step();
-    }
+    });
     clock_.finished("register");
   }
 
   void fit_takes(Progress& progress) {
-    for (std::size_t i = 0; i < names_.size(); ++i) {
-      BuiltTake& take = out_.takes[i];
-      const RangeSurface range = range_in_photo(captures_[i], take.registration, out_.rig);
-      FitInputs inputs;
-      inputs.photo = take.photo;
-      inputs.camera = out_.rig.require("photo").model;
-      inputs.landmarks = photo_landmarks(take.landmarks);
-      inputs.range = &range;
-      if (i > 0) {
-        inputs.neutral = &out_.takes[0].fit;
-        inputs.neutral_photo = out_.takes[0].photo;
-      }
-      take.fit = fit_wireframe(wireframe_, inputs, options_.fitting);
-      TakeBuildFigures& f = out_.report.takes[i];
-      f.landmark_residual_px = take.fit.summary.landmark_rms_px;
-      f.scan_residual_mm = take.fit.summary.scan_rms_mm;
-      f.scan_vertices = take.fit.summary.scan_vertices;
-      const Eigen::Vector3d centre = out_.rig.require("photo").rig_from_device * take.fit.mesh.positions.rowwise().mean().cast<double>();
-      fill_registration_figures(take.registration, centre, f);
+    fit_take(0, options_.fitting);
+    progress.step();
+    // Two takes fit side by side with a thread each use the cores better than one with two: much
+    // of a fit (the scan's re-sampling, the flow) runs on one thread.
+    FitOptions side_by_side = options_.fitting;
+    side_by_side.threads = 1;
+    for_each_take(1, names_.size(), [&](std::size_t i) {
+      fit_take(i, side_by_side);
       progress.step();
-    }
+    });
     captures_.clear();  // the scans are in the fits now; a full session's would fill memory
     clock_.finished("fit");
+  }
+
+  void fit_take(std::size_t i, const FitOptions& fit_options) {
+    BuiltTake& take = out_.takes[i];
+    const RangeSurface range = range_in_photo(captures_[i], take.registration, out_.rig);
+    FitInputs inputs;
+    inputs.photo = take.photo;
+    inputs.camera = out_.rig.require("photo").model;
+    inputs.landmarks = photo_landmarks(take.landmarks);
+    inputs.range = &range;
+    if (i > 0) {
+      inputs.neutral = &out_.takes[0].fit;
+      inputs.neutral_photo = out_.takes[0].photo;
+    }
+    take.fit = fit_wireframe(wireframe_, inputs, fit_options);
+    TakeBuildFigures& f = out_.report.takes[i];
+    f.landmark_residual_px = take.fit.summary.landmark_rms_px;
+    f.scan_residual_mm = take.fit.summary.scan_rms_mm;
+    f.scan_vertices = take.fit.summary.scan_vertices;
+    const Eigen::Vector3d centre = out_.rig.require("photo").rig_from_device * take.fit.mesh.positions.rowwise().mean().cast<double>();
+    fill_registration_figures(take.registration, centre, f);
   }
 
   void bake_textures(Progress& progress) {
     baker_.emplace(wireframe_, options_.texture);
     const CameraModel& camera = out_.rig.require("photo").model;
-    for (std::size_t i = 0; i < names_.size(); ++i) {
+    auto bake = [&](std::size_t i) {
       BuiltTake& take = out_.takes[i];
       take.texture = baker_->bake(take.fit.mesh.positions, take.photo, camera, i == 0 ? nullptr : &out_.takes[0].texture);
       out_.report.takes[i].unseen_texture_share = unseen_share(take.texture.summary);
       progress.step();
-    }
+    };
+    bake(0);
+    for_each_take(1, names_.size(), bake);
     clock_.finished("texture");
   }
 

@@ -1,0 +1,5 @@
+# lipsync's tests.
+facecap_test(lipsync_test
+  SOURCES track_and_audio_test.cpp
+  DEPENDS facecap::lipsync
+  LABELS quick)
