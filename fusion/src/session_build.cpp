@@ -200,24 +200,27 @@ class SessionBuild {
     out_.report.rig_calibration_rms_px = rig.calibration_rms_px;
   }
 
+  // The takes are read side by side (PNG decoding is most of it); the detector runs on one thread.
   void read_and_find_landmarks(Progress& progress) {
+    captures_.resize(names_.size());
+    for_each_take(0, names_.size(), [&](std::size_t i) {
+      captures_[i] = read_take(session_.photo_path(names_[i]).parent_path(), names_[i], out_.rig);
+    });
+    clock_.finished("read");
     LandmarkDetector detector = LandmarkDetector::load_default();
-    for (const std::string& name : names_) {
-      const session::AttemptRecord* counted = session_.counted(name);
-      TakeCapture capture = read_take(session_.photo_path(name).parent_path(), name, out_.rig);
+    for (std::size_t i = 0; i < names_.size(); ++i) {
       BuiltTake take;
-      take.name = name;
-      take.photo = bgr8(capture.photo);
+      take.name = names_[i];
+      take.photo = bgr8(captures_[i].photo);
       TakeBuildFigures figures;
-      figures.take = name;
-      figures.attempt = counted->number;
-      take.landmarks = find_landmarks(detector, session_, name, capture.photo, options_, figures);
-      captures_.push_back(std::move(capture));
+      figures.take = names_[i];
+      figures.attempt = session_.counted(names_[i])->number;
+      take.landmarks = find_landmarks(detector, session_, names_[i], captures_[i].photo, options_, figures);
       out_.takes.push_back(std::move(take));
       out_.report.takes.push_back(std::move(figures));
       progress.step();
     }
-    clock_.finished("read and landmarks");
+    clock_.finished("landmarks");
   }
 
   void register_takes(Progress& progress) {
