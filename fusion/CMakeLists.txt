@@ -4,6 +4,7 @@
 facecap_layer(fusion
   SOURCES
     src/aligned_depth.cpp
+    src/build_pictures.cpp
     src/colour_correction.cpp
     src/eyeball.cpp
     src/eyes_and_mouth.cpp
@@ -16,6 +17,7 @@ facecap_layer(fusion
     src/landmark_net.cpp
     src/landmark_refine.cpp
     src/landmarks.cpp
+    src/lens_reach.cpp
     src/line_traces.cpp
     src/mesh_boundary.cpp
     src/mesh_laplacian.cpp
@@ -32,6 +34,7 @@ facecap_layer(fusion
     src/rigid_areas.cpp
     src/scan_alignment.cpp
     src/scan_mesh.cpp
+    src/subdivision_edges.cpp
     src/take_capture.cpp
     src/take_motion.cpp
     src/texture_bake.cpp

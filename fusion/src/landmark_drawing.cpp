@@ -8,8 +8,7 @@
 namespace facecap::fusion {
 namespace {
 
-const cv::Scalar kDetectorColour(60, 220, 60), kOperatorColour(0, 140, 255), kReferenceColour(255, 0, 255),
-    kBoxColour(255, 200, 0);
+const cv::Scalar kBoxColour(255, 200, 0);
 
 // The iBUG contours as runs of consecutive points; `closed` joins the last to the first.
 struct Contour {
@@ -22,6 +21,16 @@ constexpr Contour kContours[] = {{0, 16, false},  {17, 21, false}, {22, 26, fals
 // Sub-pixel drawing: OpenCV's shift bits.
 constexpr int kShift = 4;
 cv::Point fixed(const cv::Point2d& p) { return {cvRound(p.x * (1 << kShift)), cvRound(p.y * (1 << kShift))}; }
+
+// Line width and cross arm, following the face's size, so a 150-pixel portrait and a 1280-pixel
+// photo both read at a glance.
+struct Pen {
+  int thickness, arm;
+};
+Pen pen_for(const std::vector<cv::Point2d>& points) {
+  const double eyes = cv::norm(points[kIbugOuterEyeRight] - points[kIbugOuterEyeLeft]);
+  return {std::max(1, int(eyes / 150)), std::max(2, int(eyes / 40))};
+}
 
 void draw_contours(cv::Mat& out, const std::vector<cv::Point2d>& points, const cv::Scalar& colour, int thickness) {
   for (const Contour& c : kContours)
@@ -38,25 +47,30 @@ void draw_cross(cv::Mat& out, const cv::Point2d& p, int arm, const cv::Scalar& c
 
 }  // namespace
 
+void draw_landmark_points(cv::Mat& canvas, const std::vector<cv::Point2d>& points, const std::vector<bool>& from_operator) {
+  const Pen pen = pen_for(points);
+  draw_contours(canvas, points, kDetectorLandmarkColour * 0.6, pen.thickness);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    draw_cross(canvas, points[i], pen.arm, from_operator[i] ? kOperatorLandmarkColour : kDetectorLandmarkColour,
+               pen.thickness);
+}
+
 cv::Mat draw_landmarks(const cv::Mat& photo, const FaceLandmarks& landmarks, const std::vector<cv::Point2d>& reference) {
   cv::Mat out = bgr8(photo).clone();
-  // Line widths and crosses follow the face's size, so a 150-pixel portrait and a 1280-pixel
-  // photo both read at a glance.
-  const double eyes = cv::norm(landmarks.points[kIbugOuterEyeRight] - landmarks.points[kIbugOuterEyeLeft]);
-  const int thickness = std::max(1, int(eyes / 150)), arm = std::max(2, int(eyes / 40));
+  const Pen pen = pen_for(landmarks.points);
   if (landmarks.face_box) {
     const cv::Rect2d& b = *landmarks.face_box;
-    cv::rectangle(out, fixed({b.x, b.y}), fixed({b.x + b.width, b.y + b.height}), kBoxColour, thickness, cv::LINE_AA,
-                  kShift);
+    cv::rectangle(out, fixed({b.x, b.y}), fixed({b.x + b.width, b.y + b.height}), kBoxColour, pen.thickness,
+                  cv::LINE_AA, kShift);
   }
   if (reference.size() == landmarks.points.size()) {
-    draw_contours(out, reference, kReferenceColour, thickness);
-    for (const cv::Point2d& p : reference) draw_cross(out, p, arm, kReferenceColour, thickness);
+    draw_contours(out, reference, kReferenceLandmarkColour, pen.thickness);
+    for (const cv::Point2d& p : reference) draw_cross(out, p, pen.arm, kReferenceLandmarkColour, pen.thickness);
   }
-  draw_contours(out, landmarks.points, kDetectorColour * 0.6, thickness);
-  for (std::size_t i = 0; i < landmarks.points.size(); ++i)
-    draw_cross(out, landmarks.points[i], arm,
-               landmarks.sources[i] == LandmarkSource::detector ? kDetectorColour : kOperatorColour, thickness);
+  std::vector<bool> from_operator(landmarks.sources.size());
+  for (std::size_t i = 0; i < from_operator.size(); ++i)
+    from_operator[i] = landmarks.sources[i] == LandmarkSource::operator_file;
+  draw_landmark_points(out, landmarks.points, from_operator);
   return out;
 }
 

@@ -11,11 +11,14 @@
 #include "facecap/blend/render/gbuffer.h"
 #include "facecap/core/error.h"
 #include "facecap/fusion/texture_fill.h"
+#include "lens_reach.h"
 
 namespace facecap::fusion {
 namespace {
 
 using blend::render::ScreenVertex;
+using internal::monotonic_radius_squared;
+using internal::within_lens;
 
 constexpr std::uint8_t kNoRegion = 255;
 // The occlusion test's slope allowance, in photo pixels: the bilinear lookup reads pixels up to one
@@ -47,25 +50,6 @@ cv::Mat texel_regions_of(const blend::render::GBuffer& g, const blend::Mesh& mes
     }
   }
   return out;
-}
-
-// The squared normalised radius (x/z, y/z) up to which the lens's radial distortion keeps growing
-// with the radius: beyond it the model folds back, and a point far outside the view could land on
-// the image. Searched up to radius 3 (72 degrees off the axis), far beyond a face camera's view.
-double monotonic_radius_squared(const CameraModel& camera) {
-  const auto& k = camera.params();
-  constexpr double kStep = 1e-3, kMax = 3.0;
-  for (double r = kStep; r < kMax; r += kStep) {
-    const double r2 = r * r;
-    const double slope = 1 + 3 * k[CameraModel::kK1] * r2 + 5 * k[CameraModel::kK2] * r2 * r2 + 7 * k[CameraModel::kK3] * r2 * r2 * r2;
-    if (slope <= 0) return (r - kStep) * (r - kStep);
-  }
-  return kMax * kMax;
-}
-
-// In front of the camera and inside the radius where the lens model is one-to-one.
-bool within_lens(double x, double y, double z, double max_radius_squared) {
-  return z > 0 && x * x + y * y <= max_radius_squared * z * z;
 }
 
 // The mesh's depth as the photo camera sees it: vertices through the full lens model, triangles by

@@ -29,6 +29,13 @@ target_include_directories(facecap_test_support_landmarks PUBLIC "${CMAKE_CURREN
 target_link_libraries(facecap_test_support_landmarks PUBLIC facecap::fusion opencv_core PRIVATE facecap::sim)
 target_compile_options(facecap_test_support_landmarks PRIVATE ${FACECAP_WARNINGS})
 
+# The pictures of facecap build --debug on the standard wireframe before a synthetic photo, a
+# synthetic depth ramp and flat textures.
+facecap_test(fusion_build_pictures_test
+  SOURCES build_pictures_test.cpp
+  DEPENDS facecap::fusion opencv_imgproc opencv_imgcodecs
+  LABELS quick)
+
 # Landmark files, the network's layers and weights: no photo needed.
 facecap_test(fusion_landmark_parts_test
   SOURCES landmark_files_test.cpp landmark_net_test.cpp
