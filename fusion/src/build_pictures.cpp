@@ -186,6 +186,9 @@ void check_landmarks(const std::vector<cv::Point2d>& landmarks, const std::vecto
 // ---- the registered depth
 
 constexpr double kLowPercentile = 0.02, kHighPercentile = 0.98, kMinSpanM = 0.001;
+// A face spans about 10 cm from the nose tip to the ears; the neck and shoulders below it, which
+// the scan often covers too, would squeeze the face into a few colours.
+constexpr double kMaxSpanM = 0.1;
 
 // The 8-bit level of a depth on the colour map, so that TURBO paints the nearest skin (the nose)
 // red and the farthest blue; beyond the range clamped to its ends.
@@ -280,6 +283,7 @@ DepthRange robust_depth_range(const cv::Mat& depth) {
     return double(*at);
   };
   DepthRange range{percentile(kLowPercentile), percentile(kHighPercentile)};
+  range.far_m = std::min(range.far_m, range.near_m + kMaxSpanM);
   if (range.far_m - range.near_m < kMinSpanM) {
     const double middle = (range.near_m + range.far_m) / 2;
     range = {middle - kMinSpanM / 2, middle + kMinSpanM / 2};

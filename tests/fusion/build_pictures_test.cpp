@@ -267,6 +267,15 @@ TEST(BuildPicturesDepth, RangeIsRobustToFlyers) {
   EXPECT_NEAR(flat.far_m - flat.near_m, 0.001, 1e-9);
 }
 
+// Shoulders 20 cm behind the face, a third of the map: the colours still span the face alone.
+TEST(BuildPicturesDepth, RangeStopsTenCentimetresBehindTheFace) {
+  cv::Mat depth = depth_ramp();
+  depth(cv::Rect(0, kDepthH * 2 / 3, kDepthW, kDepthH / 3)).setTo(kFarM + 0.2f);
+  const DepthRange range = robust_depth_range(depth);
+  EXPECT_NEAR(range.far_m - range.near_m, 0.1, 1e-9);
+  EXPECT_LT(range.near_m, kNearM + 0.003);
+}
+
 TEST(BuildPicturesDepth, ColoursNearRedFarBlueHoleBlack) {
   const cv::Mat out = draw_registered_depth(depth_ramp(), cv::Mat());
   keep("depth_unfilled.png", out);

@@ -34,13 +34,14 @@ cv::Mat draw_fit_over_photo(const cv::Mat& photo, const std::vector<cv::Point2d>
                             const std::vector<bool>& from_operator, const blend::Mesh& mesh, const CameraModel& camera);
 
 // The depth range a depth picture's colours span: robust percentiles of the finite depths, so that
-// a few stray points (the background, a flyer) do not flatten the face into one colour.
+// a few stray points (the background, a flyer) do not flatten the face into one colour, and at
+// most 10 cm deep (a face from the nose tip to the ears), so that the neck and shoulders do not.
 struct DepthRange {
   double near_m = 0, far_m = 0;
   bool empty() const { return !(far_m > near_m); }
 };
-// The 2nd and 98th percentiles of the finite depths, widened to at least 1 mm; empty when no depth
-// is finite.
+// From the 2nd percentile of the finite depths to the 98th, or 10 cm beyond the 2nd when that is
+// nearer; widened to at least 1 mm; empty when no depth is finite.
 DepthRange robust_depth_range(const cv::Mat& depth);
 
 // The registered depth map (CV_32F metres, NaN = none) as a picture: COLORMAP_TURBO over
@@ -64,7 +65,7 @@ TextureSheetLayout texture_sheet_layout(int count, int tile_px);
 
 // The colour (BGR) and opacity of texels the photo did not see.
 inline const cv::Scalar kUnseenTexelTint(255, 0, 255);
-inline constexpr double kUnseenTexelOpacity = 0.45;
+inline constexpr double kUnseenTexelOpacity = 0.35;
 
 // The normalised textures side by side: a grid of tiles (texture_sheet_layout), each texture (square,
 // 8/16-bit, grey/BGR/BGRA, any size) scaled to `tile_px` and labelled with its name; texels whose
