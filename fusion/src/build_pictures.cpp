@@ -178,9 +178,11 @@ void check_landmarks(const std::vector<cv::Point2d>& landmarks, const std::vecto
           std::to_string(landmarks.size()) + " landmarks, not " + std::to_string(kIbugPoints));
   require(from_operator.size() == landmarks.size(), kFitPicture,
           std::to_string(from_operator.size()) + " landmark sources for " + std::to_string(landmarks.size()) + " landmarks");
+  // Far beyond any photo, a point would overflow the drawing's fixed-point coordinates.
+  constexpr double kMaxPixel = 1e5;
   for (std::size_t i = 0; i < landmarks.size(); ++i)
-    require(std::isfinite(landmarks[i].x) && std::isfinite(landmarks[i].y), kFitPicture,
-            "landmark " + std::to_string(i) + " is not finite");
+    require(std::abs(landmarks[i].x) < kMaxPixel && std::abs(landmarks[i].y) < kMaxPixel, kFitPicture,
+            "landmark " + std::to_string(i) + " is not finite or far outside the photo");
 }
 
 // ---- the registered depth
@@ -191,8 +193,8 @@ constexpr double kLowPercentile = 0.02, kHighPercentile = 0.98, kMinSpanM = 0.00
 constexpr double kMaxSpanM = 0.1;
 
 // The 8-bit level of a depth on the colour map, so that TURBO paints the nearest skin (the nose)
-// red and the farthest blue; beyond the range clamped to its ends.
-// TURBO's ends are near black; the range spans its colours between them.
+// red and the farthest blue; beyond the range clamped to its ends. TURBO's own ends are near black
+// (as the pixels without depth are), so the range spans the levels between them.
 constexpr double kFarLevel = 24, kNearLevel = 224;
 std::uint8_t depth_level(double z, const DepthRange& range) {
   const double t = std::clamp((range.far_m - z) / (range.far_m - range.near_m), 0.0, 1.0);
@@ -218,9 +220,8 @@ void draw_depth_scale(cv::Mat& out, const DepthRange& range) {
   const int text_h = std::max(10, out.rows / 24), pad = 3;
   const cv::Rect box(pad, out.rows - pad - (strip_h + text_h + 3 * pad), strip_w + 2 * pad, strip_h + text_h + 3 * pad);
   if (box.x < 0 || box.y < 0 || box.br().x > out.cols) return;  // a map too small to hold it
-  cv::Mat shade(out.size(), CV_8U, cv::Scalar(0));
-  shade(box).setTo(255);
-  blend_in(out, shade, cv::Scalar(0, 0, 0), 0.6);
+  cv::Mat under_scale = out(box);
+  blend_in(under_scale, cv::Mat(box.size(), CV_8U, cv::Scalar(255)), cv::Scalar(0, 0, 0), 0.6);
   const cv::Rect strip(box.x + pad, box.y + pad, strip_w, strip_h);
   const cv::Rect labels(box.x + pad, strip.br().y + pad, strip_w, text_h);
   const cv::Scalar text_colour(235, 235, 235);

@@ -33,7 +33,7 @@ target_compile_options(facecap_test_support_landmarks PRIVATE ${FACECAP_WARNINGS
 # synthetic depth ramp and flat textures.
 facecap_test(fusion_build_pictures_test
   SOURCES build_pictures_test.cpp
-  DEPENDS facecap::fusion opencv_imgproc opencv_imgcodecs
+  DEPENDS facecap::fusion opencv_imgproc
   LABELS quick)
 
 # Landmark files, the network's layers and weights: no photo needed.

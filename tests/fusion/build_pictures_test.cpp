@@ -135,10 +135,15 @@ TEST(BuildPicturesFit, WireframeEdgesLieOnTheProjectedMeshOnly) {
   cv::Mat outside = wire.clone();
   outside(face & cv::Rect(0, 0, wire.cols, wire.rows)).setTo(0);
   EXPECT_EQ(cv::countNonZero(outside), 0);
-  // Lines over most of the face, with the photo showing between them.
-  const double covered = cv::countNonZero(wire(face)) / double(face.area());
-  EXPECT_GT(covered, 0.25);
-  EXPECT_LT(covered, 0.8) << "a wash of lines";
+  // Lines over the whole face, with the photo showing between them: the fine mesh's lines (1-2 px
+  // apart, each 2 px wide anti-aliased) leave 0.4% of the face untouched, MediaPipe's 15%.
+  std::vector<cv::Point> hull;
+  cv::convexHull(std::vector<cv::Point>(pixels.begin(), pixels.end()), hull);
+  cv::Mat inside = cv::Mat::zeros(wire.size(), CV_8U);
+  cv::fillConvexPoly(inside, hull, 255);
+  const double covered = cv::countNonZero(wire & inside) / double(cv::countNonZero(inside));
+  EXPECT_GT(covered, 0.5);
+  EXPECT_LT(covered, 0.92) << "a wash of lines";
 }
 
 // The open boundaries (here the face's outline) are drawn in their own, stronger colour.
@@ -224,6 +229,9 @@ TEST(BuildPicturesFit, BadInputsAreRefused) {
   EXPECT_EQ(draw(s.photo, short_points, short_sources, kCamera), ErrorKind::inconsistent);
   EXPECT_EQ(draw(s.photo, s.landmarks, short_sources, kCamera), ErrorKind::inconsistent);
   EXPECT_EQ(draw(s.photo, nan_point, s.from_operator, kCamera), ErrorKind::inconsistent);
+  std::vector<cv::Point2d> far_point = s.landmarks;
+  far_point[5].y = 1e12;
+  EXPECT_EQ(draw(s.photo, far_point, s.from_operator, kCamera), ErrorKind::inconsistent);
   EXPECT_EQ(draw(s.photo, s.landmarks, s.from_operator, other_size), ErrorKind::inconsistent);
   blend::Mesh broken = s.mesh;
   broken.triangles(0, 0) = broken.vertex_count();
