@@ -4,6 +4,7 @@
 facecap_layer(fusion
   SOURCES
     src/aligned_depth.cpp
+    src/build_pictures.cpp
     src/build_report.cpp
     src/build_rig.cpp
     src/colour_correction.cpp
@@ -18,6 +19,7 @@ facecap_layer(fusion
     src/landmark_net.cpp
     src/landmark_refine.cpp
     src/landmarks.cpp
+    src/lens_reach.cpp
     src/line_traces.cpp
     src/mesh_boundary.cpp
     src/mesh_laplacian.cpp
@@ -35,6 +37,7 @@ facecap_layer(fusion
     src/scan_alignment.cpp
     src/scan_mesh.cpp
     src/session_build.cpp
+    src/subdivision_edges.cpp
     src/take_capture.cpp
     src/take_landmarks.cpp
     src/take_motion.cpp
@@ -74,8 +77,8 @@ set_source_files_properties(src/scan_alignment.cpp PROPERTIES COMPILE_OPTIONS "-
 # mesh: scripts/derive-wireframe.sh runs it. Built in the tree, not installed: the program reads
 # the derived asset, never the source mesh.
 add_executable(facecap_derive_wireframe
-  tools/derive_wireframe.cpp
   tools/canonical_face_mesh.cpp
+  tools/derive_wireframe.cpp
   tools/wireframe_opening.cpp
   tools/wireframe_regions.cpp
   tools/wireframe_preview.cpp)
