@@ -1,4 +1,4 @@
-// facecap build --session DIR --out MODEL_DIR [--rig RIG.yaml] [--landmarks DIR]: a base-face
+// facecap build --session DIR --out MODEL_DIR [--rig RIG.yaml] [--landmarks DIR] [--debug DIR]: a base-face
 // model from a capture session (fusion/session_build.h), written as the model directory `blend`
 // reads, with the build's report beside it (docs/formats.md, "Build report").
 #include <filesystem>
@@ -13,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BuildArgs {
-  std::string session, out, rig, landmarks;
+  std::string session, out, rig, landmarks, debug;
   int texture_size = 1024;
 };
 
@@ -39,9 +39,12 @@ CommandResult run_build(const BuildArgs& a) {
   const fusion::BuildOptions options = build_options(a);
   const fusion::BuiltModel built = fusion::build_session_model(a.session, options);
   fusion::write_built_model(built, a.out);
+  if (!a.debug.empty()) fusion::write_debug_pictures(built, a.debug);
   nlohmann::json result = built.report.to_json();
   result["out"] = a.out;
-  return {result, built.report.text() + "wrote " + a.out + "\n", std::nullopt};
+  result["debug"] = a.debug.empty() ? nlohmann::json() : nlohmann::json(a.debug);
+  return {result, built.report.text() + "wrote " + a.out + "\n" + (a.debug.empty() ? "" : "wrote " + a.debug + "\n"),
+          std::nullopt};
 }
 
 }  // namespace
@@ -61,6 +64,9 @@ void add_build_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--rig", args->rig, "the rig file (default: solved from the session's calibration captures)");
   cmd->add_option("--landmarks", args->landmarks,
                   "a folder of operators' landmark files, NAME.pts or NAME.json per take (over the session's edits)");
+  cmd->add_option("--debug", args->debug,
+                  "write the pictures an operator checks here: per take the fit over the photo and the registered depth, "
+                  "and the textures side by side");
   cmd->add_option("--texture-size", args->texture_size, "side of the square textures (default 1024)");
   cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return ctx.finish(run_build(*args)); }; });
 }

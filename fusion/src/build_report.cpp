@@ -19,7 +19,9 @@ json take_json(const TakeBuildFigures& t) {
                             {"rigid_area_rms_mm", t.rigid_area_rms_mm}, {"rigid_area_inliers", t.rigid_area_inliers},
                             {"neutral_from_take", t.neutral_from_take}, {"neutral_from_take_deg", t.neutral_from_take_deg},
                             {"neutral_from_take_mm", t.neutral_from_take_mm}}},
-          {"texture", {{"unseen_share", t.unseen_texture_share}}}};
+          {"texture", {{"unseen_share", t.unseen_texture_share},
+                       {"back_facing", t.unseen_by_reason[0]}, {"grazing", t.unseen_by_reason[1]},
+                       {"off_image", t.unseen_by_reason[2]}, {"occluded", t.unseen_by_reason[3]}}}};
 }
 
 }  // namespace

@@ -9,7 +9,9 @@
 #include "facecap/blend/expressions.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
+#include "facecap/core/image_io.h"
 #include "facecap/core/progress.h"
+#include "facecap/fusion/build_pictures.h"
 #include "facecap/fusion/build_rig.h"
 #include "facecap/fusion/face_box.h"
 #include "facecap/fusion/rigid_areas.h"
@@ -114,8 +116,10 @@ void fill_registration_figures(const TakeRegistration& r, const Eigen::Vector3d&
   f.depth_coverage = depth.empty() ? 0 : double(r.depth.covered) / double(depth.total());
 }
 
-double unseen_share(const BakeSummary& s) {
-  return s.surface_texels > 0 ? double(s.surface_texels - s.seen) / double(s.surface_texels) : 0;
+void fill_texture_figures(const BakeSummary& s, TakeBuildFigures& f) {
+  const double n = std::max(1.0, double(s.surface_texels));
+  f.unseen_texture_share = double(s.surface_texels - s.seen) / n;
+  f.unseen_by_reason = {s.back_facing / n, s.grazing / n, s.off_image / n, s.occluded / n};
 }
 
 // Where the wrinkle finder looks: skin the neutral's photo shows, outside the lids and the lips.
@@ -279,7 +283,7 @@ class SessionBuild {
     auto bake = [&](std::size_t i) {
       BuiltTake& take = out_.takes[i];
       take.texture = baker_->bake(take.fit.mesh.positions, take.photo, camera, i == 0 ? nullptr : &out_.takes[0].texture);
-      out_.report.takes[i].unseen_texture_share = unseen_share(take.texture.summary);
+      fill_texture_figures(take.texture.summary, out_.report.takes[i]);
       progress.step();
     };
     bake(0);
@@ -358,6 +362,25 @@ void write_built_model(const BuiltModel& built, const fs::path& out_dir) {
   blend::write_model_dir(built.model, out_dir);
   write_rig_file(built.rig, out_dir / "rig.yaml");
   write_file_atomic(out_dir / "build.json", built.report.to_json().dump(1) + "\n");
+}
+
+void write_debug_pictures(const BuiltModel& built, const fs::path& debug_dir) {
+  ensure_directory(debug_dir);
+  const CameraModel& camera = built.rig.require("photo").model;
+  std::vector<std::string> names;
+  std::vector<cv::Mat> textures, states;
+  for (const BuiltTake& take : built.takes) {
+    std::vector<bool> from_operator;
+    for (LandmarkSource s : take.landmarks.sources) from_operator.push_back(s == LandmarkSource::operator_file);
+    write_image(debug_dir / (take.name + "_fit.png"),
+                draw_fit_over_photo(take.photo, take.landmarks.points, from_operator, take.fit.mesh, camera));
+    write_image(debug_dir / (take.name + "_depth.png"),
+                draw_registered_depth(take.registration.depth.depth, take.registration.depth.filled));
+    names.push_back(take.name);
+    textures.push_back(take.texture.texture);
+    states.push_back(take.texture.state);
+  }
+  write_image(debug_dir / "textures.png", draw_textures_side_by_side(names, textures, states));
 }
 
 }  // namespace facecap::fusion

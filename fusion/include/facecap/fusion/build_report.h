@@ -25,6 +25,8 @@ struct TakeBuildFigures {
   std::array<double, 16> neutral_from_take{};  // row-major 4x4, metres
   double neutral_from_take_deg = 0, neutral_from_take_mm = 0;
   double unseen_texture_share = 0;     // of the layout's texels, those the photo does not show
+  // ... by why (texture_bake.h's TexelState): back_facing, grazing, off_image, occluded
+  std::array<double, 4> unseen_by_reason{};
   double depth_coverage = 0;           // share of the photo's pixels with registered depth
 };
 

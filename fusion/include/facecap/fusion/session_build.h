@@ -71,4 +71,9 @@ BuiltModel build_session_model(const std::filesystem::path& session_dir, const B
 // Writes the model directory (blend::write_model_dir), its rig.yaml and build.json (the report).
 void write_built_model(const BuiltModel& built, const std::filesystem::path& out_dir);
 
+// Writes the pictures an operator checks into `debug_dir` (docs/formats.md, "Build debug
+// pictures"): per take NAME_fit.png (the fitted wireframe and the landmarks over the photo) and
+// NAME_depth.png (the registered depth), and textures.png (the normalised textures side by side).
+void write_debug_pictures(const BuiltModel& built, const std::filesystem::path& debug_dir);
+
 }  // namespace facecap::fusion
