@@ -5,6 +5,7 @@ add_library(facecap_cli STATIC
   commands/board.cpp
   commands/build.cpp
   commands/calib.cpp
+  commands/capture.cpp
   commands/decode.cpp
   commands/demo.cpp
   commands/devices.cpp

@@ -56,6 +56,7 @@ void add_calib_commands(CLI::App& root, Context& ctx);
 void add_sim_commands(CLI::App& root, Context& ctx);
 void add_landmarks_command(CLI::App& root, Context& ctx);
 void add_build_command(CLI::App& root, Context& ctx);
+void add_capture_command(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);

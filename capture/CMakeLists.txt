@@ -4,6 +4,7 @@ facecap_layer(capture
   SOURCES
     src/calibration_captures.cpp
     src/calibration_recorder.cpp
+    src/capture_flow.cpp
     src/photo_and_scan.cpp
     src/take_recorder.cpp
   DEPENDS

@@ -4,6 +4,7 @@
 facecap_layer(sim
   SOURCES
     src/backend.cpp
+    src/capture_rig.cpp
     src/contact_sheet.cpp
     src/gige_source.cpp
     src/ground_truth.cpp
@@ -14,6 +15,7 @@ facecap_layer(sim
     src/scene.cpp
     src/sensor.cpp
     src/sim_devices.cpp
+    src/staging.cpp
     src/subject.cpp
     src/subject_files.cpp
     src/truth_model.cpp

@@ -17,7 +17,7 @@ const AttemptRecord* TakeState::counted() const {
   for (const auto& a : attempts) {
     if (a.status != AttemptStatus::committed) continue;
     if (marked && a.number == *marked) return &a;
-    latest = &a;
+    if (std::find(rejected.begin(), rejected.end(), a.number) == rejected.end()) latest = &a;
   }
   return latest;
 }
@@ -138,14 +138,29 @@ void apply_attempt(Session& s, const json& entry, const std::string& where) {
   t.attempts.push_back(std::move(a));
 }
 
-void apply_count(Session& s, const json& entry, const std::string& where) {
-  TakeState& t = take_of(s, entry, where);
+// The committed attempt a `count` or `reject` line names.
+int committed_attempt_of(const TakeState& t, const json& entry, const std::string& where) {
   const int n = int_at(entry, "attempt", where);
   const bool committed = std::any_of(t.attempts.begin(), t.attempts.end(), [&](const AttemptRecord& a) {
     return a.number == n && a.status == AttemptStatus::committed;
   });
-  if (!committed) throw Error(ErrorKind::malformed, where, "marks attempt " + std::to_string(n) + " of '" + t.name + "', which is not committed");
+  if (!committed) throw Error(ErrorKind::malformed, where, "names attempt " + std::to_string(n) + " of '" + t.name + "', which is not committed");
+  return n;
+}
+
+// A mark undoes an earlier rejection of the same attempt, and a rejection an earlier mark.
+void apply_count(Session& s, const json& entry, const std::string& where) {
+  TakeState& t = take_of(s, entry, where);
+  const int n = committed_attempt_of(t, entry, where);
   t.marked = n;
+  std::erase(t.rejected, n);
+}
+
+void apply_reject(Session& s, const json& entry, const std::string& where) {
+  TakeState& t = take_of(s, entry, where);
+  const int n = committed_attempt_of(t, entry, where);
+  if (t.marked == n) t.marked.reset();
+  if (std::find(t.rejected.begin(), t.rejected.end(), n) == t.rejected.end()) t.rejected.push_back(n);
 }
 
 void apply_edit(Session& s, const json& entry, const std::string& where) {
@@ -172,6 +187,7 @@ void apply_journal_entry(Session& s, const json& entry, const std::string& where
   const std::string event = string_at(entry, "event", where);
   if (event == "attempt") apply_attempt(s, entry, where);
   else if (event == "count") apply_count(s, entry, where);
+  else if (event == "reject") apply_reject(s, entry, where);
   else if (event == "edit") apply_edit(s, entry, where);
   else if (event == "calibration") apply_calibration(s, entry, where);
   else if (event == "devices") s.devices = entry.value("devices", json::object());
@@ -234,7 +250,7 @@ Session read_session_with(const fs::path& dir, JournalContents& journal, std::ve
   if (sha256_hex(plan_text) != s.manifest.plan_sha256)
     throw Error(ErrorKind::inconsistent, (dir / kPlanFile).string(), "differs from the plan session.json recorded (its SHA-256)");
   s.plan = parse_plan(plan_text, (dir / kPlanFile).string());
-  for (const auto& t : s.plan.takes) s.takes.push_back({t.name, {}, std::nullopt});
+  for (const auto& t : s.plan.takes) s.takes.push_back({t.name, {}, std::nullopt, {}});
   journal = read_journal(dir / kJournalFile);
   if (!problems && !journal.problems.empty())  // a reader does not guess past a damaged line
     throw Error(ErrorKind::inconsistent, (dir / kJournalFile).string(),

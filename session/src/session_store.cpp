@@ -148,6 +148,16 @@ void SessionStore::fail_attempt(const PendingAttempt& attempt, const std::string
 }
 
 void SessionStore::mark_counted(const std::string& take, int attempt) {
+  require_committed(take, attempt);
+  append({{"event", "count"}, {"take", take}, {"attempt", attempt}});
+}
+
+void SessionStore::reject_attempt(const std::string& take, int attempt) {
+  require_committed(take, attempt);
+  append({{"event", "reject"}, {"take", take}, {"attempt", attempt}});
+}
+
+void SessionStore::require_committed(const std::string& take, int attempt) const {
   require_take(session_, take);
   const auto& attempts = session_.take(take)->attempts;
   const bool committed = std::any_of(attempts.begin(), attempts.end(), [&](const AttemptRecord& a) {
@@ -155,7 +165,6 @@ void SessionStore::mark_counted(const std::string& take, int attempt) {
   });
   if (!committed)
     throw Error(ErrorKind::inconsistent, "take '" + take + "'", "has no committed attempt " + std::to_string(attempt));
-  append({{"event", "count"}, {"take", take}, {"attempt", attempt}});
 }
 
 fs::path SessionStore::add_edit(const std::string& take, const std::string& file, const std::string& bytes,

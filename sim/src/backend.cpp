@@ -90,6 +90,13 @@ class SimBackend : public devices::Backend {
 
 }  // namespace
 
+SimOptions sim_options_from_uri(const std::string& uri) {
+  const DeviceUri parsed = devices::parse_device_uri(uri);
+  if (parsed.backend != "sim" || parsed.id != "rig")
+    throw Error(ErrorKind::device_not_found, uri, "the sim backend has only sim://rig");
+  return parse_request(parsed).options;
+}
+
 void register_sim_backend() { devices::register_backend(std::make_unique<SimBackend>()); }
 
 }  // namespace facecap::sim

@@ -16,6 +16,7 @@
 #include "facecap/core/image_io.h"
 #include "facecap/core/progress.h"
 #include "facecap/sim/ground_truth.h"
+#include "facecap/sim/staging.h"
 #include "facecap/sim/world.h"
 #include "facecap/structured_light/scan_frames.h"
 #include "facecap/structured_light/scanner.h"
@@ -51,44 +52,6 @@ RecordingSummary record_scan(VirtualRig& rig, const fs::path& dir, ScanTarget ta
 }
 
 namespace {
-
-// The range camera's exposure for the board, relative to the face's: the projector's white on
-// white paper (0.85) would clip where skin (~0.45) does not, and clipped white squares moved the
-// range camera's corners by ~0.1 px on the near poses, which tilted the solved range camera by
-// 0.1 deg. An operator lowers the exposure for the board until its white frame does not clip;
-// this keeps the nearest pose's white paper at ~0.9 of full scale.
-constexpr double kBoardScanExposure = 0.45;
-
-// The recorder's hooks for one calibration pose of the virtual rig: the board is staged in front
-// of the devices before the photo (and holds still for the scan), with the pose's own noise
-// streams, so that poses recorded side by side on their own worlds draw the noise they would in
-// any order; once the pose is committed its ground truth is written beside the captures.
-class BoardStaging final : public capture::CaptureHooks {
- public:
-  BoardStaging(VirtualRig& rig, SimWorld& world, const std::vector<Rigid3d>& poses, std::uint64_t seed, fs::path truth)
-      : rig_(rig), world_(world), poses_(poses), seed_(seed), truth_(std::move(truth)) {}
-
-  void before_photo(const std::string&, int index) override {
-    const auto i = static_cast<std::size_t>(index);
-    // A real board bends a little when held by its edge: up to a millimetre at the centre.
-    const double flex = 0.0005 * double((i * 37) % 3);
-    world_.stage(rig_.board_surface(poses_.at(i), flex));
-    // Pose i's photo is frame i of the board photos' stream; its scan is a stream of its own,
-    // frame k under pattern k.
-    world_.restart_noise(SimSensor::photo, mix_seed(seed_, kBoardPhoto), i);
-    world_.restart_noise(SimSensor::range, seed_for(seed_, kBoardScan, i));
-  }
-  void after_commit(const std::string& pose, int index, const fs::path&) override {
-    write_file_atomic(truth_ / "poses" / pose / "board_pose.yaml", format_board_pose(poses_.at(std::size_t(index))));
-  }
-
- private:
-  VirtualRig& rig_;
-  SimWorld& world_;
-  const std::vector<Rigid3d>& poses_;
-  std::uint64_t seed_;
-  fs::path truth_;
-};
 
 // Records pose `index` through devices of its own on a world of its own over `vr`.
 capture::CaptureSummary record_board_pose(VirtualRig& vr, capture::CalibrationCapturesWriter& writer,
@@ -168,60 +131,11 @@ structured_light::PatternSequence session_scan_sequence(const VirtualRig& rig) {
   return structured_light::ScannerProfile{}.sequence_for(projector.width(), projector.height());
 }
 
-namespace {
-
-const std::vector<std::string>& default_takes() {
-  static const std::vector<std::string> names = session::default_take_names();
-  return names;
-}
-
-int default_index(const std::string& take) {
-  const auto& names = default_takes();
-  return int(std::find(names.begin(), names.end(), take) - names.begin());
-}
-
-// The recorder's hooks in a session of the virtual subject: each take's face is staged in front of
-// the devices at the photo's and the scan's instants (the head sways in between, as a person's
-// does), and once the take is committed its ground truth is written beside the session.
-class SessionStaging final : public capture::CaptureHooks {
- public:
-  SessionStaging(VirtualRig& rig, SimWorld& world, fs::path truth) : rig_(rig), world_(world), truth_(std::move(truth)) {}
-
-  // `index` is the take's place in the session's plan; the pose is drawn by its place in the
-  // default list, so that a session of a few takes poses each as a whole session does.
-  void before_photo(const std::string& take, int) override {
-    const Subject& s = rig_.subject();
-    face_ = s.face(take);
-    const int index = default_index(take);
-    at_photo_ = rig_.head_pose(index, false);
-    at_scan_ = rig_.head_pose(index, true);
-    photo_surface_ = s.surface(face_, at_photo_);
-    world_.stage(photo_surface_);
-  }
-  void before_scan(const std::string&, int) override {
-    scan_surface_ = rig_.subject().surface(face_, at_scan_);
-    world_.stage(scan_surface_);
-  }
-  void after_commit(const std::string& take, int, const fs::path&) override {
-    write_take_truth(rig_, face_, at_photo_, at_scan_, photo_surface_, scan_surface_, truth_ / "takes" / take);
-  }
-
- private:
-  VirtualRig& rig_;
-  SimWorld& world_;
-  fs::path truth_;
-  FaceState face_;
-  Rigid3d at_photo_, at_scan_;
-  Surface photo_surface_, scan_surface_;  // what the cameras saw, kept for the ground truth
-};
-
-}  // namespace
-
 std::string take_subset_problem(const std::vector<std::string>& takes) {
-  const auto& names = default_takes();
+  const std::vector<std::string> names = session::default_take_names();
   int last = -1;
   for (const std::string& take : takes) {
-    const int index = default_index(take);
+    const int index = default_take_index(take);
     if (index == int(names.size())) return "'" + take + "' is not a take of the default take list";
     if (index <= last) return "'" + take + "' is out of the default take list's order (or repeated)";
     last = index;

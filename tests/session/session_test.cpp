@@ -86,6 +86,29 @@ TEST(SessionStore, RetakesKeepEarlierAttemptsAndTheOperatorMarksTheOneThatCounts
   EXPECT_TRUE(verify_session(dir.path()).empty());
 }
 
+// A skipped take's attempt is kept but does not count, so a resumed session asks for the take
+// again; marking it later makes it count after all, and rejecting a marked attempt drops the mark.
+TEST(SessionStore, ARejectedAttemptIsKeptButDoesNotCount) {
+  test::ScratchDir dir("session_reject");
+  {
+    SessionStore store(dir.path(), fixtures::start_of({"neutral", "brow_raise"}, "s", 3));
+    commit(store, "neutral", "first");
+    store.reject_attempt("neutral", 1);
+    EXPECT_EQ(store.session().counted("neutral"), nullptr);
+    EXPECT_EQ(store.session().remaining(), (std::vector<std::string>{"neutral", "brow_raise"}));
+    EXPECT_EQ(thrown_kind([&] { store.reject_attempt("neutral", 2); }), ErrorKind::inconsistent);
+    commit(store, "neutral", "second");
+    EXPECT_EQ(store.session().counted("neutral")->number, 2);
+    store.mark_counted("neutral", 1);  // the operator changes their mind: the rejected one counts
+    EXPECT_EQ(store.session().counted("neutral")->number, 1);
+    store.reject_attempt("neutral", 1);  // and back: the mark goes, the latest not rejected counts
+  }
+  const Session s = read_session(dir.path());
+  EXPECT_EQ(s.counted("neutral")->number, 2);
+  EXPECT_EQ(read_file(dir / "takes/neutral/attempt-1/photo.png"), "first");  // kept
+  EXPECT_TRUE(verify_session(dir.path()).empty());
+}
+
 TEST(SessionStore, EditsLiveOutsideTheAttemptsAndTheLatestOneCounts) {
   test::ScratchDir dir("session_edits");
   SessionStore store(dir.path(), fixtures::start_of({"neutral"}));

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -58,6 +59,7 @@ struct CaptureSummary {
   cv::Size photo_size;  // pixels
   cv::Size scan_size;   // the range camera's frames
   int scan_frames = 0;
+  std::map<std::string, double> qa;  // the QA figures stored with a take's attempt (take_qa.h), or none
 };
 
 // The devices, the sequence they record and the options, checked once.

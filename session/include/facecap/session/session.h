@@ -55,8 +55,9 @@ struct TakeState {
   std::string name;
   std::vector<AttemptRecord> attempts;  // every attempt, committed or failed, in order
   std::optional<int> marked;            // the attempt the operator marked as the one that counts
+  std::vector<int> rejected;            // attempts the operator rejected (skipped): they never count
 
-  // The operator's mark, else the latest committed attempt; null when none is committed.
+  // The operator's mark, else the latest committed attempt not rejected; null when there is none.
   const AttemptRecord* counted() const;
   int committed_count() const;
   int next_attempt_number() const;

@@ -68,6 +68,9 @@ class SessionStore {
   // The operator's choice of the attempt that counts. Throws facecap::Error: usage (unknown take),
   // inconsistent (that attempt is not committed), io.
   void mark_counted(const std::string& take, int attempt);
+  // The operator's rejection of an attempt (a take skipped after it was recorded): it is kept but
+  // never counts, so a resumed session asks for the take again. Throws as mark_counted.
+  void reject_attempt(const std::string& take, int attempt);
   // An operator's correction of a take (its landmarks, say): `bytes` become
   // edits/TAKE/edit-N/FILE, journalled with `source`. Throws facecap::Error: usage (unknown take, a
   // file name that is not path-safe), io.
@@ -87,6 +90,7 @@ class SessionStore {
  private:
   void open_journal();
   void append(const nlohmann::json& entry);
+  void require_committed(const std::string& take, int attempt) const;
   std::filesystem::path commit_folder(const std::filesystem::path& from, const std::string& to);
 
   Session session_;

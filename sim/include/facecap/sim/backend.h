@@ -11,9 +11,17 @@
 // caller's thread (the rendering itself uses OpenCV's pool). Clock domain "sim": frame n is
 // stamped n / 30 s.
 
+#include <string>
+
+#include "facecap/sim/virtual_rig.h"
+
 namespace facecap::sim {
 
 // Adds the sim backend to the device registry (devices/backend.h).
 void register_sim_backend();
+
+// The rig's options a sim://rig URI asks for (seed, size, noise). Throws facecap::Error (usage,
+// device_not_found) as opening it would.
+SimOptions sim_options_from_uri(const std::string& uri);
 
 }  // namespace facecap::sim
