@@ -4,6 +4,8 @@ facecap_layer(lipsync
   SOURCES
     src/audio.cpp
     src/phone_track.cpp
+    src/viseme_fallback.cpp
+    src/viseme_map.cpp
   DEPENDS
     facecap::core
     facecap::blend
