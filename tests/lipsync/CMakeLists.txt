@@ -4,8 +4,9 @@ facecap_test(lipsync_test
   DEPENDS facecap::lipsync
   LABELS quick)
 
-# The viseme tables and the nearest-viseme fallback (viseme_map.h, viseme_fallback.h).
+# The viseme tables, the nearest-viseme fallback and the track readers (viseme_map.h,
+# viseme_fallback.h, track_files.h); the real alignments of ../shared/data.
 facecap_test(lipsync_tracks_test
-  SOURCES viseme_map_test.cpp
+  SOURCES viseme_map_test.cpp track_files_test.cpp
   DEPENDS facecap::lipsync
   LABELS quick)
