@@ -3,6 +3,7 @@
 facecap_layer(lipsync
   SOURCES
     src/audio.cpp
+    src/coarticulation.cpp
     src/phone_track.cpp
     src/track_files.cpp
     src/viseme_fallback.cpp

@@ -4,9 +4,16 @@ facecap_test(lipsync_test
   DEPENDS facecap::lipsync
   LABELS quick)
 
-# The viseme tables, the nearest-viseme fallback and the track readers (viseme_map.h,
-# viseme_fallback.h, track_files.h); the real alignments of ../shared/data.
+# The viseme tables, the track readers and coarticulation (viseme_map.h, track_files.h,
+# coarticulation.h); the real alignments of ../shared/data.
 facecap_test(lipsync_tracks_test
-  SOURCES viseme_map_test.cpp track_files_test.cpp
+  SOURCES viseme_map_test.cpp track_files_test.cpp coarticulation_test.cpp
   DEPENDS facecap::lipsync
   LABELS quick)
+
+# Lips closing at every P/B/M of the real alignments, measured on the blended mesh of the virtual
+# rig's ground-truth model (sim/truth_model.h).
+facecap_test(lipsync_lip_closure_test
+  SOURCES lip_closure_test.cpp
+  DEPENDS facecap::lipsync facecap::blend facecap::sim
+  LABELS slow)
