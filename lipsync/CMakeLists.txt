@@ -4,6 +4,7 @@ facecap_layer(lipsync
   SOURCES
     src/audio.cpp
     src/coarticulation.cpp
+    src/expression_curve.cpp
     src/phone_track.cpp
     src/track_files.cpp
     src/viseme_fallback.cpp

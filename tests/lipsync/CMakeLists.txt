@@ -4,10 +4,10 @@ facecap_test(lipsync_test
   DEPENDS facecap::lipsync
   LABELS quick)
 
-# The viseme tables, the track readers and coarticulation (viseme_map.h, track_files.h,
-# coarticulation.h); the real alignments of ../shared/data.
+# The viseme tables, the track readers, coarticulation and expression curves (viseme_map.h,
+# track_files.h, coarticulation.h, expression_curve.h); the real alignments of ../shared/data.
 facecap_test(lipsync_tracks_test
-  SOURCES viseme_map_test.cpp track_files_test.cpp coarticulation_test.cpp
+  SOURCES viseme_map_test.cpp track_files_test.cpp coarticulation_test.cpp expression_curve_test.cpp
   DEPENDS facecap::lipsync
   LABELS quick)
 
