@@ -52,9 +52,10 @@ constexpr UnitShape kEspeakEnglish[] = {
     {"VR", "viseme_RR"}, {"e", "viseme_E"}, {"E", "viseme_E"}, {"e@", "viseme_E"},
     {"eI", "viseme_E", "viseme_ih"}, {"I", "viseme_ih"}, {"i", "viseme_ih"},
     {"i@", "viseme_ih", "viseme_E"}, {"0", "viseme_oh"}, {"O", "viseme_oh"}, {"O@", "viseme_oh"},
-    {"o@", "viseme_oh"}, {"O~", "viseme_oh"}, {"OI", "viseme_oh", "viseme_ih"},
+    {"o", "viseme_oh"}, {"o@", "viseme_oh"}, {"O~", "viseme_oh"}, {"OI", "viseme_oh", "viseme_ih"},
     {"oU", "viseme_oh", "viseme_ou"}, {"aU", "viseme_aa", "viseme_ou"},
-    {"aI", "viseme_aa", "viseme_ih"}, {"U", "viseme_ou"}, {"U@", "viseme_ou", "viseme_E"},
+    {"aU@", "viseme_aa", "viseme_ou"}, {"aI", "viseme_aa", "viseme_ih"}, {"aI@", "viseme_aa", "viseme_ih"},
+    {"U", "viseme_ou"}, {"u:", "viseme_ou"}, {"U@", "viseme_ou", "viseme_E"},
 };
 
 // espeak-ng's Japanese mnemonics: the five vowels, the moraic nasal in its forms (N, N\, and a

@@ -107,7 +107,8 @@ TEST(Coarticulation, TargetsOutsideTheModelAndBadOptionsAreRefused) {
 }
 
 // The five real alignments: at every P, B and M the PP weight peaks at 0.8 or more within the
-// phone widened by one frame each side (30 fps, the speak command's default).
+// phone widened by one frame each side (30 fps, the speak command's default; docs/accuracy.md,
+// "Lip-sync: closures": the lowest peak measured is 0.889).
 TEST(Coarticulation, EveryRealBilabialClosesTheLips) {
   FACECAP_SKIP_WITHOUT_SHARED_DATA(test::kAlignmentFolder);
   int closures = 0;

@@ -101,6 +101,8 @@ double target_gap(const LipModel& m, const std::string& target) {
 // of the widest viseme's (the blend is a weighted sum of the targets' lip vectors, so the
 // triangle inequality bounds its length); the virtual subject's PP keeps its lips as far apart as
 // its neutral does (about 5 mm between the inner-lip landmarks), so "closed" is that gap.
+// Measured (docs/accuracy.md, "Lip-sync: closures"): at most 6.46 mm at a closure, bound 8.45 mm,
+// PP's own 5.23 mm, and at least 11.4 mm open within 100 ms.
 TEST(LipClosure, LipsAreClosestAtEveryRealBilabial) {
   FACECAP_SKIP_WITHOUT_SHARED_DATA(test::kAlignmentFolder);
   const LipModel& m = lip_model();

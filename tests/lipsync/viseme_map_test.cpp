@@ -113,6 +113,20 @@ TEST(VisemeMap, EspeakEnglishAndJapaneseMnemonics) {
   EXPECT_NE(error_of(track_of(PhoneSet::espeak, {"a"}, "fr")).find("language 'fr'"), std::string::npos);
 }
 
+// Every label espeak-ng 1.51's phoneme events gave for a pangram and a list of hard words (English
+// voice) and for the kana syllabary with its long vowels, geminates and ん (Japanese voice) maps.
+TEST(VisemeMap, EveryMnemonicEspeakGaveMaps) {
+  const std::vector<std::string> english = {
+      "_", "_:", "t", "I", "s", "l", "3", "w", "u:", "n", "m", "k", "f", "d", "@", "oU", "j", "h", "eI", "N",
+      "D", "3:", "r", "b", "T", "A@", "z", "tS", "r-", "i:", "g", "dZ", "a", "aU", "aI", "a#", "V", "U@", "S",
+      "E", "A:", "@L", "0", "x", "p", "o@", "i", "i@", "i@3", "aI@", "Z", "U", "O@", "O:", "I2", "t#", "v", "e@"};
+  const std::vector<std::string> japanese = {
+      "a", "o", "i", "u", "e", "k", "m", "t", "r`", "n", "p", "g", "b", "_j", "z", "s", "h", "C", "d", "j",
+      "t_s\\", "s\\", "p\\", "d_z\\", "w", "v", "t_s", "N\\", "N", "u~", "_", "_:"};
+  EXPECT_NO_THROW(to_visemes(track_of(PhoneSet::espeak, english), VisemeSet::ovr15));
+  EXPECT_NO_THROW(to_visemes(track_of(PhoneSet::espeak, japanese, "ja"), VisemeSet::japanese6));
+}
+
 TEST(VisemeMap, RhubarbShapesInBothSets) {
   const std::vector<std::string> shapes = {"A", "B", "C", "D", "E", "F", "G", "H", "X"};
   EXPECT_EQ(visemes_of(to_visemes(track_of(PhoneSet::rhubarb, shapes), VisemeSet::ovr15)),

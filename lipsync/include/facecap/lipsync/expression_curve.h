@@ -1,7 +1,8 @@
 #pragma once
 // An expression over time mixed into the speech: one target's weight as a piecewise linear curve
 // ("cheek_raise=0:0,0.5:0.6,3:0.6,3.5:0" a smile held while speaking, "eyes_close=1:0,1.1:1,1.2:0"
-// a blink), given as NAME=t0:w0,t1:w1,... (docs/cli.md, speak's --expression).
+// a blink), given as NAME=t0:w0,t1:w1,... (docs/formats.md, "Expression curves"; speak's
+// --expression).
 
 #include <string>
 #include <utility>
