@@ -97,7 +97,8 @@ void read_utterance(const json& utterance, const std::string& file, int line, Ph
     if (!phones) {
       const std::string text = json_label(word, "t", file, word_where);
       if (!is_silent_word(text))
-        refuse(file, word_where + " has no phones (an alignment to words only; pocketsphinx writes phones with -phone_align yes)");
+        refuse(file, word_where +
+                         " has no phones (an alignment to words only; pocketsphinx writes phones with -phone_align yes)");
       const double b = json_seconds(word, "b", file, word_where);
       track->units.push_back({b, b + json_seconds(word, "d", file, word_where), "SIL", int(track->units.size()) + 1});
       continue;
@@ -204,7 +205,8 @@ std::vector<TimedLine> parse_timed_lines(const std::string& text, char separator
     if (line.empty() || line.front() == '#') continue;
     const auto split = separator == '\t' ? line.find_first_of(" \t") : line.find(separator);
     const std::string where = "line " + std::to_string(number);
-    if (split == std::string::npos) refuse(file, where + ": expected a time and a name separated by '" + (separator == '\t' ? std::string("\\t") : std::string(1, separator)) + "'");
+    if (split == std::string::npos)
+      refuse(file, where + ": expected a time and a name separated by " + (separator == '\t' ? "a tab" : "a comma"));
     const std::string time_text = trim(line.substr(0, split));
     const std::string label = trim(line.substr(split + 1));
     const std::optional<double> time = parse_number(time_text);
@@ -214,7 +216,8 @@ std::vector<TimedLine> parse_timed_lines(const std::string& text, char separator
       if (out.empty() && !header.empty() && lower == header) continue;
       refuse(file, where + ": '" + time_text + "' is not a time in seconds");
     }
-    if (label.empty() || label.find(separator) != std::string::npos) refuse(file, where + ": expected one name after the time");
+    if (label.empty() || label.find(separator) != std::string::npos)
+      refuse(file, where + ": expected one name after the time");
     out.push_back({number, *time, label});
   }
   return out;

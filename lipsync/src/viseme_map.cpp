@@ -37,7 +37,7 @@ constexpr UnitShape kArpabet[] = {
 };
 
 // espeak-ng's English mnemonics (its phoneme tables' names, as its phoneme events give them);
-// variants such as "t#", "l/2", "r-", "I2" are read as their base phoneme (espeak_base_label).
+// variants such as "t#", "l/2", "r-", "I2" are read as their base phoneme (espeak_shape).
 constexpr UnitShape kEspeakEnglish[] = {
     {"p", "viseme_PP"}, {"b", "viseme_PP"}, {"m", "viseme_PP"}, {"f", "viseme_FF"},
     {"v", "viseme_FF"}, {"T", "viseme_TH"}, {"D", "viseme_TH"}, {"t", "viseme_DD"},
@@ -179,7 +179,8 @@ VisemeTrack to_visemes(const PhoneTrack& track, VisemeSet set) {
     const std::optional<UnitShape> shape = shape_of(track.set, language, unit.label);
     if (!shape)
       throw Error(ErrorKind::malformed, track.source,
-                  "unit " + std::to_string(unit.position) + " ('" + unit.label + "') is not " + what_labels_are(track.set, language));
+                  "unit " + std::to_string(unit.position) + " ('" + unit.label + "') is not " +
+                      what_labels_are(track.set, language));
     add_keys(*shape, unit, set_names, &out);
   }
   return out;

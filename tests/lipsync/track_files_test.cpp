@@ -80,7 +80,8 @@ TEST(TrackFiles, RhubarbJsonAndTsvGiveTheSameCues) {
 
 TEST(TrackFiles, VisemeCsvWithHeaderCommentsAndCarriageReturns) {
   test::ScratchDir dir("lipsync_csv");
-  test::write_text(dir / "speech.csv", "time,viseme\r\n# a comment\r\n0.0,viseme_sil\r\n\r\n0.2, viseme_PP\r\n0.3,viseme_aa\r\n0.6,neutral\r\n");
+  test::write_text(dir / "speech.csv",
+                   "time,viseme\r\n# a comment\r\n0.0,viseme_sil\r\n\r\n0.2, viseme_PP\r\n0.3,viseme_aa\r\n0.6,neutral\r\n");
   const PhoneTrack t = read_track_file(dir / "speech.csv");
   EXPECT_EQ(t.set, PhoneSet::viseme);
   ASSERT_EQ(t.units.size(), 4u);
@@ -118,11 +119,13 @@ TEST(TrackFiles, BadJsonNamesTheEntry) {
   test::write_text(dir / "cut.json", R"({"b": 0, "d": 1, "w": [{"b": 0, "d": 1, "t": "pa", "w": [{"b": 0)");
   EXPECT_NE(refusal(dir / "cut.json").find("is not JSON"), std::string::npos);
   test::write_text(dir / "text_time.json",
-                   R"({"b": 0, "d": 1, "w": [{"b": 0, "d": 1, "t": "pa", "w": [{"b": 0, "d": 0.5, "t": "P"}, {"b": "late", "d": 0.5, "t": "AA"}]}]})");
+                   R"({"b": 0, "d": 1, "w": [{"b": 0, "d": 1, "t": "pa", "w": [
+                         {"b": 0, "d": 0.5, "t": "P"}, {"b": "late", "d": 0.5, "t": "AA"}]}]})");
   std::string why = refusal(dir / "text_time.json");
   EXPECT_NE(why.find("phone 2: 'b' must be a number"), std::string::npos) << why;
   test::write_text(dir / "back.json",
-                   R"({"b": 0, "d": 1, "w": [{"b": 0, "d": 1, "t": "pa", "w": [{"b": 0.5, "d": 0.5, "t": "P"}, {"b": 0.2, "d": 0.2, "t": "AA"}]}]})");
+                   R"({"b": 0, "d": 1, "w": [{"b": 0, "d": 1, "t": "pa", "w": [
+                         {"b": 0.5, "d": 0.5, "t": "P"}, {"b": 0.2, "d": 0.2, "t": "AA"}]}]})");
   why = refusal(dir / "back.json");
   EXPECT_NE(why.find("unit 2 ('AA')"), std::string::npos) << why;
   test::write_text(dir / "cue.json", R"({"mouthCues": [{"start": 0, "end": 0.1, "value": "X"}, {"start": 0.1, "value": "A"}]})");
