@@ -2,8 +2,11 @@
 // Rhubarb Lip Sync's and the viseme CSV's documented layouts.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include "alignment_clips.h"
 #include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
 #include "facecap/lipsync/track_files.h"
 #include "test_support.h"
 
@@ -131,6 +134,32 @@ TEST(TrackFiles, BadJsonNamesTheEntry) {
   test::write_text(dir / "cue.json", R"({"mouthCues": [{"start": 0, "end": 0.1, "value": "X"}, {"start": 0.1, "value": "A"}]})");
   why = refusal(dir / "cue.json");
   EXPECT_NE(why.find("cue 2: 'end' must be a number"), std::string::npos) << why;
+}
+
+// No damage to a file makes a reader crash or accept nonsense silently: a real alignment cut
+// short anywhere, or with bytes overwritten, is read or refused with a facecap::Error.
+TEST(TrackFiles, DamagedFilesAreReadOrRefusedNeverCrash) {
+  FACECAP_SKIP_WITHOUT_SHARED_DATA(test::kAlignmentFolder);
+  const std::string real = read_file(test::alignment_clip("0880", ".phone.json"));
+  test::ScratchDir dir("lipsync_damaged");
+  std::uint32_t seed = 17;
+  auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
+  for (int trial = 0; trial < 100; ++trial) {
+    std::string damaged = real;
+    if (trial % 2 == 0) {
+      damaged.resize(next() % real.size());
+    } else {
+      for (int k = 0; k < 4; ++k) damaged[next() % damaged.size()] = char(next() % 256);
+    }
+    const std::string name = trial % 4 < 2 ? "damaged.json" : "damaged.csv";
+    test::write_text(dir / name, damaged);
+    try {
+      const PhoneTrack t = read_track_file(dir / name);
+      EXPECT_NO_THROW(validate_track(t));
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::malformed) << e.what();
+    }
+  }
 }
 
 }  // namespace
