@@ -81,6 +81,19 @@ std::string nearest_viseme(std::string_view viseme, const std::vector<std::strin
   return std::string(best->name);
 }
 
+VisemeSet viseme_set_for_model(const std::vector<std::string>& model_targets, const std::string& language) {
+  auto share = [&](VisemeSet set) {  // of the set's visemes, the share the model has
+    const std::vector<std::string> names = viseme_names(set);
+    const auto has = std::count_if(names.begin(), names.end(), [&](const std::string& v) {
+      return std::find(model_targets.begin(), model_targets.end(), v) != model_targets.end();
+    });
+    return double(has) / double(names.size());
+  };
+  const double ovr = share(VisemeSet::ovr15), japanese = share(VisemeSet::japanese6);
+  if (ovr != japanese) return ovr > japanese ? VisemeSet::ovr15 : VisemeSet::japanese6;
+  return language == "ja" ? VisemeSet::japanese6 : VisemeSet::ovr15;
+}
+
 std::string VisemeFallback::report() const {
   if (replaced.empty()) return {};
   std::string line = "the model has no ";

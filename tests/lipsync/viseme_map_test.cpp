@@ -169,5 +169,17 @@ TEST(VisemeFallback, AModelLackingAVisemeShowsTheNearestItHasAndSaysSo) {
   EXPECT_EQ(none.report(), "");
 }
 
+TEST(VisemeFallback, TheSetFollowsTheVisemesTheModelHas) {
+  const std::vector<std::string> ovr = viseme_names(VisemeSet::ovr15), japanese = viseme_names(VisemeSet::japanese6);
+  std::vector<std::string> both = ovr;
+  both.insert(both.end(), japanese.begin(), japanese.end());
+  EXPECT_EQ(viseme_set_for_model(ovr, "ja"), VisemeSet::ovr15);
+  EXPECT_EQ(viseme_set_for_model(japanese, "en"), VisemeSet::japanese6);
+  EXPECT_EQ(viseme_set_for_model(both, "ja"), VisemeSet::japanese6);
+  EXPECT_EQ(viseme_set_for_model(both, "en"), VisemeSet::ovr15);
+  EXPECT_EQ(viseme_set_for_model({"brow_raise"}, "ja"), VisemeSet::japanese6);
+  EXPECT_EQ(viseme_set_for_model({"brow_raise"}, "en"), VisemeSet::ovr15);
+}
+
 }  // namespace
 }  // namespace facecap::lipsync

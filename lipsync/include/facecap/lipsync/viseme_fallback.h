@@ -31,6 +31,12 @@ bool is_viseme_name(std::string_view name);
 // among them.
 std::string nearest_viseme(std::string_view viseme, const std::vector<std::string>& candidates);
 
+// The set to map a track to for a model: the one of which the model has the larger share, so that a
+// Japanese sentence on a model of the fifteen OVR visemes keeps its consonants (and an English one
+// on a Japanese plan's model maps straight to its six); on a tie (all of both, or none) the
+// language's own, japanese6 for "ja", ovr15 otherwise.
+VisemeSet viseme_set_for_model(const std::vector<std::string>& model_targets, const std::string& language);
+
 // What fall_back_to_model replaced.
 struct VisemeFallback {
   std::map<std::string, std::string> replaced;  // a viseme the model lacks -> the one shown for it
