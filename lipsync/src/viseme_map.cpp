@@ -45,7 +45,7 @@ constexpr UnitShape kEspeakEnglish[] = {
     {"N", "viseme_kk"}, {"h", "viseme_kk"}, {"?", "viseme_kk"}, {"tS", "viseme_CH"},
     {"dZ", "viseme_CH"}, {"S", "viseme_CH"}, {"Z", "viseme_CH"}, {"s", "viseme_SS"},
     {"z", "viseme_SS"}, {"n", "viseme_nn"}, {"l", "viseme_nn"}, {"r", "viseme_RR"},
-    {"w", "viseme_ou"}, {"j", "viseme_ih"},
+    {"w", "viseme_ou"}, {"j", "viseme_ih"}, {";", "viseme_ih"},  // ';' the glide it adds after [i] before a vowel
     {"a", "viseme_aa"}, {"a#", "viseme_aa"}, {"aa", "viseme_aa"}, {"A:", "viseme_aa"},
     {"A@", "viseme_aa"}, {"A~", "viseme_aa"}, {"V", "viseme_aa"}, {"@", "viseme_E"},
     {"@L", "viseme_E", "viseme_nn"}, {"3", "viseme_RR"}, {"3:", "viseme_RR"}, {"IR", "viseme_RR"},

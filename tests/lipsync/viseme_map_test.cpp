@@ -113,13 +113,15 @@ TEST(VisemeMap, EspeakEnglishAndJapaneseMnemonics) {
   EXPECT_NE(error_of(track_of(PhoneSet::espeak, {"a"}, "fr")).find("language 'fr'"), std::string::npos);
 }
 
-// Every label espeak-ng 1.51's phoneme events gave for a pangram and a list of hard words (English
-// voice) and for the kana syllabary with its long vowels, geminates and ん (Japanese voice) maps.
+// Every label espeak-ng 1.51's phoneme events gave for the five clips' transcripts, pangrams and a
+// list of hard words (its en and en-us voices) and for the kana syllabary with its long vowels,
+// geminates and ん (its Japanese voice) maps.
 TEST(VisemeMap, EveryMnemonicEspeakGaveMaps) {
   const std::vector<std::string> english = {
       "_", "_:", "t", "I", "s", "l", "3", "w", "u:", "n", "m", "k", "f", "d", "@", "oU", "j", "h", "eI", "N",
       "D", "3:", "r", "b", "T", "A@", "z", "tS", "r-", "i:", "g", "dZ", "a", "aU", "aI", "a#", "V", "U@", "S",
-      "E", "A:", "@L", "0", "x", "p", "o@", "i", "i@", "i@3", "aI@", "Z", "U", "O@", "O:", "I2", "t#", "v", "e@"};
+      "E", "A:", "@L", "0", "x", "p", "o@", "i", "i@", "i@3", "aI@", "Z", "U", "O@", "O:", "I2", "t#", "v", "e@",
+      ";", "@-", "@2", "O2", "I#", "n-", "aI3", "t2", "_!", "_|", "?"};
   const std::vector<std::string> japanese = {
       "a", "o", "i", "u", "e", "k", "m", "t", "r`", "n", "p", "g", "b", "_j", "z", "s", "h", "C", "d", "j",
       "t_s\\", "s\\", "p\\", "d_z\\", "w", "v", "t_s", "N\\", "N", "u~", "_", "_:"};
