@@ -27,12 +27,12 @@ struct LipModel {
 
 // The model's vertex nearest to the subject's landmark on its open viseme_aa face, where the lips
 // are apart so that each midpoint finds a vertex of its own lip.
-int vertex_at_landmark(const sim::Subject& subject, const blend::Model& model, int landmark) {
-  const sim::FaceState open = subject.face("viseme_aa");
-  const Eigen::Vector3f at =
-      (sim::default_head_pose(sim::TruthModelOptions{}.subject_distance_m) * subject.point(open, open.landmarks[landmark])).cast<float>();
+int vertex_at_landmark(const sim::Subject& subject, const sim::FaceState& open, const blend::Model& model, int landmark) {
+  const Rigid3d rig_from_head = sim::default_head_pose(sim::TruthModelOptions{}.subject_distance_m);
+  const Eigen::Vector3f at = (rig_from_head * subject.point(open, open.landmarks[std::size_t(landmark)])).cast<float>();
+  const Eigen::Matrix3Xf& positions = model.targets[std::size_t(model.find("viseme_aa"))].positions;
   int nearest = -1;
-  (model.targets[std::size_t(model.find("viseme_aa"))].positions.colwise() - at).colwise().squaredNorm().minCoeff(&nearest);
+  (positions.colwise() - at).colwise().squaredNorm().minCoeff(&nearest);
   return nearest;
 }
 
@@ -51,8 +51,9 @@ const LipModel& lip_model() {
       m.upper = m.model.landmarks->vertices[kUpperInnerLip];
       m.lower = m.model.landmarks->vertices[kLowerInnerLip];
     } else {
-      m.upper = vertex_at_landmark(subject, m.model, kUpperInnerLip);
-      m.lower = vertex_at_landmark(subject, m.model, kLowerInnerLip);
+      const sim::FaceState open = subject.face("viseme_aa");
+      m.upper = vertex_at_landmark(subject, open, m.model, kUpperInnerLip);
+      m.lower = vertex_at_landmark(subject, open, m.model, kLowerInnerLip);
     }
     return m;
   }();
