@@ -28,7 +28,10 @@ VisemeTrack keys_of(std::vector<VisemeKey> keys, double duration) { return {Vise
 // 0.35 s + `shift_s`.
 VisemeTrack apa(double p_s, double shift_s = 0) {
   const double a = 0.2 + shift_s, p = a + 0.15, b = p + p_s;
-  return keys_of({{0, a, "viseme_sil", "", 0}, {a, p, "viseme_aa", "", 0}, {p, b, "viseme_PP", "", 0}, {b, b + 0.15, "viseme_aa", "", 0},
+  return keys_of({{0, a, "viseme_sil", "", 0},
+                  {a, p, "viseme_aa", "", 0},
+                  {p, b, "viseme_PP", "", 0},
+                  {b, b + 0.15, "viseme_aa", "", 0},
                   {b + 0.15, b + 0.35, "viseme_sil", "", 0}},
                  b + 0.35);
 }
