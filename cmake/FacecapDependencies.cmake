@@ -40,3 +40,28 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # capture/: capture plans, YAML read with line numbers (libyaml-cpp-dev; its target is yaml-cpp).
 find_package(yaml-cpp 0.7 REQUIRED)
+
+# lipsync/: speech from text (espeak-ng), its alignment (pocketsphinx 0.8 with its US English model,
+# whose folder pkg-config's `modeldir` names), Japanese readings (MeCab; its IPA dictionary has no
+# pkg-config file: mecab-ipadic-utf8 installs it in a fixed place) and resampling (libsamplerate).
+pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
+# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which the multiarch package does not
+# have (its headers are under /usr/include/<triplet>/); CMake refuses an imported target with a
+# missing folder, so the target is made here from the folders that exist.
+pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx)
+pkg_get_variable(POCKETSPHINX_MODEL_DIR pocketsphinx modeldir)
+set(POCKETSPHINX_EXISTING_INCLUDE_DIRS)
+foreach(dir IN LISTS POCKETSPHINX_INCLUDE_DIRS)
+  if(EXISTS "${dir}")
+    list(APPEND POCKETSPHINX_EXISTING_INCLUDE_DIRS "${dir}")
+  endif()
+endforeach()
+add_library(Pocketsphinx::Pocketsphinx INTERFACE IMPORTED)
+target_include_directories(Pocketsphinx::Pocketsphinx INTERFACE ${POCKETSPHINX_EXISTING_INCLUDE_DIRS})
+target_link_libraries(Pocketsphinx::Pocketsphinx INTERFACE ${POCKETSPHINX_LINK_LIBRARIES})
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+find_path(MECAB_INCLUDE_DIR mecab.h REQUIRED)
+find_library(MECAB_LIBRARY mecab REQUIRED)
+add_library(Mecab::Mecab INTERFACE IMPORTED)
+target_include_directories(Mecab::Mecab INTERFACE "${MECAB_INCLUDE_DIR}")
+target_link_libraries(Mecab::Mecab INTERFACE "${MECAB_LIBRARY}")

@@ -3,10 +3,15 @@
 facecap_layer(lipsync
   SOURCES
     src/audio.cpp
+    src/japanese_reading.cpp
     src/phone_track.cpp
+    src/speech_synthesis.cpp
+    src/utf8_text.cpp
   DEPENDS
     facecap::core
     facecap::blend
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
+    PkgConfig::ESPEAK_NG
+    Mecab::Mecab
 )

@@ -3,3 +3,7 @@ facecap_test(lipsync_test
   SOURCES track_and_audio_test.cpp
   DEPENDS facecap::lipsync
   LABELS quick)
+facecap_test(lipsync_speech_test
+  SOURCES speech_synthesis_test.cpp
+  DEPENDS facecap::lipsync
+  LABELS quick)
