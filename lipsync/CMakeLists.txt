@@ -5,7 +5,11 @@ facecap_layer(lipsync
     src/audio.cpp
     src/japanese_reading.cpp
     src/phone_track.cpp
+    src/pocketsphinx_decoder.cpp
+    src/resample.cpp
+    src/speech_alignment.cpp
     src/speech_synthesis.cpp
+    src/transcript_grammar.cpp
     src/utf8_text.cpp
   DEPENDS
     facecap::core
@@ -13,5 +17,8 @@ facecap_layer(lipsync
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
     PkgConfig::ESPEAK_NG
+    Pocketsphinx::Pocketsphinx
+    PkgConfig::SAMPLERATE
     Mecab::Mecab
 )
+target_compile_definitions(facecap_lipsync PRIVATE FACECAP_POCKETSPHINX_MODEL_DIR="${POCKETSPHINX_MODEL_DIR}")

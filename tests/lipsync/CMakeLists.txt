@@ -4,6 +4,10 @@ facecap_test(lipsync_test
   DEPENDS facecap::lipsync
   LABELS quick)
 facecap_test(lipsync_speech_test
-  SOURCES speech_synthesis_test.cpp
+  SOURCES speech_synthesis_test.cpp speech_alignment_test.cpp
   DEPENDS facecap::lipsync
   LABELS quick)
+facecap_test(lipsync_speech_accuracy_test
+  SOURCES speech_alignment_accuracy_test.cpp
+  DEPENDS facecap::lipsync nlohmann_json::nlohmann_json
+  LABELS slow)
