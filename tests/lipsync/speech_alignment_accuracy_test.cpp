@@ -3,7 +3,7 @@
 // alignment given with them (pocketsphinx 5's aligner, same acoustic model). A lip closure is a
 // P, B or M phone (all three are the viseme PP); a closure of the given alignment is found when
 // the aligned track has a P, B or M whose middle lies within 80 ms of its middle (docs/accuracy.md,
-// "Lip-sync"). The audio is read as the speak command reads it, the given alignment only to grade.
+// "Speech alignment"). The audio is read as the speak command reads it, the given alignment only to grade.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -91,16 +91,21 @@ TEST(SpeechAlignmentAccuracy, WithTheTranscriptTheLipClosuresAreWhereTheGivenAli
   FACECAP_SKIP_WITHOUT_SHARED_DATA(kClips);
   const ClosureScore score = score_all_clips(true);
   ASSERT_GT(score.given, 20);  // the five clips hold some thirty closures
-  EXPECT_GE(score.recall(), 0.80);  // the target
-  EXPECT_GE(score.precision(), 0.80);
+  // The target is 80 % of the closures (docs/accuracy.md); measured 29/29, and no closure where the
+  // given alignment has none (29/29).
+  EXPECT_GE(score.recall(), 0.80);
+  EXPECT_GE(score.precision(), 0.90);
 }
 
 TEST(SpeechAlignmentAccuracy, FromTheAudioAloneMostLipClosuresAreFound) {
   FACECAP_SKIP_WITHOUT_SHARED_DATA(kClips);
   const ClosureScore score = score_all_clips(false);
   ASSERT_GT(score.given, 20);
-  EXPECT_GE(score.recall(), 0.80);  // the target
-  EXPECT_GE(score.precision(), 0.50);
+  // The target is 80 % of the closures (docs/accuracy.md); measured 28/29 (97 %), with 29 of its 33
+  // closures (88 %) where the given alignment has one: the phone loop hears a few B/P/M that are not
+  // there, which close the lips where they stay open.
+  EXPECT_GE(score.recall(), 0.80);
+  EXPECT_GE(score.precision(), 0.80);
 }
 
 }  // namespace
