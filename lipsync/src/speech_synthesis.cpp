@@ -74,9 +74,11 @@ std::string unit_label(const std::string& phoneme) {
 
 bool is_language_switch(const std::string& phoneme) { return phoneme.size() > 2 && phoneme.front() == '(' && phoneme.back() == ')'; }
 
-// Units from phoneme events: each lasts until the next event, the last until the end of the audio;
-// empty units go, and neighbouring pauses merge into one.
-std::vector<TimedUnit> units_of(const std::vector<PhonemeEvent>& events, double duration_s) {
+// Units from phoneme events: each lasts until the next event, the last until the end of the audio,
+// and a pause covers the audio before the first; empty units go, and neighbouring pauses merge.
+std::vector<TimedUnit> units_of(const std::vector<PhonemeEvent>& phonemes, double duration_s) {
+  std::vector<PhonemeEvent> events = {{0, "_"}};
+  events.insert(events.end(), phonemes.begin(), phonemes.end());
   std::vector<TimedUnit> units;
   for (std::size_t i = 0; i < events.size(); ++i) {
     const double start = std::min(events[i].audio_ms / 1000.0, duration_s);

@@ -46,6 +46,7 @@ TEST(SpeechSynthesis, HelloWorldGivesAudioAndPhonesOfTheSameLength) {
   EXPECT_EQ(spoken.phones.set, PhoneSet::espeak);
   EXPECT_EQ(spoken.phones.language, "en");
   ASSERT_FALSE(spoken.phones.units.empty());
+  EXPECT_EQ(spoken.phones.units.front().start_s, 0.0);
   EXPECT_NEAR(spoken.phones.units.back().end_s, spoken.audio.duration_s(), 1e-3);
   EXPECT_NEAR(spoken.phones.duration_s, spoken.audio.duration_s(), 1e-9);
   EXPECT_NO_THROW(validate_track(spoken.phones));

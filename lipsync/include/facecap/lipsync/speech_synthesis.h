@@ -18,8 +18,9 @@ struct SpokenText {
 // match cmudict's American English) or "ja". Japanese text may hold kana and kanji: it is first
 // turned into its katakana pronunciation (japanese_reading.h), since espeak-ng's Japanese voice has
 // no kanji readings. Units are espeak-ng's phoneme mnemonics ("h", "@", "oU", "t_s\") with pauses
-// as "_"; each runs from its phoneme event to the next one, the last to the end of the audio; a
-// unit's position is its number in the track, from 1.
+// as "_" (Japanese adds "N\" for ん, "?" for っ and "_j" for the small ゃゅょ); each runs from
+// its phoneme event to the next one, the last to the end of the audio, a pause before the first;
+// together they cover the audio. A unit's position is its number in the track, from 1.
 // Throws facecap::Error: malformed "the text is empty" (nothing but white space) or not UTF-8, or
 // nothing in it espeak-ng can speak, or (Japanese) a word without a Japanese reading; usage naming
 // --lang for a language other than "en" and "ja"; file_not_found when espeak-ng's data is missing.
