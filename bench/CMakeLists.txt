@@ -21,6 +21,7 @@ if(TARGET facecap_test_support_blend)
 endif()
 facecap_benchmark(bench_calib SOURCES calib_bench.cpp DEPENDS facecap::calib)
 facecap_benchmark(bench_sim SOURCES sim_bench.cpp DEPENDS facecap::sim)
+facecap_benchmark(bench_speech SOURCES speech_bench.cpp DEPENDS facecap::lipsync)
 facecap_benchmark(bench_fusion SOURCES fusion_bench.cpp DEPENDS facecap::fusion opencv_imgproc)
 # The decoding benchmark times OpenCV's decoding as the decode test sets it up (tests' helper).
 if(TARGET facecap_opencv_graycode_reference)

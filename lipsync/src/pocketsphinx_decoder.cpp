@@ -38,6 +38,12 @@ cmd_ln_t* configuration(PocketsphinxDecoder::Search search) {
   // Silence frames are kept (no voice-activity cut), so that frame numbers are times in the audio.
   cmd_ln_t* config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-remove_silence", "no",
                                  nullptr);
+  if (config && search == PocketsphinxDecoder::Search::grammar) {
+    // One transcript's grammar leaves little to prune: beams far wider than the word search's cost
+    // little (the five LibriVox clips, 25 s of speech, align in about a second either way) and keep
+    // the path alive through speech the model matches poorly (espeak-ng's voice lost it at 1e-60).
+    for (const char* beam : {"-beam", "-pbeam", "-wbeam"}) cmd_ln_set_float_r(config, beam, 1e-100);
+  }
   if (config && search == PocketsphinxDecoder::Search::phone_loop) {
     // CMU's settings for phonetic decoding: a low language-model weight lets the acoustics lead,
     // and beams narrower than the word search's keep the phone loop fast.

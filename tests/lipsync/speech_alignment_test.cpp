@@ -3,6 +3,7 @@
 // graded in speech_alignment_accuracy_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "facecap/core/error.h"
@@ -47,6 +48,28 @@ TEST(SpeechAlignment, AlignsSynthesisedSpeechWhereTheSynthesiserPutItsPhones) {
     ASSERT_TRUE(a && e) << arpabet;
     EXPECT_NEAR(a->start_s, e->start_s, 0.06) << arpabet;
   }
+}
+
+std::vector<double> middles_of(const PhoneTrack& track, const std::vector<std::string>& labels) {
+  std::vector<double> middles;
+  for (const TimedUnit& u : track.units)
+    if (std::find(labels.begin(), labels.end(), u.label) != labels.end()) middles.push_back((u.start_s + u.end_s) / 2);
+  return middles;
+}
+
+// A longer sentence, whose synthetic voice the model matches poorly enough that the grammar
+// search's default beams lost its path: every lip closure espeak-ng made is aligned, in order, its
+// middle within 80 ms of the synthesiser's (the closure tolerance of docs/accuracy.md, "Speech
+// alignment"; measured at most 41 ms: espeak-ng's b after v is 23 ms long, the aligner's 100 ms).
+TEST(SpeechAlignment, EveryLipClosureOfASynthesisedSentenceIsAligned) {
+  const std::string sentence = "He might even have been made amiable himself, had he married a more amiable woman.";
+  const SpokenText spoken = speak_text(sentence, "en");
+  const PhoneTrack aligned = align_audio(spoken.audio, sentence);
+  const auto made = middles_of(spoken.phones, {"p", "b", "m"});
+  const auto found = middles_of(aligned, {"P", "B", "M"});
+  ASSERT_EQ(found.size(), made.size());
+  ASSERT_GE(made.size(), 8u);
+  for (std::size_t i = 0; i < made.size(); ++i) EXPECT_NEAR(found[i], made[i], 0.08) << "closure " << i;
 }
 
 TEST(SpeechAlignment, ResamplingKeepsTheLength) {

@@ -17,7 +17,8 @@ namespace facecap::lipsync {
 // transcript's as cmudict pronounces them, aligned to the audio (a grammar of each word's
 // pronunciations, silence allowed between words); a word cmudict lacks may be any phones. Without
 // one, pocketsphinx's phone loop finds the phones from the sound alone (less sure: phones may be
-// missed or taken for their neighbours).
+// missed or taken for their neighbours; and slower, about twice the audio's length on one core,
+// where an alignment takes a twentieth of it: bench/speech_bench.cpp).
 // Throws facecap::Error: malformed naming --audio for audio that is empty or has no rate, naming
 // --transcript for a transcript with no words or one that cannot be aligned with the audio;
 // file_not_found when the model is not installed.
