@@ -100,6 +100,13 @@ TEST(SpeechAlignment, BadAudioAndTranscriptsAreRefused) {
   expect_malformed([&] { align_audio(hi.audio, std::string(" ,.! ")); }, "the transcript has no words");
   expect_malformed([&] { align_audio(hi.audio, std::string("and mister john dashwood had then leisure to consider how much")); },
                    "cannot align");
+  // Shorter than one of the decoder's frames: nothing to align words to, and silence without them.
+  const Audio blip{8000, std::vector<std::int16_t>(40, 3000)};
+  expect_malformed([&] { align_audio(blip, std::string("hi")); }, "cannot align");
+  const PhoneTrack quiet = align_audio(blip, std::nullopt);
+  ASSERT_EQ(quiet.units.size(), 1u);
+  EXPECT_EQ(quiet.units[0].label, "SIL");
+  EXPECT_NEAR(quiet.units[0].end_s, blip.duration_s(), 1e-9);
 }
 
 }  // namespace

@@ -86,6 +86,11 @@ TEST(SpeechSynthesis, JapaneseKanjiSaysWhatItsKanaSay) {
   EXPECT_EQ(labels_of(kanji.phones), labels_of(kana.phones));
   EXPECT_FALSE(has(labels_of(kanji.phones), "tS")) << "a kanji spelled out in English";
   EXPECT_EQ(japanese_reading("日本語を話します", "--text"), "ニホンゴヲハナシマス");
+  // The particle へ as spoken ("e"), long vowels as the prolonged-sound mark, which the voice lengthens.
+  EXPECT_EQ(japanese_reading("東京へ行きます。", "--text"), "トーキョーエイキマス。");
+  const auto tokyo = labels_of(speak_text("東京へ行きます。", "ja").phones);
+  EXPECT_FALSE(has(tokyo, "h"));
+  EXPECT_TRUE(has(tokyo, "_j"));  // the small ョ
 }
 
 TEST(SpeechSynthesis, BadTextAndLanguagesAreRefused) {
