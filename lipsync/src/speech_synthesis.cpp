@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstring>
 #include <mutex>
+#include <utility>
 
 #include "facecap/core/error.h"
 #include "facecap/lipsync/japanese_reading.h"
@@ -124,11 +125,11 @@ SpokenText speak_text(const std::string& utf8_text, const std::string& language)
   if (!decode_utf8(utf8_text, &bad_byte))
     throw Error(ErrorKind::malformed, kTextFlag, "is not UTF-8 text (byte " + std::to_string(bad_byte) + ")");
   const std::string spoken = language == "ja" ? japanese_reading(utf8_text, kTextFlag) : utf8_text;
-  const Synthesis synthesis = synthesise(spoken, voice);
+  Synthesis synthesis = synthesise(spoken, voice);
   check_one_language(synthesis.phonemes);
 
   SpokenText out;
-  out.audio = {synthesis.sample_rate, synthesis.samples};
+  out.audio = {synthesis.sample_rate, std::move(synthesis.samples)};
   out.phones.set = PhoneSet::espeak;
   out.phones.language = language;
   out.phones.source = "espeak-ng";
