@@ -5,8 +5,15 @@ facecap_layer(lipsync
     src/audio.cpp
     src/coarticulation.cpp
     src/expression_curve.cpp
+    src/japanese_reading.cpp
     src/phone_track.cpp
+    src/pocketsphinx_decoder.cpp
+    src/resample.cpp
+    src/speech_alignment.cpp
+    src/speech_synthesis.cpp
     src/track_files.cpp
+    src/transcript_grammar.cpp
+    src/utf8_text.cpp
     src/viseme_fallback.cpp
     src/viseme_map.cpp
   DEPENDS
@@ -14,4 +21,9 @@ facecap_layer(lipsync
     facecap::blend
   PRIVATE_DEPENDS
     nlohmann_json::nlohmann_json
+    PkgConfig::ESPEAK_NG
+    Pocketsphinx::Pocketsphinx
+    PkgConfig::SAMPLERATE
+    Mecab::Mecab
 )
+target_compile_definitions(facecap_lipsync PRIVATE FACECAP_POCKETSPHINX_MODEL_DIR="${POCKETSPHINX_MODEL_DIR}")

@@ -17,3 +17,14 @@ facecap_test(lipsync_lip_closure_test
   SOURCES lip_closure_test.cpp
   DEPENDS facecap::lipsync facecap::blend facecap::sim
   LABELS slow)
+
+# espeak-ng's speech and its phoneme timings; pocketsphinx's alignment, with and without the
+# transcript, on espeak-ng's speech and the real clips of ../shared/data.
+facecap_test(lipsync_speech_test
+  SOURCES speech_synthesis_test.cpp speech_alignment_test.cpp
+  DEPENDS facecap::lipsync
+  LABELS quick)
+facecap_test(lipsync_speech_accuracy_test
+  SOURCES speech_alignment_accuracy_test.cpp
+  DEPENDS facecap::lipsync nlohmann_json::nlohmann_json
+  LABELS slow)
