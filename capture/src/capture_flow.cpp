@@ -95,7 +95,11 @@ bool CaptureFlow::record_take(const session::PlanTake& take, CaptureFlowResult& 
       choice = front_.choose(outcome, false);
     }
     if (choice == TakeChoice::retake) continue;
-    if (choice == TakeChoice::quit) return false;
+    if (choice == TakeChoice::quit) {
+      // Kept, but not accepted: the resumed session asks for the take again.
+      store_.reject_attempt(take.name, outcome.attempt);
+      return false;
+    }
     if (choice == TakeChoice::accept) {
       // Marking the attempt records that the operator chose it, not merely that it came last.
       store_.mark_counted(take.name, outcome.attempt);

@@ -8,3 +8,7 @@ facecap_test(capture_calibration_recorder_test
   SOURCES calibration_recorder_test.cpp
   DEPENDS facecap::capture facecap::sim
   LABELS quick)
+facecap_test(capture_flow_test
+  SOURCES capture_flow_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS quick)

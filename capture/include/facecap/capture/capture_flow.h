@@ -3,6 +3,8 @@
 // at the start, then for each take still to do its prompt, a countdown, the photo and the scan,
 // QA, and the operator's choice (accept, retake, skip, quit); the board captures at the end last.
 // A resumed session starts at what is left: takes without a counted attempt, poses not committed.
+// An attempt the operator skips or quits after is kept but rejected (session_store.h), so that
+// the resumed session asks for its take again.
 //
 // The flow is a library so that any front end can drive it: the terminal (`facecap capture`) is
 // one, a browser console another. The front end shows and asks; the flow decides what is recorded
