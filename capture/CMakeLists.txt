@@ -5,6 +5,8 @@ facecap_layer(capture
     src/calibration_captures.cpp
     src/calibration_recorder.cpp
     src/photo_and_scan.cpp
+    src/rig_drift.cpp
+    src/take_qa.cpp
     src/take_recorder.cpp
   DEPENDS
     facecap::core
@@ -12,5 +14,7 @@ facecap_layer(capture
     facecap::structured_light
     facecap::calib
     facecap::session
+    facecap::fusion
+    opencv_imgproc
     nlohmann_json::nlohmann_json
 )

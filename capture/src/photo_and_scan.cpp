@@ -57,7 +57,7 @@ CaptureSummary PhotoAndScan::record(const fs::path& dir, const std::string& scan
 
   const fs::path committed = commit();
   hooks.after_commit(name, index, committed);
-  return {name, index, photo.image.size(), scan.images.front().size(), static_cast<int>(scan.images.size())};
+  return {name, index, photo.image.size(), scan.images.front().size(), static_cast<int>(scan.images.size()), {}};
 }
 
 }  // namespace facecap::capture

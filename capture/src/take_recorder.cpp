@@ -62,12 +62,16 @@ CaptureSummary TakeRecorder::record(const std::string& name) {
   const int index = plan_index(name);
   const session::PendingAttempt attempt = store_.begin_attempt(name);
   bool committed = false;
+  std::map<std::string, double> qa;
   try {
-    return capture_.record(attempt.dir, "scan", name, index, *hooks_, [&] {
-      const auto dir = store_.commit_attempt(attempt);
+    CaptureSummary summary = capture_.record(attempt.dir, "scan", name, index, *hooks_, [&] {
+      if (qa_measure_) qa = qa_measure_(attempt.dir, name);
+      const auto dir = store_.commit_attempt(attempt, qa);
       committed = true;
       return dir;
     });
+    summary.qa = std::move(qa);
+    return summary;
   } catch (const Error& e) {
     if (committed) throw;  // a hook failed after the commit: the attempt stands
     try {

@@ -8,3 +8,10 @@ facecap_test(capture_calibration_recorder_test
   SOURCES calibration_recorder_test.cpp
   DEPENDS facecap::capture facecap::sim
   LABELS quick)
+# QA per take and the rig's drift on one rendered session (facecap sim session, calib rig, sim
+# calib): about 25 s on an idle machine, hence slow.
+facecap_test(capture_take_qa_test
+  SOURCES take_qa_test.cpp
+  DEPENDS facecap::capture opencv_imgproc
+  LABELS slow)
+add_dependencies(capture_take_qa_test facecap)

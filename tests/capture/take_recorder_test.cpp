@@ -112,5 +112,38 @@ TEST_F(TakeRecorderTest, MisuseIsRefusedWithTheRightKind) {
   EXPECT_TRUE(verify_session(dir.path()).empty());
 }
 
+// The QA measure sees the attempt's files before the commit; its figures are journalled with the
+// attempt and returned whatever they are (the verdict is the flow's), and a measure that throws
+// fails the attempt as a device would. Without a measure the figures stay empty.
+TEST_F(TakeRecorderTest, QaFiguresAreMeasuredBeforeTheCommitAndJournalled) {
+  test::ScratchDir dir("take_recorder_qa");
+  SessionStore writer(dir.path(), fixtures::start_of({"neutral", "brow_raise"}, "s", 2));
+  const RecorderRig rig = open_sim_rig();
+  TakeRecorder recorder(writer, rig.devices(), small_sequence());
+  EXPECT_TRUE(recorder.record("brow_raise").qa.empty());
+
+  std::vector<std::string> seen;
+  recorder.set_qa_measure([&](const fs::path& attempt_dir, const std::string& take) {
+    EXPECT_TRUE(fs::exists(attempt_dir / "photo.png"));
+    EXPECT_TRUE(fs::exists(attempt_dir / "scan" / "sequence.json"));
+    EXPECT_EQ(attempt_dir.parent_path().filename(), ".incoming") << "measured after the commit";
+    seen.push_back(take);
+    if (seen.size() == 2) throw Error(ErrorKind::malformed, "photo.png", "cannot be measured");
+    return std::map<std::string, double>{{"face_sharpness", 3.5}, {"face_found", 1}};
+  });
+  const CaptureSummary measured = recorder.record("neutral");
+  EXPECT_EQ(measured.qa, (std::map<std::string, double>{{"face_sharpness", 3.5}, {"face_found", 1}}));
+  EXPECT_EQ(read_session(dir.path()).counted("neutral")->qa, measured.qa);
+  EXPECT_TRUE(read_session(dir.path()).counted("brow_raise")->qa.empty());
+
+  EXPECT_EQ(test::thrown_kind([&] { recorder.record("neutral"); }), ErrorKind::malformed);
+  const Session after = read_session(dir.path());
+  ASSERT_EQ(after.take("neutral")->attempts.size(), 2u);
+  EXPECT_EQ(after.take("neutral")->attempts[1].status, AttemptStatus::failed);
+  EXPECT_EQ(after.counted("neutral")->number, 1);
+  EXPECT_EQ(seen, (std::vector<std::string>{"neutral", "neutral"}));
+  EXPECT_TRUE(verify_session(dir.path()).empty());
+}
+
 }  // namespace
 }  // namespace facecap::capture

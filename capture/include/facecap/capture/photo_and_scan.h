@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -58,6 +59,7 @@ struct CaptureSummary {
   cv::Size photo_size;  // pixels
   cv::Size scan_size;   // the range camera's frames
   int scan_frames = 0;
+  std::map<std::string, double> qa;  // the take's QA figures (take_qa.h) when the recorder measures them
 };
 
 // The devices, the sequence they record and the options, checked once.
