@@ -175,7 +175,7 @@ const std::vector<QaThresholdKey>& qa_threshold_keys() {
       {"range_coverage_min", 0, 1},        // share of the face with a range point
       {"exposure_min", 0, 1},              // the face's median level, share of full scale
       {"exposure_max", 0, 1},
-      {"photo_scan_motion_max", 0, 0.1},   // landmark motion between photo and scan, metres
+      {"photo_scan_motion_max", 0, 0.1},   // head motion between photo and scan at the face, metres
   };
   return keys;
 }

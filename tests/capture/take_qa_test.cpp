@@ -50,7 +50,7 @@ struct QaSession {
   }
 
   // Board captures after the takes, as a plan's `board: end` records them: another seed's poses
-  // of the same virtual rig, committed through the store.
+  // of the same virtual rig (its rig does not depend on the seed), committed through the store.
   void record_calibration_end() {
     const fs::path end = dir / "end";
     run({"sim", "calib", "--out", end.string(), "--size", "320x256", "--poses", "4", "--seed", "2"});
@@ -63,7 +63,7 @@ struct QaSession {
   }
 
   const session::PlanTake& take(const std::string& name) const { return *plan.find(name); }
-  TakeQa measure(const std::string& name) const { return measure_take_qa(attempts.at(name), rig, take(name), options()); }
+  TakeQa measure(const std::string& name) const { return measure_at(attempts.at(name), name); }
   TakeQa measure_at(const fs::path& attempt, const std::string& name) const {
     return measure_take_qa(attempt, rig, take(name), options());
   }
@@ -71,8 +71,8 @@ struct QaSession {
   // The scanner's fringe limit (structured_light/scanner.h: a camera pixel spanning a quarter of
   // the phase period) is tuned at 1280x1024; at 320x256 a pixel spans four times as much of the
   // fringe and the limit drops the side of the face turned from the projector (coverage 0.55 of
-  // the face, against 0.98 at 1280x1024). The limit scaled with the size keeps the points a
-  // full-size scan has (coverage 0.89).
+  // the face, against 0.98 at 1280x1024). Scaled with the size (one period) it keeps most of them
+  // (coverage 0.89).
   static TakeQaOptions options() {
     TakeQaOptions o;
     o.scanner.max_fringe_span_periods = 0.25 * 1280 / 320;
@@ -98,8 +98,9 @@ bool has_failure(const TakeQa& qa, const std::string& start) {
 // about 100 px wide: its detail is brows, lids, nostrils and lips), no clipped pixel, exposure
 // 0.56 (the studio lights' level on the albedo), coverage 0.89 of the face (the projector's
 // shadow beside the nose and the eyes are the gaps), motion 0.27-0.87 mm at the face's centre
-// (the subject sways up to 0.8 mm between photo and scan; docs/accuracy.md "Registration" gives
-// the motion's error at this size, up to 0.4 mm). The ranges hold those with room for noise and
+// (the subject sways up to 0.8 mm between photo and scan, and docs/accuracy.md "Registration"
+// gives the motion's error on these takes at this size, 0.31-0.40 mm: hence 1.2 mm). Figures and
+// the 1280x1024 ones: docs/accuracy.md "QA per take". The ranges hold those with room for noise and
 // break on a change that blurs, darkens, loses range points or mis-registers the face; the
 // default plan's thresholds must pass (its 2 mm of motion included).
 void real_takes_pass_the_default_plan(const QaSession& s) {
