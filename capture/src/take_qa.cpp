@@ -67,16 +67,20 @@ cv::Mat face_mask(const std::vector<cv::Point2d>& landmarks, const cv::Size& siz
   return mask;
 }
 
-// The face's landmarks, or nothing when the detector finds no face.
-std::optional<std::vector<cv::Point2d>> find_face(const cv::Mat& photo, const std::string& name,
-                                                  const TakeQaOptions& options) {
+// The face's mask (face_mask), or nothing when the detector finds no face or the face is too
+// small to leave any pixel inside its inset outline.
+std::optional<cv::Mat> find_face(const cv::Mat& photo, const std::string& name, const TakeQaOptions& options) {
   fusion::LandmarkDetector detector = fusion::LandmarkDetector::load_default(options.landmarks);
+  std::vector<cv::Point2d> landmarks;
   try {
-    return detector.detect(photo, "take " + name).points;
+    landmarks = detector.detect(photo, "take " + name).points;
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::malformed) throw;  // the photo's depth was checked: this is no face found
     return std::nullopt;
   }
+  cv::Mat face = face_mask(landmarks, photo.size(), options.face_inset);
+  if (cv::countNonZero(face) == 0) return std::nullopt;
+  return face;
 }
 
 double full_scale(const cv::Mat& photo) { return photo.depth() == CV_16U ? 65535.0 : 255.0; }
@@ -269,14 +273,13 @@ TakeQa measure_take_qa(const fs::path& attempt_dir, const Rig& rig, const sessio
   const cv::Mat photo = read_image(photo_path);
   require_photo_size(photo, rig, photo_path);
   TakeQa qa;
-  const auto landmarks = find_face(photo, take.name, options);
-  qa.figures[kFaceFound] = landmarks ? 1 : 0;
-  if (!landmarks) {
+  const std::optional<cv::Mat> face = find_face(photo, take.name, options);
+  qa.figures[kFaceFound] = face ? 1 : 0;
+  if (!face) {
     for (const FigureName& f : kFigures) qa.not_measured[f.name] = "no face found in the photo";
   } else {
-    const cv::Mat face = face_mask(*landmarks, photo.size(), options.face_inset);
-    measure_photo(photo, face, qa);
-    if (take.captures != session::CaptureKind::photo) measure_scan(attempt_dir, rig, take.name, face, options, qa);
+    measure_photo(photo, *face, qa);
+    if (take.captures != session::CaptureKind::photo) measure_scan(attempt_dir, rig, take.name, *face, options, qa);
   }
   judge(take, qa);
   return qa;

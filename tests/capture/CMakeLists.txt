@@ -12,6 +12,6 @@ facecap_test(capture_calibration_recorder_test
 # calib): about 25 s on an idle machine, hence slow.
 facecap_test(capture_take_qa_test
   SOURCES take_qa_test.cpp
-  DEPENDS facecap::capture opencv_imgproc
+  DEPENDS facecap::capture facecap::sim opencv_imgproc
   LABELS slow)
 add_dependencies(capture_take_qa_test facecap)

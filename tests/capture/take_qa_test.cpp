@@ -14,7 +14,9 @@
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/session/session.h"
+#include "facecap/capture/take_recorder.h"
 #include "facecap/session/session_store.h"
+#include "recorder_rigs.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -215,6 +217,30 @@ void shifted_scan_fails_motion(const QaSession& s) {
   EXPECT_TRUE(has_failure(qa, "photo-scan motion")) << qa.report();
 }
 
+// The recorder's hook end to end: a take of the virtual face recorded through sim://rig into a
+// session of the default plan, its QA measured before the commit and journalled with it.
+void recorder_journals_the_measured_figures(const QaSession& s) {
+  SCOPED_TRACE("RecorderJournalsTheMeasuredFigures");
+  const test::ScratchDir scratch("capture_take_qa_recorder");
+  session::SessionStart start;
+  start.subject = "qa-subject";
+  start.consent = "test-consent";
+  start.plan_text = session::builtin_plan_text("default");
+  session::SessionStore store(scratch / "session", start);
+  const rigs::RecorderRig rig = rigs::open_sim_rig("sim://rig?size=320x256&seed=3&target=face&expression=neutral");
+  TakeRecorder recorder(store, rig.devices(),
+                        structured_light::read_scan_frames(s.attempts.at("neutral") / "scan").sequence);
+  recorder.set_qa_measure(take_qa_measure(s.rig, store.session().plan, QaSession::options()));
+  const CaptureSummary summary = recorder.record("neutral");
+  const TakeQa verdict = judge_take_qa(summary.qa, s.take("neutral"));
+  std::cout << "recorded through the hook:\n" << verdict.report();
+  EXPECT_EQ(summary.qa.size(), 6u);
+  EXPECT_TRUE(verdict.passed()) << verdict.report();
+  EXPECT_EQ(session::read_session(scratch / "session").counted("neutral")->qa, summary.qa);
+  EXPECT_EQ(test::thrown_kind([&] { take_qa_measure(s.rig, s.plan)(s.attempts.at("neutral"), "smile"); }),
+            ErrorKind::usage);
+}
+
 void blank_photo_has_no_face(const QaSession& s) {
   SCOPED_TRACE("BlankPhotoHasNoFace");
   const test::ScratchDir scratch("capture_take_qa_blank");
@@ -267,6 +293,8 @@ void rig_drift_is_flagged(const QaSession& s) {
 
 // One session, rendered once for every check (CTest runs each TEST in a process of its own).
 TEST(CaptureTakeQa, FiguresOnRealTakesAndEachFailureAndRigDrift) {
+  devices::register_hardware_backends();
+  sim::register_sim_backend();
   const QaSession s;
   real_takes_pass_the_default_plan(s);
   blurred_photo_fails_sharpness(s);
@@ -274,6 +302,7 @@ TEST(CaptureTakeQa, FiguresOnRealTakesAndEachFailureAndRigDrift) {
   scan_with_dark_frames_fails_coverage(s);
   photo_of_another_take_fails_motion(s);
   shifted_scan_fails_motion(s);
+  recorder_journals_the_measured_figures(s);
   blank_photo_has_no_face(s);
   missing_photo_is_an_error(s);
   rig_drift_is_flagged(s);

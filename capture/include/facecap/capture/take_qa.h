@@ -33,7 +33,8 @@ inline constexpr const char* kClippedShare = "clipped_share";          // 0..1
 inline constexpr const char* kRangeCoverage = "range_coverage";        // 0..1
 inline constexpr const char* kExposure = "exposure";                   // 0..1 of full scale
 inline constexpr const char* kPhotoScanMotion = "photo_scan_motion";   // metres
-// 1 when the face finder found a face in the photo, 0 when not (then no other figure is measured).
+// 1 when the landmark detector found a face in the photo, 0 when not (then no other figure is
+// measured).
 inline constexpr const char* kFaceFound = "face_found";
 
 struct TakeQaOptions {
