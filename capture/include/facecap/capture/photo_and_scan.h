@@ -9,8 +9,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <map>
 #include <functional>
+#include <map>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -59,7 +59,7 @@ struct CaptureSummary {
   cv::Size photo_size;  // pixels
   cv::Size scan_size;   // the range camera's frames
   int scan_frames = 0;
-  std::map<std::string, double> qa;  // the QA figures stored with a take's attempt (take_qa.h), or none
+  std::map<std::string, double> qa;  // the take's QA figures (take_qa.h) when the recorder measures them
 };
 
 // The devices, the sequence they record and the options, checked once.
