@@ -12,6 +12,7 @@
 #include "../cli.h"
 #include "facecap/calib/board.h"
 #include "facecap/capture/capture_flow.h"
+#include "facecap/capture/take_qa.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/rig.h"
@@ -199,6 +200,7 @@ CommandResult run_capture(const CaptureArgs& a) {
   session::SessionStore store(a.session, session_start(a));
   OpenedRig rig = open_rig(a);
   capture::TakeRecorder recorder(store, rig.devices(), take_sequence(rig), {}, rig.sim ? &rig.sim->take_hooks() : nullptr);
+  recorder.set_qa_measure(capture::take_qa_measure(read_rig_file(a.rig), store.session().plan));
   capture::CaptureRecorders recorders{&recorder, std::nullopt};
   const session::Plan& plan = store.session().plan;
   if (plan.board_start || plan.board_end) recorders.boards = board_recording(a, rig);
@@ -206,6 +208,9 @@ CommandResult run_capture(const CaptureArgs& a) {
   options.language = a.lang;
   options.countdown_s = a.countdown;
   options.unattended = a.yes;
+  options.judge = [](const capture::CaptureSummary& c, const session::PlanTake& take) {
+    return capture::judge_take_qa(c.qa, take).failures;
+  };
   TerminalFrontEnd front(a.lang == "ja");
   const capture::CaptureFlowResult r = capture::CaptureFlow(store, std::move(recorders), front, options).run();
   std::optional<Error> failure;
