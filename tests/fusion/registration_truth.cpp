@@ -22,9 +22,12 @@ Rigid3d pose_from_json(const json& j) {
   return Rigid3d(Eigen::Quaterniond(r), Eigen::Vector3d(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>()));
 }
 
+}  // namespace
+
 // The binary PLY write_surface_ply writes (sim/ground_truth.h): float xyz vertices, uchar-counted
 // int triangles.
-void read_surface_ply(const fs::path& path, Eigen::Matrix3Xf& points, Eigen::Matrix3Xi& triangles) {
+TrueSurface read_true_surface(const fs::path& session, const std::string& take, bool at_scan) {
+  const fs::path path = session / "ground_truth" / "takes" / take / (at_scan ? "surface_scan.ply" : "surface.ply");
   const std::string bytes = read_file(path, std::uintmax_t(1) << 30);
   const std::size_t end = bytes.find("end_header\n");
   const std::size_t v = bytes.find("element vertex "), f = bytes.find("element face ");
@@ -32,14 +35,14 @@ void read_surface_ply(const fs::path& path, Eigen::Matrix3Xf& points, Eigen::Mat
     throw std::runtime_error(path.string() + ": not a surface PLY");
   const long nv = std::stol(bytes.substr(v + 15)), nf = std::stol(bytes.substr(f + 13));
   const char* p = bytes.data() + end + 11;
-  points.resize(3, nv);
-  std::memcpy(points.data(), p, std::size_t(nv) * 12);
+  TrueSurface s;
+  s.positions.resize(3, nv);
+  std::memcpy(s.positions.data(), p, std::size_t(nv) * 12);
   p += nv * 12;
-  triangles.resize(3, nf);
-  for (long t = 0; t < nf; ++t, p += 13) std::memcpy(triangles.col(t).data(), p + 1, 12);
+  s.triangles.resize(3, nf);
+  for (long t = 0; t < nf; ++t, p += 13) std::memcpy(s.triangles.col(t).data(), p + 1, 12);
+  return s;
 }
-
-}  // namespace
 
 TakeTruth read_take_truth(const fs::path& session, const std::string& take) {
   const fs::path dir = session / "ground_truth" / "takes" / take;
@@ -52,6 +55,7 @@ TakeTruth read_take_truth(const fs::path& session, const std::string& take) {
   for (const json& px : lm.at("photo").at("pixels"))
     t.photo_landmarks.push_back(px.is_null() ? Eigen::Vector2d(nan, nan)
                                              : Eigen::Vector2d(px.at(0).get<double>(), px.at(1).get<double>()));
+  for (const json& v : lm.at("photo").at("visible")) t.photo_visible.push_back(v.get<bool>());
   for (const char* instant : {"photo", "scan"})
     for (const json& p : lm.at(instant).at("points"))
       (instant == std::string("photo") ? t.photo_points : t.scan_points)
@@ -65,10 +69,9 @@ MotionError motion_error(const Rigid3d& estimate, const Rigid3d& truth, const Ei
 }
 
 cv::Mat true_depth(const fs::path& session, const std::string& take, const Rig& true_rig, const std::string& device) {
-  Eigen::Matrix3Xf points;
-  Eigen::Matrix3Xi triangles;
-  read_surface_ply(session / "ground_truth" / "takes" / take / (device == "photo" ? "surface.ply" : "surface_scan.ply"),
-                   points, triangles);
+  const TrueSurface surface = read_true_surface(session, take, device != "photo");
+  const Eigen::Matrix3Xf& points = surface.positions;
+  const Eigen::Matrix3Xi& triangles = surface.triangles;
   const RigDevice& photo = true_rig.require(device);
   const Rigid3d camera_from_rig = photo.rig_from_device.inverse();
   std::vector<blend::render::ScreenVertex> screen(std::size_t(points.cols()));

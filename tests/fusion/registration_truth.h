@@ -16,6 +16,7 @@ namespace facecap::test {
 struct TakeTruth {
   Rigid3d rig_from_head_photo, rig_from_head_scan;  // head_pose.json
   std::vector<Eigen::Vector2d> photo_landmarks;     // landmarks.json, photo pixels (NaN where null)
+  std::vector<bool> photo_visible;                  // landmarks.json, seen by the photo camera
   std::vector<Eigen::Vector3d> photo_points;        // landmarks.json, rig frame at the photo's instant
   std::vector<Eigen::Vector3d> scan_points;         // landmarks.json, rig frame at the scan's instant
 
@@ -24,6 +25,14 @@ struct TakeTruth {
 };
 
 TakeTruth read_take_truth(const std::filesystem::path& session, const std::string& take);
+
+// The true surface of a take (ground_truth/takes/NAME/surface.ply, the rig frame at the photo's
+// instant; surface_scan.ply at the scan's), metres; one topology in every take.
+struct TrueSurface {
+  Eigen::Matrix3Xf positions;
+  Eigen::Matrix3Xi triangles;
+};
+TrueSurface read_true_surface(const std::filesystem::path& session, const std::string& take, bool at_scan = false);
 
 // Rotation error (degrees) and displacement error at `at` (millimetres) of `estimate` against
 // `truth`: both map the same frames.
