@@ -99,3 +99,15 @@ facecap_test(fusion_fitting_test
   SOURCES fitting_inputs_test.cpp
   DEPENDS facecap::fusion
   LABELS quick)
+
+# `facecap build` end to end: one 640x512 virtual-rig session (four takes) rendered and built by the
+# real commands once per process, graded against its ground truth (registration_truth.h,
+# mesh_closest_point.h); its bad inputs on damaged copies; basefaces.glb through the Khronos glTF
+# validator (tests/tools/, installed from npm by scripts/fetch-gltf-validator.sh) on a small build.
+facecap_test(fusion_session_build_test
+  SOURCES session_build_test.cpp mesh_closest_point.cpp
+  DEPENDS facecap::fusion facecap::session facecap_test_support_registration opencv_imgproc nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 900)
+add_dependencies(fusion_session_build_test facecap)
+target_compile_definitions(fusion_session_build_test PRIVATE FACECAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
