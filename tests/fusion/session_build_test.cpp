@@ -179,12 +179,6 @@ void model_holds_every_take(const BuiltSession& s) {
   EXPECT_EQ(s.model.neutral.texture.rows, 1024);
 }
 
-// (a) Every fitted vertex against the take's true surface in the neutral's pose. Target 0.5 mm RMS,
-// not scaled with the size: the scan's depth, not the photo's pixels, puts a vertex on the surface.
-// The take-to-neutral alignment's error (docs/accuracy.md, "Registration") adds in, since the truth
-// is moved by the true motion and the model by the estimated one, and brow_raise misses the target
-// by it at both sizes (0.60 mm at 640x512, 0.59 at 1280x1024; 0.42 and 0.26 mm at its own instant):
-// its raised forehead skin lies in the rigid areas. Until that is fixed the check holds 0.7 mm.
 // RMS distance (mm) of every vertex to the surface; `unfound` counts those more than 12 mm away.
 double surface_rms_mm(const Eigen::Matrix3Xf& p, const MeshClosestPoint& surface, int& unfound) {
   double sum = 0;
@@ -197,6 +191,12 @@ double surface_rms_mm(const Eigen::Matrix3Xf& p, const MeshClosestPoint& surface
   return 1e3 * rms(sum, int(p.cols()) - unfound);
 }
 
+// (a) Every fitted vertex against the take's true surface in the neutral's pose. Target 0.5 mm RMS,
+// not scaled with the size: the scan's depth, not the photo's pixels, puts a vertex on the surface.
+// The take-to-neutral alignment's error (docs/accuracy.md, "Registration") adds in, since the truth
+// is moved by the true motion and the model by the estimated one, and brow_raise misses the target
+// by it at both sizes (0.60 mm at 640x512, 0.59 at 1280x1024; 0.42 and 0.26 mm at its own instant):
+// its raised forehead skin lies in the rigid areas. Until that is fixed the check holds 0.7 mm.
 void fitted_vertices_lie_on_the_true_surface(const BuiltSession& s) {
   SCOPED_TRACE("FittedVerticesLieOnTheTrueSurface");
   for (const auto& name : kTakes) {
@@ -274,7 +274,7 @@ void inner_landmarks_lie_on_the_true_landmarks(const BuiltSession& s) {
 // (texture coordinates), when it meets it within `near` of `point`; nothing when it misses (a
 // landmark on a lid's margin seen through the eye's opening) or first meets the mesh elsewhere (a
 // landmark on the edge of the nose, where the mesh a little off the truth puts the ray on the lip
-// behind or the nose in front). Moeller-Trumbore against every triangle: a few thousand rays.
+// behind or the nose in front). Moeller-Trumbore against every triangle: a few hundred rays.
 std::optional<Eigen::Vector2d> layout_point_on_ray(const Eigen::Matrix3Xf& positions, const blend::Mesh& topology,
                                                    const Eigen::Vector3d& origin, const Eigen::Vector3d& point, double near) {
   const Eigen::Vector3d dir = point - origin;
