@@ -1,5 +1,7 @@
 #include "facecap/blend/gltf.h"
+#include "facecap/blend/gltf_document.h"
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 #include <tiny_gltf.h>
@@ -107,23 +109,36 @@ int add_view(tinygltf::Model* m, const void* bytes, std::size_t size, int target
 }
 
 int add_vec_accessor(tinygltf::Model* m, const Eigen::MatrixXf& values, bool with_bounds) {
-  const int rows = static_cast<int>(values.rows());
+  return append_float_accessor(m, std::span(values.data(), static_cast<std::size_t>(values.size())), static_cast<int>(values.rows()),
+                               with_bounds, TINYGLTF_TARGET_ARRAY_BUFFER);
+}
+
+}  // namespace
+
+int append_float_accessor(tinygltf::Model* m, std::span<const float> values, int components, bool with_bounds, int buffer_target) {
+  if (components < 1 || components > 3 || values.size() % static_cast<std::size_t>(components))
+    throw Error(ErrorKind::internal, "glTF accessor", std::to_string(values.size()) + " floats do not make " +
+                                                          std::to_string(components) + "-component elements");
   tinygltf::Accessor a;
-  a.bufferView = add_view(m, values.data(), sizeof(float) * static_cast<std::size_t>(values.size()), TINYGLTF_TARGET_ARRAY_BUFFER);
+  a.bufferView = add_view(m, values.data(), sizeof(float) * values.size(), buffer_target);
   a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  a.count = static_cast<std::size_t>(values.cols());
-  a.type = rows == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3;
-  if (with_bounds) {  // the glTF spec requires min/max on POSITION accessors, morph targets included
-    for (int r = 0; r < rows; ++r) {
-      a.minValues.push_back(values.cols() ? values.row(r).minCoeff() : 0.0);
-      a.maxValues.push_back(values.cols() ? values.row(r).maxCoeff() : 0.0);
+  a.count = values.size() / static_cast<std::size_t>(components);
+  a.type = components == 1 ? TINYGLTF_TYPE_SCALAR : components == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3;
+  if (with_bounds) {
+    for (int c = 0; c < components; ++c) {
+      double lo = 0, hi = 0;
+      for (std::size_t i = static_cast<std::size_t>(c); i < values.size(); i += static_cast<std::size_t>(components)) {
+        const bool first = i < static_cast<std::size_t>(components);
+        lo = first ? values[i] : std::min<double>(lo, values[i]);
+        hi = first ? values[i] : std::max<double>(hi, values[i]);
+      }
+      a.minValues.push_back(lo);
+      a.maxValues.push_back(hi);
     }
   }
   m->accessors.push_back(a);
   return static_cast<int>(m->accessors.size()) - 1;
 }
-
-}  // namespace
 
 GltfMesh read_glb_mesh(const std::filesystem::path& path) {
   const std::string bytes = read_file(path);
@@ -253,8 +268,8 @@ tinygltf::Mesh morph_mesh(tinygltf::Model* m, const std::string& name, const Mes
 
 }  // namespace
 
-std::string format_basefaces_glb(const Model& model) {
-  tinygltf::Model m;
+void build_basefaces_gltf(const Model& model, tinygltf::Model* out) {
+  tinygltf::Model& m = *out;
   m.asset.version = "2.0";
   m.asset.generator = "facecap";
   m.buffers.resize(1);
@@ -294,11 +309,19 @@ std::string format_basefaces_glb(const Model& model) {
   scene.nodes.push_back(0);
   m.scenes.push_back(scene);
   m.defaultScene = 0;
+}
 
+std::string serialise_glb(tinygltf::Model& document, const std::string& what) {
   tinygltf::TinyGLTF writer;
   std::ostringstream out;
-  if (!writer.WriteGltfSceneToStream(&m, out, false, true)) throw Error(ErrorKind::internal, "basefaces.glb", "tinygltf could not serialise the model");
+  if (!writer.WriteGltfSceneToStream(&document, out, false, true)) throw Error(ErrorKind::internal, what, "tinygltf could not serialise the model");
   return out.str();
+}
+
+std::string format_basefaces_glb(const Model& model) {
+  tinygltf::Model m;
+  build_basefaces_gltf(model, &m);
+  return serialise_glb(m, "basefaces.glb");
 }
 
 }  // namespace facecap::blend
