@@ -50,6 +50,30 @@ void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVer
   }
 }
 
+// For every band, the triangles (in list order) whose rows reach it: a band then visits only its
+// own triangles instead of testing every triangle of the mesh, which matters when one thread runs
+// all the bands.
+std::vector<std::vector<int>> triangles_by_band(const std::vector<ScreenVertex>& screen, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                                                int height, int bands) {
+  std::vector<int> band_of_row(static_cast<std::size_t>(height));
+  for (int band = 0; band < bands; ++band)
+    for (int y = height * band / bands; y < height * (band + 1) / bands; ++y) band_of_row[static_cast<std::size_t>(y)] = band;
+  std::vector<std::vector<int>> lists(static_cast<std::size_t>(bands));
+  for (int t = 0; t < static_cast<int>(triangles.cols()); ++t) {
+    const ScreenVertex& a = screen[static_cast<std::size_t>(triangles(0, t))];
+    const ScreenVertex& b = screen[static_cast<std::size_t>(triangles(1, t))];
+    const ScreenVertex& c = screen[static_cast<std::size_t>(triangles(2, t))];
+    if (a.inv_depth <= 0 || b.inv_depth <= 0 || c.inv_depth <= 0) continue;  // not wholly in view
+    // The rows draw_triangle would draw, clamped in float first so that no far-off corner overflows an int.
+    const float top = std::max(0.0f, std::ceil(std::min({a.y, b.y, c.y})));
+    const float bottom = std::min(static_cast<float>(height - 1), std::floor(std::max({a.y, b.y, c.y})));
+    if (!(top <= bottom)) continue;
+    const int first = band_of_row[static_cast<std::size_t>(top)], last = band_of_row[static_cast<std::size_t>(bottom)];
+    for (int band = first; band <= last; ++band) lists[static_cast<std::size_t>(band)].push_back(t);
+  }
+  return lists;
+}
+
 }  // namespace
 
 GBuffer rasterize_gbuffer(const std::vector<ScreenVertex>& screen, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
@@ -59,15 +83,14 @@ GBuffer rasterize_gbuffer(const std::vector<ScreenVertex>& screen, const Eigen::
   g.triangle = cv::Mat(height, width, CV_32S, cv::Scalar(-1));
   g.bary = cv::Mat(height, width, CV_32FC3, cv::Scalar(0, 0, 0));
   const int bands = std::max(1, std::min(height, 32));
-  const int count = static_cast<int>(triangles.cols());
+  const std::vector<std::vector<int>> band_triangles = triangles_by_band(screen, triangles, height, bands);
   cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
     for (int band = range.start; band < range.end; ++band) {
       const Band rows{height * band / bands, height * (band + 1) / bands};
-      for (int t = 0; t < count; ++t) {
+      for (const int t : band_triangles[static_cast<std::size_t>(band)]) {
         const ScreenVertex& a = screen[static_cast<std::size_t>(triangles(0, t))];
         const ScreenVertex& b = screen[static_cast<std::size_t>(triangles(1, t))];
         const ScreenVertex& c = screen[static_cast<std::size_t>(triangles(2, t))];
-        if (a.inv_depth <= 0 || b.inv_depth <= 0 || c.inv_depth <= 0) continue;  // not wholly in view
         draw_triangle(a, b, c, t, rows, g);
       }
     }
