@@ -40,3 +40,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # capture/: capture plans, YAML read with line numbers (libyaml-cpp-dev; its target is yaml-cpp).
 find_package(yaml-cpp 0.7 REQUIRED)
+
+# lipsync/: the speech video, H.264 (libx264 inside Debian's libavcodec) and AAC in MP4, through
+# FFmpeg's libraries (libavformat, libavcodec, libswscale, libswresample, libavutil).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
