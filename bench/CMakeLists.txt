@@ -18,6 +18,8 @@ facecap_benchmark(bench_aravis SOURCES aravis_bench.cpp DEPENDS facecap::devices
 # tests' support library.
 if(TARGET facecap_test_support_blend)
   facecap_benchmark(bench_blend SOURCES blend_bench.cpp DEPENDS facecap::blend facecap_test_support_blend)
+  # Frames of the talking face blended and rendered per second, on the same model.
+  facecap_benchmark(bench_lipsync SOURCES lipsync_bench.cpp DEPENDS facecap::lipsync facecap_test_support_blend)
 endif()
 facecap_benchmark(bench_calib SOURCES calib_bench.cpp DEPENDS facecap::calib)
 facecap_benchmark(bench_sim SOURCES sim_bench.cpp DEPENDS facecap::sim)
