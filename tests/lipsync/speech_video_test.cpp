@@ -7,7 +7,6 @@
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/blend/model.h"
@@ -15,6 +14,7 @@
 #include "facecap/lipsync/model_weights.h"
 #include "facecap/lipsync/speech_video.h"
 #include "facecap/lipsync/talking_face.h"
+#include "ffmpeg_tools.h"
 #include "hand_made_tracks.h"
 #include "test_support.h"
 #include "truth_model_cache.h"
@@ -39,38 +39,6 @@ Audio tone(double seconds, int rate = 16000) {
   return a;
 }
 
-fs::path tool(const std::string& name) {
-  for (const char* dir : {"/usr/bin", "/usr/local/bin"})
-    if (fs::exists(fs::path(dir) / name)) return fs::path(dir) / name;
-  return {};
-}
-
-// ffprobe's streams of `mp4`, with the frames counted by decoding.
-nlohmann::json probe_streams(const fs::path& mp4) {
-  const fs::path ffprobe = tool("ffprobe");
-  EXPECT_FALSE(ffprobe.empty()) << "ffprobe is missing: scripts/setup.sh installs Debian's ffmpeg (scripts/debian-packages.txt)";
-  if (ffprobe.empty()) return {};
-  const auto r = test::run_process(ffprobe, {"-v", "error", "-count_frames", "-show_entries",
-                                             "stream=codec_type,codec_name,width,height,nb_read_frames,duration,sample_rate", "-of",
-                                             "json", mp4.string()});
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return nlohmann::json::parse(r.out, nullptr, false).value("streams", nlohmann::json::array());
-}
-
-nlohmann::json stream_of(const nlohmann::json& streams, const std::string& type) {
-  for (const auto& s : streams)
-    if (s.value("codec_type", "") == type) return s;
-  return {};
-}
-
-// Frame `index` of `mp4` as ffmpeg decodes it.
-cv::Mat extract_frame(const fs::path& mp4, int index, const fs::path& png) {
-  const auto r = test::run_process(tool("ffmpeg"), {"-v", "error", "-y", "-i", mp4.string(), "-vf", "select=eq(n\\," + std::to_string(index) + ")",
-                                                    "-frames:v", "1", png.string()});
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return cv::imread(png.string(), cv::IMREAD_COLOR);
-}
-
 // The mean over `mask`'s pixels of the absolute level difference, summed over the channels.
 double mean_level_difference(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
   cv::Mat d;
@@ -88,8 +56,8 @@ TEST(SpeechVideo, FfprobeSeesH264AndAacOfTheAudiosLength) {
   write_speech_video(dir / "speech.mp4", model, track, &audio, small_video(), &summary);
   EXPECT_EQ(summary.frames, 30);
 
-  const nlohmann::json streams = probe_streams(dir / "speech.mp4");
-  const nlohmann::json video = stream_of(streams, "video"), sound = stream_of(streams, "audio");
+  const nlohmann::json streams = test::probe_streams(dir / "speech.mp4");
+  const nlohmann::json video = test::stream_of(streams, "video"), sound = test::stream_of(streams, "audio");
   ASSERT_FALSE(video.is_null()) << streams.dump();
   ASSERT_FALSE(sound.is_null()) << streams.dump();
   EXPECT_EQ(video.value("codec_name", ""), "h264");
@@ -102,8 +70,8 @@ TEST(SpeechVideo, FfprobeSeesH264AndAacOfTheAudiosLength) {
   const double frame_s = 1.0 / 30;
   std::cout << "ffprobe: video " << video.value("duration", "?") << " s, audio " << sound.value("duration", "?") << " s, for "
             << audio.duration_s() << " s of audio\n";
-  EXPECT_NEAR(std::stod(video.value("duration", "0")), audio.duration_s(), frame_s);
-  EXPECT_NEAR(std::stod(sound.value("duration", "0")), audio.duration_s(), frame_s);
+  EXPECT_NEAR(test::duration_of(video), audio.duration_s(), frame_s);
+  EXPECT_NEAR(test::duration_of(sound), audio.duration_s(), frame_s);
 }
 
 TEST(SpeechVideo, DecodedFramesShowTheRenderedFaceAndTheMouthMoving) {
@@ -112,12 +80,12 @@ TEST(SpeechVideo, DecodedFramesShowTheRenderedFaceAndTheMouthMoving) {
   const WeightTrack track = test::speech_like_track(30, 1.0);
   const VideoOptions options = small_video();
   write_speech_video(dir / "silent.mp4", model, track, nullptr, options);
-  const nlohmann::json streams = probe_streams(dir / "silent.mp4");
-  EXPECT_TRUE(stream_of(streams, "audio").is_null()) << "a video without audio has an audio stream";
+  const nlohmann::json streams = test::probe_streams(dir / "silent.mp4");
+  EXPECT_TRUE(test::stream_of(streams, "audio").is_null()) << "a video without audio has an audio stream";
 
   const int open_frame = static_cast<int>(std::lround(test::kSpeechPeakOpen_s * 30));
-  const cv::Mat rest = extract_frame(dir / "silent.mp4", 0, dir / "rest.png");
-  const cv::Mat open = extract_frame(dir / "silent.mp4", open_frame, dir / "open.png");
+  const cv::Mat rest = test::extract_frame(dir / "silent.mp4", 0, dir / "rest.png");
+  const cv::Mat open = test::extract_frame(dir / "silent.mp4", open_frame, dir / "open.png");
   ASSERT_FALSE(rest.empty());
   ASSERT_FALSE(open.empty());
 
