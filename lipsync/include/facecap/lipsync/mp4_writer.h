@@ -15,7 +15,7 @@ namespace facecap::lipsync {
 
 struct Mp4Settings {
   int width = 512, height = 512;  // even, 16..4096 (H.264's 4:2:0 chroma halves both)
-  double fps = 30;                // frames per second, (0, 240]; 29.97 is kept as 30000/1001
+  double fps = 30;                // frames per second, (0, 240]; kept as the nearest fraction (29.97 as 2997/100)
   int crf = 18;                   // x264's constant rate factor, 0 (lossless) .. 51; 18 looks lossless to most eyes
   bool IsValid(std::string* error) const;
 };
