@@ -74,6 +74,19 @@ TEST(SpeechVideo, FfprobeSeesH264AndAacOfTheAudiosLength) {
   EXPECT_NEAR(test::duration_of(sound), audio.duration_s(), frame_s);
 }
 
+// AAC has a fixed list of rates (8 to 96 kHz in steps); audio at another rate is resampled to 48 kHz
+// and keeps its length.
+TEST(SpeechVideo, AudioAtARateAacLacksIsResampledAndKeepsItsLength) {
+  const blend::Model& model = test::cached_truth_model(test::kSmallTextureSize);
+  test::ScratchDir dir("speech-video-rate");
+  const Audio audio = tone(0.5, 11000);
+  write_speech_video(dir / "odd.mp4", model, test::speech_like_track(30, 0.5), &audio, small_video());
+  const nlohmann::json sound = test::stream_of(test::probe_streams(dir / "odd.mp4"), "audio");
+  ASSERT_FALSE(sound.is_null());
+  EXPECT_EQ(sound.value("sample_rate", ""), "48000");
+  EXPECT_NEAR(test::duration_of(sound), 0.5, 1.0 / 30);
+}
+
 TEST(SpeechVideo, DecodedFramesShowTheRenderedFaceAndTheMouthMoving) {
   const blend::Model& model = test::cached_truth_model(test::kSmallTextureSize);
   test::ScratchDir dir("speech-video-frames");
