@@ -12,6 +12,7 @@ add_library(facecap_cli STATIC
   commands/landmarks.cpp
   commands/rig.cpp
   commands/session.cpp
+  commands/speak.cpp
   commands/scan.cpp
   commands/sim.cpp
 )
@@ -21,6 +22,7 @@ target_link_libraries(facecap_cli PUBLIC
   facecap::structured_light
   facecap::calib
   facecap::blend
+  facecap::lipsync
   facecap::fusion
   facecap::capture
   facecap::sim
@@ -34,3 +36,4 @@ target_compile_options(facecap_cli PRIVATE ${FACECAP_WARNINGS})
 add_executable(facecap main.cpp)
 target_link_libraries(facecap PRIVATE facecap_cli)
 target_compile_options(facecap PRIVATE ${FACECAP_WARNINGS})
+

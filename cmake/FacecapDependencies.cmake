@@ -65,3 +65,6 @@ find_library(MECAB_LIBRARY mecab REQUIRED)
 add_library(Mecab::Mecab INTERFACE IMPORTED)
 target_include_directories(Mecab::Mecab INTERFACE "${MECAB_INCLUDE_DIR}")
 target_link_libraries(Mecab::Mecab INTERFACE "${MECAB_LIBRARY}")
+# lipsync/: the speech video, H.264 (libx264 inside Debian's libavcodec) and AAC in MP4, through
+# FFmpeg's libraries (libavformat, libavcodec, libswscale, libswresample, libavutil).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
