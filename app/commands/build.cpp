@@ -5,17 +5,13 @@
 #include <memory>
 
 #include "../cli.h"
+#include "steps.h"
 #include "facecap/core/error.h"
 #include "facecap/fusion/session_build.h"
 
 namespace facecap::app {
 namespace {
 namespace fs = std::filesystem;
-
-struct BuildArgs {
-  std::string session, out, rig, landmarks, debug;
-  int texture_size = 1024;
-};
 
 // Flags are checked before the session is read.
 fusion::BuildOptions build_options(const BuildArgs& a) {
@@ -34,7 +30,9 @@ fusion::BuildOptions build_options(const BuildArgs& a) {
   return o;
 }
 
-CommandResult run_build(const BuildArgs& a) {
+}  // namespace
+
+CommandResult build_step(const BuildArgs& a) {
   quiet_solver_logs();
   const fusion::BuildOptions options = build_options(a);
   const fusion::BuiltModel built = fusion::build_session_model(a.session, options);
@@ -46,8 +44,6 @@ CommandResult run_build(const BuildArgs& a) {
   return {result, built.report.text() + "wrote " + a.out + "\n" + (a.debug.empty() ? "" : "wrote " + a.debug + "\n"),
           std::nullopt};
 }
-
-}  // namespace
 
 void add_build_command(CLI::App& root, Context& ctx) {
   auto args = std::make_shared<BuildArgs>();
@@ -68,7 +64,7 @@ void add_build_command(CLI::App& root, Context& ctx) {
                   "write the pictures an operator checks here: per take the fit over the photo and the registered depth, "
                   "and the textures side by side");
   cmd->add_option("--texture-size", args->texture_size, "side of the square textures (default 1024)");
-  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return ctx.finish(run_build(*args)); }; });
+  cmd->callback([&ctx, args] { ctx.action = [&ctx, args] { return ctx.finish(build_step(*args)); }; });
 }
 
 }  // namespace facecap::app

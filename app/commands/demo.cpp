@@ -20,6 +20,9 @@ struct DemoOptions {
   int seed = 1;
 };
 
+// What the demo's face says.
+constexpr const char* kSentence = "Hello. This face was built from what the virtual rig captured.";
+
 struct Stage {
   std::string name;
   // The command of the stage as an operator types it (without "facecap"), and the function that
@@ -34,7 +37,7 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
   const std::string captures = (out / "session" / "calibration").string();
   const std::string rig = (out / "rig.yaml").string();
   const std::string seed = std::to_string(o.seed);
-  const std::string truth_model = (out / "ground-truth-model").string();
+  const std::string model = (out / "model").string();
   const std::uint64_t seed_value = static_cast<std::uint64_t>(o.seed);
   CalibRigArgs calib;
   calib.board = (std::filesystem::path(captures) / "board.yaml").string();
@@ -42,6 +45,13 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
   calib.out = rig;
   calib.report = (out / "calibration-report").string();
   const std::string sheet = (out / "contact-sheet.png").string();
+  const std::string video = (out / "speech.mp4").string();
+  const std::string animation = (out / "speech.glb").string();
+  BuildArgs build;
+  build.session = session;
+  build.out = model;
+  build.rig = rig;
+  build.debug = (out / "build-pictures").string();
   return {
       {"capture a session of the virtual subject (neutral, 11 base faces, visemes; with its calibration captures)",
        {"sim", "session", "--out", session, "--size", o.size, "--seed", seed},
@@ -53,16 +63,15 @@ std::vector<Stage> demo_stages(const DemoOptions& o) {
        {"calib", "rig", "--board", calib.board, "--captures", captures, "--out", rig, "--report", calib.report},
        [=] { return calib_rig_step(calib); }},
       {"show the calibrated rig", {"rig", "show", rig}, [=] { return rig_show_step(rig); }},
-      {"build the base-face model from the session (fusion)", {}, nullptr},
-      // Until fusion builds models from the session, the contact sheet is made from the model a
-      // perfect fusion would build: the virtual subject's ground truth, written by the simulator.
-      {"write the virtual rig's ground-truth base-face model (stands in for fusion's)",
-       {"sim", "model", "--out", truth_model, "--texture-size", "512", "--no-visemes", "--seed", seed},
-       [=] { return sim_model_step(truth_model, 512, false, seed_value); }},
-      {"write the expression contact sheet, from the virtual rig's ground truth until fusion builds models from the session",
-       {"blend", "--model", truth_model, "--sheet", "--size", "192", "--out", sheet},
-       [=] { return blend_sheet_step(truth_model, 192, sheet); }},
-      {"write the lip-sync video (needs the model and visemes over time)", {}, nullptr},
+      {"build the base-face model from the session (fusion: landmarks, registration, fitting, textures, parts, wrinkles)",
+       {"build", "--session", session, "--out", model, "--rig", rig, "--debug", build.debug},
+       [=] { return build_step(build); }},
+      {"write the expression contact sheet of the built model (all four texture rules)",
+       {"blend", "--model", model, "--sheet", "--size", "192", "--out", sheet},
+       [=] { return blend_sheet_step(model, 192, sheet); }},
+      {"write the lip-sync video and its glTF animation, spoken by espeak-ng",
+       {"speak", "--model", model, "--text", kSentence, "--out", video, "--gltf", animation},
+       [=] { return speak_text_step(model, kSentence, video, animation); }},
   };
 }
 
@@ -107,7 +116,7 @@ void add_demo_command(CLI::App& root, Context& ctx) {
         nlohmann::json results = nlohmann::json::array();
         nlohmann::json commands = nlohmann::json::array();
         std::string line = "facecap";
-        for (const auto& a : stage.command) line += " " + a;
+        for (const auto& a : stage.command) line += " " + (a.find(' ') == std::string::npos ? a : "\"" + a + "\"");
         commands.push_back(line);
         results.push_back(run_stage(stage, line));
         stages.push_back({{"stage", stage.name}, {"status", "done"}, {"commands", commands}, {"results", results}});

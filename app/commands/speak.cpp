@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "../cli.h"
+#include "steps.h"
 #include "facecap/blend/model.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
@@ -122,6 +123,18 @@ CommandResult run_speak(const SpeakArgs& a) {
 }
 
 }  // namespace
+
+CommandResult speak_text_step(const std::string& model, const std::string& text, const std::string& out,
+                              const std::string& gltf) {
+  SpeakArgs a;
+  a.model = model;
+  a.text = text;
+  a.text_given = true;
+  a.lang = "en";
+  a.out = out;
+  a.gltf = gltf;
+  return run_speak(a);
+}
 
 void add_speak_command(CLI::App& root, Context& ctx) {
   auto a = std::make_shared<SpeakArgs>();

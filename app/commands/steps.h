@@ -23,6 +23,15 @@ struct CalibRigArgs {
 CommandResult calib_rig_step(const CalibRigArgs& args);
 // facecap rig show RIG
 CommandResult rig_show_step(const std::string& path);
+// facecap build --session DIR --out MODEL_DIR [--rig RIG] [--landmarks DIR] [--debug DIR] [--texture-size N]
+struct BuildArgs {
+  std::string session, out, rig, landmarks, debug;
+  int texture_size = 1024;
+};
+CommandResult build_step(const BuildArgs& args);
+// facecap speak --model DIR --text TEXT --out FILE.mp4 [--gltf FILE.glb]
+CommandResult speak_text_step(const std::string& model, const std::string& text, const std::string& out,
+                              const std::string& gltf);
 // facecap blend --model DIR --sheet --size N --out IMAGE
 CommandResult blend_sheet_step(const std::string& model, int size, const std::string& out);
 

@@ -185,6 +185,7 @@ std::string Model::validate() const {
       }
     }
     if (polyline_length(line) > 4.0 * (w + h)) return "wrinkle region '" + region + "': the polyline of '" + name + "' is implausibly long";
+    if (polyline_length(line) < 1.0) return "wrinkle region '" + region + "': the polyline of '" + name + "' is shorter than one pixel";
     return {};
   };
   for (const WrinkleRegion& r : wrinkles.regions) {

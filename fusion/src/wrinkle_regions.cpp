@@ -203,13 +203,20 @@ WrinkleFinding find_wrinkle_regions(const cv::Mat& neutral_texture,
     for (const TargetTrace* m : g.members) all.insert(all.end(), m->trace.pixels.begin(), m->trace.pixels.end());
     const internal::Axis axis = internal::principal_axis(all);
     blend::WrinkleRegion region;
-    region.name = region_name(axis, options, used);
     region.neutral = polyline_of(all, axis, options.polyline_points);
-    FoundWrinkle found{region.name, g.score, {}};
+    // A trace that crosses the group's axis spans almost nothing along it: it draws no line there,
+    // and a model refuses polylines shorter than a pixel (docs/formats.md, "Wrinkle regions").
+    if (blend::polyline_length(region.neutral) < 1.0) continue;
+    std::vector<std::string> drawn_by;
     for (const TargetTrace* m : g.members) {
-      region.targets[m->target] = polyline_of(m->trace.pixels, axis, options.polyline_points);
-      found.targets.push_back(m->target);
+      blend::Polyline line = polyline_of(m->trace.pixels, axis, options.polyline_points);
+      if (blend::polyline_length(line) < 1.0) continue;
+      region.targets[m->target] = std::move(line);
+      drawn_by.push_back(m->target);
     }
+    if (drawn_by.empty()) continue;
+    region.name = region_name(axis, options, used);
+    FoundWrinkle found{region.name, g.score, std::move(drawn_by)};
     finding.wrinkles.regions.push_back(std::move(region));
     finding.found.push_back(std::move(found));
   }

@@ -1,5 +1,6 @@
 // facecap demo end to end on the virtual rig at a small size, and facecap session check on what
-// it wrote. Slow: it renders a whole session (27 takes with 42-frame scans, 12 board poses).
+// it wrote. Slow: it renders a whole session (27 takes with 42-frame scans, 12 board poses) and
+// builds its model.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -14,15 +15,30 @@ namespace {
 using test::run_facecap;
 using test::ScratchDir;
 
-TEST(Demo, CapturesCalibratesAndSaysWhatIsNotThereYet) {
+// The stage's first result in the demo's --json report.
+const nlohmann::json& stage_result(const nlohmann::json& report, const std::string& starts_with) {
+  for (const auto& stage : report["stages"])
+    if (stage["stage"].get<std::string>().rfind(starts_with, 0) == 0) return stage["results"][0];
+  throw std::runtime_error("no demo stage '" + starts_with + "'");
+}
+
+TEST(Demo, CapturesCalibratesBuildsAndSpeaks) {
   ScratchDir dir("demo");
-  const auto r = run_facecap({"demo", "--out", dir.path().string(), "--size", "320x256", "--json"}, 900);
+  const auto r = run_facecap({"demo", "--out", dir.path().string(), "--size", "320x256", "--json"}, 1500);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   int done = 0;
   for (const auto& stage : j["stages"]) done += stage["status"] == "done";
-  EXPECT_EQ(done, 6) << r.out;
-  EXPECT_EQ(j["not_available"].get<int>() + done, static_cast<int>(j["stages"].size()));
+  EXPECT_EQ(done, 7) << r.out;
+  EXPECT_EQ(j["not_available"].get<int>(), 0);
+  // Every take of the default plan is built; the model speaks for as long as its audio, to a frame.
+  const auto& build = stage_result(j, "build the base-face model");
+  EXPECT_EQ(build["takes"].size(), 27u);
+  EXPECT_TRUE(build["skipped_takes"].empty());
+  EXPECT_GE(build["wrinkle_regions"].get<int>(), 10);
+  const auto& speech = stage_result(j, "write the lip-sync video");
+  EXPECT_GT(speech["audio_s"].get<double>(), 1.0);
+  EXPECT_NEAR(speech["video_s"].get<double>(), speech["audio_s"].get<double>(), 1.0 / speech["fps"].get<double>());
 
   // The rig the demo solved from the session's own board captures agrees with the virtual rig's
   // truth: 1 % on the focal length, 2 % of the image size on the principal point. A smoke check at
