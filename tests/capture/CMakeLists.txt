@@ -19,3 +19,9 @@ facecap_test(capture_take_qa_test
   DEPENDS facecap::capture facecap::sim opencv_imgproc
   LABELS slow)
 add_dependencies(capture_take_qa_test facecap)
+# facecap capture end to end at 320x256: unattended, and keys typed in tmux's terminal.
+facecap_test(capture_cli_test
+  SOURCES capture_cli_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS slow)
+add_dependencies(capture_cli_test facecap)
