@@ -11,6 +11,7 @@ facecap_layer(core
     src/image_io.cpp
     src/logging.cpp
     src/opencv_camera.cpp
+    src/parallel_tasks.cpp
     src/progress.cpp
     src/rig_file.cpp
     src/rigid3.cpp

@@ -13,6 +13,10 @@ facecap_test(structured_light_decode_test
   SOURCES decode_test.cpp
   DEPENDS facecap::structured_light facecap_opencv_graycode_reference opencv_imgproc
   LABELS quick)
+facecap_test(structured_light_scan_frames_test
+  SOURCES scan_frames_test.cpp
+  DEPENDS facecap::structured_light opencv_imgproc
+  LABELS quick)
 facecap_test(structured_light_consistency_test
   SOURCES consistency_test.cpp
   DEPENDS facecap::structured_light

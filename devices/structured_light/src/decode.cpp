@@ -18,7 +18,9 @@
 #include "decode_kernels.h"
 #include "facecap/core/cpu_features.h"
 #include "facecap/core/error.h"
+#include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
+#include "facecap/core/parallel_tasks.h"
 #include "facecap/structured_light/consistency.h"
 
 namespace facecap::structured_light {
@@ -479,9 +481,12 @@ Decoded decode(const PatternSequence& sequence, const std::vector<cv::Mat>& fram
 }
 
 void write_decoded(const Decoded& decoded, const std::filesystem::path& dir) {
-  write_image(dir / "column.tiff", decoded.column);
-  write_image(dir / "row.tiff", decoded.row);
-  write_image(dir / "mask.png", decoded.mask);
+  // Three files side by side: encoding and flushing each to disk is most of the time they take.
+  // The folder first, so the three do not race to create it.
+  ensure_directory(dir);
+  const std::pair<const char*, const cv::Mat*> files[] = {
+      {"column.tiff", &decoded.column}, {"row.tiff", &decoded.row}, {"mask.png", &decoded.mask}};
+  rethrow_first(run_tasks_in_parallel(3, [&](int i) { write_image(dir / files[i].first, *files[i].second); }));
 }
 
 }  // namespace facecap::structured_light

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <opencv2/imgproc.hpp>
 
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
+#include "facecap/core/parallel_tasks.h"
 
 namespace facecap::structured_light {
 namespace fs = std::filesystem;
@@ -27,6 +29,31 @@ cv::Mat as_grey(cv::Mat image, const fs::path& file) {
   else if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
   else if (image.channels() != 1) throw Error(ErrorKind::malformed, file.string(), "has an unusable channel count");
   return image;
+}
+
+// Reads the frames on both cores (PNG decoding is most of reading a scan), then checks them in
+// sequence order, so the frames and the error on a bad one are those of reading one by one: the
+// first bad frame in the sequence is named, whichever thread met it first.
+std::vector<cv::Mat> read_frames(const std::vector<fs::path>& files) {
+  std::vector<cv::Mat> images(files.size());
+  const std::vector<std::exception_ptr> failures = run_tasks_in_parallel(
+      static_cast<int>(files.size()), [&](int i) {
+        const fs::path& file = files[static_cast<std::size_t>(i)];
+        images[static_cast<std::size_t>(i)] = as_grey(read_image(file), file);
+      });
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (failures[i]) std::rethrow_exception(failures[i]);
+    const cv::Mat& image = images[i];
+    const cv::Mat& first = images.front();
+    if (image.size() != first.size())
+      throw Error(ErrorKind::inconsistent, files[i].string(),
+                  "is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + " but " +
+                      files.front().filename().string() + " is " + std::to_string(first.cols) + "x" +
+                      std::to_string(first.rows));
+    if (image.depth() != first.depth())
+      throw Error(ErrorKind::inconsistent, files[i].string(), "has a bit depth other than the first frame's");
+  }
+  return images;
 }
 
 }  // namespace
@@ -76,20 +103,7 @@ ScanFrames read_scan_frames(const fs::path& dir, std::optional<cv::Size> project
                       std::to_string(projector->width) + "x" + std::to_string(projector->height) +
                       " projector followed by white and black has " + std::to_string(scan.sequence.size()));
   }
-  for (const fs::path& f : scan.files) {
-    cv::Mat image = as_grey(read_image(f), f);
-    if (!scan.images.empty()) {
-      const cv::Mat& first = scan.images.front();
-      if (image.size() != first.size())
-        throw Error(ErrorKind::inconsistent, f.string(),
-                    "is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + " but " +
-                        scan.files.front().filename().string() + " is " + std::to_string(first.cols) + "x" +
-                        std::to_string(first.rows));
-      if (image.depth() != first.depth())
-        throw Error(ErrorKind::inconsistent, f.string(), "has a bit depth other than the first frame's");
-    }
-    scan.images.push_back(std::move(image));
-  }
+  scan.images = read_frames(scan.files);
   return scan;
 }
 

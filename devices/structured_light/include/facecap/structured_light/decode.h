@@ -118,7 +118,8 @@ void decode_into(const PatternSequence& sequence, const std::vector<cv::Mat>& fr
                  Decoded& out);
 
 // Writes column.tiff, row.tiff (32-bit float, NaN where not decoded) and mask.png into `dir`
-// (docs/formats.md, "Decoded sequence"), each atomically. Throws facecap::Error (io).
+// (docs/formats.md, "Decoded sequence"), each atomically, the three side by side on OpenCV's thread
+// pool. Throws facecap::Error (io; the first of the three files that failed).
 void write_decoded(const Decoded& decoded, const std::filesystem::path& dir);
 
 }  // namespace facecap::structured_light

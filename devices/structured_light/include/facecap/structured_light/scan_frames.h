@@ -22,7 +22,9 @@ struct ScanFrames {
 };
 
 // Reads a raw scan folder. `projector` (width, height) is required for a folder without
-// sequence.json and, when given for one with it, must agree with it.
+// sequence.json and, when given for one with it, must agree with it. The frames are decoded on
+// OpenCV's thread pool (cv::setNumThreads; 1 reads them one by one on the calling thread), with the
+// same frames and, on bad input, the same error either way: the first bad frame in sequence order.
 // Throws facecap::Error: file_not_found (no folder), usage (no sequence.json and no projector size),
 // malformed (an unreadable or truncated image, colour depth other than 8/16 bits),
 // inconsistent (a frame missing or extra, frames of different sizes, projector size mismatch).
