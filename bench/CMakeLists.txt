@@ -31,10 +31,19 @@ if(TARGET facecap_opencv_graycode_reference)
     DEPENDS facecap::structured_light facecap_opencv_graycode_reference)
 endif()
 
+# OpenCV's own decoding as a whole process (imread + getProjPixel), the peer of
+# bench/decode_vs_opencv.sh; OpenCV only, so its start-up is OpenCV's alone. Not installed.
+add_executable(opencv_graycode_decode opencv_graycode_decode.cpp)
+target_link_libraries(opencv_graycode_decode PRIVATE opencv_structured_light opencv_imgcodecs opencv_core)
+target_compile_options(opencv_graycode_decode PRIVATE ${FACECAP_WARNINGS})
+set_target_properties(opencv_graycode_decode PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+
 set(run_commands)
 foreach(b ${FACECAP_BENCHMARKS})
   list(APPEND run_commands COMMAND "$<TARGET_FILE:${b}>")
 endforeach()
-add_custom_target(bench ${run_commands} DEPENDS ${FACECAP_BENCHMARKS}
+# And `facecap decode` against that peer, as whole processes.
+list(APPEND run_commands COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/decode_vs_opencv.sh" "${CMAKE_BINARY_DIR}")
+add_custom_target(bench ${run_commands} DEPENDS ${FACECAP_BENCHMARKS} facecap opencv_graycode_decode
   WORKING_DIRECTORY "${CMAKE_BINARY_DIR}" USES_TERMINAL
   COMMENT "Running every benchmark")
