@@ -10,6 +10,7 @@
 # on both alike, and prints each one's median wall time and the ratio facecap / OpenCV (goal at
 # most 0.5). Build both first: ninja -C BUILD_DIR facecap opencv_graycode_decode.
 #
+# Also prints each one's median CPU time (user + system), which a busy machine stretches less.
 # Environment: DECODE_BENCH_RUNS (rounds, default 5), FACECAP_SHARED_DATA (the shared data folder;
 # default: the one BUILD_DIR was configured with, else ../shared/data beside the source tree).
 # Wall times mean something only on an idle machine: the load average is printed before and after.
@@ -31,40 +32,43 @@ done
 out=$(mktemp -d "${TMPDIR:-/tmp}/facecap-decode-bench.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 
-# Wall nanoseconds of one run of a command; its standard output goes to $out/SIDE.txt.
-wall() {
-  local side=$1
-  shift
-  local start
-  start=$(date +%s%N)
-  "$@" >"$out/$side.txt"
-  echo $(($(date +%s%N) - start))
+python3 - "$facecap" "$opencv" "$capture" "$out" "$runs" <<'PY'
+import json, resource, statistics, subprocess, sys, time
+
+facecap, opencv, capture, out, runs = sys.argv[1:5] + [int(sys.argv[5])]
+commands = {
+    "facecap": [facecap, "--json", "decode", "--patterns", capture, "--projector", "1024x768", "--out", f"{out}/maps"],
+    "opencv": [opencv, capture, "1024", "768"],
 }
 
-echo "decode_vs_opencv: $capture, $runs rounds; load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
-facecap_times=() opencv_times=()
-for ((round = 1; round <= runs; ++round)); do
-  order=(facecap opencv)
-  ((round % 2 == 1)) || order=(opencv facecap)
-  for side in "${order[@]}"; do
-    if [[ $side == facecap ]]; then
-      facecap_times+=("$(wall facecap "$facecap" --json decode --patterns "$capture" --projector 1024x768 --out "$out/maps")")
-    else
-      opencv_times+=("$(wall opencv "$opencv" "$capture" 1024 768)")
-    fi
-  done
-done
-echo "decode_vs_opencv: load average after $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+def run(side):
+    """Wall and CPU (user + system) seconds of one run, and its standard output."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    done = subprocess.run(commands[side], stdout=subprocess.PIPE, check=True, text=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime, done.stdout
 
-python3 - "$out" "${facecap_times[*]}" "${opencv_times[*]}" <<'PY'
-import json, statistics, sys
+def load():
+    return " ".join(open("/proc/loadavg").read().split()[:3])
 
-out = sys.argv[1]
-ours, theirs = ([int(t) / 1e9 for t in arg.split()] for arg in sys.argv[2:4])
-facecap_pixels = json.load(open(f"{out}/facecap.txt"))["decoded_pixels"]
-opencv_pixels = int(open(f"{out}/opencv.txt").read())
-f, o = statistics.median(ours), statistics.median(theirs)
-print(f"facecap decode           median {f:.3f} s of {len(ours)} runs ({', '.join(f'{t:.3f}' for t in ours)}); {facecap_pixels} pixels decoded")
-print(f"OpenCV imread+getProjPixel median {o:.3f} s of {len(theirs)} runs ({', '.join(f'{t:.3f}' for t in theirs)}); {opencv_pixels} pixels decoded")
-print(f"ratio facecap / OpenCV   {f / o:.3f} (goal <= 0.5)")
+print(f"decode_vs_opencv: {capture}, {runs} rounds; load average before {load()}", file=sys.stderr)
+walls, cpus, stdout = {"facecap": [], "opencv": []}, {"facecap": [], "opencv": []}, {}
+for round in range(runs):
+    # The order flips every round, so that a drift of the machine's speed weighs on both alike.
+    for side in ("facecap", "opencv") if round % 2 == 0 else ("opencv", "facecap"):
+        wall, cpu, stdout[side] = run(side)
+        walls[side].append(wall)
+        cpus[side].append(cpu)
+print(f"decode_vs_opencv: load average after {load()}", file=sys.stderr)
+
+pixels = {"facecap": json.loads(stdout["facecap"])["decoded_pixels"], "opencv": int(stdout["opencv"])}
+names = {"facecap": "facecap decode", "opencv": "OpenCV imread + getProjPixel"}
+for side in ("facecap", "opencv"):
+    runs_text = ", ".join(f"{t:.3f}" for t in walls[side])
+    print(f"{names[side]:<29} median wall {statistics.median(walls[side]):.3f} s ({runs_text}), "
+          f"CPU {statistics.median(cpus[side]):.3f} s; {pixels[side]} pixels decoded")
+ratio = statistics.median(walls["facecap"]) / statistics.median(walls["opencv"])
+print(f"ratio facecap / OpenCV, median wall times: {ratio:.3f} (goal <= 0.5)")
 PY
