@@ -1,15 +1,13 @@
 #include "facecap/fusion/session_build.h"
 
 #include <chrono>
-#include <exception>
 #include <functional>
-
-#include <opencv2/core/utility.hpp>
 
 #include "facecap/blend/expressions.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/image_io.h"
+#include "facecap/core/parallel_tasks.h"
 #include "facecap/core/progress.h"
 #include "facecap/fusion/build_pictures.h"
 #include "facecap/fusion/build_rig.h"
@@ -142,23 +140,12 @@ WrinkleFinderOptions wrinkle_options(const BuildOptions& options, const TextureB
   return out;
 }
 
-// Runs `work(i)` for the takes first..last-1 side by side on OpenCV's threads (a nested
-// parallel_for_ inside runs serially, so the cores are not oversubscribed). The first failure in
+// Runs `work(i)` for the takes first..last-1 side by side (core/parallel_tasks.h; a nested
+// parallel_for_ inside runs serially, so the cores are not oversubscribed); the first failure in
 // take order is rethrown once all have ended, so the error does not depend on the timing.
 void for_each_take(std::size_t first, std::size_t last, const std::function<void(std::size_t)>& work) {
   if (first >= last) return;
-  std::vector<std::exception_ptr> failures(last - first);
-  cv::parallel_for_(cv::Range(int(first), int(last)), [&](const cv::Range& range) {
-    for (int i = range.start; i < range.end; ++i) {
-      try {
-        work(std::size_t(i));
-      } catch (...) {
-        failures[std::size_t(i) - first] = std::current_exception();
-      }
-    }
-  }, double(last - first));
-  for (const auto& f : failures)
-    if (f) std::rethrow_exception(f);
+  rethrow_first(run_tasks_in_parallel(int(last - first), [&](int k) { work(first + std::size_t(k)); }));
 }
 
 // The stages over all takes; `built` gathers what each take gives.
