@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 // Flags are checked before the session is read.
 fusion::BuildOptions build_options(const BuildArgs& a) {
   if (!fs::is_directory(a.session)) throw Error(ErrorKind::file_not_found, a.session, "no such session folder");
-  if (fs::exists(a.out) && !fs::is_directory(a.out)) throw Error(ErrorKind::usage, "--out", "'" + a.out + "' is a file, not a folder");
+  if (fs::exists(a.out) && !fs::is_directory(a.out))
+    throw Error(ErrorKind::usage, "--out", "'" + a.out + "' is a file, not a folder");
   if (fs::exists(a.out) && fs::equivalent(a.out, a.session))
     throw Error(ErrorKind::usage, "--out", "the model cannot be written into the session folder");
   if (!a.landmarks.empty() && !fs::is_directory(a.landmarks))

@@ -133,7 +133,9 @@ struct OpenedRig {
   std::unique_ptr<sim::SimCaptureRig> sim;
   std::unique_ptr<devices::Camera> photo;
   devices::RangeFinderDevices range;
-  capture::RigDevices devices() const { return sim ? sim->devices() : capture::RigDevices{photo.get(), range.camera.get(), range.projector.get()}; }
+  capture::RigDevices devices() const {
+    return sim ? sim->devices() : capture::RigDevices{photo.get(), range.camera.get(), range.projector.get()};
+  }
 };
 
 OpenedRig open_rig(const CaptureArgs& a) {
@@ -215,7 +217,8 @@ CommandResult run_capture(const CaptureArgs& a) {
   const capture::CaptureFlowResult r = capture::CaptureFlow(store, std::move(recorders), front, options).run();
   std::optional<Error> failure;
   if (!r.failed_qa.empty())
-    failure = Error(ErrorKind::check_failed, a.session, std::to_string(r.failed_qa.size()) + " take(s) failed QA in every attempt");
+    failure = Error(ErrorKind::check_failed, a.session,
+                    std::to_string(r.failed_qa.size()) + " take(s) failed QA in every attempt");
   return {result_json(a, r), human_text(a, r), failure};
 }
 

@@ -260,7 +260,8 @@ class SessionBuild {
     f.landmark_residual_px = take.fit.summary.landmark_rms_px;
     f.scan_residual_mm = take.fit.summary.scan_rms_mm;
     f.scan_vertices = take.fit.summary.scan_vertices;
-    const Eigen::Vector3d centre = out_.rig.require("photo").rig_from_device * take.fit.mesh.positions.rowwise().mean().cast<double>();
+    const Eigen::Vector3d in_photo = take.fit.mesh.positions.rowwise().mean().cast<double>();
+    const Eigen::Vector3d centre = out_.rig.require("photo").rig_from_device * in_photo;
     fill_registration_figures(take.registration, centre, f);
   }
 
