@@ -58,7 +58,7 @@ std::string BuildReport::text() const {
     out << line;
   }
   if (!skipped_takes.empty()) {
-    out << "not captured:";
+    out << "not built (not captured, or photo only):";
     for (const auto& s : skipped_takes) out << " " << s;
     out << "\n";
   }

@@ -42,7 +42,8 @@ class StageClock {
   Clock::time_point start_, stage_;
 };
 
-// The neutral first, then the plan's takes that have a counted attempt; the others are reported.
+// The neutral first, then the plan's takes that have a counted attempt with a scan; the others
+// (not captured, or photo-only: no depth to fit) are reported.
 std::vector<std::string> takes_to_build(const session::Session& s, BuildReport& report) {
   if (!s.counted(std::string(blend::kNeutral)))
     throw Error(ErrorKind::inconsistent, "take neutral",
@@ -50,7 +51,9 @@ std::vector<std::string> takes_to_build(const session::Session& s, BuildReport& 
   std::vector<std::string> names{std::string(blend::kNeutral)};
   for (const session::TakeState& t : s.takes) {
     if (t.name == blend::kNeutral) continue;
-    if (s.counted(t.name)) names.push_back(t.name);
+    const session::PlanTake* planned = s.plan.find(t.name);
+    const bool photo_only = planned && planned->captures == session::CaptureKind::photo;
+    if (s.counted(t.name) && !photo_only) names.push_back(t.name);
     else report.skipped_takes.push_back(t.name);
   }
   return names;
