@@ -33,10 +33,12 @@ function(facecap_layer name)
   set_target_properties(facecap_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow|sweep [TIMEOUT s] [RESOURCE_LOCK name])
+# facecap_test(NAME SOURCES ... DEPENDS ... LABELS quick|slow|heavy|sweep [TIMEOUT s] [RESOURCE_LOCK name])
 # One GoogleTest executable registered with CTest as one test per test case, with one label:
-# quick (seconds), slow (accuracy checks, end-to-end runs), sweep (many-seed accuracy sweeps: slow
-# too, and left out of CI's sanitizer pass). One, because gtest_discover_tests's PROPERTIES is a
+# quick (seconds), slow (accuracy checks, end-to-end runs), heavy (end-to-end runs of minutes whose
+# code the other tests run under the sanitizers: left out of CI's sanitizer pass, where they would
+# take several times longer), sweep (many-seed accuracy sweeps: slow too, and left out of CI's
+# sanitizer pass). One, because gtest_discover_tests's PROPERTIES is a
 # flat key-value list in which a list of labels would split into bogus properties.
 # A test that needs absent hardware exits 77 (GTEST_SKIP in a fixture does this through
 # tests/support/skip_main.cpp), which CTest reports as skipped.
@@ -44,8 +46,8 @@ endfunction()
 # gige_loopback) never run at the same time under ctest -j.
 function(facecap_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;DEPENDS;LABELS" ${ARGN})
-  if(NOT ARG_LABELS MATCHES "^(quick|slow|sweep)$")
-    message(FATAL_ERROR "facecap_test(${name}): give one of LABELS quick, slow or sweep")
+  if(NOT ARG_LABELS MATCHES "^(quick|slow|heavy|sweep)$")
+    message(FATAL_ERROR "facecap_test(${name}): give one of LABELS quick, slow, heavy or sweep")
   endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)

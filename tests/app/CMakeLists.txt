@@ -7,6 +7,6 @@ add_dependencies(cli_test facecap)
 facecap_test(demo_test
   SOURCES demo_test.cpp
   DEPENDS facecap::core nlohmann_json::nlohmann_json
-  LABELS slow
+  LABELS heavy
   TIMEOUT 1200)
 add_dependencies(demo_test facecap)

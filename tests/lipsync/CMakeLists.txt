@@ -36,19 +36,11 @@ facecap_test(lipsync_out_test
   DEPENDS facecap::lipsync facecap_test_support_blend nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF opencv_imgcodecs opencv_imgproc
   LABELS quick)
 
-# facecap speak end to end (text, the real alignments with their audio, bad input). It runs once
-# the command is in the executable: until the lip-sync parts are merged, app/ only compiles it as
-# facecap_speak_pending, and this test is only compiled too. The merge removes that library and so
-# registers the test.
-if(TARGET facecap_speak_pending)
-  add_library(lipsync_speak_cli_test_pending OBJECT speak_cli_test.cpp ffmpeg_tools.cpp)
-  target_link_libraries(lipsync_speak_cli_test_pending PRIVATE facecap::lipsync facecap_test_support GTest::gtest
-    nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF opencv_imgcodecs)
-  target_compile_options(lipsync_speak_cli_test_pending PRIVATE ${FACECAP_WARNINGS})
-else()
-  facecap_test(lipsync_speak_cli_test
-    SOURCES speak_cli_test.cpp ffmpeg_tools.cpp
-    DEPENDS facecap::lipsync nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF opencv_imgcodecs
-    LABELS slow)
-  add_dependencies(lipsync_speak_cli_test facecap)
-endif()
+# facecap speak end to end (text, the real alignments with their audio, bad input). Heavy: the five
+# real clips' videos take minutes under the sanitizers, whose pass covers the lip-sync parts through
+# the tests above.
+facecap_test(lipsync_speak_cli_test
+  SOURCES speak_cli_test.cpp ffmpeg_tools.cpp
+  DEPENDS facecap::lipsync nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF opencv_imgcodecs
+  LABELS heavy)
+add_dependencies(lipsync_speak_cli_test facecap)
