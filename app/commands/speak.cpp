@@ -105,6 +105,11 @@ CommandResult run_speak(const SpeakArgs& a) {
   video.fps = a.fps;
   VideoSummary summary;
   write_speech_video(a.out, model, weights, speech.audio ? &*speech.audio : nullptr, video, &summary);
+  // The animation and the CSV hold the video's frames, one for one (the track may end a frame later).
+  if (summary.frames > 0 && weights.frame_count() != summary.frames) {
+    weights.frames.resize(std::size_t(summary.frames), weights.frames.back());
+    weights.duration_s = summary.frames / a.fps;
+  }
   if (!a.gltf.empty()) write_file_atomic(a.gltf, format_animated_glb(model, weights));
   if (!a.weights_out.empty()) write_weights_csv(a.weights_out, weights);
 
