@@ -19,9 +19,14 @@ cv::Mat depth8(const cv::Mat& photo) {
   return out;
 }
 
-// An 8-bit image of 1, 3 or 4 channels as grey (1) or BGR (3).
+// An 8-bit image of 1 to 4 channels (2: grey with alpha, as PNG stores it) as grey (1) or BGR (3).
 cv::Mat with_channels(const cv::Mat& image, int channels) {
   if (image.channels() == channels) return image;
+  if (image.channels() == 2) {
+    cv::Mat grey;
+    cv::extractChannel(image, grey, 0);
+    return with_channels(grey, channels);
+  }
   static constexpr int kCodes[2][5] = {{0, 0, 0, cv::COLOR_BGR2GRAY, cv::COLOR_BGRA2GRAY},
                                        {0, cv::COLOR_GRAY2BGR, 0, 0, cv::COLOR_BGRA2BGR}};
   cv::Mat out;

@@ -38,7 +38,7 @@ facecap_test(fusion_build_pictures_test
 
 # Landmark files, the network's layers and weights: no photo needed.
 facecap_test(fusion_landmark_parts_test
-  SOURCES landmark_files_test.cpp landmark_net_test.cpp
+  SOURCES landmark_files_test.cpp landmark_net_test.cpp photo_conversion_test.cpp
   DEPENDS facecap::fusion opencv_imgproc
   LABELS quick)
 

@@ -45,7 +45,8 @@ class FaceFinder {
   std::unique_ptr<Impl> impl_;
 };
 
-// The photo as 8-bit grey / 8-bit BGR, whatever its depth and channels (1, 3 or 4).
+// The photo as 8-bit grey / 8-bit BGR, whatever its depth (8 or 16 bit) and channels (1 to 4: 2 is
+// grey with alpha).
 cv::Mat grey8(const cv::Mat& photo);
 cv::Mat bgr8(const cv::Mat& photo);
 
