@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <sstream>
@@ -69,8 +70,8 @@ cv::Mat face_mask(const std::vector<cv::Point2d>& landmarks, const cv::Size& siz
 
 // The face's mask (face_mask), or nothing when the detector finds no face or the face is too
 // small to leave any pixel inside its inset outline.
-std::optional<cv::Mat> find_face(const cv::Mat& photo, const std::string& name, const TakeQaOptions& options) {
-  fusion::LandmarkDetector detector = fusion::LandmarkDetector::load_default(options.landmarks);
+std::optional<cv::Mat> find_face(const cv::Mat& photo, const std::string& name, const TakeQaOptions& options,
+                                 fusion::LandmarkDetector& detector) {
   std::vector<cv::Point2d> landmarks;
   try {
     landmarks = detector.detect(photo, "take " + name).points;
@@ -269,11 +270,18 @@ std::string TakeQa::report() const {
 TakeQa measure_take_qa(const fs::path& attempt_dir, const Rig& rig, const session::PlanTake& take,
                        const TakeQaOptions& options) {
   if (std::string why; !options.IsValid(&why)) throw Error(ErrorKind::usage, "take QA options", why);
+  fusion::LandmarkDetector detector = fusion::LandmarkDetector::load_default(options.landmarks);
+  return measure_take_qa(attempt_dir, rig, take, options, detector);
+}
+
+TakeQa measure_take_qa(const fs::path& attempt_dir, const Rig& rig, const session::PlanTake& take,
+                       const TakeQaOptions& options, fusion::LandmarkDetector& detector) {
+  if (std::string why; !options.IsValid(&why)) throw Error(ErrorKind::usage, "take QA options", why);
   const fs::path photo_path = attempt_dir / "photo.png";
   const cv::Mat photo = read_image(photo_path);
   require_photo_size(photo, rig, photo_path);
   TakeQa qa;
-  const std::optional<cv::Mat> face = find_face(photo, take.name, options);
+  const std::optional<cv::Mat> face = find_face(photo, take.name, options, detector);
   qa.figures[kFaceFound] = face ? 1 : 0;
   if (!face) {
     for (const FigureName& f : kFigures) qa.not_measured[f.name] = "no face found in the photo";
@@ -294,10 +302,12 @@ TakeQa judge_take_qa(const std::map<std::string, double>& figures, const session
 
 std::function<std::map<std::string, double>(const fs::path&, const std::string&)> take_qa_measure(
     const Rig& rig, const session::Plan& plan, const TakeQaOptions& options) {
-  return [rig, plan, options](const fs::path& attempt_dir, const std::string& name) {
+  // The network and the cascade are loaded once for the session, not once per attempt.
+  auto detector = std::make_shared<fusion::LandmarkDetector>(fusion::LandmarkDetector::load_default(options.landmarks));
+  return [rig, plan, options, detector](const fs::path& attempt_dir, const std::string& name) {
     const session::PlanTake* take = plan.find(name);
     if (!take) throw Error(ErrorKind::usage, name, "is not a take of the session's plan");
-    return measure_take_qa(attempt_dir, rig, *take, options).figures;
+    return measure_take_qa(attempt_dir, rig, *take, options, *detector).figures;
   };
 }
 

@@ -10,7 +10,9 @@
 //
 // Cost per take (measured under load): about 0.4 s for the landmarks, 1 s in all at 320x256 and
 // 10 s at 1280x1024, most of it the scan's decoding and the photo-scan motion.
-// Threads: measure_take_qa may run on several threads at once (each call has its own detector).
+// Threads: measure_take_qa may run on several threads at once (each call has its own detector,
+// unless the caller gives one; the recorder's hook, take_qa_measure, keeps one for the session and
+// runs on the recorder's thread).
 
 #include <filesystem>
 #include <functional>
@@ -69,6 +71,10 @@ struct TakeQa {
 // rig lacks a device, or its sizes differ from the files').
 TakeQa measure_take_qa(const std::filesystem::path& attempt_dir, const Rig& rig, const session::PlanTake& take,
                        const TakeQaOptions& options = {});
+// The same with a detector the caller keeps (used from one thread at a time), so that a session's
+// attempts share one loaded network.
+TakeQa measure_take_qa(const std::filesystem::path& attempt_dir, const Rig& rig, const session::PlanTake& take,
+                       const TakeQaOptions& options, fusion::LandmarkDetector& detector);
 
 // The verdict on figures measured earlier (an attempt's journalled qa, CaptureSummary::qa) against
 // the take's thresholds: what measure_take_qa judges, the reasons for absent figures aside.
