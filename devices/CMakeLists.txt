@@ -1,6 +1,6 @@
 # devices: the Camera, Projector and range-finder interfaces, device URIs and the backend registry;
 # each backend lives in its own folder (aravis/, v4l2/, libcamera/, replay/), pixel conversions
-# shared by the hardware backends in convert/.
+# shared by the hardware backends in convert/ (and their inverse, for servers that act as a camera).
 facecap_layer(devices
   SOURCES
     src/camera.cpp
@@ -10,6 +10,7 @@ facecap_layer(devices
     src/registry.cpp
     src/uri.cpp
     convert/pixel_convert.cpp
+    convert/pixel_encode.cpp
     aravis/aravis_backend.cpp
     aravis/fake_gige_server.cpp
     v4l2/v4l2_backend.cpp

@@ -17,6 +17,7 @@
 #include "facecap/devices/aravis.h"
 #include "facecap/devices/paired_range_finder.h"
 #include "facecap/devices/pixel_convert.h"
+#include "arv_pixel_formats.h"
 
 namespace facecap::devices {
 namespace {
@@ -71,29 +72,8 @@ void check(GError*& error, const std::string& subject, const std::string& what,
   throw Error(kind, subject, message);
 }
 
-struct PixelFormatPair {
-  PixelFormat ours;
-  ArvPixelFormat theirs;
-};
-constexpr PixelFormatPair kPixelFormats[] = {
-    {PixelFormat::mono8, ARV_PIXEL_FORMAT_MONO_8},          {PixelFormat::mono16, ARV_PIXEL_FORMAT_MONO_16},
-    {PixelFormat::rgb8, ARV_PIXEL_FORMAT_RGB_8_PACKED},     {PixelFormat::bgr8, ARV_PIXEL_FORMAT_BGR_8_PACKED},
-    {PixelFormat::yuyv, ARV_PIXEL_FORMAT_YUV_422_YUYV_PACKED}, {PixelFormat::bayer_rg8, ARV_PIXEL_FORMAT_BAYER_RG_8},
-    {PixelFormat::bayer_gr8, ARV_PIXEL_FORMAT_BAYER_GR_8},  {PixelFormat::bayer_gb8, ARV_PIXEL_FORMAT_BAYER_GB_8},
-    {PixelFormat::bayer_bg8, ARV_PIXEL_FORMAT_BAYER_BG_8},
-};
-
-std::optional<PixelFormat> from_arv(ArvPixelFormat format) {
-  for (const auto& p : kPixelFormats)
-    if (p.theirs == format) return p.ours;
-  return std::nullopt;
-}
-
-std::optional<ArvPixelFormat> to_arv(PixelFormat format) {
-  for (const auto& p : kPixelFormats)
-    if (p.ours == format) return p.theirs;
-  return std::nullopt;
-}
+using aravis_formats::from_arv;
+using aravis_formats::to_arv;
 
 std::int64_t parse_int_param(const DeviceUri& uri, const std::string& key, std::int64_t fallback) {
   const std::string text = uri.param(key);
@@ -129,6 +109,7 @@ class AravisCamera final : public Camera {
     try {
       configure_from_uri();
       read_info();
+      select_pixel_format_from_uri();
     } catch (...) {
       release();
       throw;
@@ -510,6 +491,20 @@ class AravisCamera final : public Camera {
     else if (trigger == "software") set_trigger(TriggerSource::software);
     else if (trigger == "hardware") set_trigger(TriggerSource::hardware);
     else throw Error(ErrorKind::usage, subject_, "trigger must be free_run, software or hardware");
+  }
+
+  // pixel_format=NAME (frame.h's names: mono8, rgb8, bayer_rg8, ...): a colour camera's photo
+  // format is chosen in the URI; it needs the formats the camera offers, hence after read_info().
+  void select_pixel_format_from_uri() {
+    const std::string name = uri_.param("pixel_format");
+    if (name.empty()) return;
+    PixelFormat format{};
+    try {
+      format = pixel_format_from_string(name);
+    } catch (const Error&) {
+      throw Error(ErrorKind::usage, subject_, "pixel_format '" + name + "' is not a pixel format (docs/devices.md)");
+    }
+    set_pixel_format_device(format);
   }
 
   bool on_loopback() const {

@@ -1,5 +1,5 @@
-// FakeGigeServer (fake_gige_server.h): ArvGvFakeCamera with a fill-pattern callback that copies
-// the source's image into the outgoing buffer.
+// FakeGigeServer (fake_gige_server.h): ArvGvFakeCamera with a fill-pattern callback that encodes
+// the source's image in the client's pixel format into the outgoing buffer.
 #include "facecap/devices/fake_gige_server.h"
 
 #include <arv.h>
@@ -10,6 +10,8 @@
 
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
+#include "facecap/devices/pixel_encode.h"
+#include "arv_pixel_formats.h"
 
 namespace facecap::devices {
 namespace fs = std::filesystem;
@@ -62,39 +64,37 @@ FakeGigeServer::~FakeGigeServer() {
   g_object_unref(gv);
 }
 
-void FakeGigeServer::fill(ArvBuffer* buffer, void* self_ptr, unsigned, unsigned, unsigned format) {
+void FakeGigeServer::fill(ArvBuffer* buffer, void* self_ptr, unsigned, unsigned, unsigned arv_format) {
   auto* self = static_cast<FakeGigeServer*>(self_ptr);
   size_t size = 0;
   auto* data = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, &size)));
   const int width = arv_buffer_get_image_width(buffer);
   const int height = arv_buffer_get_image_height(buffer);
-  const bool mono16 = format == ARV_PIXEL_FORMAT_MONO_16;
-  const int type = mono16 ? CV_16UC1 : CV_8UC1;
-  const std::size_t bytes = static_cast<std::size_t>(width) * height * (mono16 ? 2 : 1);
   // arv_buffer_get_data() reports the bytes received so far, 0 on the camera side; the fake
   // camera has already checked that the buffer holds width x height pixels of this format
   // (else it marks it SIZE_MISMATCH and does not call us).
+  const std::size_t bytes = static_cast<std::size_t>(width) * height * ARV_PIXEL_FORMAT_BIT_PER_PIXEL(arv_format) / 8;
   if (data == nullptr || width <= 0 || height <= 0 || (size != 0 && bytes > size)) return;
-  cv::Mat out(height, width, type, data);
-  out.setTo(0);
-  if (format != ARV_PIXEL_FORMAT_MONO_8 && !mono16) {
-    spdlog::warn("fake GigE camera: a client chose a pixel format other than Mono8/Mono16; sending black");
+  std::memset(data, 0, bytes);
+  const auto format = aravis_formats::from_arv(static_cast<ArvPixelFormat>(arv_format));
+  if (!format || !can_encode(*format)) {
+    spdlog::warn("fake GigE camera: a client chose pixel format {:#x}, which it cannot send; sending black", arv_format);
     return;
   }
   FakeGigeRequest request;
   request.index = self->served_++;
   request.block_id = arv_buffer_get_frame_id(buffer);
-  cv::Mat image;
+  request.pixel_format = *format;
+  cv::Mat encoded;
   try {
-    image = self->source_(request);
+    encoded = encode_image(self->source_(request), *format);
   } catch (const std::exception& e) {
     spdlog::warn("fake GigE camera: frame source failed: {}", e.what());
     return;
   }
-  if (image.empty() || (image.type() != CV_8UC1 && image.type() != CV_16UC1)) return;
-  if (image.type() != type) image.convertTo(image, type, mono16 ? 257.0 : 1.0 / 257.0);
-  const cv::Rect common(0, 0, std::min(width, image.cols), std::min(height, image.rows));
-  image(common).copyTo(out(common));
+  const cv::Mat out(height, width, encoded.type(), data);
+  const cv::Rect common(0, 0, std::min(width, encoded.cols), std::min(height, encoded.rows));
+  encoded(common).copyTo(out(common));
 }
 
 FrameSource png_folder_source(const fs::path& dir, cv::Size* size) {
@@ -108,8 +108,8 @@ FrameSource png_folder_source(const fs::path& dir, cv::Size* size) {
   auto images = std::make_shared<std::vector<cv::Mat>>();
   for (const auto& f : files) {
     cv::Mat image = read_image(f);
-    if (image.type() != CV_8UC1 && image.type() != CV_16UC1) {
-      throw Error(ErrorKind::malformed, f.string(), "a served frame must be 8- or 16-bit grey");
+    if (image.type() != CV_8UC1 && image.type() != CV_16UC1 && image.type() != CV_8UC3) {
+      throw Error(ErrorKind::malformed, f.string(), "a served frame must be 8- or 16-bit grey or 8-bit colour");
     }
     if (!images->empty() && (image.size() != images->front().size() || image.type() != images->front().type())) {
       throw Error(ErrorKind::inconsistent, f.string(), "differs in size or bit depth from " + files.front().string());

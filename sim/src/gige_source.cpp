@@ -15,8 +15,14 @@ struct GigeServedRig::Scene {
   std::unique_ptr<devices::Camera> camera;
   std::unique_ptr<devices::Projector> projector;  // null for the photo camera
 
-  cv::Mat render() {
+  // The photo camera renders grey for a grey client (the sim's own mono8, which converts before
+  // the sensor's noise, not after) and colour for the rest, which the server mosaics or reorders.
+  cv::Mat render(devices::PixelFormat client_format) {
     std::lock_guard<std::mutex> hold(lock);
+    if (!projector) {
+      const bool grey = client_format == devices::PixelFormat::mono8 || client_format == devices::PixelFormat::mono16;
+      camera->set_pixel_format(grey ? devices::PixelFormat::mono8 : devices::PixelFormat::bgr8);
+    }
     // Free running: the sim camera renders on demand; the GigE side does the triggering.
     return camera->next_frame(std::chrono::milliseconds(10000)).image;
   }
@@ -59,16 +65,15 @@ GigeServedRig::GigeServedRig(const std::string& sim_uri, ServedCamera which, dev
     scene_->projector = std::move(devices.projector);
   } else {
     scene_->camera = devices::open_camera(sim_uri);
-    scene_->camera->set_pixel_format(devices::PixelFormat::mono8);  // the fake camera sends Mono8
   }
   const devices::CameraInfo info = scene_->camera->info();
   options.width = info.sensor_width;
   options.height = info.sensor_height;
   scene_->camera->start(1);
-  scene_->render();  // sets up the scene's geometry now, not while a client waits (gige_source.h)
+  scene_->render(devices::PixelFormat::mono8);  // sets up the scene's geometry now, not while a client waits (gige_source.h)
   std::shared_ptr<Scene> scene = scene_;
   server_ = std::make_unique<devices::FakeGigeServer>(options,
-                                                      [scene](const devices::FakeGigeRequest&) { return scene->render(); });
+                                                      [scene](const devices::FakeGigeRequest& r) { return scene->render(r.pixel_format); });
 }
 
 GigeServedRig::~GigeServedRig() {

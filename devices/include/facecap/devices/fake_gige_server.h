@@ -16,6 +16,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "facecap/devices/frame.h"
+
 typedef struct _ArvBuffer ArvBuffer;  // Aravis's buffer type, as arvtypes.h declares it
 
 namespace facecap::devices {
@@ -23,10 +25,15 @@ namespace facecap::devices {
 struct FakeGigeRequest {
   std::uint64_t index = 0;     // frames served before this one (0, 1, 2, ...)
   std::uint64_t block_id = 0;  // the GVSP block id the frame goes out with (16 bit, wraps to 1)
+  // The format the client chose (GenICam PixelFormat): the source may render to suit it, e.g. a
+  // grey render for mono8, but need not; the server converts either way.
+  PixelFormat pixel_format = PixelFormat::mono8;
 };
 
-// Returns the frame to send: CV_8UC1 of the server's size (CV_16UC1 is accepted too). A frame of
-// another size is cropped or zero-padded at its top-left corner.
+// Returns the frame to send: of the server's size, CV_8UC1, CV_16UC1 or CV_8UC3 (BGR). The server
+// encodes it in the client's pixel format (pixel_encode.h): Mono8, Mono16, RGB8 or one of the four
+// Bayer 8 mosaics, the formats Aravis's fake camera advertises in its GenICam. A frame of another
+// size is cropped or zero-padded at its top-left corner.
 using FrameSource = std::function<cv::Mat(const FakeGigeRequest&)>;
 
 struct FakeGigeOptions {
@@ -62,7 +69,8 @@ class FakeGigeServer {
   std::atomic<std::uint64_t> served_{0};
 };
 
-// Every PNG in `dir`, in file-name order, all of one size and type, served in turn
+// Every PNG in `dir` (8- or 16-bit grey, or 8-bit colour), in file-name order, all of one size and
+// type, served in turn
 // (frame i is image i % count). Throws facecap::Error: file_not_found, malformed, inconsistent.
 FrameSource png_folder_source(const std::filesystem::path& dir, cv::Size* size = nullptr);
 

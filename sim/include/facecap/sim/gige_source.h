@@ -7,7 +7,9 @@
 //          projector() is that projector (pair it with the aravis:// camera through
 //          devices::pair_range_finder). A frame is rendered when the fake camera sends it, so in
 //          software-trigger mode it shows the pattern lit when the trigger arrived.
-//   photo  the still camera, as mono8.
+//   photo  the still camera, in the pixel format the client chose: Mono8 (the default) and Mono16
+//          are the sim's grey photo, RGB8 and the Bayer 8 mosaics its colour photo, encoded by the
+//          server (fake_gige_server.h).
 //
 // Frames are the sim:// camera's own (same URI, same seeds), rendered in the order they are sent:
 // the n-th frame sent is the one the sim:// camera would give as its n-th. The server renders
