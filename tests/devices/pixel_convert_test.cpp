@@ -12,6 +12,7 @@
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/devices/pixel_convert.h"
+#include "facecap/devices/pixel_encode.h"
 #include "test_support.h"
 
 namespace facecap::devices {
@@ -145,6 +146,60 @@ TEST(PixelConvert, MjpegDecodesAndDamagedJpegIsAnIncompleteFrame) {
   expect_incomplete([&] { convert_buffer(PixelFormat::mjpeg, jpeg.data(), jpeg.size(), 640, 480); });
   expect_incomplete([&] { convert_buffer(PixelFormat::yuyv, jpeg.data(), 1000, 320, 240); });
   expect_incomplete([&] { convert_buffer(PixelFormat::mono8, nullptr, 0, 320, 240); });
+}
+
+// The encoder (pixel_encode.h), what the fake GigE server sends: a Bayer mosaic is checked pixel
+// by pixel against the independent mosaic() above and on a known pattern (a red, a green and a
+// blue patch, whose filters show where GenICam puts each colour), and every format comes back
+// through the decoder.
+const std::pair<PixelFormat, std::string> kBayerLayouts[] = {{PixelFormat::bayer_rg8, "RGGB"},
+                                                              {PixelFormat::bayer_gr8, "GRBG"},
+                                                              {PixelFormat::bayer_gb8, "GBRG"},
+                                                              {PixelFormat::bayer_bg8, "BGGR"}};
+
+TEST(PixelEncode, BayerMosaicsPutEachColourUnderItsGenicamFilter) {
+  const cv::Mat bgr = scene();
+  for (const auto& [format, layout] : kBayerLayouts) {
+    const cv::Mat raw = encode_image(bgr, format);
+    ASSERT_EQ(raw.type(), CV_8UC1) << layout;
+    const auto expected = mosaic(bgr, layout);
+    EXPECT_EQ(cv::norm(raw, cv::Mat(bgr.rows, bgr.cols, CV_8UC1, const_cast<std::uint8_t*>(expected.data())),
+                       cv::NORM_INF),
+              0)
+        << layout;
+    // A pure red 2x2 block lights only the R filter, pure blue only the B filter.
+    for (const auto& [colour, letter] : {std::pair{cv::Scalar(0, 0, 255), 'R'}, std::pair{cv::Scalar(255, 0, 0), 'B'}}) {
+      const cv::Mat patch = encode_image(cv::Mat(2, 2, CV_8UC3, colour), format);
+      for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(patch.at<std::uint8_t>(k / 2, k % 2), layout[k] == letter ? 255 : 0) << layout << " filter " << k;
+    }
+  }
+}
+
+TEST(PixelEncode, EveryFormatComesBackThroughTheDecoder) {
+  const cv::Mat bgr = scene();
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  auto decode = [](const cv::Mat& raw, PixelFormat format) {
+    return convert_buffer(format, raw.data, raw.total() * raw.elemSize(), raw.cols, raw.rows);
+  };
+  EXPECT_EQ(cv::norm(decode(encode_image(bgr, PixelFormat::rgb8), PixelFormat::rgb8), bgr, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(decode(encode_image(bgr, PixelFormat::bgr8), PixelFormat::bgr8), bgr, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(decode(encode_image(bgr, PixelFormat::mono8), PixelFormat::mono8), grey, cv::NORM_INF), 0);
+  cv::Mat wide;
+  grey.convertTo(wide, CV_16U, 257);
+  EXPECT_EQ(cv::norm(encode_image(grey, PixelFormat::mono16), wide, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(encode_image(wide, PixelFormat::mono8), grey, cv::NORM_INF), 0);
+  for (const auto& [format, layout] : kBayerLayouts) {
+    // Same tolerance as the decoder's own Bayer test above: bilinear demosaicing of a photo.
+    EXPECT_LT(mean_abs_diff(decode(encode_image(bgr, format), format), bgr), 8.0) << layout;
+    // A grey source goes out as the same grey under every filter: the mosaic is the image itself.
+    EXPECT_EQ(cv::norm(encode_image(grey, format), grey, cv::NORM_INF), 0) << layout;
+  }
+  EXPECT_THROW(encode_image(bgr, PixelFormat::yuyv), Error);
+  EXPECT_THROW(encode_image(cv::Mat(4, 4, CV_32FC1, cv::Scalar(0)), PixelFormat::mono8), Error);
+  EXPECT_FALSE(can_encode(PixelFormat::mjpeg));
+  EXPECT_TRUE(can_encode(PixelFormat::bayer_gb8));
 }
 
 }  // namespace

@@ -2,11 +2,14 @@
 // through facecap's aravis:// backend: a whole range scan (the virtual projector lights each
 // pattern, the aravis:// camera is triggered and streams the sim's frame of it) decodes and
 // triangulates, with the true rig, to the sim's true depth; and a still of the photo camera is
-// the sim's own frame pixel for pixel. RESOURCE_LOCK gige_loopback: the server binds GVCP port 3956.
+// the sim's own frame pixel for pixel, in grey and, for a client choosing RGB8 or a Bayer format,
+// in colour. RESOURCE_LOCK gige_loopback: the server binds GVCP port 3956.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
 #include "facecap/core/error.h"
@@ -52,6 +55,13 @@ cv::Mat lit_by_projector(const cv::Mat& truth, const Rig& rig) {
     for (int x = 0; x < truth.cols; ++x)
       if (sight.at(x, y, truth.at<float>(y, x))) lit.at<uchar>(y, x) = 255;
   return lit;
+}
+
+double mean_abs_difference(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  const cv::Scalar m = cv::mean(diff);
+  return (m[0] + m[1] + m[2]) / 3;
 }
 
 devices::FakeGigeOptions server_options(const std::string& serial) {
@@ -147,6 +157,64 @@ TEST(SimOverGige, AStillOfThePhotoCameraThroughAravisIsTheSimsFramePixelForPixel
   EXPECT_EQ(cv::norm(still.image, reference.image, cv::NORM_INF), 0);
   EXPECT_GT(cv::mean(reference.image)[0], 5);  // not a black frame on both sides
   EXPECT_THROW(served.projector(), Error);
+}
+
+// A colour client: the served photo camera sends the sim's colour photo as the pixel format the
+// URI chose, and the aravis:// backend demosaics or reorders it back to BGR. One served camera,
+// opened once per format; the sim:// camera of the same URI renders the same frames in the same
+// order (its frame 0 is the one the server rendered before serving).
+TEST(SimOverGige, ColourPhotosThroughAravisAreTheSimsColourPhotoInEveryFormat) {
+  const std::string uri = "sim://rig?size=320x256&seed=5";
+  sim::GigeServedRig served(uri, sim::ServedCamera::photo, server_options("FCCOL"));
+  auto backend = devices::make_aravis_backend();
+  ASSERT_TRUE(wait_listed(*backend, served.camera_uri()));
+  auto direct = devices::open_camera(uri);
+  direct->set_pixel_format(devices::PixelFormat::bgr8);
+  direct->capture(5000ms);
+  struct Case {
+    devices::PixelFormat format;
+    double tolerance;  // mean absolute difference over the channels, in 8-bit levels
+    cv::Size size;     // the region the client asks for (the server sends the frame's top-left)
+  };
+  const Case cases[] = {
+      // RGB8 is a byte reorder: exact. It is asked for at 160x128: a 320x256 RGB8 frame (240 KB)
+      // overflows the kernel's default receive buffer (net.core.rmem_default, 208 KB) on loopback
+      // before Aravis enlarges it, which it does only once the first frame arrives (docs/devices.md).
+      {devices::PixelFormat::rgb8, 0.0, {160, 128}},
+      // Bilinear demosaicing of the rendered face costs 1.25 levels on average here (measured; the
+      // error sits at edges), bounded at 3; a wrong Bayer phase swaps red and blue, tens of levels.
+      {devices::PixelFormat::bayer_rg8, 3.0, {320, 256}},
+      {devices::PixelFormat::bayer_bg8, 3.0, {320, 256}}};
+  for (const Case& c : cases) {
+    const std::string name(devices::to_string(c.format));
+    auto camera = backend->open_camera(devices::parse_device_uri(
+        served.camera_uri() + "?trigger=software&pixel_format=" + name + "&width=" + std::to_string(c.size.width) +
+        "&height=" + std::to_string(c.size.height)));
+    const devices::Frame still = camera->capture(5000ms);
+    camera.reset();
+    const cv::Mat reference = direct->capture(5000ms).image(cv::Rect({0, 0}, c.size));
+    EXPECT_EQ(still.meta.pixel_format, c.format) << name;
+    ASSERT_EQ(still.image.type(), CV_8UC3) << name;
+    ASSERT_EQ(still.image.size(), c.size) << name;
+    const double error = mean_abs_difference(still.image, reference);
+    std::printf("%s: mean |served - sim| %.3f levels\n", name.c_str(), error);
+    EXPECT_LE(error, c.tolerance) << name;
+    cv::Mat swapped;
+    cv::cvtColor(reference, swapped, cv::COLOR_BGR2RGB);
+    EXPECT_GT(mean_abs_difference(still.image, swapped), 2 * c.tolerance + 1) << name << ": red and blue told apart";
+  }
+  try {
+    backend->open_camera(devices::parse_device_uri(served.camera_uri() + "?pixel_format=purple8"));
+    FAIL() << "an unknown pixel format was taken";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::usage) << e.what();
+  }
+  try {
+    backend->open_camera(devices::parse_device_uri(served.camera_uri() + "?pixel_format=yuyv"));
+    FAIL() << "a pixel format the camera does not offer was taken";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::unsupported_setting) << e.what();
+  }
 }
 
 TEST(SimOverGige, TheAravisRangeFinderUriPairsTheCameraWithTheNamedProjector) {
