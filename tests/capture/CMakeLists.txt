@@ -25,3 +25,12 @@ facecap_test(capture_cli_test
   DEPENDS facecap::capture facecap::sim
   LABELS slow)
 add_dependencies(capture_cli_test facecap)
+# facecap capture with a BayerRG8 photo camera over GigE Vision on 127.0.0.1 (the virtual rig's
+# still camera served by the fake GigE server): slow, and alone on the loopback's GVCP port.
+facecap_test(capture_gige_colour_test
+  SOURCES capture_gige_colour_test.cpp
+  DEPENDS facecap::capture facecap::sim facecap::structured_light opencv_imgproc
+  LABELS slow
+  RESOURCE_LOCK gige_loopback
+  TIMEOUT 300)
+add_dependencies(capture_gige_colour_test facecap)
