@@ -72,6 +72,43 @@ devices::FakeGigeOptions server_options(const std::string& serial) {
   return o;
 }
 
+// Decodes and triangulates `frames` of the plane with the true rig and compares with its true
+// depth: at most 1 mm RMS, on at least `min_coverage` of the pixels the projector lights.
+void expect_true_depth(const sl::ScanFrames& frames, double min_coverage) {
+  sim::SimOptions options;
+  options.seed = kSeed;
+  options.rig.set_camera_size(kWidth, kHeight);
+  sim::VirtualRig truth_rig(options);
+  const cv::Mat truth = truth_rig.projected_scan(truth_rig.plane_surface()).true_depth();
+  const sl::Decoded decoded = sl::decode(frames.sequence, frames.images);
+  const sl::RangeScan scan = sl::triangulate(decoded, sl::RangeGeometry::from_rig(truth_rig.rig()));
+  ASSERT_EQ(scan.depth.size(), truth.size());
+  const cv::Mat lit = lit_by_projector(truth, truth_rig.rig());
+  long truth_pixels = 0, both = 0;
+  double sum2 = 0;
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float t = truth.at<float>(y, x), d = scan.depth.at<float>(y, x);
+      if (std::isnan(t) || !lit.at<uchar>(y, x)) continue;
+      ++truth_pixels;
+      if (std::isnan(d)) continue;
+      ++both;
+      sum2 += double(d - t) * double(d - t);
+    }
+  const double rms_m = std::sqrt(sum2 / std::max(1L, both));
+  std::cout << decoded.summary.FullReport() << "depth RMS " << rms_m * 1e3 << " mm on " << both << " of " << truth_pixels << " true-depth pixels the projector lights\n";
+  ASSERT_GT(truth_pixels, kWidth * kHeight / 4);  // the plane fills a good part of the view
+  // Tolerances (a mono camera): the sim accuracy test (structured_light) holds this plane to 0.5 mm RMS and 97 %
+  // coverage at 1280x1024. Here a camera pixel is 4x wider and spans about three projector columns
+  // of the finest Gray planes, which then average to grey: the decoder marks such pixels uncertain
+  // (about 16 % of the lit ones) instead of guessing, and the rest decode a little coarser (0.6 mm
+  // RMS seen). 1 mm RMS and 75 % coverage still fail at once for a frame of the wrong pattern, a
+  // shifted or damaged image, or a wrong rig, each of which moves depth by centimetres or stops
+  // decoding. (The mono camera's frames are also checked to be the sim's own, bit for bit.)
+  EXPECT_LT(rms_m, 1.0e-3);
+  EXPECT_GT(both, min_coverage * truth_pixels);
+}
+
 TEST(SimOverGige, ARangeScanThroughAravisIsTheSimsScanAndMatchesItsTrueDepth) {
   sim::GigeServedRig served(kSimUri, sim::ServedCamera::range, server_options("FCRNG"));
   auto backend = devices::make_aravis_backend();
@@ -103,39 +140,30 @@ TEST(SimOverGige, ARangeScanThroughAravisIsTheSimsScanAndMatchesItsTrueDepth) {
     ASSERT_EQ(cv::norm(over_gige.images[i], reference.images[i], cv::NORM_INF), 0) << "pattern " << i;
   }
 
-  // Decode and triangulate with the true rig; compare with the true depth of the plane.
-  sim::SimOptions options;
-  options.seed = kSeed;
-  options.rig.set_camera_size(kWidth, kHeight);
-  sim::VirtualRig truth_rig(options);
-  const cv::Mat truth = truth_rig.projected_scan(truth_rig.plane_surface()).true_depth();
-  const sl::Decoded decoded = sl::decode(over_gige.sequence, over_gige.images);
-  const sl::RangeScan scan = sl::triangulate(decoded, sl::RangeGeometry::from_rig(truth_rig.rig()));
-  ASSERT_EQ(scan.depth.size(), truth.size());
-  const cv::Mat lit = lit_by_projector(truth, truth_rig.rig());
-  long truth_pixels = 0, both = 0;
-  double sum2 = 0;
-  for (int y = 0; y < truth.rows; ++y)
-    for (int x = 0; x < truth.cols; ++x) {
-      const float t = truth.at<float>(y, x), d = scan.depth.at<float>(y, x);
-      if (std::isnan(t) || !lit.at<uchar>(y, x)) continue;
-      ++truth_pixels;
-      if (std::isnan(d)) continue;
-      ++both;
-      sum2 += double(d - t) * double(d - t);
-    }
-  const double rms_m = std::sqrt(sum2 / std::max(1L, both));
-  std::cout << decoded.summary.FullReport() << "depth RMS " << rms_m * 1e3 << " mm on " << both << " of " << truth_pixels << " true-depth pixels the projector lights\n";
-  ASSERT_GT(truth_pixels, kWidth * kHeight / 4);  // the plane fills a good part of the view
-  // Tolerances: the sim accuracy test (structured_light) holds this plane to 0.5 mm RMS and 97 %
-  // coverage at 1280x1024. Here a camera pixel is 4x wider and spans about three projector columns
-  // of the finest Gray planes, which then average to grey: the decoder marks such pixels uncertain
-  // (about 16 % of the lit ones) instead of guessing, and the rest decode a little coarser (0.6 mm
-  // RMS seen). 1 mm RMS and 75 % coverage still fail at once for a frame of the wrong pattern, a
-  // shifted or damaged image, or a wrong rig, each of which moves depth by centimetres or stops
-  // decoding. (The frames are already known to be the sim's own, bit for bit, above.)
-  EXPECT_LT(rms_m, 1.0e-3);
-  EXPECT_GT(both, 0.75 * truth_pixels);
+  expect_true_depth(over_gige, 0.75);
+}
+
+// A Bayer range camera: the served range frames go out as a BayerRG8 mosaic, the backend
+// demosaics them, and the acquisition turns them grey (docs/devices.md, "Pixel formats"), so the
+// scan is stored grey and decodes to the plane's true depth as the mono camera's does.
+TEST(SimOverGige, ABayerRangeCameraScansInGreyToTheTrueDepth) {
+  sim::GigeServedRig served(kSimUri, sim::ServedCamera::range, server_options("FCBAY"));
+  auto backend = devices::make_aravis_backend();
+  ASSERT_TRUE(wait_listed(*backend, served.camera_uri()));
+  auto camera = backend->open_camera(devices::parse_device_uri(served.camera_uri() + "?pixel_format=bayer_rg8"));
+  auto rf = devices::pair_range_finder(std::move(camera), served.projector());
+  sl::SequenceOptions so;
+  so.width = rf.projector->info().width;
+  so.height = rf.projector->info().height;
+  sl::AcquisitionOptions acquisition;
+  acquisition.frame_timeout = 5000ms;
+  const sl::ScanFrames scan = sl::acquire_sequence(*rf.camera, *rf.projector, sl::make_sequence(so), acquisition);
+  for (const cv::Mat& image : scan.images) ASSERT_EQ(image.type(), CV_8UC1);
+  // Demosaicing blurs the finest Gray planes further (each colour is sampled every other pixel):
+  // 0.84 mm RMS on 76 % of the lit pixels, against the mono camera's 0.62 mm on 98 %
+  // (docs/accuracy.md). Held to 1 mm and 70 %: a frame of the wrong pattern or a damaged one
+  // still moves depth by centimetres or stops decoding.
+  expect_true_depth(scan, 0.70);
 }
 
 TEST(SimOverGige, AStillOfThePhotoCameraThroughAravisIsTheSimsFramePixelForPixel) {
