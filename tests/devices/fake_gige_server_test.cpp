@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <thread>
 
 #include "child_process.h"
+#include "facecap/core/assets.h"
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/devices/aravis.h"
@@ -38,7 +40,9 @@ std::vector<cv::Mat> write_inputs(const fs::path& dir) {
 
 int which(const cv::Mat& frame, const std::vector<cv::Mat>& images) {
   for (std::size_t i = 0; i < images.size(); ++i)
-    if (frame.size() == images[i].size() && cv::norm(frame, images[i], cv::NORM_INF) == 0) return static_cast<int>(i);
+    if (frame.size() == images[i].size() && frame.type() == images[i].type() &&
+        cv::norm(frame, images[i], cv::NORM_INF) == 0)
+      return static_cast<int>(i);
   return -1;
 }
 
@@ -93,6 +97,42 @@ TEST(FakeGigeServer, TheToolServesAFolderToSnap) {
   const auto r = test::run_facecap({"snap", "--camera", uri, "--out", (dir / "snap.png").string()}, 30);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GE(which(read_image(dir / "snap.png"), images), 0);
+}
+
+// Colour frames: crops of the head scan's albedo map (shipped in assets/), 160x128 so that one
+// RGB8 frame fits the kernel's default receive buffer on loopback (docs/devices.md). A client that
+// picks RGB8 in the URI gets them back exactly; one that picks Mono8 gets their BT.601 grey.
+TEST(FakeGigeServer, TheToolServesColourFramesInTheFormatTheClientPicks) {
+  test::ScratchDir dir("fake-gige-colour");
+  const cv::Mat albedo = read_image(asset_path("face/leeperrysmith-head/Map-COL.jpg"));
+  std::vector<cv::Mat> colour, grey;
+  for (int i = 0; i < 2; ++i) {
+    colour.push_back(albedo(cv::Rect(300 + 300 * i, 400, 160, 128)).clone());
+    write_image(dir / ("00" + std::to_string(i) + ".png"), colour.back());
+    cv::Mat g;
+    cv::cvtColor(colour.back(), g, cv::COLOR_BGR2GRAY);
+    grey.push_back(g);
+  }
+  const std::string serial = "FCCOLT" + std::to_string(::getpid() % 10000);
+  test::ChildProcess server(fs::path(FACECAP_TEST_BUILD_DIR) / "facecap-fake-gige",
+                            {"--images", dir.path().string(), "--serial", serial});
+  const std::string uri = "aravis://Aravis-Fake-" + serial;
+  ASSERT_TRUE(wait_listed(uri));
+  const auto rgb = test::run_facecap({"snap", "--camera", uri + "?pixel_format=rgb8", "--out", (dir / "rgb.png").string()}, 30);
+  ASSERT_EQ(rgb.exit_code, 0) << rgb.err;
+  const cv::Mat snapped = read_image(dir / "rgb.png");
+  ASSERT_EQ(snapped.type(), CV_8UC3);
+  EXPECT_GE(which(snapped, colour), 0) << "the RGB8 still is none of the colour frames";
+  // A camera keeps the format it was last set to, across connections: Mono8 is asked for again.
+  const auto mono =
+      test::run_facecap({"snap", "--camera", uri + "?pixel_format=mono8", "--out", (dir / "mono.png").string()}, 30);
+  ASSERT_EQ(mono.exit_code, 0) << mono.err;
+  const cv::Mat mono_still = read_image(dir / "mono.png");
+  EXPECT_EQ(mono_still.type(), CV_8UC1);
+  EXPECT_GE(which(mono_still, grey), 0) << "the Mono8 still is none of the frames' greys";
+  const auto bad = test::run_facecap({"snap", "--camera", uri + "?pixel_format=purple8", "--out", (dir / "x.png").string()}, 30);
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_EQ(bad.err_lines().size(), 1u) << bad.err;
 }
 
 TEST(FakeGigeServer, BadInputsAreTypedErrors) {
