@@ -78,7 +78,8 @@ void FakeGigeServer::fill(ArvBuffer* buffer, void* self_ptr, unsigned, unsigned,
   std::memset(data, 0, bytes);
   const auto format = aravis_formats::from_arv(static_cast<ArvPixelFormat>(arv_format));
   if (!format || !can_encode(*format)) {
-    spdlog::warn("fake GigE camera: a client chose pixel format {:#x}, which it cannot send; sending black", arv_format);
+    spdlog::warn("fake GigE camera: a client chose pixel format {:#x}, which it cannot send; sending black",
+                 arv_format);
     return;
   }
   FakeGigeRequest request;

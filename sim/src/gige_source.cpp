@@ -70,10 +70,11 @@ GigeServedRig::GigeServedRig(const std::string& sim_uri, ServedCamera which, dev
   options.width = info.sensor_width;
   options.height = info.sensor_height;
   scene_->camera->start(1);
-  scene_->render(devices::PixelFormat::mono8);  // sets up the scene's geometry now, not while a client waits (gige_source.h)
+  // Sets up the scene's geometry now, not while a client waits (gige_source.h).
+  scene_->render(devices::PixelFormat::mono8);
   std::shared_ptr<Scene> scene = scene_;
-  server_ = std::make_unique<devices::FakeGigeServer>(options,
-                                                      [scene](const devices::FakeGigeRequest& r) { return scene->render(r.pixel_format); });
+  server_ = std::make_unique<devices::FakeGigeServer>(
+      options, [scene](const devices::FakeGigeRequest& r) { return scene->render(r.pixel_format); });
 }
 
 GigeServedRig::~GigeServedRig() {

@@ -118,7 +118,8 @@ TEST(FakeGigeServer, TheToolServesColourFramesInTheFormatTheClientPicks) {
                             {"--images", dir.path().string(), "--serial", serial});
   const std::string uri = "aravis://Aravis-Fake-" + serial;
   ASSERT_TRUE(wait_listed(uri));
-  const auto rgb = test::run_facecap({"snap", "--camera", uri + "?pixel_format=rgb8", "--out", (dir / "rgb.png").string()}, 30);
+  const auto rgb =
+      test::run_facecap({"snap", "--camera", uri + "?pixel_format=rgb8", "--out", (dir / "rgb.png").string()}, 30);
   ASSERT_EQ(rgb.exit_code, 0) << rgb.err;
   const cv::Mat snapped = read_image(dir / "rgb.png");
   ASSERT_EQ(snapped.type(), CV_8UC3);
@@ -130,7 +131,8 @@ TEST(FakeGigeServer, TheToolServesColourFramesInTheFormatTheClientPicks) {
   const cv::Mat mono_still = read_image(dir / "mono.png");
   EXPECT_EQ(mono_still.type(), CV_8UC1);
   EXPECT_GE(which(mono_still, grey), 0) << "the Mono8 still is none of the frames' greys";
-  const auto bad = test::run_facecap({"snap", "--camera", uri + "?pixel_format=purple8", "--out", (dir / "x.png").string()}, 30);
+  const auto bad =
+      test::run_facecap({"snap", "--camera", uri + "?pixel_format=purple8", "--out", (dir / "x.png").string()}, 30);
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
   EXPECT_EQ(bad.err_lines().size(), 1u) << bad.err;
 }

@@ -168,7 +168,8 @@ TEST(PixelEncode, BayerMosaicsPutEachColourUnderItsGenicamFilter) {
               0)
         << layout;
     // A pure red 2x2 block lights only the R filter, pure blue only the B filter.
-    for (const auto& [colour, letter] : {std::pair{cv::Scalar(0, 0, 255), 'R'}, std::pair{cv::Scalar(255, 0, 0), 'B'}}) {
+    const std::pair<cv::Scalar, char> patches[] = {{cv::Scalar(0, 0, 255), 'R'}, {cv::Scalar(255, 0, 0), 'B'}};
+    for (const auto& [colour, letter] : patches) {
       const cv::Mat patch = encode_image(cv::Mat(2, 2, CV_8UC3, colour), format);
       for (int k = 0; k < 4; ++k)
         EXPECT_EQ(patch.at<std::uint8_t>(k / 2, k % 2), layout[k] == letter ? 255 : 0) << layout << " filter " << k;

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   std::string images;
   devices::FakeGigeOptions options;
   double lost_per_thousand = 0;
-  CLI::App app{"serve a folder of PNG frames (8/16-bit grey or 8-bit colour, one size) as a GigE Vision camera, frame i = image i % N",
+  CLI::App app{"serve a folder of PNG frames (8/16-bit grey or 8-bit colour, one size) as a GigE Vision camera, "
+               "frame i = image i % N",
                "facecap-fake-gige"};
   app.add_option("--images", images, "folder of PNG frames, served in file-name order")->required();
   app.add_option("--interface", options.interface_address, "address to serve on")->capture_default_str();

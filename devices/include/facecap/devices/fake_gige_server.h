@@ -70,8 +70,8 @@ class FakeGigeServer {
 };
 
 // Every PNG in `dir` (8- or 16-bit grey, or 8-bit colour), in file-name order, all of one size and
-// type, served in turn
-// (frame i is image i % count). Throws facecap::Error: file_not_found, malformed, inconsistent.
+// type, served in turn (frame i is image i % count). Throws facecap::Error: file_not_found,
+// malformed, inconsistent.
 FrameSource png_folder_source(const std::filesystem::path& dir, cv::Size* size = nullptr);
 
 }  // namespace facecap::devices
