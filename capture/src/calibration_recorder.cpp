@@ -11,7 +11,8 @@ CalibrationRecorder::CalibrationRecorder(CalibrationCapturesWriter& writer, cons
 CaptureSummary CalibrationRecorder::record(int index) {
   const std::string name = calibration_pose_name(index);
   writer_.require_uncommitted(name);
-  return capture_.record(writer_.pose_dir(name), "range", name, index, *hooks_, [&] {
+  // A pose is committed once: it has no retakes, so every recording of it is attempt 1.
+  return capture_.record(writer_.pose_dir(name), "range", name, index, 1, *hooks_, [&] {
     writer_.commit_pose(name);
     return writer_.pose_dir(name);
   });

@@ -8,6 +8,7 @@
 namespace facecap::capture {
 namespace fs = std::filesystem;
 
+void CaptureHooks::before_attempt(const std::string&, int, int) {}
 void CaptureHooks::before_photo(const std::string&, int) {}
 void CaptureHooks::before_scan(const std::string&, int) {}
 void CaptureHooks::after_commit(const std::string&, int, const fs::path&) {}
@@ -37,13 +38,14 @@ PhotoAndScan::PhotoAndScan(const RigDevices& devices, structured_light::PatternS
 }
 
 CaptureSummary PhotoAndScan::record(const fs::path& dir, const std::string& scan_folder, const std::string& name,
-                                    int index, CaptureHooks& hooks,
+                                    int index, int attempt, CaptureHooks& hooks,
                                     const std::function<fs::path()>& commit) const {
   std::error_code ec;
   fs::remove_all(dir, ec);
   if (ec) throw Error(ErrorKind::io, dir.string(), "cannot clear an uncommitted attempt: " + ec.message());
   ensure_directory(dir);
 
+  hooks.before_attempt(name, index, attempt);
   hooks.before_photo(name, index);
   const devices::Frame photo = devices_.photo->capture(options_.photo_timeout);
   if (photo.image.empty()) throw Error(ErrorKind::incomplete_frame, devices_.photo->info().uri, "delivered an empty photo");

@@ -64,7 +64,7 @@ CaptureSummary TakeRecorder::record(const std::string& name) {
   bool committed = false;
   std::map<std::string, double> qa;
   try {
-    CaptureSummary summary = capture_.record(attempt.dir, "scan", name, index, *hooks_, [&] {
+    CaptureSummary summary = capture_.record(attempt.dir, "scan", name, index, attempt.number, *hooks_, [&] {
       if (qa_measure_) qa = qa_measure_(attempt.dir, name);
       const auto dir = store_.commit_attempt(attempt, qa);
       committed = true;

@@ -95,7 +95,7 @@ TEST_F(CalibrationRecorderTest, HooksRunAtThePosesInstantsAndAFailureCommitsNoth
   rigs::LoggingHooks hooks([&](const std::string& pose) { return writer.committed(pose); });
   CalibrationRecorder recorder(writer, rig.devices(), small_sequence(), {}, &hooks);
   recorder.record(1);
-  EXPECT_EQ(hooks.calls, (std::vector<std::string>{"photo 001 1", "scan 001 1", "commit 001 1"}));
+  EXPECT_EQ(hooks.calls, (std::vector<std::string>{"attempt 001 1 1", "photo 001 1", "scan 001 1", "commit 001 1"}));
 
   hooks.fail_before_scan = true;
   EXPECT_EQ(test::thrown_kind([&] { recorder.record(0); }), ErrorKind::disconnected);

@@ -72,6 +72,9 @@ class LoggingHooks : public CaptureHooks {
   explicit LoggingHooks(std::function<bool(const std::string&)> committed) : committed_(std::move(committed)) {}
   std::vector<std::string> calls;
   bool fail_before_scan = false;
+  void before_attempt(const std::string& name, int index, int attempt) override {
+    calls.push_back("attempt " + name + " " + std::to_string(index) + " " + std::to_string(attempt));
+  }
   void before_photo(const std::string& name, int index) override { calls.push_back("photo " + name + " " + std::to_string(index)); }
   void before_scan(const std::string& name, int index) override {
     calls.push_back("scan " + name + " " + std::to_string(index));

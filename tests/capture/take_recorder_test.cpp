@@ -60,7 +60,7 @@ TEST_F(TakeRecorderTest, HooksRunAtTheTakesInstantsAndAFailureCommitsNothing) {
   rigs::LoggingHooks hooks([&](const std::string& take) { return writer.session().counted(take) != nullptr; });
   TakeRecorder recorder(writer, rig.devices(), small_sequence(), {}, &hooks);
   recorder.record("brow_raise");
-  EXPECT_EQ(hooks.calls, (std::vector<std::string>{"photo brow_raise 1", "scan brow_raise 1", "commit brow_raise 1"}));
+  EXPECT_EQ(hooks.calls, (std::vector<std::string>{"attempt brow_raise 1 1", "photo brow_raise 1", "scan brow_raise 1", "commit brow_raise 1"}));
 
   hooks.fail_before_scan = true;
   try {

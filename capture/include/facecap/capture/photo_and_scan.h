@@ -47,6 +47,10 @@ struct PhotoAndScanOptions {
 class CaptureHooks {
  public:
   virtual ~CaptureHooks() = default;
+  // Before anything of attempt `attempt` (1, 2, ... per take; a calibration pose's is 1) is
+  // captured: devices that reproduce or seed captures by take and attempt (the virtual rig's
+  // noise, a session's replay) learn here what they are about to serve (docs/devices.md).
+  virtual void before_attempt(const std::string& name, int index, int attempt);
   virtual void before_photo(const std::string& name, int index);
   virtual void before_scan(const std::string& name, int index);
   // The capture is committed into `dir`: whatever the hook does now, it is kept.
@@ -72,12 +76,13 @@ class PhotoAndScan {
 
   // Clears `dir` (what an interrupted attempt left there was never committed, and a shorter
   // sequence must not leave its frames beside this one's), writes dir/photo.png and the scan into
-  // dir/`scan_folder`, calling the hooks before each, then calls `commit`, which returns the folder
+  // dir/`scan_folder`, calling the hooks before the attempt (`attempt`) and before each, then calls `commit`, which returns the folder
   // the capture is in once committed, and the hooks' after_commit with that folder. Throws
   // facecap::Error: the devices' errors, incomplete_frame (an empty photo), io, and what `commit`
   // throws.
   CaptureSummary record(const std::filesystem::path& dir, const std::string& scan_folder, const std::string& name,
-                        int index, CaptureHooks& hooks, const std::function<std::filesystem::path()>& commit) const;
+                        int index, int attempt, CaptureHooks& hooks,
+                        const std::function<std::filesystem::path()>& commit) const;
 
  private:
   RigDevices devices_;
