@@ -14,6 +14,12 @@ int default_take_index(const std::string& take) {
   return int(std::find(names.begin(), names.end(), take) - names.begin());
 }
 
+void SessionStaging::before_attempt(const std::string& take, int, int attempt) {
+  const std::uint64_t seed = rig_.options().seed, at = take_attempt_index(take, attempt);
+  world_.restart_noise(SimSensor::photo, seed_for(seed, kTakePhoto, at));
+  world_.restart_noise(SimSensor::range, seed_for(seed, kTakeScan, at));
+}
+
 void SessionStaging::before_photo(const std::string& take, int) {
   const Subject& s = rig_.subject();
   face_ = s.face(take);

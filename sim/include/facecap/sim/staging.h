@@ -27,6 +27,10 @@ class SessionStaging final : public capture::CaptureHooks {
   SessionStaging(VirtualRig& rig, SimWorld& world, std::filesystem::path truth)
       : rig_(rig), world_(world), truth_(std::move(truth)) {}
 
+  // Each attempt's noise is drawn from (seed, take, attempt), whatever the cameras delivered
+  // before (a live preview between takes, another take's retakes), so a take's files depend on
+  // nothing but the take and its attempt.
+  void before_attempt(const std::string& take, int index, int attempt) override;
   // The pose is drawn by the take's place in the default list, not in the session's plan, so that
   // a session of a few takes poses each as a whole session does.
   void before_photo(const std::string& take, int index) override;
