@@ -45,8 +45,11 @@ SimRequest parse_request(const DeviceUri& uri) {
     } else if (key == "noise") {
       if (value != "0" && value != "1") throw Error(ErrorKind::usage, text, "noise must be 0 or 1");
       r.options.set_noise(value == "1");
+    } else if (key == "disconnect_after") {
+      r.options.range_disconnect_after = parse_number(key, value);
     } else {
-      throw Error(ErrorKind::usage, text, "unknown option '" + key + "' (seed, size, target, expression, noise)");
+      throw Error(ErrorKind::usage, text,
+                  "unknown option '" + key + "' (seed, size, target, expression, noise, disconnect_after)");
     }
   }
   return r;

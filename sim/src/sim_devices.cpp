@@ -65,6 +65,10 @@ class SimCamera : public Camera {
       if (triggers_ == 0) throw Error(ErrorKind::timeout, world_->uri(), "no software trigger was sent");
       --triggers_;
     }
+    const std::uint64_t disconnect_after = world_->rig().options().range_disconnect_after;
+    if (range_ && disconnect_after > 0 && sequence_ >= disconnect_after)
+      throw Error(ErrorKind::disconnected, world_->uri(),
+                  "the virtual range camera went away after " + std::to_string(sequence_) + " frames (disconnect_after)");
     Frame f;
     const std::uint64_t seed = world_->next_noise_seed(range_ ? SimSensor::range : SimSensor::photo);
     const double scale = exposure_us_ / kSimCameraExposureUs * std::pow(10.0, gain_db_ / 20.0);

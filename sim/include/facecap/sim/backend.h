@@ -7,7 +7,8 @@
 //   sim://rig as a projector     the projector alone
 //
 // Query options: seed=N, size=WxH (both cameras), target=face|plane|board, expression=NAME
-// (a canonical name, default neutral), noise=0|1. Frames render on demand in next_frame(), on the
+// (a canonical name, default neutral), noise=0|1, disconnect_after=N (the range camera goes away
+// after N frames: a fault to test the capture's handling of a lost camera). Frames render on demand in next_frame(), on the
 // caller's thread (the rendering itself uses OpenCV's pool). Clock domain "sim": frame n is
 // stamped n / 30 s.
 

@@ -40,6 +40,9 @@ struct SimOptions {
   int phase_steps = 0;
   int phase_period = 16;
   bool phase_rows = true;
+  // A fault to test against: the range camera goes away (ErrorKind::disconnected, as a camera
+  // whose cable is pulled) after delivering this many frames since it was opened; 0: never.
+  std::uint64_t range_disconnect_after = 0;
 
   SimOptions();
   bool IsValid(std::string* error) const;
