@@ -7,6 +7,7 @@ facecap_layer(capture
     src/capture_flow.cpp
     src/photo_and_scan.cpp
     src/rig_drift.cpp
+    src/session_replay.cpp
     src/take_qa.cpp
     src/take_recorder.cpp
   DEPENDS

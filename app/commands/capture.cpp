@@ -12,10 +12,12 @@
 #include "../cli.h"
 #include "facecap/calib/board.h"
 #include "facecap/capture/capture_flow.h"
+#include "facecap/capture/session_replay.h"
 #include "facecap/capture/take_qa.h"
 #include "facecap/core/error.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/rig.h"
+#include "facecap/devices/uri.h"
 #include "facecap/session/path_names.h"
 #include "facecap/session/plan.h"
 #include "facecap/session/session.h"
@@ -125,16 +127,30 @@ void check_flags(const CaptureArgs& a) {
   if (a.countdown < 0 || a.countdown > 60) throw Error(ErrorKind::usage, "--countdown", "must be 0..60 seconds");
   if (sim::is_sim_uri(a.camera) != sim::is_sim_uri(a.rangefinder) || (sim::is_sim_uri(a.camera) && a.camera != a.rangefinder))
     throw Error(ErrorKind::usage, "--camera / --rangefinder", "the virtual rig is one sim://rig URI for both");
+  const bool replay = capture::is_session_replay_uri(a.camera);
+  if (replay != capture::is_session_replay_uri(a.rangefinder) || (replay && a.camera != a.rangefinder))
+    throw Error(ErrorKind::usage, "--camera / --rangefinder", "a session's replay is one replay://SESSION URI for both");
+  std::error_code ec;
+  if (replay && fs::equivalent(devices::parse_device_uri(a.camera).id, a.session, ec))
+    throw Error(ErrorKind::usage, "--session", "is the session being replayed; capture into another folder");
   read_rig_file(a.rig);  // a rig that does not read fails before anything is recorded
 }
 
-// The devices: the virtual rig, with the virtual subject seated take by take, or the hardware.
+// The devices: the virtual rig, with the virtual subject seated take by take, a recorded
+// session served attempt by attempt, or the hardware.
 struct OpenedRig {
   std::unique_ptr<sim::SimCaptureRig> sim;
+  std::unique_ptr<capture::SessionReplay> replay;
   std::unique_ptr<devices::Camera> photo;
   devices::RangeFinderDevices range;
   capture::RigDevices devices() const {
-    return sim ? sim->devices() : capture::RigDevices{photo.get(), range.camera.get(), range.projector.get()};
+    if (sim) return sim->devices();
+    if (replay) return replay->devices();
+    return capture::RigDevices{photo.get(), range.camera.get(), range.projector.get()};
+  }
+  capture::CaptureHooks* take_hooks() const {
+    if (sim) return &sim->take_hooks();
+    return replay ? &replay->take_hooks() : nullptr;
   }
 };
 
@@ -143,6 +159,10 @@ OpenedRig open_rig(const CaptureArgs& a) {
   if (sim::is_sim_uri(a.camera)) {
     r.sim = std::make_unique<sim::SimCaptureRig>(a.camera, fs::path(a.session) / "ground_truth");
     write_rig_file(r.sim->rig().rig(), fs::path(a.session) / "ground_truth" / "rig.yaml");
+    return r;
+  }
+  if (capture::is_session_replay_uri(a.camera)) {
+    r.replay = std::make_unique<capture::SessionReplay>(a.camera);
     return r;
   }
   r.photo = devices::open_camera(a.camera);
@@ -154,6 +174,7 @@ OpenedRig open_rig(const CaptureArgs& a) {
 
 structured_light::PatternSequence take_sequence(const OpenedRig& r) {
   if (r.sim) return r.sim->sequence();
+  if (r.replay) return r.replay->sequence();
   const devices::ProjectorInfo p = r.range.projector->info();
   return structured_light::ScannerProfile{}.sequence_for(p.width, p.height);
 }
@@ -169,6 +190,14 @@ capture::BoardRecording board_recording(const CaptureArgs& a, OpenedRig& rig) {
     b.sequence = s->rig().sequence();
     b.options.range_exposure_us = sim::kBoardScanExposure * sim::kSimCameraExposureUs;
     b.hooks = [s](const std::string& name) { return &s->board_hooks(name); };
+    return b;
+  }
+  if (rig.replay) {
+    // The flow keeps one board and one sequence for both board captures: the start's.
+    capture::SessionReplay* r = rig.replay.get();
+    b.board = a.board.empty() ? r->board("calibration") : calib::read_board_file(a.board);
+    b.sequence = r->board_sequence("calibration");
+    b.hooks = [r](const std::string& name) { return &r->board_hooks(name); };
     return b;
   }
   if (a.board.empty()) throw Error(ErrorKind::usage, "--board", "the plan has board captures: give the board file");
@@ -201,7 +230,7 @@ CommandResult run_capture(const CaptureArgs& a) {
   check_flags(a);
   session::SessionStore store(a.session, session_start(a));
   OpenedRig rig = open_rig(a);
-  capture::TakeRecorder recorder(store, rig.devices(), take_sequence(rig), {}, rig.sim ? &rig.sim->take_hooks() : nullptr);
+  capture::TakeRecorder recorder(store, rig.devices(), take_sequence(rig), {}, rig.take_hooks());
   recorder.set_qa_measure(capture::take_qa_measure(read_rig_file(a.rig), store.session().plan));
   capture::CaptureRecorders recorders{&recorder, std::nullopt};
   const session::Plan& plan = store.session().plan;
@@ -232,8 +261,9 @@ void add_capture_command(CLI::App& root, Context& ctx) {
       "a (or Enter) accept, r retake, s skip, q quit. The plan's board captures are recorded at the start and\n"
       "the end. Run the same command again to resume where it stopped. --yes runs unattended: what passes QA is\n"
       "accepted, what fails is retaken up to the plan's limit, and a take that still fails makes the exit 1.\n"
-      "The virtual rig is --camera sim://rig --rangefinder sim://rig (the same URI). Formats: docs/formats.md,\n"
-      "\"Capture plan\" and \"Session directory\".");
+      "The virtual rig is --camera sim://rig --rangefinder sim://rig (the same URI); a recorded session is\n"
+      "replayed take by take with --camera replay://SESSION --rangefinder replay://SESSION (docs/devices.md).\n"
+      "Formats: docs/formats.md, \"Capture plan\" and \"Session directory\".");
   cmd->add_option("--plan", a->plan, "a plan file, or a shipped plan: default, quick, japanese_visemes")->capture_default_str();
   cmd->add_option("--rig", a->rig, "the rig file the session is recorded with")->required();
   cmd->add_option("--camera", a->camera, "the still camera's URI (facecap devices lists them)")->required();

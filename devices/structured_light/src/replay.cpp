@@ -8,15 +8,9 @@
 namespace facecap::structured_light {
 namespace {
 
-struct ReplayState {
-  std::string uri;
-  ScanFrames scan;
-  int current = -1;  // pattern lit now
-};
-
 class ReplayProjector final : public devices::Projector {
  public:
-  explicit ReplayProjector(std::shared_ptr<ReplayState> s) : s_(std::move(s)) {}
+  explicit ReplayProjector(std::shared_ptr<ScanReplay> s) : s_(std::move(s)) {}
   devices::ProjectorInfo info() const override {
     return {s_->uri, "recorded scan (replay)", s_->scan.sequence.width(), s_->scan.sequence.height(), {}};
   }
@@ -35,12 +29,12 @@ class ReplayProjector final : public devices::Projector {
   void blank() override { s_->current = -1; }
 
  private:
-  std::shared_ptr<ReplayState> s_;
+  std::shared_ptr<ScanReplay> s_;
 };
 
 class ReplayCamera final : public devices::Camera {
  public:
-  explicit ReplayCamera(std::shared_ptr<ReplayState> s) : s_(std::move(s)) {}
+  explicit ReplayCamera(std::shared_ptr<ScanReplay> s) : s_(std::move(s)) {}
   devices::CameraInfo info() const override {
     const cv::Mat& f = s_->scan.images.front();
     const auto fmt = f.depth() == CV_16U ? devices::PixelFormat::mono16 : devices::PixelFormat::mono8;
@@ -80,7 +74,7 @@ class ReplayCamera final : public devices::Camera {
   void stop_device() noexcept override {}
   void trigger_software_device() override { pending_ = true; }
 
-  std::shared_ptr<ReplayState> s_;
+  std::shared_ptr<ScanReplay> s_;
   devices::TriggerSource trigger_ = devices::TriggerSource::free_run;
   bool pending_ = false;
   std::uint64_t sequence_ = 0;
@@ -94,9 +88,15 @@ bool is_scan_folder(const std::filesystem::path& dir) {
 }
 
 devices::RangeFinderDevices open_scan_replay(const std::filesystem::path& dir) {
-  auto state = std::make_shared<ReplayState>();
+  auto state = std::make_shared<ScanReplay>();
   state->uri = "replay://" + dir.string();
   state->scan = read_scan_frames(dir);
+  return open_scan_replay(std::move(state));
+}
+
+devices::RangeFinderDevices open_scan_replay(std::shared_ptr<ScanReplay> state) {
+  if (!state || state->scan.images.empty())
+    throw Error(ErrorKind::internal, state ? state->uri : "scan replay", "a replay pair needs recorded frames");
   devices::RangeFinderDevices d;
   d.camera = std::make_unique<ReplayCamera>(state);
   d.projector = std::make_unique<ReplayProjector>(state);
