@@ -25,3 +25,31 @@ facecap_test(capture_cli_test
   DEPENDS facecap::capture facecap::sim
   LABELS slow)
 add_dependencies(capture_cli_test facecap)
+# Frames grabbed between takes (a live preview) change no take: quick, at 160x128.
+facecap_test(capture_preview_seeding_test
+  SOURCES preview_seeding_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS quick)
+# replay://SESSION reproduces a session's takes byte for byte, and a camera lost mid-take: one
+# session captured at 320x256 shared by the executable, then captures from it, hence slow.
+facecap_test(capture_session_replay_test
+  SOURCES session_replay_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS slow
+  TIMEOUT 900)
+add_dependencies(capture_session_replay_test facecap)
+# facecap capture killed with SIGKILL at seeded random instants and resumed: 6 kills in the slow
+# test, 50 in the sweep.
+facecap_test(capture_crash_test
+  SOURCES capture_crash_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS slow
+  TIMEOUT 900)
+add_dependencies(capture_crash_test facecap)
+facecap_test(capture_crash_sweep_test
+  SOURCES capture_crash_test.cpp
+  DEPENDS facecap::capture facecap::sim
+  LABELS sweep
+  TIMEOUT 3600)
+target_compile_definitions(capture_crash_sweep_test PRIVATE FACECAP_CAPTURE_KILLS=50 FACECAP_CAPTURE_CRASH_SUITE=CaptureCrashSweep)
+add_dependencies(capture_crash_sweep_test facecap)

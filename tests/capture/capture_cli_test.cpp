@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "capture_support.h"
 #include "facecap/core/file_io.h"
 #include "facecap/core/rig.h"
 #include "facecap/session/session.h"
@@ -22,17 +23,10 @@ using test::run_process;
 const char* const kUri = "sim://rig?size=320x256";
 
 // The rig file a lab would have for the virtual rig at that size.
-fs::path rig_file(const test::ScratchDir& dir) {
-  sim::SimOptions options;
-  options.rig.set_camera_size(320, 256);
-  const fs::path path = dir / "rig.yaml";
-  write_rig_file(sim::VirtualRig(options).rig(), path);
-  return path;
-}
+fs::path rig_file(const test::ScratchDir& dir) { return test::sim_rig_file(dir.path(), 320, 256); }
 
 std::vector<std::string> capture_args(const fs::path& rig, const fs::path& session) {
-  return {"capture", "--plan", "quick", "--rig", rig.string(), "--camera", kUri, "--rangefinder", kUri,
-          "--session", session.string(), "--subject", "S001", "--countdown", "0"};
+  return test::quick_capture_args(rig, kUri, session);
 }
 
 TEST(CaptureCli, UnattendedCaptureCompletesWithQaStoredAndTheSessionChecks) {

@@ -5,6 +5,7 @@
 
 #include <deque>
 
+#include "capture_support.h"
 #include "facecap/capture/capture_flow.h"
 #include "facecap/session/plan.h"
 #include "facecap/session/session.h"
@@ -45,14 +46,6 @@ class ScriptedOperator final : public CaptureFrontEnd {
   std::deque<TakeChoice> choices_;
 };
 
-session::SessionStart quick_start() {
-  session::SessionStart start;
-  start.subject = "S001";
-  start.operator_name = "tester";
-  start.plan_text = session::builtin_plan_text("quick");
-  return start;
-}
-
 // One session folder with the virtual rig in front of it.
 struct FlowRig {
   explicit FlowRig(const std::string& name) : dir(name), rig(kUri, dir / "ground_truth") {}
@@ -70,7 +63,7 @@ struct FlowRig {
 TEST(CaptureFlow, ChoicesAreKeptInTheSessionAndAResumedFlowAsksForWhatIsLeft) {
   FlowRig f("capture_flow_choices");
   {
-    session::SessionStore store(f.dir.path(), quick_start());
+    session::SessionStore store(f.dir.path(), test::quick_session_start());
     ScriptedOperator op({TakeChoice::retake, TakeChoice::accept, TakeChoice::skip, TakeChoice::quit});
     const CaptureFlowResult r = f.run(store, op);
     EXPECT_TRUE(r.quit);
@@ -81,7 +74,7 @@ TEST(CaptureFlow, ChoicesAreKeptInTheSessionAndAResumedFlowAsksForWhatIsLeft) {
     EXPECT_EQ(op.prompts[1].substr(0, 10), "neutral#2:");
     EXPECT_EQ(op.retake_offered, (std::vector<bool>{true, false, true, true}));  // the quick plan keeps 2
   }
-  session::SessionStore store(f.dir.path(), quick_start());
+  session::SessionStore store(f.dir.path(), test::quick_session_start());
   ScriptedOperator op;
   const CaptureFlowResult r = f.run(store, op);
   EXPECT_TRUE(r.complete());
@@ -98,7 +91,7 @@ TEST(CaptureFlow, ChoicesAreKeptInTheSessionAndAResumedFlowAsksForWhatIsLeft) {
 // reported and left counted by its latest attempt.
 TEST(CaptureFlow, UnattendedRetakesWhatFailsQaUpToThePlansLimit) {
   FlowRig f("capture_flow_unattended");
-  session::SessionStore store(f.dir.path(), quick_start());
+  session::SessionStore store(f.dir.path(), test::quick_session_start());
   ScriptedOperator op;
   CaptureFlowOptions options;
   options.unattended = true;
@@ -122,7 +115,7 @@ TEST(CaptureFlow, UnattendedRetakesWhatFailsQaUpToThePlansLimit) {
 
 TEST(CaptureFlow, PromptsInJapaneseAndACountdownPerSecond) {
   FlowRig f("capture_flow_ja");
-  session::SessionStore store(f.dir.path(), quick_start());
+  session::SessionStore store(f.dir.path(), test::quick_session_start());
   ScriptedOperator op({TakeChoice::accept, TakeChoice::quit});
   CaptureFlowOptions options;
   options.language = "ja";

@@ -27,19 +27,6 @@ int committed_attempts(const fs::path& dir) {
   return n;
 }
 
-// Whether a killed run left an attempt whose scan frames were only partly written.
-bool killed_while_writing_frames(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir / ".incoming", ec)) return false;
-  for (const auto& attempt : fs::directory_iterator(dir / ".incoming")) {
-    const fs::path frames = attempt.path() / "scan" / "frames";
-    if (!fs::is_directory(frames, ec)) continue;
-    const auto n = std::distance(fs::directory_iterator(frames), fs::directory_iterator{});
-    if (n < fixtures::kCrashScanFrames) return true;
-  }
-  return false;
-}
-
 // What a finished run of the driver leaves: each take's wanted attempts, the first marked at
 // even places (fixtures::crash_attempts_wanted), so each take counts exactly one attempt.
 void expect_finished(const fs::path& dir, std::size_t take_count = 0) {
@@ -92,7 +79,7 @@ TEST(SessionCrash, KilledAtFiftyRandomInstantsAndResumedEveryTakeCountsOnce) {
       if (++stalled == 5) scale *= 2, stalled = 0;
       continue;
     }
-    if (killed_while_writing_frames(session)) ++mid_frames;
+    if (test::killed_while_writing_frames(session, fixtures::kCrashScanFrames)) ++mid_frames;
     const SessionCheck check = check_session(session);
     EXPECT_TRUE(check.problems.empty()) << "after run " << run << ": " << check.problems.front();
     if (check.leftovers > 0 || check.torn_tail) ++interrupted_mid_attempt;

@@ -120,4 +120,15 @@ void write_text(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
+bool killed_while_writing_frames(const fs::path& session, int scan_frames) {
+  std::error_code ec;
+  if (!fs::is_directory(session / ".incoming", ec)) return false;
+  for (const auto& attempt : fs::directory_iterator(session / ".incoming")) {
+    const fs::path frames = attempt.path() / "scan" / "frames";
+    if (!fs::is_directory(frames, ec)) continue;
+    if (std::distance(fs::directory_iterator(frames), fs::directory_iterator{}) < scan_frames) return true;
+  }
+  return false;
+}
+
 }  // namespace facecap::test

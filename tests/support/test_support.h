@@ -61,6 +61,10 @@ ProcessResult run_facecap(const std::vector<std::string>& args, double timeout_s
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 
+// Whether a killed capture left an uncommitted attempt of `session` (SESSION/.incoming/) whose scan
+// frames were only partly written: fewer than `scan_frames` in its scan/frames/.
+bool killed_while_writing_frames(const std::filesystem::path& session, int scan_frames);
+
 // The kind of the facecap::Error that `f` throws, or nothing when it throws none, so that a test
 // expecting an error checks its kind: EXPECT_EQ(thrown_kind([&] { ... }), ErrorKind::usage).
 template <typename F>
