@@ -7,6 +7,9 @@ facecap_layer(fusion
     src/build_pictures.cpp
     src/build_report.cpp
     src/build_rig.cpp
+    src/build_stage_dir.cpp
+    src/build_stage_graph.cpp
+    src/build_stage_inputs.cpp
     src/colour_correction.cpp
     src/eyeball.cpp
     src/eyes_and_mouth.cpp
@@ -23,6 +26,7 @@ facecap_layer(fusion
     src/line_traces.cpp
     src/mesh_boundary.cpp
     src/mesh_laplacian.cpp
+    src/model_assembly.cpp
     src/mouth_interior.cpp
     src/mouth_texture.cpp
     src/net_layers.cpp
@@ -37,10 +41,13 @@ facecap_layer(fusion
     src/scan_alignment.cpp
     src/scan_mesh.cpp
     src/session_build.cpp
+    src/session_build_options.cpp
     src/subdivision_edges.cpp
     src/take_capture.cpp
     src/take_landmarks.cpp
     src/take_motion.cpp
+    src/take_stage.cpp
+    src/take_stage_result.cpp
     src/texture_bake.cpp
     src/texture_fill.cpp
     src/tfjs_weights.cpp

@@ -27,6 +27,8 @@ CommandResult rig_show_step(const std::string& path);
 struct BuildArgs {
   std::string session, out, rig, landmarks, debug;
   int texture_size = 1024;
+  std::string stage, take;  // --stage neutral|take|assemble, --take NAME: one stage (fusion/session_build.h)
+  bool list_stages = false;
 };
 CommandResult build_step(const BuildArgs& args);
 // facecap speak --model DIR --text TEXT --out FILE.mp4 [--gltf FILE.glb]

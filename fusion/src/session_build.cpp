@@ -1,7 +1,9 @@
 #include "facecap/fusion/session_build.h"
 
+#include <algorithm>
 #include <chrono>
-#include <functional>
+#include <mutex>
+#include <optional>
 
 #include "facecap/blend/expressions.h"
 #include "facecap/core/error.h"
@@ -11,365 +13,336 @@
 #include "facecap/core/progress.h"
 #include "facecap/fusion/build_pictures.h"
 #include "facecap/fusion/build_rig.h"
+#include "facecap/fusion/build_stage_dir.h"
+#include "facecap/fusion/build_stage_inputs.h"
 #include "facecap/fusion/face_box.h"
-#include "facecap/fusion/rigid_areas.h"
-#include "facecap/fusion/take_capture.h"
-#include "facecap/fusion/take_landmarks.h"
-#include "facecap/fusion/wireframe.h"
-#include "facecap/session/session.h"
+#include "facecap/fusion/model_assembly.h"
+#include "facecap/fusion/take_stage_result.h"
 #include "facecap/session/session_layout.h"
 
 namespace facecap::fusion {
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+const std::string kNeutralName(blend::kNeutral);
 
-// Times the stages into the report, one entry per stage in the order they ran.
-class StageClock {
- public:
-  explicit StageClock(BuildReport& report) : report_(report), start_(Clock::now()), stage_(start_) {}
-  void finished(const std::string& stage) {
-    const auto now = Clock::now();
-    report_.stage_seconds.emplace_back(stage, std::chrono::duration<double>(now - stage_).count());
-    stage_ = now;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// How long a stage took, kept beside its record (timing.json) and out of it: the record's bytes
+// depend only on the stage's inputs.
+json timing_json(Clock::time_point start) { return {{"seconds", seconds_since(start)}}; }
+
+double recorded_seconds(const fs::path& timing_file) {
+  try {
+    return json::parse(read_file(timing_file, 1u << 16)).at("seconds").get<double>();
+  } catch (const std::exception&) {
+    return 0;  // a result copied without its timing: the report shows 0
   }
-  double total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
-
- private:
-  BuildReport& report_;
-  Clock::time_point start_, stage_;
-};
-
-// The neutral first, then the plan's takes that have a counted attempt with a scan; the others
-// (not captured, or photo-only: no depth to fit) are reported.
-std::vector<std::string> takes_to_build(const session::Session& s, BuildReport& report) {
-  if (!s.counted(std::string(blend::kNeutral)))
-    throw Error(ErrorKind::inconsistent, "take neutral",
-                "the session has no counted attempt of the neutral, which every other take is built against");
-  std::vector<std::string> names{std::string(blend::kNeutral)};
-  for (const session::TakeState& t : s.takes) {
-    if (t.name == blend::kNeutral) continue;
-    const session::PlanTake* planned = s.plan.find(t.name);
-    const bool photo_only = planned && planned->captures == session::CaptureKind::photo;
-    if (s.counted(t.name) && !photo_only) names.push_back(t.name);
-    else report.skipped_takes.push_back(t.name);
-  }
-  return names;
 }
 
-FaceLandmarks find_landmarks(LandmarkDetector& detector, const session::Session& s, const std::string& take,
-                             const cv::Mat& photo, const BuildOptions& options, TakeBuildFigures& figures) {
-  const std::optional<TakeLandmarkFile> file = take_landmark_overrides(s, take, options.landmarks_dir);
-  if (!file) return detector.detect(photo, "take " + take);
-  figures.landmark_file = file->path.string();
-  for (const auto& p : file->points) figures.operator_landmarks += p.has_value() ? 1 : 0;
-  if (const auto all = all_from_operator(file->points)) return *all;
-  return detector.detect(photo, "take " + take, file->points);
+// Runs `work` with its errors naming the take.
+template <typename Work>
+auto naming_take(const std::string& take, Work&& work) {
+  try {
+    return work();
+  } catch (const Error& e) {
+    const std::string name = "take " + take;
+    if (std::string(e.what()).find(name) != std::string::npos) throw;
+    throw Error(e.kind(), name, e.what());
+  }
 }
 
-PhotoLandmarks photo_landmarks(const FaceLandmarks& found) {
-  PhotoLandmarks out;
-  for (int i = 0; i < 68; ++i) {
-    out.pixels[i] = {found.points[i].x, found.points[i].y};
-    out.valid[i] = true;
+// Runs a stage's work, removing its old result when it fails: a later stage must not take it for
+// current.
+template <typename Work>
+void replacing_result(const std::string& take, const fs::path& stage_dir, Work&& work) {
+  try {
+    naming_take(take, work);
+  } catch (...) {
+    remove_stage_dir(stage_dir);
+    throw;
   }
+}
+
+void write_with_timing(const fs::path& dir, const json& record, std::vector<StageFile> files, Clock::time_point start) {
+  files.emplace_back("timing.json", timing_json(start).dump() + "\n");
+  write_stage_dir(dir, record, files);
+}
+
+// A stage's record, which the caller has checked is current.
+json whole_record(const fs::path& dir) {
+  std::optional<json> record = read_whole_record(dir / "stage.json", dir);
+  if (!record) throw Error(ErrorKind::inconsistent, dir.string(), "the stage result changed while the build read it");
+  return *record;
+}
+
+// The files the assembly writes into MODEL_DIR (every visible file there; stages/ is a folder).
+std::vector<std::string> model_files(const fs::path& model_dir) {
+  std::vector<std::string> out;
+  for (const fs::directory_entry& e : fs::directory_iterator(model_dir))
+    if (e.is_regular_file() && e.path().filename().string().front() != '.') out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
   return out;
 }
 
-// The take's scan where its skin was at the photo's instant, in the photo camera's frame.
-RangeSurface range_in_photo(const TakeCapture& take, const TakeRegistration& registration, const Rig& rig) {
-  const RigDevice& photo = rig.require("photo");
-  const Rigid3d photo_from_scan = photo.rig_from_device.inverse() * registration.photo_scan.photo_from_scan;
-  const cv::Mat& xyz = take.scan.xyz;
-  std::vector<Eigen::Vector3f> points;
-  points.reserve(xyz.total());
-  for (int y = 0; y < xyz.rows; ++y)
-    for (int x = 0; x < xyz.cols; ++x) {
-      const cv::Vec3f p = xyz.at<cv::Vec3f>(y, x);
-      if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))
-        points.push_back((photo_from_scan * Eigen::Vector3d(p[0], p[1], p[2])).cast<float>());
-    }
-  Eigen::Matrix3Xf cloud(3, static_cast<Eigen::Index>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) cloud.col(static_cast<Eigen::Index>(i)) = points[i];
-  return RangeSurface::from_points(cloud, photo.model);
-}
-
-// A fit (the take's photo camera frame) in the model's frame: the rig frame in the neutral's pose.
-Eigen::Matrix3Xf in_neutral_pose(const Eigen::Matrix3Xf& in_photo, const Rig& rig, const Rigid3d& neutral_from_take) {
-  const Eigen::Matrix4f m = (neutral_from_take * rig.require("photo").rig_from_device).matrix().cast<float>();
-  return (m.topLeftCorner<3, 3>() * in_photo).colwise() + m.topRightCorner<3, 1>();
-}
-
-// The motions' millimetres are how far they move the face's centre (`face_centre`, rig frame at the
-// take's photo), not their translations, which a turn about the rig's origin would dominate.
-void fill_registration_figures(const TakeRegistration& r, const Eigen::Vector3d& face_centre, TakeBuildFigures& f) {
-  f.photo_scan_motion_deg = r.photo_scan.photo_from_scan.angle() * 180 / M_PI;
-  f.photo_scan_motion_mm = 1e3 * (r.photo_scan.photo_from_scan.inverse() * face_centre - face_centre).norm();
-  f.rigid_area_rms_mm = 1e3 * r.to_neutral.rms_m;
-  f.rigid_area_inliers = r.take == blend::kNeutral ? 1.0 : r.to_neutral.inlier_share;
-  f.neutral_from_take_deg = r.neutral_from_take.angle() * 180 / M_PI;
-  f.neutral_from_take_mm = 1e3 * (r.neutral_from_take * face_centre - face_centre).norm();
-  const Eigen::Matrix4d m = r.neutral_from_take.matrix();
-  for (int i = 0; i < 16; ++i) f.neutral_from_take[i] = m(i / 4, i % 4);
-  const cv::Mat& depth = r.depth.depth;
-  f.depth_coverage = depth.empty() ? 0 : double(r.depth.covered) / double(depth.total());
-}
-
-void fill_texture_figures(const BakeSummary& s, TakeBuildFigures& f) {
-  const double n = std::max(1.0, double(s.surface_texels));
-  f.unseen_texture_share = double(s.surface_texels - s.seen) / n;
-  f.unseen_by_reason = {s.back_facing / n, s.grazing / n, s.off_image / n, s.occluded / n};
-}
-
-// Where the wrinkle finder looks: skin the neutral's photo shows, outside the lids and the lips.
-WrinkleFinderOptions wrinkle_options(const BuildOptions& options, const TextureBaker& baker, const BakedTexture& neutral) {
-  WrinkleFinderOptions out = options.wrinkles;
-  const cv::Mat& regions = baker.texel_regions();
-  out.mask = cv::Mat::zeros(regions.size(), CV_8UC1);
-  for (int y = 0; y < regions.rows; ++y)
-    for (int x = 0; x < regions.cols; ++x) {
-      const int r = regions.at<std::uint8_t>(y, x);
-      const bool skin = r < kFaceRegionCount && r != int(FaceRegion::eye_left) && r != int(FaceRegion::eye_right) &&
-                        r != int(FaceRegion::mouth);
-      if (skin && neutral.state.at<std::uint8_t>(y, x) == std::uint8_t(TexelState::seen)) out.mask.at<std::uint8_t>(y, x) = 255;
-    }
-  out.area_name = [regions](const cv::Point2f& p) {
-    const int x = std::clamp(int(std::lround(p.x)), 0, regions.cols - 1), y = std::clamp(int(std::lround(p.y)), 0, regions.rows - 1);
-    const int r = regions.at<std::uint8_t>(y, x);
-    return r < kFaceRegionCount ? std::string(to_string(FaceRegion(r))) : std::string("wrinkle");
-  };
-  return out;
-}
-
-// Runs `work(i)` for the takes first..last-1 side by side (core/parallel_tasks.h; a nested
-// parallel_for_ inside runs serially, so the cores are not oversubscribed); the first failure in
-// take order is rethrown once all have ended, so the error does not depend on the timing.
-void for_each_take(std::size_t first, std::size_t last, const std::function<void(std::size_t)>& work) {
-  if (first >= last) return;
-  rethrow_first(run_tasks_in_parallel(int(last - first), [&](int k) { work(first + std::size_t(k)); }));
-}
-
-// The stages over all takes; `built` gathers what each take gives.
-class SessionBuild {
+// The stages of one session's build into one model folder.
+class StageRunner {
  public:
-  SessionBuild(const fs::path& dir, const BuildOptions& options)
-      : options_(options), session_(session::read_session(dir)), clock_(out_.report) {}
+  StageRunner(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options)
+      : options_(check(options)), model_dir_(model_dir), session_(session::read_session(session_dir)),
+        graph_(build_stage_graph(session_)) {}
 
-  BuiltModel run() {
-    start_report();
-    BuildRig rig = rig_for_build(session_, options_.rig_file);
-    out_.rig = rig.rig;
-    record_rig(rig);
-    clock_.finished("rig");
-    names_ = takes_to_build(session_, out_.report);
-    Progress progress("build", names_.size() * 4 + 2);
-    read_and_find_landmarks(progress);
-    register_takes(progress);
-    fit_takes(progress);
-    bake_textures(progress);
-    assemble_model();
-    progress.step();
-    find_wrinkles();
-    progress.step();
-    out_.report.seconds = clock_.total();
-    return std::move(out_);
+  const BuildStageGraph& graph() const { return graph_; }
+
+  StageRun neutral() {
+    const fs::path dir = neutral_stage_dir(model_dir_);
+    const json inputs = naming_take(kNeutralName, [&] { return neutral_stage_inputs(session_, options_); });
+    if (current_record(dir / "stage.json", dir, inputs)) return {"neutral", "", StageState::up_to_date};
+    replacing_result(kNeutralName, dir, [&] { build_neutral(dir, inputs); });
+    return {"neutral", "", StageState::built};
+  }
+
+  // A take's inputs: they name the neutral's result, which must be current.
+  json take_inputs(const std::string& take) {
+    const std::string neutral = current_neutral_sha();
+    return naming_take(take, [&] { return take_stage_inputs(session_, take, options_, neutral); });
+  }
+
+  bool take_is_current(const std::string& take, const json& inputs) const {
+    const fs::path dir = take_stage_dir(model_dir_, take);
+    return current_record(dir / "stage.json", dir, inputs).has_value();
+  }
+
+  StageRun take(const std::string& take, const json& inputs) {
+    if (take_is_current(take, inputs)) return {"take", take, StageState::up_to_date};
+    const fs::path dir = take_stage_dir(model_dir_, take);
+    replacing_result(take, dir, [&] { build_take(take, dir, inputs); });
+    return {"take", take, StageState::built};
+  }
+
+  // Reads the neutral's result once; the takes side by side then share it read-only.
+  void prepare_takes() {
+    std::call_once(neutral_loaded_, [&] {
+      const fs::path dir = neutral_stage_dir(model_dir_);
+      naming_take(kNeutralName, [&] {
+        const json record = whole_record(dir);
+        rig_ = parse_rig(read_file(dir / "rig.yaml"), (dir / "rig.yaml").string());
+        neutral_.emplace(neutral_for_takes(context(), read_take_result(dir, record, wireframe_)));
+      });
+    });
+  }
+
+  StageRun assemble() {
+    const json inputs = assemble_stage_inputs(session_, graph_, options_, stage_record_sums());
+    if (current_record(assemble_record_path(model_dir_), model_dir_, inputs)) return {"assemble", "", StageState::up_to_date};
+    write_model(inputs);
+    return {"assemble", "", StageState::built};
   }
 
  private:
-  void start_report() {
-    BuildReport& r = out_.report;
+  static const BuildOptions& check(const BuildOptions& options) {
+    if (std::string why; !options.IsValid(&why)) throw Error(ErrorKind::usage, "build options", why);
+    return options;
+  }
+
+  const TextureBaker& baker() {
+    std::call_once(baker_made_, [&] { baker_.emplace(wireframe_, options_.texture); });
+    return *baker_;
+  }
+  TakeStageContext context() { return {session_, *rig_, options_, wireframe_, baker()}; }
+
+  // The rig every stage uses is the text the neutral's stage keeps (rig.yaml), read back even by
+  // that stage, so all stages compute with the same numbers.
+  void build_neutral(const fs::path& dir, const json& inputs) {
+    const auto start = Clock::now();
+    const BuildRig solved = rig_for_build(session_, options_.rig_file);
+    const std::string rig_text = format_rig(solved.rig);
+    rig_ = parse_rig(rig_text, "the build's rig");
+    const TakeStageResult neutral = build_neutral_take(context());
+    json result = take_result_json(neutral);
+    result["rig"] = {{"source", solved.source}, {"path", solved.path}, {"sha256", solved.sha256},
+                     {"calibration_rms_px", solved.calibration_rms_px}};
+    std::vector<StageFile> files = take_result_files(neutral, bgr8(read_image(session_.photo_path(kNeutralName))),
+                                                     rig_->require("photo").model);
+    files.emplace_back("rig.yaml", rig_text);
+    write_with_timing(dir, stage_record("neutral", inputs, result, files), files, start);
+  }
+
+  void build_take(const std::string& take, const fs::path& dir, const json& inputs) {
+    const auto start = Clock::now();
+    prepare_takes();
+    const TakeStageResult built = build_other_take(context(), take, *neutral_);
+    const std::vector<StageFile> files =
+        take_result_files(built, bgr8(read_image(session_.photo_path(take))), rig_->require("photo").model);
+    write_with_timing(dir, stage_record("take", inputs, take_result_json(built), files), files, start);
+  }
+
+  std::string current_neutral_sha() {
+    const fs::path dir = neutral_stage_dir(model_dir_);
+    if (!current_record(dir / "stage.json", dir, neutral_stage_inputs(session_, options_)))
+      throw Error(ErrorKind::inconsistent, "take neutral",
+                  "its stage result is missing or stale: run `facecap build --stage neutral` first");
+    return file_sha256(dir / "stage.json");
+  }
+
+  // Every stage's record, each checked current; the takes whose results are not are named together.
+  json stage_record_sums() {
+    json takes = json::object();
+    std::string stale;
+    const std::string neutral = current_neutral_sha();
+    for (const std::string& take : graph_.takes) {
+      const json inputs = take_inputs(take);
+      if (take_is_current(take, inputs)) takes[take] = file_sha256(take_stage_dir(model_dir_, take) / "stage.json");
+      else stale += (stale.empty() ? "take " : ", take ") + take;
+    }
+    if (!stale.empty())
+      throw Error(ErrorKind::inconsistent, stale,
+                  "stage result missing or stale (failed, or its inputs changed): run `facecap build --stage take` for it");
+    return {{"neutral", neutral}, {"takes", takes}};
+  }
+
+  std::vector<TakeStageResult> read_results() {
+    std::vector<TakeStageResult> out;
+    for (const std::string& take : graph_.faces()) {
+      const fs::path dir = take == kNeutralName ? neutral_stage_dir(model_dir_) : take_stage_dir(model_dir_, take);
+      out.push_back(read_take_result(dir, whole_record(dir), wireframe_));
+    }
+    return out;
+  }
+
+  BuildReport report_start(const json& neutral_record) {
+    BuildReport r;
     r.session = session_.dir.string();
     r.subject = session_.manifest.subject;
-    r.session_manifest_sha256 = session::sha256_hex(read_file(session_.dir / session::kManifestFile, 1u << 20));
+    r.session_manifest_sha256 = file_sha256(session_.dir / session::kManifestFile);
     r.facecap_version = options_.facecap_version;
     r.options = options_.to_json();
+    const json& rig = neutral_record.at("result").at("rig");
+    r.rig_source = rig.at("source");
+    r.rig_path = rig.at("path");
+    r.rig_sha256 = rig.at("sha256");
+    r.rig_calibration_rms_px = rig.at("calibration_rms_px");
+    for (const SkippedTake& s : graph_.skipped) r.skipped_takes.push_back(s.take);
+    r.stage_seconds.emplace_back("neutral", recorded_seconds(neutral_stage_dir(model_dir_) / "timing.json"));
+    for (const std::string& take : graph_.takes)
+      r.stage_seconds.emplace_back("take " + take, recorded_seconds(take_stage_dir(model_dir_, take) / "timing.json"));
+    return r;
   }
 
-  void record_rig(const BuildRig& rig) {
-    out_.report.rig_source = rig.source;
-    out_.report.rig_path = rig.path;
-    out_.report.rig_sha256 = rig.sha256;
-    out_.report.rig_calibration_rms_px = rig.calibration_rms_px;
-  }
-
-  // The takes are read side by side (PNG decoding is most of it); the detector runs on one thread.
-  void read_and_find_landmarks(Progress& progress) {
-    captures_.resize(names_.size());
-    for_each_take(0, names_.size(), [&](std::size_t i) {
-      captures_[i] = read_take(session_.photo_path(names_[i]).parent_path(), names_[i], out_.rig);
-    });
-    clock_.finished("read");
-    LandmarkDetector detector = LandmarkDetector::load_default();
-    for (std::size_t i = 0; i < names_.size(); ++i) {
-      BuiltTake take;
-      take.name = names_[i];
-      take.photo = bgr8(captures_[i].photo);
-      TakeBuildFigures figures;
-      figures.take = names_[i];
-      figures.attempt = session_.counted(names_[i])->number;
-      take.landmarks = find_landmarks(detector, session_, names_[i], captures_[i].photo, options_, figures);
-      out_.takes.push_back(std::move(take));
-      out_.report.takes.push_back(std::move(figures));
-      progress.step();
-    }
-    clock_.finished("landmarks");
-  }
-
-  void register_takes(Progress& progress) {
-    const cv::Size size = captures_[0].photo.size();
-    const cv::Mat neutral_mask = rigid_area_mask(out_.takes[0].landmarks.points, size);
-    out_.takes[0].registration = register_neutral(captures_[0], out_.rig, options_.registration);
-    progress.step();
-    for_each_take(1, names_.size(), [&](std::size_t i) {
-      const cv::Mat mask = rigid_area_mask(out_.takes[i].landmarks.points, size);
-      out_.takes[i].registration = register_take(captures_[i], mask, captures_[0], out_.takes[0].registration, neutral_mask,
-                                                 out_.rig, options_.registration);
-      progress.step();
-    });
-    clock_.finished("register");
-  }
-
-  void fit_takes(Progress& progress) {
-    fit_take(0, options_.fitting);
-    progress.step();
-    // Two takes fit side by side with a thread each use the cores better than one with two: much
-    // of a fit (the scan's re-sampling, the flow) runs on one thread.
-    FitOptions side_by_side = options_.fitting;
-    side_by_side.threads = 1;
-    for_each_take(1, names_.size(), [&](std::size_t i) {
-      fit_take(i, side_by_side);
-      progress.step();
-    });
-    captures_.clear();  // the scans are in the fits now; a full session's would fill memory
-    clock_.finished("fit");
-  }
-
-  void fit_take(std::size_t i, const FitOptions& fit_options) {
-    BuiltTake& take = out_.takes[i];
-    const RangeSurface range = range_in_photo(captures_[i], take.registration, out_.rig);
-    FitInputs inputs;
-    inputs.photo = take.photo;
-    inputs.camera = out_.rig.require("photo").model;
-    inputs.landmarks = photo_landmarks(take.landmarks);
-    inputs.range = &range;
-    if (i > 0) {
-      inputs.neutral = &out_.takes[0].fit;
-      inputs.neutral_photo = out_.takes[0].photo;
-    }
-    take.fit = fit_wireframe(wireframe_, inputs, fit_options);
-    TakeBuildFigures& f = out_.report.takes[i];
-    f.landmark_residual_px = take.fit.summary.landmark_rms_px;
-    f.scan_residual_mm = take.fit.summary.scan_rms_mm;
-    f.scan_vertices = take.fit.summary.scan_vertices;
-    const Eigen::Vector3d in_photo = take.fit.mesh.positions.rowwise().mean().cast<double>();
-    const Eigen::Vector3d centre = out_.rig.require("photo").rig_from_device * in_photo;
-    fill_registration_figures(take.registration, centre, f);
-  }
-
-  void bake_textures(Progress& progress) {
-    baker_.emplace(wireframe_, options_.texture);
-    const CameraModel& camera = out_.rig.require("photo").model;
-    auto bake = [&](std::size_t i) {
-      BuiltTake& take = out_.takes[i];
-      take.texture = baker_->bake(take.fit.mesh.positions, take.photo, camera, i == 0 ? nullptr : &out_.takes[0].texture);
-      fill_texture_figures(take.texture.summary, out_.report.takes[i]);
-      progress.step();
-    };
-    bake(0);
-    for_each_take(1, names_.size(), bake);
-    clock_.finished("texture");
-  }
-
-  void assemble_model() {
-    blend::Model& model = out_.model;
-    std::vector<Eigen::Matrix3Xf> positions;
-    for (const BuiltTake& take : out_.takes)
-      positions.push_back(in_neutral_pose(take.fit.mesh.positions, out_.rig, take.registration.neutral_from_take));
-    model.topology = wireframe_.mesh;
-    model.topology.positions = positions[0];
-    model.neutral = blend::make_face(std::string(blend::kNeutral), positions[0], out_.takes[0].texture.texture);
-    for (std::size_t i = 1; i < out_.takes.size(); ++i)
-      model.targets.push_back(blend::make_face(out_.takes[i].name, positions[i], out_.takes[i].texture.texture));
-    const std::vector<Eigen::Matrix3Xf> targets(positions.begin() + 1, positions.end());
-    const RigDevice& photo = out_.rig.require("photo");
-    model.parts = make_eyes_and_mouth(wireframe_, positions[0], targets, out_.takes[0].photo, photo.model,
-                                      photo.rig_from_device.inverse(), options_.parts);
-    model.subject = session_.manifest.subject;
-    model.landmarks = blend::ModelLandmarks{"ibug68", std::vector<int>(wireframe_.ibug68.begin(), wireframe_.ibug68.end())};
-    clock_.finished("parts");
-  }
-
-  void find_wrinkles() {
-    std::vector<std::pair<std::string, cv::Mat>> base_faces;
-    for (const blend::Face& f : out_.model.targets)
-      if (f.kind == blend::TargetKind::base) base_faces.emplace_back(f.name, f.texture);
-    const WrinkleFinding found = find_wrinkle_regions(out_.model.neutral.texture, base_faces,
-                                                      wrinkle_options(options_, *baker_, out_.takes[0].texture));
-    out_.model.wrinkles = found.wrinkles;
-    out_.report.wrinkle_regions = static_cast<int>(found.wrinkles.regions.size());
-    clock_.finished("wrinkles");
-    out_.model.provenance = out_.report.provenance();
+  // The model's files are each written atomically with model.json (the manifest) among the last;
+  // assemble.json, written after them all, is what says the model is whole and current.
+  void write_model(const json& inputs) {
+    const auto start = Clock::now();
+    const fs::path neutral_dir = neutral_stage_dir(model_dir_);
+    const json neutral_record = whole_record(neutral_dir);
+    const Rig rig = parse_rig(read_file(neutral_dir / "rig.yaml"), (neutral_dir / "rig.yaml").string());
+    AssemblyInputs in{options_, wireframe_, baker(), rig, bgr8(read_image(session_.photo_path(kNeutralName))),
+                      read_results(), report_start(neutral_record)};
+    AssembledModel assembled = assemble_model(std::move(in), session_.manifest.subject);
+    BuildReport& report = assembled.report;
+    report.stage_seconds.emplace_back("assemble", seconds_since(start));
+    for (const auto& [stage, s] : report.stage_seconds) report.seconds += s;
+    ensure_directory(model_dir_);
+    write_file_atomic(model_dir_ / "rig.yaml", read_file(neutral_dir / "rig.yaml"));
+    write_file_atomic(model_dir_ / "build.json", report.to_json().dump(1) + "\n");
+    blend::write_model_dir(assembled.model, model_dir_);
+    const json record = {{"format", "facecap-build-stage"}, {"version", 1}, {"stage", "assemble"}, {"inputs", inputs},
+                         {"files", file_checksums(model_dir_, model_files(model_dir_))}};
+    write_file_atomic(assemble_record_path(model_dir_), record.dump(1) + "\n");
   }
 
   const BuildOptions& options_;
+  fs::path model_dir_;
   session::Session session_;
-  BuiltModel out_;
-  StageClock clock_;
+  BuildStageGraph graph_;
   StandardWireframe wireframe_ = load_standard_wireframe();
-  std::vector<std::string> names_;
-  std::vector<TakeCapture> captures_;  // per take, until the fits have used the scans
+  std::once_flag baker_made_, neutral_loaded_;
   std::optional<TextureBaker> baker_;
+  std::optional<Rig> rig_;
+  std::optional<NeutralForTakes> neutral_;
 };
 
 }  // namespace
 
-bool BuildOptions::IsValid(std::string* error) const {
-  std::string why;
-  if (!registration.IsValid(&why)) why = "registration: " + why;
-  else if (!fitting.IsValid(&why)) why = "fitting: " + why;
-  else if (!texture.IsValid(&why)) why = "texture: " + why;
-  else if (!parts.IsValid(&why)) why = "parts: " + why;
-  else if (const std::string w = wrinkles.validate(); !w.empty()) why = "wrinkles: " + w;
-  if (error) *error = why;
-  return why.empty();
+std::string_view to_string(StageState state) { return state == StageState::built ? "built" : "up_to_date"; }
+
+json StageRun::to_json() const {
+  json out = {{"stage", stage}, {"state", std::string(to_string(state))}};
+  if (!take.empty()) out["take"] = take;
+  return out;
 }
 
-nlohmann::json BuildOptions::to_json() const {
-  return {{"rig", rig_file ? rig_file->string() : std::string("session calibration")},
-          {"landmarks_dir", landmarks_dir ? landmarks_dir->string() : std::string()},
-          {"texture_size", texture.texture_size},
-          {"fit_rounds", fitting.rounds},
-          {"max_wrinkle_regions", wrinkles.max_regions}};
+bool SessionBuild::up_to_date() const {
+  return std::all_of(stages.begin(), stages.end(), [](const StageRun& s) { return s.state == StageState::up_to_date; });
 }
 
-BuiltModel build_session_model(const fs::path& session_dir, const BuildOptions& options) {
-  if (std::string why; !options.IsValid(&why)) throw Error(ErrorKind::usage, "build options", why);
-  return SessionBuild(session_dir, options).run();
+BuildStageGraph list_build_stages(const fs::path& session_dir) {
+  return build_stage_graph(session::read_session(session_dir));
 }
 
-void write_built_model(const BuiltModel& built, const fs::path& out_dir) {
-  blend::write_model_dir(built.model, out_dir);
-  write_rig_file(built.rig, out_dir / "rig.yaml");
-  write_file_atomic(out_dir / "build.json", built.report.to_json().dump(1) + "\n");
+StageRun run_neutral_stage(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options) {
+  return StageRunner(session_dir, model_dir, options).neutral();
 }
 
-void write_debug_pictures(const BuiltModel& built, const fs::path& debug_dir) {
+StageRun run_take_stage(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options,
+                        const std::string& take) {
+  StageRunner runner(session_dir, model_dir, options);
+  if (!runner.graph().has_take(take)) {
+    std::string why = "is not a take this build makes (the neutral has its own stage)";
+    for (const SkippedTake& s : runner.graph().skipped)
+      if (s.take == take) why = "is not built: " + s.why;
+    throw Error(ErrorKind::usage, "--take", "'" + take + "' " + why + "; `facecap build --list-stages` lists the takes");
+  }
+  return runner.take(take, runner.take_inputs(take));
+}
+
+StageRun run_assemble_stage(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options) {
+  return StageRunner(session_dir, model_dir, options).assemble();
+}
+
+// The takes whose results are stale run side by side (each takes one core: take_stage.h); their
+// inputs are checksummed first, here, so the neutral's result is read only when some take needs it.
+SessionBuild build_session(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options) {
+  StageRunner runner(session_dir, model_dir, options);
+  const std::vector<std::string>& takes = runner.graph().takes;
+  Progress progress("build", takes.size() + 2);
+  SessionBuild out;
+  out.stages.push_back(runner.neutral());
+  progress.step();
+  std::vector<json> inputs;
+  bool any_stale = false;
+  for (const std::string& take : takes) {
+    inputs.push_back(runner.take_inputs(take));
+    any_stale = any_stale || !runner.take_is_current(take, inputs.back());
+  }
+  if (any_stale) runner.prepare_takes();
+  std::vector<StageRun> runs(takes.size());
+  rethrow_first(run_tasks_in_parallel(int(takes.size()), [&](int i) {
+    runs[std::size_t(i)] = runner.take(takes[std::size_t(i)], inputs[std::size_t(i)]);
+    progress.step();
+  }));
+  out.stages.insert(out.stages.end(), runs.begin(), runs.end());
+  out.stages.push_back(runner.assemble());
+  progress.step();
+  return out;
+}
+
+void write_debug_pictures(const fs::path& model_dir, const fs::path& debug_dir) {
+  const json record = json::parse(read_file(assemble_record_path(model_dir)));
+  const json& graph = record.at("inputs").at("graph");
+  std::vector<std::string> names{kNeutralName};
+  for (const json& t : graph.at("takes")) names.push_back(t.get<std::string>());
   ensure_directory(debug_dir);
-  const CameraModel& camera = built.rig.require("photo").model;
-  std::vector<std::string> names;
   std::vector<cv::Mat> textures, states;
-  for (const BuiltTake& take : built.takes) {
-    std::vector<bool> from_operator;
-    for (LandmarkSource s : take.landmarks.sources) from_operator.push_back(s == LandmarkSource::operator_file);
-    write_image(debug_dir / (take.name + "_fit.png"),
-                draw_fit_over_photo(take.photo, take.landmarks.points, from_operator, take.fit.mesh, camera));
-    write_image(debug_dir / (take.name + "_depth.png"),
-                draw_registered_depth(take.registration.depth.depth, take.registration.depth.filled));
-    names.push_back(take.name);
-    textures.push_back(take.texture.texture);
-    states.push_back(take.texture.state);
+  for (const std::string& take : names) {
+    const fs::path dir = take == kNeutralName ? neutral_stage_dir(model_dir) : take_stage_dir(model_dir, take);
+    write_file_atomic(debug_dir / (take + "_fit.png"), read_file(dir / "fit.png"));
+    write_file_atomic(debug_dir / (take + "_depth.png"), read_file(dir / "depth.png"));
+    textures.push_back(read_image(dir / "texture.png"));
+    states.push_back(read_image(dir / "texel_states.png"));
   }
   write_image(debug_dir / "textures.png", draw_textures_side_by_side(names, textures, states));
 }

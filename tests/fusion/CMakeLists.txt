@@ -118,3 +118,13 @@ facecap_test(fusion_session_build_test
   TIMEOUT 900)
 add_dependencies(fusion_session_build_test facecap)
 target_compile_definitions(fusion_session_build_test PRIVATE FACECAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# `facecap build` as stages (fusion/session_build.h): one 320x256 virtual-rig session built in one
+# process and stage by stage, compared file by file, then rebuilt after a landmark edit and a
+# damaged photo; each stage's skip decided by its inputs' checksums.
+facecap_test(fusion_build_stages_test
+  SOURCES build_stages_test.cpp
+  DEPENDS facecap::fusion facecap::blend opencv_core nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 900)
+add_dependencies(fusion_build_stages_test facecap)
