@@ -116,11 +116,19 @@ class StageRunner {
     return current_record(dir / "stage.json", dir, inputs).has_value();
   }
 
-  StageRun take(const std::string& take, const json& inputs) {
-    if (take_is_current(take, inputs)) return {"take", take, StageState::up_to_date};
+  // A stale neutral is not the take's failure; a take file that no longer matches the journal is,
+  // and removes the take's old result like any failure of its stage.
+  StageRun take(const std::string& take) {
     const fs::path dir = take_stage_dir(model_dir_, take);
-    replacing_result(take, dir, [&] { build_take(take, dir, inputs); });
-    return {"take", take, StageState::built};
+    const std::string neutral = current_neutral_sha();
+    StageRun run{"take", take, StageState::up_to_date};
+    replacing_result(take, dir, [&] {
+      const json inputs = take_stage_inputs(session_, take, options_, neutral);
+      if (take_is_current(take, inputs)) return;
+      build_take(take, dir, inputs);
+      run.state = StageState::built;
+    });
+    return run;
   }
 
   // Reads the neutral's result once; the takes side by side then share it read-only.
@@ -296,15 +304,15 @@ StageRun run_take_stage(const fs::path& session_dir, const fs::path& model_dir, 
       if (s.take == take) why = "is not built: " + s.why;
     throw Error(ErrorKind::usage, "--take", "'" + take + "' " + why + "; `facecap build --list-stages` lists the takes");
   }
-  return runner.take(take, runner.take_inputs(take));
+  return runner.take(take);
 }
 
 StageRun run_assemble_stage(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options) {
   return StageRunner(session_dir, model_dir, options).assemble();
 }
 
-// The takes whose results are stale run side by side (each takes one core: take_stage.h); their
-// inputs are checksummed first, here, so the neutral's result is read only when some take needs it.
+// The takes run side by side (each on one core: take_stage.h); the first to need the neutral's
+// result reads it for all.
 SessionBuild build_session(const fs::path& session_dir, const fs::path& model_dir, const BuildOptions& options) {
   StageRunner runner(session_dir, model_dir, options);
   const std::vector<std::string>& takes = runner.graph().takes;
@@ -312,16 +320,9 @@ SessionBuild build_session(const fs::path& session_dir, const fs::path& model_di
   SessionBuild out;
   out.stages.push_back(runner.neutral());
   progress.step();
-  std::vector<json> inputs;
-  bool any_stale = false;
-  for (const std::string& take : takes) {
-    inputs.push_back(runner.take_inputs(take));
-    any_stale = any_stale || !runner.take_is_current(take, inputs.back());
-  }
-  if (any_stale) runner.prepare_takes();
   std::vector<StageRun> runs(takes.size());
   rethrow_first(run_tasks_in_parallel(int(takes.size()), [&](int i) {
-    runs[std::size_t(i)] = runner.take(takes[std::size_t(i)], inputs[std::size_t(i)]);
+    runs[std::size_t(i)] = runner.take(takes[std::size_t(i)]);
     progress.step();
   }));
   out.stages.insert(out.stages.end(), runs.begin(), runs.end());

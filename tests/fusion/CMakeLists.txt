@@ -121,10 +121,17 @@ target_compile_definitions(fusion_session_build_test PRIVATE FACECAP_SOURCE_DIR=
 
 # `facecap build` as stages (fusion/session_build.h): one 320x256 virtual-rig session built in one
 # process and stage by stage, compared file by file, then rebuilt after a landmark edit and a
-# damaged photo; each stage's skip decided by its inputs' checksums.
+# damaged photo; each stage's skip decided by its inputs' checksums. Minutes of builds: heavy; under
+# the sanitizers fusion_session_build_test runs the same stages in one process, and
+# fusion_build_stage_dir_test the stage folders' writing, checking and replacing.
 facecap_test(fusion_build_stages_test
   SOURCES build_stages_test.cpp
   DEPENDS facecap::fusion facecap::blend opencv_core nlohmann_json::nlohmann_json
-  LABELS slow
-  TIMEOUT 900)
+  LABELS heavy
+  TIMEOUT 1200)
 add_dependencies(fusion_build_stages_test facecap)
+
+facecap_test(fusion_build_stage_dir_test
+  SOURCES build_stage_dir_test.cpp
+  DEPENDS facecap::fusion nlohmann_json::nlohmann_json
+  LABELS quick)

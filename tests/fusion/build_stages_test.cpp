@@ -25,13 +25,13 @@ const std::vector<std::string> kTakes = {"brow_raise", "viseme_aa"};
 
 struct Stages {
   test::ScratchDir dir{"fusion_build_stages"};
-  fs::path session = dir / "session", landmarks = dir / "landmarks";
+  fs::path session = dir / "session", landmarks = dir / "landmarks", rig = dir / "rig.yaml";
   fs::path whole = dir / "whole", staged = dir / "staged";
 };
 
 std::vector<std::string> build_args(const Stages& s, const fs::path& out, const std::vector<std::string>& more = {}) {
   std::vector<std::string> args = {"--json", "build", "--session", s.session.string(), "--out", out.string(),
-                                   "--texture-size", "256", "--landmarks", s.landmarks.string()};
+                                   "--texture-size", "256", "--landmarks", s.landmarks.string(), "--rig", s.rig.string()};
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
@@ -40,9 +40,10 @@ json run_ok(const std::vector<std::string>& args) {
   const auto t0 = std::chrono::steady_clock::now();
   const test::ProcessResult r = run_facecap(args, 900);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  std::cout << "  " << args[2] << (args.size() > 11 ? " " + args[11] : std::string()) << " "
-            << (args.size() > 12 ? args[12] : std::string()) << ": "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+  std::string extra;
+  for (std::size_t i = 12; i < args.size(); ++i) extra += " " + args[i];
+  std::cout << "  build" << extra << ": " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+            << " s\n";
   return r.exit_code == 0 ? json::parse(r.out) : json::object();
 }
 
@@ -163,6 +164,11 @@ TEST(FusionBuildStages, StagedBuildEqualsTheWholeBuildAndRebuildsOnlyWhatChanged
   fs::create_directories(s.landmarks);
   ASSERT_EQ(run_facecap({"sim", "session", "--out", s.session.string(), "--size", "320x256", "--takes",
                          "neutral,brow_raise,viseme_aa"}, 600).exit_code, 0);
+  // The rig solved once from the session's captures: two solves may differ in their last digits
+  // (the views are solved side by side), and a rig is an input of every stage.
+  const fs::path captures = s.session / "calibration";
+  ASSERT_EQ(run_facecap({"calib", "rig", "--board", (captures / "board.yaml").string(), "--captures", captures.string(),
+                         "--out", s.rig.string(), "--report", (s.dir / "calibration-report").string()}, 600).exit_code, 0);
   const json first = run_ok(build_args(s, s.whole));
   EXPECT_EQ(first.at("state"), "built");
   build_stage_by_stage(s);
@@ -170,6 +176,7 @@ TEST(FusionBuildStages, StagedBuildEqualsTheWholeBuildAndRebuildsOnlyWhatChanged
   const std::vector<std::string> differ = differing_files(s.whole, s.staged);
   std::cout << "  files that differ between the whole and the staged build: " << differ.size() << "\n";
   for (const std::string& f : differ) std::cout << "    " << f << "\n";
+  EXPECT_TRUE(differ.empty());  // same inputs, same bytes: the build is deterministic
   const json again = run_ok(build_args(s, s.whole));
   EXPECT_EQ(again.at("state"), "up_to_date");
   EXPECT_EQ(stage_states(again), states("up_to_date", "up_to_date", "up_to_date", "up_to_date"));
@@ -177,7 +184,8 @@ TEST(FusionBuildStages, StagedBuildEqualsTheWholeBuildAndRebuildsOnlyWhatChanged
   assemble_names_a_missing_take(s);
   landmark_edit_redoes_its_take(s);
   damaged_photo_fails_its_take(s);
-  EXPECT_TRUE(differing_files(s.whole, s.staged).empty() || !differ.empty());
+  // Back to the first inputs after the edit and the repair: every file as the staged build wrote it.
+  EXPECT_EQ(differing_files(s.whole, s.staged), std::vector<std::string>{});
 }
 
 }  // namespace
