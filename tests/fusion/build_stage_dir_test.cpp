@@ -2,6 +2,8 @@
 // whole, found current only with its own inputs and intact files, replaced whole, removed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "facecap/core/file_io.h"
 #include "facecap/fusion/build_stage_dir.h"
 #include "test_support.h"
@@ -47,7 +49,7 @@ TEST(FusionBuildStageDir, AChangedOrMissingFileMakesTheResultStale) {
 }
 
 // A rewrite replaces the folder whole (no file of the old result stays) and leaves no temporary
-// sibling; a temporary folder a killed stage left behind is cleared by the next write.
+// sibling of its own; another process's temporary folder is left alone (it may still be writing).
 TEST(FusionBuildStageDir, ARewriteReplacesTheWholeFolder) {
   const test::ScratchDir scratch("fusion_stage_dir_rewrite");
   const fs::path dir = take_stage_dir(scratch.path(), "viseme_aa");
@@ -59,6 +61,7 @@ TEST(FusionBuildStageDir, ARewriteReplacesTheWholeFolder) {
   EXPECT_FALSE(fs::exists(dir / "left_over.txt"));
   std::vector<std::string> siblings;
   for (const auto& e : fs::directory_iterator(dir.parent_path())) siblings.push_back(e.path().filename().string());
+  std::sort(siblings.begin(), siblings.end());
   EXPECT_EQ(siblings, (std::vector<std::string>{".viseme_aa.new-1", "viseme_aa"}));
   remove_stage_dir(dir);
   EXPECT_FALSE(fs::exists(dir));
