@@ -19,16 +19,15 @@ json digests_json(const std::vector<session::FileDigest>& files) {
   return out;
 }
 
-// The counted attempt's files as the journal sums them, each checked against the file on disk: a
-// file changed since the capture is bad data, not an input to build from.
+// The counted attempt's files (those the journal lists) with the sums of their bytes now: for an
+// intact session the journal's own, and a file changed since the capture changes the inputs, so
+// the stage runs and judges the file as it is.
 json take_files(const session::Session& s, const std::string& take) {
   const session::AttemptRecord* attempt = s.counted(take);
   if (!attempt) throw Error(ErrorKind::inconsistent, "take " + take, "has no counted attempt");
-  for (const session::FileDigest& f : attempt->files)
-    if (session::digest_file(s.dir, f.path).sha256 != f.sha256)
-      throw Error(ErrorKind::inconsistent, "take " + take,
-                  f.path + " does not match its checksum in the session's journal (changed or damaged since the capture)");
-  return digests_json(attempt->files);
+  std::vector<session::FileDigest> now;
+  for (const session::FileDigest& f : attempt->files) now.push_back(session::digest_file(s.dir, f.path));
+  return digests_json(now);
 }
 
 json landmark_file(const session::Session& s, const std::string& take, const BuildOptions& options) {

@@ -1,7 +1,7 @@
 #pragma once
 // What each build stage's result depends on, as the checksums its stage.json records
-// (docs/formats.md, "Build stages"): the counted attempt's files as the session's journal sums
-// them, the operator's landmark file of the take, the rig (the --rig file, or the session's
+// (docs/formats.md, "Build stages"): the counted attempt's files (the journal's list, with the sums
+// of the files as they are: the journal's for an intact session), the operator's landmark file of the take, the rig (the --rig file, or the session's
 // calibration captures), the build's options, and for a take the neutral stage's record. Equal
 // inputs mean an equal result, so a stage whose recorded inputs equal these is not run again.
 
@@ -15,8 +15,8 @@
 
 namespace facecap::fusion {
 
-// The neutral's inputs. Throws facecap::Error naming the take: inconsistent (a file of the counted
-// attempt does not match its checksum in the journal), the landmark file's errors.
+// The neutral's inputs. Throws facecap::Error naming the take: file_not_found (a file of the
+// counted attempt), the landmark file's errors.
 nlohmann::json neutral_stage_inputs(const session::Session& session, const BuildOptions& options);
 
 // A take's inputs, against the neutral stage's record whose SHA-256 is `neutral_record_sha256`.
