@@ -73,7 +73,7 @@ CommandResult whole_build_step(const BuildArgs& a, const fusion::BuildOptions& o
   for (const fusion::StageRun& s : build.stages) result["stage_states"].push_back(s.to_json());
   result["out"] = a.out;
   result["debug"] = a.debug.empty() ? json() : json(a.debug);
-  std::string human;
+  std::string human = build.report_text;
   for (const fusion::StageRun& s : build.stages)
     human += s.stage + (s.take.empty() ? "" : " " + s.take) + ": " + std::string(fusion::to_string(s.state)) + "\n";
   human += build.up_to_date() ? "up to date: " + a.out + "\n" : "wrote " + a.out + "\n";

@@ -116,8 +116,8 @@ class StageRunner {
     return current_record(dir / "stage.json", dir, inputs).has_value();
   }
 
-  // A stale neutral is not the take's failure; a take file that no longer matches the journal is,
-  // and removes the take's old result like any failure of its stage.
+  // A stale neutral is not the take's failure (its result stays); anything wrong with the take's own
+  // inputs is, and removes the take's old result like any failure of its stage.
   StageRun take(const std::string& take) {
     const fs::path dir = take_stage_dir(model_dir_, take);
     const std::string neutral = current_neutral_sha();
@@ -143,10 +143,12 @@ class StageRunner {
     });
   }
 
-  StageRun assemble() {
+  // `report_text`, when given, receives the report's terminal text.
+  StageRun assemble(std::string* report_text = nullptr) {
     const json inputs = assemble_stage_inputs(session_, graph_, options_, stage_record_sums());
     if (current_record(assemble_record_path(model_dir_), model_dir_, inputs)) return {"assemble", "", StageState::up_to_date};
-    write_model(inputs);
+    const BuildReport report = write_model(inputs);
+    if (report_text) *report_text = report.text();
     return {"assemble", "", StageState::built};
   }
 
@@ -242,7 +244,7 @@ class StageRunner {
 
   // The model's files are each written atomically with model.json (the manifest) among the last;
   // assemble.json, written after them all, is what says the model is whole and current.
-  void write_model(const json& inputs) {
+  BuildReport write_model(const json& inputs) {
     const auto start = Clock::now();
     const fs::path neutral_dir = neutral_stage_dir(model_dir_);
     const json neutral_record = whole_record(neutral_dir);
@@ -260,6 +262,7 @@ class StageRunner {
     const json record = {{"format", "facecap-build-stage"}, {"version", 1}, {"stage", "assemble"}, {"inputs", inputs},
                          {"files", file_checksums(model_dir_, model_files(model_dir_))}};
     write_file_atomic(assemble_record_path(model_dir_), record.dump(1) + "\n");
+    return report;
   }
 
   const BuildOptions& options_;
@@ -326,7 +329,7 @@ SessionBuild build_session(const fs::path& session_dir, const fs::path& model_di
     progress.step();
   }));
   out.stages.insert(out.stages.end(), runs.begin(), runs.end());
-  out.stages.push_back(runner.assemble());
+  out.stages.push_back(runner.assemble(&out.report_text));
   progress.step();
   return out;
 }

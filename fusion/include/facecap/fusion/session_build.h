@@ -52,6 +52,7 @@ StageRun run_assemble_stage(const std::filesystem::path& session_dir, const std:
 
 struct SessionBuild {
   std::vector<StageRun> stages;  // the neutral, the takes in the graph's order, assemble
+  std::string report_text;       // BuildReport::text() of the assembly, when it ran
   bool up_to_date() const;       // no stage had to run
 };
 
