@@ -1,8 +1,9 @@
 // `facecap build` as stages (docs/formats.md, "Build stages"; fusion/session_build.h): one small
 // session of the virtual rig (320x256, the neutral and two base faces, textures of 256 texels: the
-// stage machinery does not depend on the size) built once in one process and once stage by stage
-// in separate processes, then rebuilt after changes. The ground truth is not read: these checks
-// compare builds with builds.
+// stage machinery does not depend on the size), its rig solved once by `facecap calib rig`, built
+// once in one process and once stage by stage in separate processes, then rebuilt after a landmark
+// edit and a damaged photo. The ground truth is not read: these checks compare builds with builds
+// (docs/accuracy.md, "Built in stages").
 #include <gtest/gtest.h>
 
 #include <chrono>
