@@ -15,6 +15,7 @@ facecap_layer(blend
     src/wrinkles.cpp
     src/sheet.cpp
     src/render/gbuffer.cpp
+    src/render/gbuffer_kernel.cpp
     src/turntable.cpp
     src/render/rasterizer.cpp
   DEPENDS
@@ -31,6 +32,9 @@ facecap_layer(blend
 # The texture kernel (texture_kernel.h) for the baseline and, where the build has it, AVX2 + FMA;
 # tests/blend compares the two versions where both are built.
 facecap_simd_kernel(facecap_blend src/texture_kernel.simd.cpp LEVELS baseline avx2)
+# The G-buffer's span kernel (render/gbuffer_kernel.h), likewise; never contracted into FMA, so that
+# both versions draw the same bits.
+facecap_simd_kernel(facecap_blend src/render/gbuffer_kernel.simd.cpp LEVELS baseline avx2 OPTIONS -ffp-contract=off)
 if("avx2" IN_LIST FACECAP_SIMD_LEVELS)
   set(FACECAP_AVX2_KERNEL ON CACHE INTERNAL "blend has an AVX2 texture kernel")
 else()

@@ -152,17 +152,22 @@ void blend_texture_rule(const cv::Mat& neutral, std::span<const cv::Mat> faces, 
 }
 
 cv::Mat blend_texture(const Model& model, std::span<const float> weights, const TextureBlendOptions& options, TextureBlendSummary* summary) {
-  check_weights(weights, model.targets.size());
   cv::Mat out;
+  blend_texture(model, weights, options, &out, summary);
+  return out;
+}
+
+void blend_texture(const Model& model, std::span<const float> weights, const TextureBlendOptions& options, cv::Mat* out,
+                   TextureBlendSummary* summary) {
+  check_weights(weights, model.targets.size());
   if (options.method == TextureMethod::wrinkle) {
-    blend_wrinkles(model, weights, options, &out, summary);
-    return out;
+    blend_wrinkles(model, weights, options, out, summary);
+    return;
   }
   std::vector<cv::Mat> faces;
   faces.reserve(model.targets.size());
   for (const Face& f : model.targets) faces.push_back(f.texture);  // headers only, no pixel copy
-  blend_texture_rule(model.neutral.texture, faces, weights, options, &out, summary);
-  return out;
+  blend_texture_rule(model.neutral.texture, faces, weights, options, out, summary);
 }
 
 }  // namespace facecap::blend

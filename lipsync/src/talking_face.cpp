@@ -60,11 +60,11 @@ cv::Mat TalkingFaceRenderer::render(std::span<const float> weights) {
   if (texture_.empty() || !std::equal(weights.begin(), weights.end(), texture_weights_.begin(), texture_weights_.end())) {
     blend::TextureBlendOptions texture_options;
     texture_options.method = options_.texture;
-    texture_ = blend::blend_texture(model_, weights, texture_options);
+    blend::blend_texture(model_, weights, texture_options, &texture_);
     texture_weights_.assign(weights.begin(), weights.end());
   }
   const auto scene = blend::with_parts(face_, texture_, parts_, model_);
-  return blend::render::render_meshes(scene, viewpoint_.camera, viewpoint_.camera_from_model, options_.render);
+  return blend::render::render_meshes(scene, viewpoint_.camera, viewpoint_.camera_from_model, options_.render, nullptr, &buffers_);
 }
 
 }  // namespace facecap::lipsync

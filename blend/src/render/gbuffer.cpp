@@ -5,6 +5,8 @@
 #include <limits>
 #include <opencv2/core/utility.hpp>
 
+#include "gbuffer_kernel.h"
+
 namespace facecap::blend::render {
 namespace {
 
@@ -13,11 +15,12 @@ struct Band {
   int y_begin, y_end;
 };
 
-// Draws triangle `t` (corners a, b, c) into the rows of `band`: edge functions normalised by the
-// signed area (so both windings are drawn), 1/z interpolated linearly on screen, and the
-// barycentric coordinates divided back by it so that attributes interpolate perspective-correctly.
+// Draws triangle `t` (corners a, b, c) into the rows of `band` with the span kernel
+// (gbuffer_kernel.h): edge functions normalised by the signed area (so both windings are drawn),
+// 1/z interpolated linearly on screen, and the barycentric coordinates divided back by it so that
+// attributes interpolate perspective-correctly.
 void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, int t, const Band& band,
-                   GBuffer& g) {
+                   detail::DrawSpan draw_span, GBuffer& g) {
   const float min_y = std::min({a.y, b.y, c.y}), max_y = std::max({a.y, b.y, c.y});
   const int y0 = std::max(band.y_begin, static_cast<int>(std::ceil(min_y)));
   const int y1 = std::min(band.y_end - 1, static_cast<int>(std::floor(max_y)));
@@ -28,26 +31,15 @@ void draw_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVer
   if (x0 > x1) return;
   const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
   if (std::abs(area) < 1e-12f) return;
-  const float inv_area = 1.0f / area;
-  for (int y = y0; y <= y1; ++y) {
-    float* depth = g.depth.ptr<float>(y);
-    int* tri = g.triangle.ptr<int>(y);
-    cv::Vec3f* bary = g.bary.ptr<cv::Vec3f>(y);
-    const float py = static_cast<float>(y);
-    for (int x = x0; x <= x1; ++x) {
-      const float px = static_cast<float>(x);
-      const float l0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv_area;
-      const float l1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv_area;
-      const float l2 = 1.0f - l0 - l1;
-      if (l0 < 0 || l1 < 0 || l2 < 0) continue;
-      const float w0 = l0 * a.inv_depth, w1 = l1 * b.inv_depth, w2 = l2 * c.inv_depth;
-      const float z = 1.0f / (w0 + w1 + w2);
-      if (z >= depth[x]) continue;  // the depth convention of gbuffer.h: smaller z wins, ties keep the first
-      depth[x] = z;
-      tri[x] = t;
-      bary[x] = cv::Vec3f(w0 * z, w1 * z, w2 * z);
-    }
-  }
+  const detail::SpanTriangle triangle{{a.x, a.y, a.inv_depth}, {b.x, b.y, b.inv_depth}, {c.x, c.y, c.inv_depth}, 1.0f / area, t};
+  const detail::SpanTarget target{g.depth.ptr<float>(),
+                                  g.triangle.ptr<int>(),
+                                  g.bary.ptr<float>(),
+                                  static_cast<long>(g.depth.step1()),
+                                  static_cast<long>(g.triangle.step1()),
+                                  static_cast<long>(g.bary.step1()),
+                                  g.depth.cols};
+  draw_span(triangle, {x0, x1, y0, y1}, target);
 }
 
 // For every band, the triangles (in list order) whose rows reach it: a band then visits only its
@@ -79,11 +71,21 @@ std::vector<std::vector<int>> triangles_by_band(const std::vector<ScreenVertex>&
 GBuffer rasterize_gbuffer(const std::vector<ScreenVertex>& screen, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
                           int width, int height) {
   GBuffer g;
-  g.depth = cv::Mat(height, width, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
-  g.triangle = cv::Mat(height, width, CV_32S, cv::Scalar(-1));
   g.bary = cv::Mat(height, width, CV_32FC3, cv::Scalar(0, 0, 0));
+  rasterize_gbuffer_into(screen, triangles, width, height, g);
+  return g;
+}
+
+void rasterize_gbuffer_into(const std::vector<ScreenVertex>& screen, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                            int width, int height, GBuffer& g) {
+  g.depth.create(height, width, CV_32F);
+  g.depth.setTo(std::numeric_limits<float>::infinity());
+  g.triangle.create(height, width, CV_32S);
+  g.triangle.setTo(-1);
+  g.bary.create(height, width, CV_32FC3);
   const int bands = std::max(1, std::min(height, 32));
   const std::vector<std::vector<int>> band_triangles = triangles_by_band(screen, triangles, height, bands);
+  const detail::DrawSpan draw_span = detail::draw_span();
   cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
     for (int band = range.start; band < range.end; ++band) {
       const Band rows{height * band / bands, height * (band + 1) / bands};
@@ -91,11 +93,10 @@ GBuffer rasterize_gbuffer(const std::vector<ScreenVertex>& screen, const Eigen::
         const ScreenVertex& a = screen[static_cast<std::size_t>(triangles(0, t))];
         const ScreenVertex& b = screen[static_cast<std::size_t>(triangles(1, t))];
         const ScreenVertex& c = screen[static_cast<std::size_t>(triangles(2, t))];
-        draw_triangle(a, b, c, t, rows, g);
+        draw_triangle(a, b, c, t, rows, draw_span, g);
       }
     }
   });
-  return g;
 }
 
 }  // namespace facecap::blend::render

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,22 +17,38 @@
 namespace facecap::blend::render {
 namespace {
 
-cv::Vec3f sample_bilinear(const cv::Mat& texture, float u, float v) {
+// A texture as the shading pass reads it: its pixels and size, out of the cv::Mat so that the
+// per-pixel loop does not chase the scene's meshes to find them.
+struct TextureView {
+  const uchar* data;
+  const uchar* end;  // one past its last byte
+  std::size_t step;
+  int cols, rows;
+};
+
+// A texel's three bytes as the first three of four float lanes. Four bytes are read, the fourth
+// being the next texel's, except at the texture's very last texel, where no byte follows.
+cv::v_float32x4 texel(const TextureView& texture, const uchar* p) {
+  if (p + 3 < texture.end) return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(p)));
+  const uchar last[4] = {p[0], p[1], p[2], 0};
+  return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(last)));
+}
+
+// The texture's colour at (u, v) (0..1 over the texture, texel centres at (i + 0.5) / size), mixed
+// from the four nearest texels, the three channels in the first three lanes.
+cv::v_float32x4 sample_bilinear(const TextureView& texture, float u, float v) {
   const float px = std::clamp(u * static_cast<float>(texture.cols) - 0.5f, 0.0f, static_cast<float>(texture.cols - 1));
   const float py = std::clamp(v * static_cast<float>(texture.rows) - 0.5f, 0.0f, static_cast<float>(texture.rows - 1));
   const int x0 = std::min(static_cast<int>(px), texture.cols - 2 < 0 ? 0 : texture.cols - 2);
   const int y0 = std::min(static_cast<int>(py), texture.rows - 2 < 0 ? 0 : texture.rows - 2);
   const int x1 = std::min(x0 + 1, texture.cols - 1), y1 = std::min(y0 + 1, texture.rows - 1);
   const float wx = px - static_cast<float>(x0), wy = py - static_cast<float>(y0);
-  const auto& a = texture.at<cv::Vec3b>(y0, x0);
-  const auto& b = texture.at<cv::Vec3b>(y0, x1);
-  const auto& c = texture.at<cv::Vec3b>(y1, x0);
-  const auto& d = texture.at<cv::Vec3b>(y1, x1);
-  cv::Vec3f out;
-  for (int k = 0; k < 3; ++k) {
-    out[k] = (1 - wy) * ((1 - wx) * a[k] + wx * b[k]) + wy * ((1 - wx) * c[k] + wx * d[k]);
-  }
-  return out;
+  const uchar* row0 = texture.data + static_cast<std::size_t>(y0) * texture.step;
+  const uchar* row1 = texture.data + static_cast<std::size_t>(y1) * texture.step;
+  const cv::v_float32x4 kx0 = cv::v_setall_f32(1 - wx), kx1 = cv::v_setall_f32(wx);
+  const cv::v_float32x4 top = texel(texture, row0 + 3 * x0) * kx0 + texel(texture, row0 + 3 * x1) * kx1;
+  const cv::v_float32x4 bottom = texel(texture, row1 + 3 * x0) * kx0 + texel(texture, row1 + 3 * x1) * kx1;
+  return top * cv::v_setall_f32(1 - wy) + bottom * cv::v_setall_f32(wy);
 }
 
 Eigen::Vector3f centre_of(const Mesh& mesh) {
@@ -80,33 +97,49 @@ CameraModel::Params supersampled(const CameraModel& camera, int k) {
 // The mesh in the camera's frame and on its image: what the G-buffer pass and the shading need.
 struct CameraView {
   std::vector<ScreenVertex> screen;
-  Eigen::Matrix3Xf points;   // camera frame
-  Eigen::Matrix3Xf normals;  // camera frame
+  std::vector<float> light;  // per vertex: ambient plus the headlight, the shading's factor
 };
+
+// The headlight's factor at each vertex: ambient plus diffuse times |cos| of its normal to the
+// view ray, capped. Lit per vertex and interpolated over the triangle (Gouraud): the meshes the
+// preview draws have triangles of a few pixels, where per-pixel lighting looks the same and costs
+// a third of a frame.
+std::vector<float> headlight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& normals, const RenderOptions& options) {
+  std::vector<float> light(static_cast<std::size_t>(points.cols()), 1.0f);
+  if (!options.shading) return light;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const float norms = points.col(i).norm() * normals.col(i).norm();
+    const float lambert = norms > 0 ? std::abs(normals.col(i).dot(points.col(i))) / norms : 0.0f;
+    light[static_cast<std::size_t>(i)] = std::min(options.ambient + options.diffuse * lambert, 1.5f);
+  }
+  return light;
+}
 
 // Projects every vertex with the full camera model (lens distortion included), so that straight
 // edges are drawn between distorted corners; a vertex the model cannot project is not in view.
-CameraView view_of(const Mesh& mesh, const CameraModel::Params& params, const Rigid3d& camera_from_mesh) {
+CameraView view_of(const Mesh& mesh, const CameraModel::Params& params, const Rigid3d& camera_from_mesh, const RenderOptions& options) {
   const Eigen::Matrix3f rot = camera_from_mesh.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f trans = camera_from_mesh.translation.cast<float>();
   const int n = mesh.vertex_count();
   CameraView view;
   view.screen.resize(static_cast<std::size_t>(n));
-  if (mesh.normals.cols() == n) view.normals = rot * mesh.normals;
+  Eigen::Matrix3Xf normals;
+  if (mesh.normals.cols() == n) normals = rot * mesh.normals;
   else {
-    compute_normals(mesh.positions, mesh.triangles, &view.normals);
-    view.normals = rot * view.normals;
+    compute_normals(mesh.positions, mesh.triangles, &normals);
+    normals = rot * normals;
   }
-  view.points.resize(3, n);
+  Eigen::Matrix3Xf points(3, n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f p = rot * mesh.positions.col(i) + trans;
-    view.points.col(i) = p;
+    points.col(i) = p;
     const double point[3] = {p.x(), p.y(), p.z()};
     double pixel[2] = {0, 0};
     const bool in_view = CameraModel::project(params.data(), point, pixel);
     view.screen[static_cast<std::size_t>(i)] = {static_cast<float>(pixel[0]), static_cast<float>(pixel[1]),
                                                 in_view ? 1.0f / p.z() : 0.0f};
   }
+  view.light = headlight(points, normals, options);
   return view;
 }
 
@@ -146,11 +179,15 @@ Combined combine(std::span<const TexturedMesh> meshes) {
 }
 
 // The preview's shading pass: each pixel's texture (its triangle's mesh's) sampled at the pixel's
-// uv, lit (optionally) by ambient light plus a headlight along the view ray.
-cv::Mat shade_preview(const GBuffer& g, const Combined& scene, const CameraView& view, std::span<const TexturedMesh> meshes,
-                      const RenderOptions& options) {
+// uv, times the headlight factor interpolated from the triangle's corners.
+void shade_preview(const GBuffer& g, const Combined& scene, const CameraView& view, std::span<const TexturedMesh> meshes,
+                   const RenderOptions& options, cv::Mat& color) {
   const Mesh& mesh = scene.mesh;
-  cv::Mat color(g.triangle.size(), CV_8UC3, options.background);
+  color.create(g.triangle.size(), CV_8UC3);
+  color.setTo(options.background);
+  std::vector<TextureView> textures;
+  for (const TexturedMesh& m : meshes)
+    textures.push_back({m.texture->data, m.texture->dataend, m.texture->step, m.texture->cols, m.texture->rows});
   cv::parallel_for_(cv::Range(0, g.triangle.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const int* tri = g.triangle.ptr<int>(y);
@@ -159,22 +196,18 @@ cv::Mat shade_preview(const GBuffer& g, const Combined& scene, const CameraView&
       for (int x = 0; x < g.triangle.cols; ++x) {
         if (tri[x] < 0) continue;
         const int ia = mesh.triangles(0, tri[x]), ib = mesh.triangles(1, tri[x]), ic = mesh.triangles(2, tri[x]);
-        const Eigen::Vector2f uv = mix_corners<Eigen::Vector2f>(bary[x], mesh.uvs.col(ia), mesh.uvs.col(ib), mesh.uvs.col(ic));
-        const cv::Mat& texture = *meshes[static_cast<std::size_t>(scene.owner[static_cast<std::size_t>(tri[x])])].texture;
-        cv::Vec3f rgb = sample_bilinear(texture, uv.x(), uv.y());
-        if (options.shading) {
-          const Eigen::Vector3f normal =
-              mix_corners<Eigen::Vector3f>(bary[x], view.normals.col(ia), view.normals.col(ib), view.normals.col(ic));
-          const Eigen::Vector3f ray =
-              mix_corners<Eigen::Vector3f>(bary[x], view.points.col(ia), view.points.col(ib), view.points.col(ic));
-          const float lambert = std::abs(normal.normalized().dot(ray.normalized()));
-          rgb *= std::min(options.ambient + options.diffuse * lambert, 1.5f);
-        }
+        const cv::Vec3f& w = bary[x];
+        const float u = w[0] * mesh.uvs(0, ia) + w[1] * mesh.uvs(0, ib) + w[2] * mesh.uvs(0, ic);
+        const float v = w[0] * mesh.uvs(1, ia) + w[1] * mesh.uvs(1, ib) + w[2] * mesh.uvs(1, ic);
+        const TextureView& texture = textures[static_cast<std::size_t>(scene.owner[static_cast<std::size_t>(tri[x])])];
+        const float light = w[0] * view.light[static_cast<std::size_t>(ia)] + w[1] * view.light[static_cast<std::size_t>(ib)] +
+                            w[2] * view.light[static_cast<std::size_t>(ic)];
+        alignas(16) int rgb[4];
+        cv::v_store_aligned(rgb, cv::v_round(sample_bilinear(texture, u, v) * cv::v_setall_f32(light)));
         out[x] = cv::Vec3b(cv::saturate_cast<uchar>(rgb[0]), cv::saturate_cast<uchar>(rgb[1]), cv::saturate_cast<uchar>(rgb[2]));
       }
     }
   });
-  return color;
 }
 
 // Triangles seen in the G-buffer, and the pixels they cover.
@@ -202,7 +235,7 @@ cv::Mat render_mesh(const Mesh& mesh, const cv::Mat& texture, const CameraModel&
 }
 
 cv::Mat render_meshes(std::span<const TexturedMesh> meshes, const CameraModel& camera, const Rigid3d& camera_from_mesh,
-                      const RenderOptions& options, RenderSummary* summary) {
+                      const RenderOptions& options, RenderSummary* summary, RenderBuffers* buffers) {
   const auto start = std::chrono::steady_clock::now();
   for (const TexturedMesh& m : meshes) {
     if (!m.mesh || !m.texture) throw Error(ErrorKind::internal, "render", "a scene mesh without its mesh or texture");
@@ -210,11 +243,15 @@ cv::Mat render_meshes(std::span<const TexturedMesh> meshes, const CameraModel& c
   }
   const Combined scene = combine(meshes);
   const int k = options.supersample;
-  const CameraView view = view_of(scene.mesh, supersampled(camera, k), camera_from_mesh);
-  const GBuffer g = rasterize_gbuffer(view.screen, scene.mesh.triangles, camera.width() * k, camera.height() * k);
-  const cv::Mat color = shade_preview(g, scene, view, meshes, options);
-  cv::Mat out = color;
-  if (k > 1) cv::resize(color, out, cv::Size(camera.width(), camera.height()), 0, 0, cv::INTER_AREA);
+  const CameraView view = view_of(scene.mesh, supersampled(camera, k), camera_from_mesh, options);
+  RenderBuffers own;
+  RenderBuffers& b = buffers ? *buffers : own;
+  rasterize_gbuffer_into(view.screen, scene.mesh.triangles, camera.width() * k, camera.height() * k, b.gbuffer);
+  const GBuffer& g = b.gbuffer;
+  shade_preview(g, scene, view, meshes, options, b.shaded);
+  cv::Mat out;
+  if (k > 1) cv::resize(b.shaded, out, cv::Size(camera.width(), camera.height()), 0, 0, cv::INTER_AREA);
+  else out = buffers ? b.shaded.clone() : b.shaded;
   if (summary) {
     summarise(g, scene.mesh.triangle_count(), summary);
     summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -60,4 +60,10 @@ void blend_texture_rule(const cv::Mat& neutral, std::span<const cv::Mat> faces, 
 cv::Mat blend_texture(const Model& model, std::span<const float> weights, const TextureBlendOptions& options,
                       TextureBlendSummary* summary = nullptr);
 
+// The same into `out`, whose pixels are reused when it already has the texture's size and type:
+// a video blends a texture every frame, and allocating (and faulting in) a fresh one each time
+// costs a good part of the blend.
+void blend_texture(const Model& model, std::span<const float> weights, const TextureBlendOptions& options, cv::Mat* out,
+                   TextureBlendSummary* summary = nullptr);
+
 }  // namespace facecap::blend

@@ -53,6 +53,7 @@ class TalkingFaceRenderer {
   std::vector<blend::Mesh> parts_;
   cv::Mat texture_;
   std::vector<float> texture_weights_;  // the weights texture_ was blended with: silence repeats a frame
+  blend::render::RenderBuffers buffers_;  // one frame's G-buffer and shaded image, reused by the next
 };
 
 }  // namespace facecap::lipsync

@@ -37,6 +37,13 @@ struct GBuffer {
 GBuffer rasterize_gbuffer(const std::vector<ScreenVertex>& screen, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
                           int width, int height);
 
+// The same pass into `g`, reusing its buffers where they already have the size: a renderer that
+// draws frame after frame (a video) saves their allocation, which at a supersampled frame's size
+// costs as much as the drawing. Unlike rasterize_gbuffer, `bary` keeps whatever it held where
+// nothing is seen (triangle -1).
+void rasterize_gbuffer_into(const std::vector<ScreenVertex>& screen, const Eigen::Ref<const Eigen::Matrix3Xi>& triangles,
+                            int width, int height, GBuffer& g);
+
 // The barycentric mix of a triangle's three corner values at one pixel.
 template <typename V>
 V mix_corners(const cv::Vec3f& bary, const V& a, const V& b, const V& c) {

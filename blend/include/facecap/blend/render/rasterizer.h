@@ -6,7 +6,8 @@
 // then drawn by the project's one G-buffer pass (gbuffer.h: straight edges, nearest z wins,
 // perspective-correct barycentric coordinates), and a shading pass samples the texture bilinearly
 // and, optionally, lights it with ambient light plus a headlight at the camera so that shape
-// shows in a preview. Nothing is shared between calls.
+// shows in a preview. Nothing is shared between calls, unless the caller hands in RenderBuffers
+// to be reused from one frame to the next.
 
 #include <span>
 #include <string>
@@ -14,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "facecap/blend/mesh.h"
+#include "facecap/blend/render/gbuffer.h"
 #include "facecap/core/camera_model.h"
 #include "facecap/core/rigid3.h"
 
@@ -48,12 +50,20 @@ struct TexturedMesh {
   const cv::Mat* texture = nullptr;
 };
 
+// The buffers of one render at the supersampled size, which a caller drawing many frames of one
+// size (a video) keeps between calls so that they are not allocated and faulted in every frame.
+// One per thread: two renders at once must not share them.
+struct RenderBuffers {
+  GBuffer gbuffer;
+  cv::Mat shaded;  // CV_8UC3, before the supersampled image is shrunk
+};
+
 // Renders several meshes together, depth-tested against each other in one G-buffer (a face and
 // its parts: the eyeballs behind the lids, the mouth interior behind the lips), each shaded with
 // its own texture. Same frame, camera, options and errors as render_mesh; the summary counts the
-// triangles of all meshes.
+// triangles of all meshes. `buffers`, when given, are reused (and left holding this render's).
 cv::Mat render_meshes(std::span<const TexturedMesh> meshes, const CameraModel& camera, const Rigid3d& camera_from_mesh,
-                      const RenderOptions& options = {}, RenderSummary* summary = nullptr);
+                      const RenderOptions& options = {}, RenderSummary* summary = nullptr, RenderBuffers* buffers = nullptr);
 
 // A distortion-free camera of `width` x `height` looking along +z (the rig frame's forward) at
 // the mesh's centre from far enough to see all of it, filling about 90% of the shorter side.
