@@ -14,6 +14,7 @@ struct GigeServedRig::Scene {
   std::string uri;
   std::unique_ptr<devices::Camera> camera;
   std::unique_ptr<devices::Projector> projector;  // null for the photo camera
+  std::function<cv::Mat()> lit;                    // the light of a projector elsewhere, or empty
 
   // The photo camera renders grey for a grey client (the sim's own mono8, which converts before
   // the sensor's noise, not after) and colour for the rest, which the server mosaics or reorders.
@@ -22,6 +23,9 @@ struct GigeServedRig::Scene {
     if (!projector) {
       const bool grey = client_format == devices::PixelFormat::mono8 || client_format == devices::PixelFormat::mono16;
       camera->set_pixel_format(grey ? devices::PixelFormat::mono8 : devices::PixelFormat::bgr8);
+    } else if (lit) {
+      // The pattern's index is the client's business: a paired range finder tags frames itself.
+      projector->show(lit(), -1);
     }
     // Free running: the sim camera renders on demand; the GigE side does the triggering.
     return camera->next_frame(std::chrono::milliseconds(10000)).image;
@@ -86,6 +90,13 @@ std::unique_ptr<devices::Projector> GigeServedRig::projector() const {
   if (!scene_->projector)
     throw Error(ErrorKind::unsupported_setting, scene_->uri, "the photo camera is served: there is no projector");
   return std::make_unique<LockedProjector>(scene_);
+}
+
+void GigeServedRig::light_from(std::function<cv::Mat()> lit) {
+  if (!scene_->projector)
+    throw Error(ErrorKind::unsupported_setting, scene_->uri, "the photo camera is served: there is no projector to light");
+  std::lock_guard<std::mutex> hold(scene_->lock);
+  scene_->lit = std::move(lit);
 }
 
 }  // namespace facecap::sim

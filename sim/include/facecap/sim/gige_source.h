@@ -17,11 +17,17 @@
 // longer than a GigE Vision client waits for a register answer); so the first frame sent is the
 // sim:// camera's frame 1.
 //
+// A projector in another process (`facecap capture` with `aravis://ID?projector=x11://...`):
+// light_from() makes the served scene lit by what that projector shows, read before each range
+// frame renders (a test reads the display an x11:// projector draws on), as a real range camera
+// sees whatever its neighbour projector lights. projector() is then not to be used.
+//
 // Threads: frames render on Aravis's fake-camera thread; the projector may be used from another
 // thread (a lock keeps the lit pattern and the rendering apart). Ownership: the object owns the
 // server and the sim devices; the projector handle shares them, so it may outlive the object
 // (frames then stop).
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -47,6 +53,10 @@ class GigeServedRig {
   // The virtual projector whose pattern the range frames show (a new handle each call). Throws
   // facecap::Error (unsupported_setting) when serving the photo camera.
   std::unique_ptr<devices::Projector> projector() const;
+  // Before each range frame renders, the virtual projector shows `lit()` (8-bit grey of the
+  // projector's size, projector().info()). Call before a client connects. Throws facecap::Error
+  // (unsupported_setting) when serving the photo camera.
+  void light_from(std::function<cv::Mat()> lit);
 
   struct Scene;  // the sim devices and the lock between the projector and the renderer
 
