@@ -4,7 +4,8 @@
 #   ctest                 everything
 # Tests that need absent hardware exit 77 and are reported as skipped.
 
-add_library(facecap_test_support STATIC support/gtest_main.cpp support/test_support.cpp support/projector_sight.cpp)
+add_library(facecap_test_support STATIC support/gtest_main.cpp support/test_support.cpp support/projector_sight.cpp
+  support/xvfb.cpp)
 target_include_directories(facecap_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_link_libraries(facecap_test_support PUBLIC GTest::gtest GTest::gmock facecap::core)
 target_compile_options(facecap_test_support PRIVATE ${FACECAP_WARNINGS})

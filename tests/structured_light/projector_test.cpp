@@ -1,9 +1,6 @@
 // Projector backends: the X11 display projector under Xvfb (read back with XGetImage), and the
 // DLPC350 command encoding byte for byte against the programmer's guide's framing.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <thread>
@@ -14,6 +11,7 @@
 #include "facecap/structured_light/projector_backends.h"
 #include "facecap/structured_light/sequence.h"
 #include "test_support.h"
+#include "xvfb.h"
 
 // Xlib last: its macros (None, Status, ...) would break the headers above.
 #include <X11/Xlib.h>
@@ -22,54 +20,11 @@
 namespace sl = facecap::structured_light;
 namespace dl = facecap::structured_light::dlpc350;
 
-namespace {
-
-// Xvfb on a display it picks itself (-displayfd), killed (by its pid) when the test ends.
-class Xvfb {
- public:
-  Xvfb() {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      close(fds[0]);
-      const std::string fd = std::to_string(fds[1]);
-      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "320x200x24", "-nolisten", "tcp", "-noreset",
-             static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    char buf[32] = {};
-    std::size_t got = 0;
-    while (got < sizeof buf - 1) {
-      const ssize_t n = read(fds[0], buf + got, sizeof buf - 1 - got);
-      if (n <= 0) break;
-      got += static_cast<std::size_t>(n);
-      if (buf[got - 1] == '\n') break;
-    }
-    close(fds[0]);
-    if (got > 0) display_ = ":" + std::string(buf, got - 1);
-  }
-  ~Xvfb() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  const std::string& display() const { return display_; }
-
- private:
-  pid_t pid_ = -1;
-  std::string display_;
-};
-
-}  // namespace
-
 // Every pixel on the screen is the pattern's grey in R, G and B: full screen, no scaling, no colour
 // management.
 TEST(X11Projector, ShowsPatternsPixelExactUnderXvfb) {
-  if (access("/usr/bin/Xvfb", X_OK) != 0) GTEST_SKIP() << "Xvfb not installed";
-  Xvfb server;
+  if (!facecap::test::Xvfb::installed()) GTEST_SKIP() << "Xvfb not installed";
+  facecap::test::Xvfb server(320, 200);
   ASSERT_FALSE(server.display().empty()) << "Xvfb did not start";
   auto projector = sl::open_x11_projector(facecap::devices::parse_device_uri("x11://" + server.display() + "?settle_ms=5"));
   const auto info = projector->info();
