@@ -34,3 +34,12 @@ facecap_test(capture_gige_colour_test
   RESOURCE_LOCK gige_loopback
   TIMEOUT 300)
 add_dependencies(capture_gige_colour_test facecap)
+# facecap capture with both devices over GigE Vision: a BayerRG8 photo camera on 127.0.0.1, a range
+# camera on 127.0.0.2 lit by an x11:// projector on Xvfb, inside a network namespace of the test's own.
+facecap_test(capture_gige_rig_test
+  SOURCES capture_gige_rig_test.cpp
+  DEPENDS facecap::capture facecap::sim facecap::structured_light PkgConfig::X11
+  LABELS slow
+  RESOURCE_LOCK gige_loopback
+  TIMEOUT 300)
+add_dependencies(capture_gige_rig_test facecap)

@@ -6,14 +6,13 @@
 // face in them.
 //
 // The range finder is replay:// of a scan the virtual rig's range finder took of the same sitting
-// (the same URI and seed, so the same face and pose), not a second GigE camera: only one GigE Vision
-// camera answers on 127.0.0.1 (docs/devices.md), and the virtual projector of a served range camera
-// lives in the serving process, where `facecap capture` cannot light it.
+// (the same URI and seed, so the same face and pose), not a second GigE camera, so that this test
+// needs neither root nor Xvfb: capture_gige_rig_test.cpp puts the range camera on GigE too, on a
+// second loopback address in a network namespace, lit by an x11:// projector (docs/devices.md).
 // RESOURCE_LOCK gige_loopback: the server binds GVCP port 3956.
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
@@ -27,6 +26,7 @@
 #include "facecap/structured_light/acquire.h"
 #include "facecap/structured_light/scan_frames.h"
 #include "facecap/structured_light/scanner.h"
+#include "quick_capture.h"
 #include "test_support.h"
 
 namespace facecap {
@@ -35,7 +35,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 const char* const kSimUri = "sim://rig?size=320x256";
-const char* const kTakes[] = {"neutral", "brow_raise", "mouth_open_wide", "eyes_close"};
 
 fs::path rig_file(const fs::path& dir) {
   sim::SimOptions options;
@@ -72,16 +71,9 @@ TEST(CaptureGigeColour, ABayerPhotoCameraOverGigeCapturesAColourSessionThatCheck
   server.frame_rate_hz = 100;  // in software-trigger mode the fake camera looks for a trigger once a period
   sim::GigeServedRig served(kSimUri, sim::ServedCamera::photo, server);
 
-  const auto r = test::run_facecap(
-      {"--json", "capture", "--plan", "quick", "--rig", rig_file(dir.path()).string(), "--camera",
-       served.camera_uri() + "?trigger=software&pixel_format=bayer_rg8", "--rangefinder", "replay://" + scan.string(),
-       "--session", (dir / "session").string(), "--subject", "S001", "--countdown", "0", "--yes"},
-      300);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j["complete"].get<bool>());
-  EXPECT_EQ(j["accepted"].size(), 4u);
-  EXPECT_EQ(test::run_facecap({"session", "check", (dir / "session").string()}).exit_code, 0);
+  ASSERT_NO_FATAL_FAILURE(test::capture_quick_plan(rig_file(dir.path()),
+                                                   served.camera_uri() + "?trigger=software&pixel_format=bayer_rg8",
+                                                   "replay://" + scan.string(), dir / "session"));
 
   // The photos the server sent are the sim:// camera's colour frames 1, 2, ... (frame 0 it
   // rendered before serving), one per take since every take passed at its first attempt.
@@ -89,7 +81,7 @@ TEST(CaptureGigeColour, ABayerPhotoCameraOverGigeCapturesAColourSessionThatCheck
   direct->set_pixel_format(devices::PixelFormat::bgr8);
   direct->capture(5000ms);
   const session::Session s = session::read_session(dir / "session");
-  for (const char* take : kTakes) {
+  for (const char* take : test::kQuickTakes) {
     ASSERT_NE(s.counted(take), nullptr) << take;
     EXPECT_EQ(s.counted(take)->number, 1) << take;
     const cv::Mat photo = read_image(s.photo_path(take));
