@@ -213,6 +213,11 @@ TEST(CaptureGigeRig, TwoGigeCamerasAndAnX11ProjectorCaptureAColourSessionThatChe
     const cv::Scalar mean = cv::mean(photo_png);
     EXPECT_GT(mean[2] - mean[0], 10.0) << take << ": skin is redder than it is blue";
     EXPECT_EQ(s.counted(take)->qa.at("face_found"), 1.0) << take;
+    // The capture's own QA sees the scan cover the face: 0.55 at 320x256 with the scanner's
+    // default fringe limit (docs/accuracy.md, "QA per take"), 0 for a scan that does not decode.
+    const double coverage = s.counted(take)->qa.at("range_coverage");
+    std::printf("%s: QA range coverage %.3f\n", take, coverage);
+    EXPECT_GT(coverage, 0.4) << take;
 
     const sl::ScanFrames frames = sl::read_scan_frames(s.scan_path(take));
     const sl::RangeScan scan = sl::triangulate(sl::decode(frames.sequence, frames.images), geometry);
