@@ -7,6 +7,8 @@ facecap_layer(sim
     src/capture_rig.cpp
     src/contact_sheet.cpp
     src/gige_source.cpp
+    src/identity.cpp
+    src/identity_sheet.cpp
     src/ground_truth.cpp
     src/lens.cpp
     src/raster.cpp
@@ -21,6 +23,7 @@ facecap_layer(sim
     src/truth_model.cpp
     src/virtual_rig.cpp
     src/world.cpp
+    src/wrinkle_lines.cpp
   DEPENDS
     facecap::core
     facecap::devices

@@ -10,6 +10,8 @@
 #include "facecap/core/error.h"
 #include "facecap/core/image_io.h"
 #include "facecap/sim/contact_sheet.h"
+#include "facecap/sim/identity.h"
+#include "facecap/sim/identity_sheet.h"
 #include "facecap/sim/recordings.h"
 #include "facecap/sim/truth_model.h"
 #include "facecap/sim/virtual_rig.h"
@@ -34,6 +36,7 @@ struct SimFlags {
   double head_motion = 1.0;
   std::string data;
   std::string board;
+  int identity = 0;
   std::string subject;  // session: the subject id (default sim-subject-seed-N)
   int phase_steps = 0;
   int phase_period = 16;
@@ -43,6 +46,10 @@ struct SimFlags {
 constexpr const char* kDataHelp =
     "a folder laid out like the shipped assets (face/leeperrysmith-head/: the head scan, its albedo and reference_landmarks.pts), "
     "e.g. another copy of the head scan (default: the shipped assets, docs/cli.md)";
+
+constexpr const char* kIdentityHelp =
+    "the virtual subject's identity: 0 the scanned person, N > 0 a repeatable other person whose face "
+    "proportions differ within adult ranges (default 0, docs/formats.md)";
 
 void add_common(CLI::App* cmd, SimFlags& f) {
   cmd->add_option("--out", f.out, "folder to write (created; files in it are replaced); for sheet, the image file")->required();
@@ -82,6 +89,8 @@ sim::SimOptions options_from(const SimFlags& f) {
   o.phase_steps = f.phase_steps;
   o.phase_period = f.phase_period;
   o.asset_dir = f.data;
+  sim::require_identity(f.identity, "--identity");
+  o.identity = f.identity;
   if (!f.board.empty()) o.board = calib::read_board_file(f.board);
   std::string why;
   if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "facecap sim", why);
@@ -116,6 +125,7 @@ CommandResult model_step(const ModelFlags& flags) {
   const auto start = std::chrono::steady_clock::now();
   sim::TruthModelOptions o = flags.options;
   o.asset_dir = flags.data;
+  sim::require_identity(o.identity, "--identity");
   o.with_visemes = !flags.no_visemes;
   const sim::SimOptions defaults;
   o.subject_distance_m = defaults.rig.subject_distance_m;
@@ -158,6 +168,7 @@ void add_calib_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<S
 void add_scan_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
   CLI::App* scan = group->add_subcommand("scan", "one raw structured-light scan of a plane or the face");
   add_common(scan, *flags);
+  scan->add_option("--identity", flags->identity, kIdentityHelp);
   scan->add_option("--target", flags->target, "plane or face (default face)")->check(CLI::IsMember({"plane", "face"}));
   scan->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
@@ -172,6 +183,7 @@ void add_sheet_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<S
   CLI::App* sheet = group->add_subcommand(
       "sheet", "a contact sheet (PNG/JPEG): every expression as the photo camera sees it, one Gray-code frame on the face");
   add_common(sheet, *flags);
+  sheet->add_option("--identity", flags->identity, kIdentityHelp);
   auto tile = std::make_shared<int>(180);
   sheet->add_option("--tile", *tile, "width of one face in the sheet, pixels (default 180)");
   sheet->callback([&ctx, flags, tile] {
@@ -185,14 +197,37 @@ void add_sheet_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<S
   });
 }
 
+void add_identities_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
+  CLI::App* sheet = group->add_subcommand(
+      "identities", "a contact sheet (PNG/JPEG) of several identities' foreheads and eyes pulling one expression");
+  add_common(sheet, *flags);
+  auto ids = std::make_shared<std::vector<int>>(std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7});
+  auto expression = std::make_shared<std::string>("brow_raise");
+  auto tile = std::make_shared<int>(320);
+  sheet->add_option("--identities", *ids, "identities to show, N,N,... (default 0,1,...,7)")->delimiter(',');
+  sheet->add_option("--expression", *expression, "the expression they pull (default brow_raise)");
+  sheet->add_option("--tile", *tile, "width of one tile, pixels (default 320)");
+  sheet->callback([&ctx, flags, ids, expression, tile] {
+    ctx.action = [&ctx, flags, ids, expression, tile] {
+      if (*tile < 32 || *tile > 1024) throw Error(ErrorKind::usage, "--tile", "must be 32..1024");
+      if (ids->empty() || ids->size() > 16) throw Error(ErrorKind::usage, "--identities", "give 1..16 identities");
+      for (const int id : *ids) sim::require_identity(id, "--identities");
+      write_image(flags->out, sim::identity_sheet(options_from(*flags), *ids, *expression, *tile));
+      ctx.report({{"out", flags->out}}, [&](std::ostream& o) { o << "identity sheet -> " << flags->out << "\n"; });
+      return 0;
+    };
+  });
+}
+
 void add_session_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<SimFlags>& flags) {
   CLI::App* session = group->add_subcommand(
       "session", "a whole capture session: neutral, base faces and visemes (photo + scan each) and calibration captures");
   add_common(session, *flags);
   session->add_option("--poses", flags->poses, "calibration board poses recorded with the session (default 12)");
   session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
+  session->add_option("--identity", flags->identity, kIdentityHelp);
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
-  session->add_option("--subject", flags->subject, "the session's subject id (default sim-subject-seed-SEED)");
+  session->add_option("--subject", flags->subject, "the session's subject id (default sim-subject-seed-SEED, -identity-N appended for --identity N > 0)");
   session->add_option("--takes", flags->takes,
                       "takes to record, NAME,NAME,...: a subset of the default plan's takes in its order, the "
                       "neutral included; the others are left to do, as in an interrupted session (default: all)")
@@ -209,6 +244,7 @@ void add_model_subcommand(CLI::App* group, Context& ctx) {
   model->add_option("--texture-size", flags->options.texture_size, "side of the square textures, 64..4096 (default 1024)");
   model->add_option("--seed", flags->options.seed,
                     "recorded in model.json's subject like the other sim commands' seeds (the ground truth has no random part)");
+  model->add_option("--identity", flags->options.identity, kIdentityHelp);
   model->add_flag("--no-visemes", flags->no_visemes, "the eleven base faces only (faster)");
   model->add_option("--data", flags->data, kDataHelp);
   model->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(model_step(*flags)); }; });
@@ -240,6 +276,7 @@ void add_sim_commands(CLI::App& root, Context& ctx) {
   add_calib_subcommand(group, ctx, flags);
   add_scan_subcommand(group, ctx, flags);
   add_sheet_subcommand(group, ctx, flags);
+  add_identities_subcommand(group, ctx, flags);
   add_session_subcommand(group, ctx, flags);
   add_model_subcommand(group, ctx);
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "facecap/core/file_io.h"
+#include "facecap/sim/identity.h"
 
 namespace facecap::sim {
 namespace fs = std::filesystem;
@@ -129,6 +130,21 @@ std::string format_head_pose(const Rigid3d& at_photo, const Rigid3d& at_scan) {
                      {"photo", {{"rig_from_head", pose_json(at_photo)}}},
                      {"scan", {{"rig_from_head", pose_json(at_scan)}}}};
   return pose.dump(1) + "\n";
+}
+
+std::string format_subject_truth(const Subject& subject) {
+  const FaceState neutral = subject.face("neutral");
+  std::vector<Eigen::Vector3f> landmarks;
+  for (const SurfacePoint& p : neutral.landmarks) landmarks.push_back(subject.point(neutral, p).cast<float>());
+  const Proportions measured = measure_proportions(landmarks);
+  json proportions = json::object();
+  for (int k = 0; k < kProportionCount; ++k) {
+    const ProportionRange& r = adult_ranges()[std::size_t(k)];
+    proportions[r.name] = {{"mm", measured[std::size_t(k)]}, {"landmarks", r.landmarks}, {"adult_range_mm", {r.low_mm, r.high_mm}}};
+  }
+  const json out = {{"format", "facecap-sim-subject"}, {"version", 1}, {"identity", subject.identity()},
+                    {"proportions", proportions}};
+  return out.dump(1) + "\n";
 }
 
 void write_take_truth(VirtualRig& rig, const FaceState& face, const Rigid3d& at_photo, const Rigid3d& at_scan,

@@ -45,6 +45,7 @@ RecordingSummary record_scan(VirtualRig& rig, const fs::path& dir, ScanTarget ta
   const auto frames = rig.scan(surface, seed_for(rig.options().seed, kPlane, 0), &depth);
   structured_light::write_scan_frames(dir, rig.sequence(), frames);
   write_rig_file(rig.rig(), dir / "ground_truth" / "rig.yaml");
+  if (target == ScanTarget::face) write_file_atomic(dir / "ground_truth" / "subject.json", format_subject_truth(rig.subject()));
   write_image(dir / "ground_truth" / "depth.tiff", depth);
   RecordingSummary sum{"scan", 0, int(frames.size()), 0, 0};
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -144,7 +145,10 @@ std::string take_subset_problem(const std::vector<std::string>& takes) {
   return "";
 }
 
-std::string default_sim_subject(const VirtualRig& rig) { return "sim-subject-seed-" + std::to_string(rig.options().seed); }
+std::string default_sim_subject(const VirtualRig& rig) {
+  const int identity = rig.options().identity;
+  return "sim-subject-seed-" + std::to_string(rig.options().seed) + (identity == 0 ? "" : "-identity-" + std::to_string(identity));
+}
 
 RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std::string& subject,
                                 const std::vector<std::string>& takes) {
@@ -161,6 +165,7 @@ RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std:
   session::SessionStore store(dir, start);
   const fs::path truth = dir / "ground_truth";
   write_rig_file(rig.rig(), truth / "rig.yaml");
+  write_file_atomic(truth / "subject.json", format_subject_truth(rig.subject()));
 
   auto world = std::make_shared<SimWorld>(rig, "sim://rig");
   const auto photo = open_sim_photo_camera(world);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -12,7 +13,9 @@
 #include "facecap/core/error.h"
 #include "facecap/fusion/landmark_files.h"
 #include "facecap/core/image_io.h"
+#include "facecap/sim/identity.h"
 #include "facecap/sim/raster.h"
+#include "wrinkle_lines.h"
 
 namespace facecap::sim {
 namespace {
@@ -161,7 +164,8 @@ ExpressionDef definition(const std::string& name) {
 
 }  // namespace
 
-Subject::Subject(const SubjectOptions& options) {
+Subject::Subject(const SubjectOptions& options) : identity_(options.identity) {
+  require_identity(identity_, "identity");
   load_scan(options);
   see_reference_view();
   fit_landmarks(options.landmark_annotation);
@@ -250,6 +254,8 @@ void Subject::morph_identity() {
   rest_.positions = displaced(identity, 0, 1.0);
   rest_.positions.row(0) *= 1.04f;
   rest_.positions.row(1) *= 0.97f;
+  // Other identities reshape this face by the shape model of identity.h; the scanned one is 0.
+  if (identity_ > 0) apply_identity(rest_.positions, rest_.triangles, landmarks_, identity_targets(identity_));
   blend::compute_normals(rest_.positions, rest_.triangles, &rest_.normals);
   jaw_weight_ = jaw_weights();
 }
@@ -430,9 +436,11 @@ std::vector<float> Subject::jaw_weights() const {
   }
   // The two sheets, within 0.8 of the corners' half-width (where they do not yet join).
   const float half_width = 0.8f * corner_x;
+  // Up and down from the seam, 13 mm or, for an identity with fuller lips, a lip's height and 6 mm.
+  const float reach_y = std::max(0.013f, 0.5f * (rest_landmark(51) - rest_landmark(57)).norm() + 0.006f);
   auto in_mouth = [&](int v) {
     const V3 p = rest_.positions.col(v);
-    return std::abs(p.x()) < half_width && std::abs(p.y() - mouth_y) < 0.013f && p.z() < 0.05f;
+    return std::abs(p.x()) < half_width && std::abs(p.y() - mouth_y) < reach_y && p.z() < 0.05f;
   };
   std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(rest_.vertex_count()));
   for (const auto t : rest_.triangles.colwise())
@@ -475,73 +483,6 @@ std::vector<std::string> Subject::expressions() {
   return out;
 }
 
-namespace {
-
-// Polylines of a wrinkle group in reference-view pixels, from the landmarks' pixels.
-std::vector<std::pair<std::string, std::vector<cv::Point2d>>> wrinkle_lines(const std::string& group,
-                                                                            const std::vector<cv::Point2d>& L) {
-  std::vector<std::pair<std::string, std::vector<cv::Point2d>>> out;
-  const double mm = kMmPx;
-  auto arc = [&](cv::Point2d a, cv::Point2d b, double bulge_mm, int n = 24) {
-    std::vector<cv::Point2d> p;
-    const cv::Point2d d = b - a;
-    const cv::Point2d nrm(-d.y / cv::norm(d), d.x / cv::norm(d));
-    for (int i = 0; i <= n; ++i) {
-      const double t = double(i) / n;
-      p.push_back(a + d * t + nrm * (bulge_mm * mm * 4 * t * (1 - t)));
-    }
-    return p;
-  };
-  const double cx = 0.5 * (L[21].x + L[22].x);
-  if (group == "forehead") {
-    const double brow_y = 0.5 * (L[19].y + L[24].y);
-    for (double up : {11.0, 17.0, 23.0, 29.0})
-      out.push_back({"forehead", arc({L[18].x - 2 * mm, brow_y - up * mm + 3 * mm}, {L[25].x + 2 * mm, brow_y - up * mm + 3 * mm},
-                                     3.0, 40)});
-  } else if (group == "glabella") {
-    for (double side : {-1.0, 1.0})
-      out.push_back({side < 0 ? "glabella_right" : "glabella_left",
-                     arc({cx + side * 3.0 * mm, L[21].y - 1 * mm}, {cx + side * 4.5 * mm, L[21].y - 13 * mm}, 0.5 * side)});
-  } else if (group == "crows_feet") {
-    for (double side : {-1.0, 1.0}) {
-      const cv::Point2d corner = side < 0 ? L[36] : L[45];
-      for (double deg : {-28.0, 0.0, 26.0}) {
-        const double a = deg * M_PI / 180;
-        const cv::Point2d dir(side * std::cos(a), std::sin(a));
-        out.push_back({side < 0 ? "crows_feet_right" : "crows_feet_left",
-                       arc(corner + dir * (4 * mm), corner + dir * (12 * mm), 0.6)});
-      }
-    }
-  } else if (group == "lower_lid") {
-    out.push_back({"lower_lid_right", arc(L[41] + cv::Point2d(-2 * mm, 3.5 * mm), L[40] + cv::Point2d(2 * mm, 3.5 * mm), 1.0)});
-    out.push_back({"lower_lid_left", arc(L[47] + cv::Point2d(-2 * mm, 3.5 * mm), L[46] + cv::Point2d(2 * mm, 3.5 * mm), 1.0)});
-  } else if (group == "nasolabial") {
-    out.push_back({"nasolabial_right", arc(L[31] + cv::Point2d(-5 * mm, -2 * mm), L[48] + cv::Point2d(-4 * mm, 7 * mm), 2.5)});
-    out.push_back({"nasolabial_left", arc(L[35] + cv::Point2d(5 * mm, -2 * mm), L[54] + cv::Point2d(4 * mm, 7 * mm), -2.5)});
-  } else if (group == "nose_bridge") {
-    for (double down : {1.0, 3.5, 6.0})
-      out.push_back({"nose_bridge", arc({cx - 5.5 * mm, L[27].y + down * mm}, {cx + 5.5 * mm, L[27].y + down * mm}, 0.8)});
-    out.push_back({"nose_side_right", arc(L[28] + cv::Point2d(-3 * mm, 0), L[29] + cv::Point2d(-7 * mm, 2 * mm), 0.8)});
-    out.push_back({"nose_side_left", arc(L[28] + cv::Point2d(3 * mm, 0), L[29] + cv::Point2d(7 * mm, 2 * mm), -0.8)});
-  } else if (group == "chin_dimple") {
-    // The dimpled chin of AU15/AU17: small pits over the chin boss, as short closed loops.
-    const cv::Point2d centre = 0.45 * L[57] + 0.55 * L[8];
-    cv::RNG rng(17);
-    for (int j = -2; j <= 2; ++j)
-      for (int i = -3; i <= 3; ++i) {
-        if (std::abs(i) + std::abs(j) > 4) continue;
-        const cv::Point2d c = centre + cv::Point2d((i * 2.6 + rng.uniform(-0.6, 0.6)) * mm, (j * 2.4 + rng.uniform(-0.6, 0.6)) * mm);
-        std::vector<cv::Point2d> loop;
-        for (int k = 0; k <= 8; ++k)
-          loop.push_back(c + cv::Point2d(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4)) * (0.7 * mm));
-        out.push_back({"chin", loop});
-      }
-  }
-  return out;
-}
-
-}  // namespace
-
 // The steps of face(), over one face being built: its texture's size, and the skin casting and
 // texel mapping every step draws with.
 struct Subject::FaceSteps {
@@ -553,7 +494,8 @@ struct Subject::FaceSteps {
     const Eigen::Vector2f t = subject.uv(s);
     return cv::Point2f(t.x() * tw - 0.5f, t.y() * th - 0.5f);
   }
-  std::vector<std::vector<cv::Point>> cast_line(const std::vector<cv::Point2d>& px, std::vector<SurfacePoint>* anchors) const;
+  std::vector<std::vector<cv::Point>> cast_line(const std::vector<cv::Point2d>& px, const std::vector<float>& profile,
+                                                std::vector<SurfacePoint>* anchors, std::vector<std::vector<float>>* depths) const;
   cv::Mat draw_grooves(const std::vector<WrinkleGroup>& groups, double strength) const;
   void press_grooves(cv::Mat groove) const;
   void turn_mouth_floor(double jaw_deg, double strength) const;
@@ -564,55 +506,68 @@ struct Subject::FaceSteps {
 };
 
 // A polyline cast densely onto the skin, in texels (points that miss the head are dropped), as
-// runs: it is cut where it crosses a seam of the texture atlas (one reference pixel is ~1 texel
-// on the face, so a jump of many texels is a seam), or the drawing would join texels of two
-// islands with a line across unrelated skin.
+// runs, with the depth `profile` gives its points carried to every texel point (`depths`, one
+// list per run): a run is cut where the line crosses a seam of the texture atlas (one reference
+// pixel is ~1 texel on the face, so a jump of many texels is a seam), or the drawing would join
+// texels of two islands with a line across unrelated skin.
 std::vector<std::vector<cv::Point>> Subject::FaceSteps::cast_line(const std::vector<cv::Point2d>& px,
-                                                                  std::vector<SurfacePoint>* anchors) const {
+                                                                  const std::vector<float>& profile,
+                                                                  std::vector<SurfacePoint>* anchors,
+                                                                  std::vector<std::vector<float>>* depths) const {
   std::vector<std::vector<cv::Point>> runs(1);
+  depths->assign(1, {});
   cv::Point2f previous(-1e9f, -1e9f);
   for (std::size_t i = 0; i + 1 < px.size(); ++i) {
     const int n = std::max(1, int(cv::norm(px[i + 1] - px[i])));
     for (int k = 0; k < n || (i + 2 == px.size() && k == n); ++k) {
-      const SurfacePoint s = subject.cast(px[i] + (px[i + 1] - px[i]) * (double(k) / n));
+      const double along = double(k) / n;
+      const SurfacePoint s = subject.cast(px[i] + (px[i + 1] - px[i]) * along);
       if (s.triangle < 0) continue;
       // A polyline's points are its segments' starts and, on the last segment, its end: the
       // line drawn below runs through all of them, so the truth ends where the groove does.
       if (anchors && (k == 0 || k == n)) anchors->push_back(s);
       const cv::Point2f t = to_texel(s);
-      if (cv::norm(t - previous) > 6 && !runs.back().empty()) runs.emplace_back();
+      if (cv::norm(t - previous) > 6 && !runs.back().empty()) runs.emplace_back(), depths->emplace_back();
       previous = t;
-      runs.back().emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::polylines
+      runs.back().emplace_back(cvRound(t.x * 16), cvRound(t.y * 16));  // 4 fractional bits for cv::line
+      depths->back().push_back(float(profile[i] + (profile[i + 1] - profile[i]) * along));
     }
   }
   std::vector<std::vector<cv::Point>> out;
-  for (auto& run : runs) {
-    if (run.size() == 1) run.push_back(run.front());  // a lone point past a seam: a dot
-    if (!run.empty()) out.push_back(std::move(run));
+  std::vector<std::vector<float>> out_depths;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (runs[r].size() == 1) runs[r].push_back(runs[r].front()), (*depths)[r].push_back((*depths)[r].front());  // a lone point past a seam: a dot
+    if (runs[r].empty()) continue;
+    out.push_back(std::move(runs[r]));
+    out_depths.push_back(std::move((*depths)[r]));
   }
+  *depths = std::move(out_depths);
   return out;
 }
 
-// Wrinkles: the grooves' depth drawn in texture space (CV_32F), and their polylines recorded as
-// the face's true wrinkles.
+// Wrinkles: the grooves' depth drawn in texture space (CV_32F), each line's depth following its
+// stroke's taper, and their polylines recorded as the face's true wrinkles.
 cv::Mat Subject::FaceSteps::draw_grooves(const std::vector<WrinkleGroup>& groups, double strength) const {
   cv::Mat groove(th, tw, CV_32F, cv::Scalar(0));
   for (const WrinkleGroup& group : groups) {
     const float depth = group.depth * static_cast<float>(strength);
-    std::vector<std::vector<cv::Point>> lines;
-    for (const auto& [region, px] : wrinkle_lines(group.name, subject.landmark_pixels_)) {
-      WrinklePolyline line{region, {}};
-      auto runs = cast_line(px, &line.points);
+    cv::Mat one(th, tw, CV_8U, cv::Scalar(0));
+    for (const WrinkleStroke& stroke : wrinkle_strokes(group.name, subject.landmark_pixels_, kMmPx, subject.identity_)) {
+      WrinklePolyline line{stroke.region, {}};
+      std::vector<std::vector<float>> depths;
+      const auto runs = cast_line(stroke.px, stroke.depth, &line.points, &depths);
       if (runs.empty()) continue;
-      for (auto& run : runs) lines.push_back(std::move(run));
+      const bool even = std::all_of(stroke.depth.begin(), stroke.depth.end(), [](float d) { return d == 1.f; });
+      if (even) cv::polylines(one, runs, false, cv::Scalar(255), 1, cv::LINE_AA, 4);  // identity 0's strokes
+      for (std::size_t r = 0; r < runs.size() && !even; ++r)
+        for (std::size_t k = 0; k + 1 < runs[r].size(); ++k)
+          cv::line(one, runs[r][k], runs[r][k + 1], cv::Scalar(std::round(127.5 * (depths[r][k] + depths[r][k + 1]))), 1,
+                   cv::LINE_AA, 4);
       f.wrinkles.push_back(std::move(line));
     }
-    if (lines.empty()) continue;
-    cv::Mat one(th, tw, CV_8U, cv::Scalar(0));
-    cv::polylines(one, lines, false, cv::Scalar(255), 1, cv::LINE_AA, 4);
-    cv::Mat f1;
-    one.convertTo(f1, CV_32F, depth / 255.0);
-    groove = cv::max(groove, f1);
+    cv::Mat scaled;
+    one.convertTo(scaled, CV_32F, depth / 255.0);
+    groove = cv::max(groove, scaled);
   }
   return groove;
 }

@@ -23,6 +23,7 @@ bool TruthModelOptions::IsValid(std::string* error) const {
   std::string why;
   if (texture_size < 64 || texture_size > 4096) why = "texture size must be 64..4096 pixels";
   else if (!(subject_distance_m > 0.1 && subject_distance_m < 5)) why = "subject distance must be 0.1..5 m";
+  else if (identity < 0) why = "identity must be 0 or more";
   if (error) *error = why;
   return why.empty();
 }
@@ -49,7 +50,9 @@ blend::Model make_truth_model(const Subject& subject, const TruthModelOptions& o
   const Eigen::Vector3f translation = rig_from_head.translation.cast<float>();
 
   blend::Model model;
-  model.subject = "virtual subject, ground truth (seed " + std::to_string(options.seed) + ")";
+  // Identity 0 keeps the text it always had, so that its model.json is unchanged.
+  model.subject = "virtual subject, ground truth (seed " + std::to_string(options.seed) +
+                  (subject.identity() == 0 ? "" : ", identity " + std::to_string(subject.identity())) + ")";
   model.topology.positions.resize(3, vertex_count);
   model.topology.uvs = rest.uvs.leftCols(vertex_count);
   model.topology.triangles = coarse;
@@ -119,6 +122,7 @@ blend::Model make_truth_model(const TruthModelOptions& options) {
   if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "truth model", why);
   SubjectOptions so = subject_files(options.asset_dir);
   so.texture_size = options.texture_size;
+  so.identity = options.identity;
   const Subject subject(so);
   return make_truth_model(subject, options);
 }

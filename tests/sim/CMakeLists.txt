@@ -31,3 +31,7 @@ facecap_test(sim_board_corner_test
   SOURCES board_corner_truth_test.cpp
   DEPENDS facecap::sim facecap::calib facecap::structured_light
   LABELS slow)
+facecap_test(sim_identity_test
+  SOURCES identity_test.cpp
+  DEPENDS facecap::sim
+  LABELS slow)

@@ -24,6 +24,10 @@ std::string format_board_pose(const Rigid3d& rig_from_board);
 // instants, each as a row-major rotation matrix and a translation in metres.
 std::string format_head_pose(const Rigid3d& at_photo, const Rigid3d& at_scan);
 
+// The subject file (facecap-sim-subject, JSON): the subject's identity and its proportions
+// (identity.h) measured on its neutral face's true landmarks, with their adult ranges.
+std::string format_subject_truth(const Subject& subject);
+
 // One take of the subject in `face`, its head at `at_photo` when the photo was taken and at
 // `at_scan` during the scan, with the surfaces the cameras saw at those instants
 // (Subject::surface of `face` at each pose): writes DIR/surface.ply, surface_scan.ply,

@@ -59,6 +59,7 @@ struct SubjectOptions {
   std::filesystem::path landmark_annotation;  // iBUG .pts of the scan in the reference view
   int subdivisions = 2;   // midpoint subdivisions of the scan (wrinkle geometry needs ~1 mm edges)
   int texture_size = 1024;
+  int identity = 0;  // 0: the scanned person; N > 0: another person of the shape model (identity.h)
 };
 
 // The subject's files in `asset_dir`, a folder laid out like the project's assets/
@@ -88,6 +89,7 @@ class Subject {
   // The landmarks of the rest mesh (a face's own are FaceState::landmarks).
   const std::vector<SurfacePoint>& landmarks() const { return landmarks_; }
   const blend::Mesh& rest_mesh() const { return rest_; }
+  int identity() const { return identity_; }
   // The triangles one subdivision level up: their vertices are the first vertices of the fine
   // mesh (subdivision appends midpoints), so a face's positions index them directly. Ground-truth
   // surfaces are written at this level (~1.5 mm edges), a quarter of the fine mesh's size.
@@ -113,6 +115,7 @@ class Subject {
   void build_mouth();
   struct FaceSteps;  // the steps of face() (subject.cpp)
 
+  int identity_ = 0;
   blend::Mesh rest_;     // identity-morphed, subdivided, head frame
   Eigen::Matrix3Xi coarse_triangles_;
   cv::Mat albedo_;       // CV_32FC3 linear, identity tint applied

@@ -24,6 +24,7 @@ namespace facecap::sim {
 
 struct TruthModelOptions {
   std::filesystem::path asset_dir;    // the subject's files (subject_files()); empty: the shipped assets
+  int identity = 0;                   // the subject's identity (identity.h)
   int texture_size = 1024;            // square textures, 64..4096
   bool with_visemes = true;           // the fifteen visemes besides the eleven base faces
   double subject_distance_m = 0.7;    // the default head pose's distance (SimRigOptions's)

@@ -31,6 +31,7 @@ struct SimOptions {
   // The subject's head scan and landmark template: a folder laid out like the shipped assets
   // (subject_files() in subject.h); empty for the shipped assets themselves.
   std::filesystem::path asset_dir;
+  int identity = 0;                   // the subject's identity (identity.h): 0 is the scanned person
   double head_motion = 1.0;           // scale of the subject's sway between and within takes
   int calibration_poses = 12;
   calib::BoardSpec board;             // defaults to a 9x7 charuco_apriltag, 30 mm squares
