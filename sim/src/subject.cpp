@@ -536,7 +536,10 @@ std::vector<std::vector<cv::Point>> Subject::FaceSteps::cast_line(const std::vec
   std::vector<std::vector<cv::Point>> out;
   std::vector<std::vector<float>> out_depths;
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (runs[r].size() == 1) runs[r].push_back(runs[r].front()), (*depths)[r].push_back((*depths)[r].front());  // a lone point past a seam: a dot
+    if (runs[r].size() == 1) {  // a lone point past a seam: a dot
+      runs[r].push_back(runs[r].front());
+      (*depths)[r].push_back((*depths)[r].front());
+    }
     if (runs[r].empty()) continue;
     out.push_back(std::move(runs[r]));
     out_depths.push_back(std::move((*depths)[r]));

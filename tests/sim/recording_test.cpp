@@ -35,13 +35,23 @@ std::map<std::string, std::string> all_files(const fs::path& root) {
 
 TEST(SimRecording, SameSeedGivesByteIdenticalScansAndAnotherSeedDoesNot) {
   ScratchDir dir("sim_determinism");
-  for (const auto& [name, seed] : {std::pair{"a", "7"}, std::pair{"b", "7"}, std::pair{"c", "8"}}) {
-    const auto r = run_facecap({"sim", "scan", "--out", (dir / name).string(), "--size", "160x128", "--seed", seed});
+  for (const auto& [name, seed, identity] :
+       {std::tuple{"a", "7", "0"}, std::tuple{"b", "7", "0"}, std::tuple{"c", "8", "0"}, std::tuple{"d", "7", "3"},
+        std::tuple{"e", "7", "3"}}) {
+    const auto r = run_facecap(
+        {"sim", "scan", "--out", (dir / name).string(), "--size", "160x128", "--seed", seed, "--identity", identity});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   const auto a = all_files(dir / "a"), b = all_files(dir / "b"), c = all_files(dir / "c");
-  ASSERT_EQ(a.size(), 42u + 1 + 2);  // frames, sequence.json, ground_truth/{rig.yaml,depth.tiff}
+  ASSERT_EQ(a.size(), 42u + 1 + 3);  // frames, sequence.json, ground_truth/{rig.yaml,depth.tiff,subject.json}
   EXPECT_TRUE(a == b) << "the same seed must give the same bytes";
+  // Another identity is another face in front of the rig: the same seed and identity give the
+  // same bytes, and its frames, true depth and subject file differ from identity 0's.
+  const auto d = all_files(dir / "d");
+  EXPECT_TRUE(d == all_files(dir / "e")) << "the same seed and identity must give the same bytes";
+  EXPECT_TRUE(a.at("frames/040.png") != d.at("frames/040.png"));
+  EXPECT_TRUE(a.at("ground_truth/depth.tiff") != d.at("ground_truth/depth.tiff"));
+  EXPECT_EQ(nlohmann::json::parse(d.at("ground_truth/subject.json"))["identity"], 3);
   // Another seed draws other noise and another head pose: frames and true depth differ.
   EXPECT_TRUE(a.at("frames/040.png") != c.at("frames/040.png"));
   EXPECT_TRUE(a.at("ground_truth/depth.tiff") != c.at("ground_truth/depth.tiff"));
