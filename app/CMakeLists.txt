@@ -6,6 +6,8 @@ add_library(facecap_cli STATIC
   commands/build.cpp
   commands/calib.cpp
   commands/capture.cpp
+  commands/capture_setup.cpp
+  commands/console.cpp
   commands/decode.cpp
   commands/demo.cpp
   commands/devices.cpp
@@ -25,6 +27,7 @@ target_link_libraries(facecap_cli PUBLIC
   facecap::lipsync
   facecap::fusion
   facecap::capture
+  facecap::console
   facecap::sim
   CLI11::CLI11
   nlohmann_json::nlohmann_json

@@ -116,6 +116,7 @@ int run(int argc, char** argv) {
   add_landmarks_command(root, ctx);
   add_build_command(root, ctx);
   add_capture_command(root, ctx);
+  add_console_command(root, ctx);
   add_speak_command(root, ctx);
   add_sim_commands(root, ctx);
 

@@ -68,3 +68,6 @@ target_link_libraries(Mecab::Mecab INTERFACE "${MECAB_LIBRARY}")
 # lipsync/: the speech video, H.264 (libx264 inside Debian's libavcodec) and AAC in MP4, through
 # FFmpeg's libraries (libavformat, libavcodec, libswscale, libswresample, libavutil).
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
+
+# console/: the operator's console served over HTTP (libcpp-httplib-dev: its header and library).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
