@@ -23,6 +23,7 @@ add_subdirectory(lipsync)
 add_subdirectory(session)
 add_subdirectory(fusion)
 add_subdirectory(capture)
+add_subdirectory(console)
 add_subdirectory(sim)
 add_subdirectory(app)
 

@@ -1,0 +1,15 @@
+facecap_test(console_parts_test
+  SOURCES console_parts_test.cpp
+  DEPENDS facecap::console
+  LABELS quick)
+# The server on loopback: refusals by status, the operator lock, the event stream (a few seconds).
+facecap_test(console_server_test
+  SOURCES console_server_test.cpp
+  DEPENDS facecap::console PkgConfig::HTTPLIB
+  LABELS quick)
+# headless chromium runs the quick plan through `facecap console` at 320x256 (tens of seconds).
+facecap_test(console_browser_test
+  SOURCES console_browser_test.cpp
+  DEPENDS facecap::console facecap::fusion facecap::sim
+  LABELS slow)
+add_dependencies(console_browser_test facecap)

@@ -1,0 +1,110 @@
+// The console's browser test (tests/console/console_browser_test.cpp runs it): starts `facecap
+// console` on the virtual rig, drives Debian's headless chromium through playwright-core as an
+// operator would (claim the rig, take and accept every take of the quick plan by clicking, drag a
+// landmark and save it), saves a screenshot of each page, stops the console with SIGTERM and
+// prints what it did as one JSON object on stdout; the C++ test checks the session on disk.
+//
+//   node console-browser.mjs FACECAP RIG SESSION_DIR SCREENSHOT_DIR
+import { spawn } from "node:child_process";
+import { createRequire } from "node:module";
+
+const require = createRequire(import.meta.url);
+const { chromium } = require("playwright-core");
+const [facecap, rig, session, shots] = process.argv.slice(2);
+const uri = "sim://rig?size=320x256";
+const fail = (why) => { console.error(why); process.exit(1); };
+
+function startConsole() {
+  const child = spawn(facecap, ["console", "--plan", "quick", "--rig", rig, "--camera", uri, "--rangefinder", uri,
+                                "--session", session, "--subject", "S001", "--countdown", "1", "--port", "0"],
+                      { stdio: ["ignore", "pipe", "pipe"] });
+  let stderr = "";
+  const url = new Promise((resolve, reject) => {
+    child.stderr.on("data", (chunk) => {
+      stderr += chunk;
+      const found = stderr.match(/open (http:\/\/\S+)/);
+      if (found) resolve(found[1]);
+    });
+    child.on("exit", (code) => reject(new Error(`facecap console exited ${code}: ${stderr}`)));
+  });
+  const exited = new Promise((resolve) => child.on("exit", (code, signal) => resolve({ code, signal, stderr })));
+  return { child, url, exited };
+}
+
+// Clicks whatever the flow asks for next (Take, then Accept) until the plan is done.
+async function runPlan(page) {
+  let firstReview = true;
+  for (let step = 0; step < 40; ++step) {
+    const next = await page.waitForFunction(() => {
+      const phase = document.getElementById("phase").textContent;
+      if (phase.startsWith("done") || phase.startsWith("failed") || phase.startsWith("stopped")) return phase;
+      for (const id of ["btn-take", "btn-accept"]) if (!document.getElementById(id).disabled) return id;
+      return false;
+    }, null, { timeout: 60000 });
+    const what = await next.jsonValue();
+    if (!what.startsWith("btn-")) return what;
+    if (what === "btn-accept" && firstReview) {
+      firstReview = false;
+      await page.waitForFunction(() => document.getElementById("review-photo").complete);
+      await page.screenshot({ path: `${shots}/capture.png`, fullPage: true });
+    }
+    await page.click(`#${what}`);
+  }
+  return "too many steps";
+}
+
+async function dragLandmark(page, index, dx, dy) {
+  await page.goto(page.url().split("#")[0] + "#landmarks");
+  const circle = page.locator(`#lm-svg circle[data-index="${index}"]`);
+  await circle.waitFor({ timeout: 60000 });
+  const before = await circle.evaluate((c) => [Number(c.getAttribute("cx")) - 0.5, Number(c.getAttribute("cy")) - 0.5]);
+  await page.screenshot({ path: `${shots}/landmarks.png`, fullPage: true });
+  const box = await circle.boundingBox();
+  const x = box.x + box.width / 2, y = box.y + box.height / 2;
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x + dx / 2, y + dy / 2, { steps: 4 });
+  await page.mouse.move(x + dx, y + dy, { steps: 4 });
+  await page.mouse.up();
+  const after = await circle.evaluate((c) => [Number(c.getAttribute("cx")) - 0.5, Number(c.getAttribute("cy")) - 0.5]);
+  await page.click("#lm-save");
+  await page.waitForFunction(() => document.getElementById("lm-status").textContent.startsWith("saved"), null, { timeout: 20000 });
+  const status = await page.textContent("#lm-status");
+  await page.screenshot({ path: `${shots}/landmarks-saved.png`, fullPage: true });
+  return { index, before, after, status };
+}
+
+const console_ = startConsole();
+const started = Date.now();
+let browser;
+try {
+  const url = await console_.url;
+  browser = await chromium.launch({ executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+                                    args: ["--no-sandbox", "--disable-dev-shm-usage"] });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(url);
+  if (page.url().includes("token=")) fail(`the token stayed in the address: ${page.url()}`);
+  await page.click("#claim");
+  await page.waitForFunction(() => document.getElementById("operator-text").textContent.startsWith("You drive"));
+  // A second tab is a second operator: it watches and cannot drive.
+  const watcher = await page.context().newPage();
+  await watcher.goto(url.split("?")[0]);
+  await watcher.waitForFunction(() => document.getElementById("operator-text").textContent.startsWith("Another"));
+  const claimDisabled = await watcher.isDisabled("#claim");
+  await watcher.close();
+  await page.waitForFunction(() => /[1-9]/.test(document.getElementById("preview-fps").textContent), null, { timeout: 20000 });
+  const fps = await page.textContent("#preview-fps");
+  const end = await runPlan(page);
+  await page.screenshot({ path: `${shots}/capture-done.png`, fullPage: true });
+  const drag = await dragLandmark(page, 30, 12, 8);
+  await browser.close();
+  browser = null;
+  console_.child.kill("SIGTERM");
+  const exit = await console_.exited;
+  console.log(JSON.stringify({ end, fps, claimDisabled, drag, exit: exit.code, seconds: (Date.now() - started) / 1000 }));
+} catch (error) {
+  if (browser) await browser.close();
+  console_.child.kill("SIGTERM");
+  const exit = await console_.exited;
+  fail(`${error.stack}\nconsole stderr:\n${exit.stderr}`);
+}
