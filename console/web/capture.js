@@ -26,8 +26,13 @@ export class CapturePage {
   }
 
   // The MJPEG stream runs only while the page is shown, so a hidden page costs the camera nothing.
+  // It starts after the page's load event: a stream that never ends would hold that event back.
   setVisible(visible) {
     const img = $("preview");
+    if (visible && document.readyState !== "complete") {
+      window.addEventListener("load", () => this.setVisible(!$("page-capture").hidden), { once: true });
+      return;
+    }
     if (visible && !img.src) img.src = "/api/preview.mjpg";
     if (!visible && img.src) img.removeAttribute("src");
   }

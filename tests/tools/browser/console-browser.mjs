@@ -48,13 +48,16 @@ async function runPlan(page) {
       await page.waitForFunction(() => document.getElementById("review-photo").complete);
       await page.screenshot({ path: `${shots}/capture.png`, fullPage: true });
     }
-    await page.click(`#${what}`);
+    // The state may move on between seeing the button and clicking it; the console takes an
+    // action away once it is accepted, so the button turning disabled is the sign it was.
+    await page.click(`#${what}`, { timeout: 3000 }).catch(() => {});
+    await page.waitForFunction((id) => document.getElementById(id).disabled, what, { timeout: 60000 });
   }
   return "too many steps";
 }
 
 async function dragLandmark(page, index, dx, dy) {
-  await page.goto(page.url().split("#")[0] + "#landmarks");
+  await page.goto(page.url().split("#")[0] + "#landmarks", { waitUntil: "domcontentloaded" });
   const circle = page.locator(`#lm-svg circle[data-index="${index}"]`);
   await circle.waitFor({ timeout: 60000 });
   const before = await circle.evaluate((c) => [Number(c.getAttribute("cx")) - 0.5, Number(c.getAttribute("cy")) - 0.5]);
@@ -81,20 +84,23 @@ try {
   const url = await console_.url;
   browser = await chromium.launch({ executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
                                     args: ["--no-sandbox", "--disable-dev-shm-usage"] });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await page.goto(url);
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const page = await context.newPage();
+  await page.goto(url, { waitUntil: "domcontentloaded" });
   if (page.url().includes("token=")) fail(`the token stayed in the address: ${page.url()}`);
   await page.click("#claim");
   await page.waitForFunction(() => document.getElementById("operator-text").textContent.startsWith("You drive"));
   // A second tab is a second operator: it watches and cannot drive.
-  const watcher = await page.context().newPage();
-  await watcher.goto(url.split("?")[0]);
+  const watcher = await context.newPage();
+  await watcher.goto(url.split("?")[0], { waitUntil: "domcontentloaded" });
   await watcher.waitForFunction(() => document.getElementById("operator-text").textContent.startsWith("Another"));
   const claimDisabled = await watcher.isDisabled("#claim");
   await watcher.close();
+  const end = await runPlan(page);
+  // The virtual rig has a face in front of it from the first take on (before, the preview says
+  // that nothing is staged).
   await page.waitForFunction(() => /[1-9]/.test(document.getElementById("preview-fps").textContent), null, { timeout: 20000 });
   const fps = await page.textContent("#preview-fps");
-  const end = await runPlan(page);
   await page.screenshot({ path: `${shots}/capture-done.png`, fullPage: true });
   const drag = await dragLandmark(page, 30, 12, 8);
   await browser.close();
@@ -103,7 +109,12 @@ try {
   const exit = await console_.exited;
   console.log(JSON.stringify({ end, fps, claimDisabled, drag, exit: exit.code, seconds: (Date.now() - started) / 1000 }));
 } catch (error) {
-  if (browser) await browser.close();
+  if (browser) {
+    for (const p of browser.contexts().flatMap((c) => c.pages()))
+      console.error(await p.evaluate(() => ["phase", "operator-text", "notes", "lm-status"]
+        .map((id) => `${id}: ${document.getElementById(id)?.textContent}`).join("\n")).catch(() => ""));
+    await browser.close();
+  }
   console_.child.kill("SIGTERM");
   const exit = await console_.exited;
   fail(`${error.stack}\nconsole stderr:\n${exit.stderr}`);
