@@ -2,6 +2,11 @@ facecap_test(console_parts_test
   SOURCES console_parts_test.cpp
   DEPENDS facecap::console
   LABELS quick)
+# capture's front end in the browser, the flow played by a thread (no devices).
+facecap_test(console_front_end_test
+  SOURCES console_front_end_test.cpp
+  DEPENDS facecap::console
+  LABELS quick)
 # The server on loopback: refusals by status, the operator lock, the event stream (a few seconds).
 facecap_test(console_server_test
   SOURCES console_server_test.cpp
