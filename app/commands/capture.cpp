@@ -1,5 +1,5 @@
 // facecap capture: the operator's flow in the terminal (capture/capture_flow.h is the flow; this
-// file is its terminal front end; the devices, the session and the plan are wired in capture_setup.h).
+// file is its terminal front end; capture_setup.h wires the devices, the session and the plan).
 #include <termios.h>
 #include <unistd.h>
 
