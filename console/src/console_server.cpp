@@ -81,6 +81,12 @@ ConsoleServer::ConsoleServer(ConsoleServerOptions options, ConsoleServices servi
   // Streams (events, preview) each hold a thread for as long as a page watches.
   http_->new_task_queue = [] { return new httplib::ThreadPool(16); };
   http_->set_payload_max_length(options_.max_body_bytes);
+  // Address reuse only: cpp-httplib's default also sets SO_REUSEPORT, with which a second console
+  // could bind the same port and take half of the first one's connections.
+  http_->set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   port_ = options_.port == 0 ? http_->bind_to_any_port(options_.bind)
                              : (http_->bind_to_port(options_.bind, options_.port) ? options_.port : -1);
   if (port_ <= 0)

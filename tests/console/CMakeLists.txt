@@ -10,8 +10,9 @@ facecap_test(console_front_end_test
 # The server on loopback: refusals by status, the operator lock, the event stream (a few seconds).
 facecap_test(console_server_test
   SOURCES console_server_test.cpp
-  DEPENDS facecap::console PkgConfig::HTTPLIB
+  DEPENDS facecap::console facecap::sim PkgConfig::HTTPLIB
   LABELS quick)
+add_dependencies(console_server_test facecap)
 # headless chromium runs the quick plan through `facecap console` at 320x256 (tens of seconds).
 facecap_test(console_browser_test
   SOURCES console_browser_test.cpp

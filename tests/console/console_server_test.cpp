@@ -8,7 +8,9 @@
 #include "facecap/console/console_server.h"
 #include "facecap/console/served_files.h"
 #include "facecap/core/file_io.h"
+#include "facecap/core/rig.h"
 #include "facecap/session/plan.h"
+#include "facecap/sim/virtual_rig.h"
 #include "test_support.h"
 // Last: it includes <resolv.h>, whose `_res` macro breaks Eigen's headers included after it.
 #include <httplib.h>
@@ -171,6 +173,25 @@ TEST_F(ConsoleServerTest, TheEventStreamStartsWithTheState) {
   EXPECT_EQ(received.rfind("id: ", 0), 0u) << received;
   EXPECT_NE(received.find("event: state"), std::string::npos) << received;
   EXPECT_NE(received.find("\"phase\":\"starting\""), std::string::npos) << received;
+}
+
+// The command's bad flags and a port it cannot have: one line on stderr and the documented exit
+// code (docs/errors.md), never a crash or a hang.
+TEST_F(ConsoleServerTest, TheCommandRefusesABadPortAndATakenOne) {
+  sim::SimOptions sim_options;
+  sim_options.rig.set_camera_size(160, 128);
+  write_rig_file(sim::VirtualRig(sim_options).rig(), world_->dir / "rig.yaml");
+  const std::string uri = "sim://rig?size=160x128";
+  std::vector<std::string> args = {"console", "--plan", "quick", "--rig", (world_->dir / "rig.yaml").string(),
+                                   "--camera", uri, "--rangefinder", uri, "--session", (world_->dir / "cli").string(),
+                                   "--subject", "S001", "--port", "70000"};
+  auto r = test::run_facecap(args, 60);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+  args.back() = std::to_string(world_->server->port());  // this test's own console holds it
+  r = test::run_facecap(args, 60);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
 }
 
 }  // namespace
