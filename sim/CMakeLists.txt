@@ -15,6 +15,7 @@ facecap_layer(sim
     src/scene.cpp
     src/sensor.cpp
     src/sim_devices.cpp
+    src/skin_tone.cpp
     src/staging.cpp
     src/subject.cpp
     src/subject_files.cpp

@@ -42,11 +42,13 @@ SimRequest parse_request(const DeviceUri& uri) {
       r.target = value;
     } else if (key == "expression") {
       r.expression = value;
+    } else if (key == "skin") {
+      r.options.skin = parse_skin_type(value, text + " skin");
     } else if (key == "noise") {
       if (value != "0" && value != "1") throw Error(ErrorKind::usage, text, "noise must be 0 or 1");
       r.options.set_noise(value == "1");
     } else {
-      throw Error(ErrorKind::usage, text, "unknown option '" + key + "' (seed, size, target, expression, noise)");
+      throw Error(ErrorKind::usage, text, "unknown option '" + key + "' (seed, size, target, expression, skin, noise)");
     }
   }
   return r;

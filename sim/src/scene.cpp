@@ -548,10 +548,24 @@ cv::Mat grey_albedo(const GBuffer& g, const Surface& surface, double background)
 // distance, below a third of a pixel it is lost in the optics' blur.
 std::shared_ptr<SkinSpread> skin_spread(const GBuffer& g, const Surface& surface, const Eigen::Matrix3Xf& in_camera,
                                         const LensView& camera, const ScanOptions& options) {
-  const double subsurface_px = options.subsurface_mm * 1e-3 * camera.pinhole.fx / options.optics.focus_distance_m;
+  const double subsurface_mm = options.subsurface_mm * surface.spread_scale;
+  const double subsurface_px = subsurface_mm * 1e-3 * camera.pinhole.fx / options.optics.focus_distance_m;
   if (!surface.skin || subsurface_px <= 0.3) return nullptr;
   return std::make_shared<SkinSpread>(g, interpolate(g, surface.mesh.triangles, in_camera), camera.pinhole,
-                                      options.subsurface_mm, subsurface_px, options.optics.backdrop_m);
+                                      subsurface_mm, subsurface_px, options.optics.backdrop_m);
+}
+
+// On skin that reflects part of its light at the surface, only the rest has travelled under it:
+// the share of the spread light in each pixel's (skin_ holds 1 on skin, 0 elsewhere).
+void keep_surface_reflection_unspread(cv::Mat& skin, const cv::Mat& albedo, double surface_reflectance) {
+  if (surface_reflectance <= 0) return;
+  const float s = static_cast<float>(surface_reflectance);
+  for (int y = 0; y < skin.rows; ++y) {
+    float* k = skin.ptr<float>(y);
+    const float* a = albedo.ptr<float>(y);
+    for (int x = 0; x < skin.cols; ++x)
+      if (k[x] > 0) k[x] = a[x] > s ? 1.f - s / a[x] : 0.f;
+  }
 }
 
 // The projector's pattern value -> light curve: CV_32F 1x256, (v / 255)^gamma.
@@ -600,6 +614,7 @@ ProjectedScan::ProjectedScan(const LensView& camera, const Rigid3d& rig_from_cam
   const ProjectorLight light =
       light_from_projector(g, surface, rig_from_camera, projector, rig_from_projector, options.optics.focus_distance_m);
   proj_x_ = light.x, proj_y_ = light.y, gain_ = light.gain, skin_ = light.skin;
+  keep_surface_reflection_unspread(skin_, albedo_, surface.surface_reflectance);
   const Blur blur = blur_from_depth(g.depth, camera, options.optics);
   blur_weight_ = blur.weight;
   sigma_near_ = blur.sigma_a, sigma_far_ = blur.sigma_b;

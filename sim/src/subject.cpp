@@ -262,6 +262,10 @@ void Subject::load_albedo(const SubjectOptions& options) {
   tex.convertTo(albedo_, CV_32FC3, 1.0 / 255);
   cv::pow(albedo_, 2.2, albedo_);  // sRGB-encoded photograph to linear reflectance
   cv::multiply(albedo_, cv::Scalar(0.88, 0.95, 1.06), albedo_);  // warmer, olive complexion
+  if (options.skin != kScanSkin) {
+    skin_tone_ = skin_tone_change(options.skin, median_skin_colour(albedo_));
+    apply_skin_tone(albedo_, skin_tone_);
+  }
 }
 
 void Subject::build_mouth() {
@@ -796,6 +800,10 @@ Surface Subject::surface(const FaceState& f, const Rigid3d& rig_from_head) const
   m.triangles << rest_.triangles, (mouth_.triangles.array() + static_cast<int>(skin_vertices)).matrix();
   s.albedo = f.albedo;
   s.skin = true;
+  if (skin_tone_.type != kScanSkin) {
+    s.spread_scale = skin_tone_.spread_scale;
+    s.surface_reflectance = kSkinSurfaceReflectance;
+  }
   return s;
 }
 

@@ -22,6 +22,7 @@ bool is_line(const blend::Polyline& line) {
 bool TruthModelOptions::IsValid(std::string* error) const {
   std::string why;
   if (texture_size < 64 || texture_size > 4096) why = "texture size must be 64..4096 pixels";
+  else if (skin < 0 || skin > 6) why = "skin type must be 0 (the scan's) or 1..6 (Fitzpatrick I..VI)";
   else if (!(subject_distance_m > 0.1 && subject_distance_m < 5)) why = "subject distance must be 0.1..5 m";
   if (error) *error = why;
   return why.empty();
@@ -119,6 +120,7 @@ blend::Model make_truth_model(const TruthModelOptions& options) {
   if (!options.IsValid(&why)) throw Error(ErrorKind::usage, "truth model", why);
   SubjectOptions so = subject_files(options.asset_dir);
   so.texture_size = options.texture_size;
+  so.skin = options.skin;
   const Subject subject(so);
   return make_truth_model(subject, options);
 }

@@ -62,6 +62,8 @@ bool SimOptions::IsValid(std::string* error) const {
   std::string why;
   if (!rig.IsValid(&why)) {
   } else if (!photo.sensor.IsValid(&why) || !scan.sensor.IsValid(&why)) {
+  } else if (skin < 0 || skin > 6) {
+    why = "skin type must be 0 (the scan's) or 1..6 (Fitzpatrick I..VI)";
   } else if (!(head_motion >= 0 && head_motion <= 10)) {
     why = "head motion must be 0..10";
   } else if (calibration_poses < 1 || calibration_poses > 200) {
@@ -117,7 +119,9 @@ VirtualRig::~VirtualRig() = default;
 
 const Subject& VirtualRig::subject() {
   if (!subject_) {
-    subject_ = std::make_unique<Subject>(subject_files(options_.asset_dir));
+    SubjectOptions so = subject_files(options_.asset_dir);
+    so.skin = options_.skin;
+    subject_ = std::make_unique<Subject>(so);
   }
   return *subject_;
 }

@@ -31,3 +31,7 @@ facecap_test(sim_board_corner_test
   SOURCES board_corner_truth_test.cpp
   DEPENDS facecap::sim facecap::calib facecap::structured_light
   LABELS slow)
+facecap_test(sim_skin_tone_test
+  SOURCES skin_tone_test.cpp
+  DEPENDS facecap::sim
+  LABELS quick)

@@ -26,6 +26,10 @@ struct Surface {
   blend::Mesh mesh;  // rig frame, metres; unit normals, one per vertex (the renderers shade with them)
   cv::Mat albedo;    // CV_32FC3 linear BGR reflectance in [0, 1], addressed by the mesh's uvs
   bool skin = false;  // light scatters under the surface (subsurface_mm of ScanOptions)
+  // Skin of a chosen tone (skin_tone.h): the spread's sigma as a share of subsurface_mm, and the
+  // reflectance at the surface, which is part of the albedo but does not spread (0: all of it does).
+  double spread_scale = 1;
+  double surface_reflectance = 0;
 };
 
 struct OpticsOptions {
@@ -90,7 +94,7 @@ class ProjectedScan {
   cv::Mat albedo_;     // CV_32F grey reflectance (background included)
   cv::Mat proj_x_, proj_y_;  // CV_32F projector pixel lighting each sub-pixel, -1000 when unlit
   cv::Mat gain_;       // CV_32F cosine and distance falloff of the projector's light
-  cv::Mat skin_;       // CV_32F 1 on skin, 0 elsewhere
+  cv::Mat skin_;       // CV_32F the share of each pixel's light that spread under skin (0 off skin)
   cv::Mat blur_weight_;  // CV_32F 0..1: how far from focus (mixes two blurred images)
   double sigma_near_ = 0, sigma_far_ = 0;  // pinhole px
   std::shared_ptr<SkinSpread> spread_;  // null when the surface is not skin or the spread is sub-pixel

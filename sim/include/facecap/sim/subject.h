@@ -22,6 +22,7 @@
 #include "facecap/blend/mesh.h"
 #include "facecap/core/rigid3.h"
 #include "facecap/sim/scene.h"
+#include "facecap/sim/skin_tone.h"
 
 namespace facecap::sim {
 
@@ -59,6 +60,7 @@ struct SubjectOptions {
   std::filesystem::path landmark_annotation;  // iBUG .pts of the scan in the reference view
   int subdivisions = 2;   // midpoint subdivisions of the scan (wrinkle geometry needs ~1 mm edges)
   int texture_size = 1024;
+  SkinType skin = kScanSkin;  // the scan's own complexion, or a Fitzpatrick type (skin_tone.h)
 };
 
 // The subject's files in `asset_dir`, a folder laid out like the project's assets/
@@ -116,6 +118,7 @@ class Subject {
   blend::Mesh rest_;     // identity-morphed, subdivided, head frame
   Eigen::Matrix3Xi coarse_triangles_;
   cv::Mat albedo_;       // CV_32FC3 linear, identity tint applied
+  SkinToneChange skin_tone_;  // the tone's change of the scan's complexion (none by default)
   std::vector<float> jaw_weight_;  // per rest vertex: 0 stays with the skull, 1 turns with the jaw
   blend::Mesh mouth_;              // the mouth's inside at rest (no normals)
   std::vector<float> mouth_jaw_weight_;

@@ -28,6 +28,7 @@ struct TruthModelOptions {
   bool with_visemes = true;           // the fifteen visemes besides the eleven base faces
   double subject_distance_m = 0.7;    // the default head pose's distance (SimRigOptions's)
   std::uint64_t seed = 1;             // recorded in the model's subject; the ground truth has no random part
+  SkinType skin = kScanSkin;          // the subject's skin tone (skin_tone.h)
   bool IsValid(std::string* error) const;
 };
 

@@ -32,6 +32,7 @@ struct SimOptions {
   // (subject_files() in subject.h); empty for the shipped assets themselves.
   std::filesystem::path asset_dir;
   double head_motion = 1.0;           // scale of the subject's sway between and within takes
+  SkinType skin = kScanSkin;          // the subject's skin tone (skin_tone.h)
   int calibration_poses = 12;
   calib::BoardSpec board;             // defaults to a 9x7 charuco_apriltag, 30 mm squares
   // The range finder's sequence: OpenCV's Gray-code layout with white and black (42 frames at
