@@ -9,6 +9,7 @@
 #include "facecap/core/file_io.h"
 #include "facecap/core/rig.h"
 #include "facecap/structured_light/dlpc350.h"
+#include "facecap/structured_light/exposure_control.h"
 #include "facecap/structured_light/replay.h"
 #include "facecap/structured_light/scanner.h"
 
@@ -20,7 +21,25 @@ struct ScanArgs {
   std::string rangefinder, rig, out, method = "auto", sync = "software", camera, projector;
   int timeout_ms = 3000, settle_ms = 0;
   sl::ScannerProfile profile;  // the library's tuned defaults; flags override them
+  std::string exposure = "fixed";
+  double start_exposure_us = 0;  // 0: the camera's own
+  sl::ExposureControlOptions exposure_control;
 };
+
+void add_exposure_options(CLI::App* cmd, ScanArgs& a) {
+  sl::ExposureControlOptions& e = a.exposure_control;
+  cmd->add_option("--exposure", a.exposure,
+                  "range camera exposure: fixed (as the camera is set) or auto (set from white frames before the "
+                  "sequence so that the face's bright end sits at --exposure-target of full scale; software sync, live devices)")
+      ->check(CLI::IsMember({"fixed", "auto"}))
+      ->capture_default_str();
+  cmd->add_option("--exposure-target", e.target_level, "auto exposure: the lit pixels' 99th percentile, share of full scale")
+      ->capture_default_str();
+  cmd->add_option("--exposure-start-us", a.start_exposure_us, "auto exposure: where to start (default: the camera's own)");
+  cmd->add_option("--exposure-max-us", e.max_exposure_us,
+                  "auto exposure: the longest exposure (the device's limit, or how long the subject holds still)")
+      ->capture_default_str();
+}
 
 void add_device_options(CLI::App* cmd, ScanArgs& a) {
   cmd->add_option("--rangefinder", a.rangefinder, "range finder URI, e.g. replay://DIR or sim://rig (software sync)");
@@ -93,11 +112,15 @@ sl::AcquisitionOptions validated(ScanArgs& a) {
   acq.frame_timeout = std::chrono::milliseconds(a.timeout_ms);
   acq.extra_settle = std::chrono::milliseconds(a.settle_ms);
   if (!acq.IsValid(&why)) throw Error(ErrorKind::usage, "--timeout-ms / --settle-ms", why);
+  if (a.start_exposure_us > 0) a.exposure_control.start_exposure_us = a.start_exposure_us;
+  if (!a.exposure_control.IsValid(&why))
+    throw Error(ErrorKind::usage, "--exposure-target / --exposure-start-us / --exposure-max-us", why);
   const bool hardware = a.sync == "hardware";
   if (hardware && (a.camera.empty() || a.projector.empty() || !a.rangefinder.empty()))
     throw Error(ErrorKind::usage, "--sync hardware", "needs --camera and --projector, and no --rangefinder");
   if (!hardware && (a.rangefinder.empty() || !a.camera.empty() || !a.projector.empty()))
     throw Error(ErrorKind::usage, "--rangefinder", "is required (--camera and --projector go with --sync hardware)");
+  if (hardware && a.exposure == "auto") throw Error(ErrorKind::usage, "--exposure auto", "needs --sync software");
   return acq;
 }
 
@@ -124,6 +147,8 @@ sl::ScanFrames acquire_hardware(const ScanArgs& a, const sl::AcquisitionOptions&
 
 // A replay of a raw scan folder plays its recorded sequence; a live range finder the profile's.
 sl::ScanFrames acquire_software(const ScanArgs& a, const sl::AcquisitionOptions& acq, bool* rescanning_in_place) {
+  if (a.exposure == "auto" && devices::parse_device_uri(a.rangefinder).backend == "replay")
+    throw Error(ErrorKind::usage, "--exposure auto", "a replay's frames are recorded: there is no exposure to set");
   auto devices = sl::open_scan_range_finder(a.rangefinder);
   if (!devices.camera || !devices.projector)
     throw Error(ErrorKind::device_not_found, a.rangefinder, "is not a camera + projector range finder");
@@ -132,17 +157,24 @@ sl::ScanFrames acquire_software(const ScanArgs& a, const sl::AcquisitionOptions&
   std::error_code ec;
   *rescanning_in_place = uri.backend == "replay" && std::filesystem::equivalent(a.out, uri.id, ec);
   if (replay) {
-    const sl::PatternSequence recorded = sl::read_sequence(std::filesystem::path(uri.id) / "sequence.json");
-    return sl::acquire_sequence(*devices.camera, *devices.projector, recorded, acq);
+    const std::filesystem::path recorded_file = std::filesystem::path(uri.id) / "sequence.json";
+    sl::ScanFrames frames = sl::acquire_sequence(*devices.camera, *devices.projector, sl::read_sequence(recorded_file), acq);
+    frames.exposure = sl::read_sequence_exposure(recorded_file);  // the recording's, kept in the copy
+    return frames;
   }
-  return with_phase_flags([&] { return sl::acquire_scan(*devices.camera, *devices.projector, a.profile, acq); });
+  std::optional<sl::SequenceExposure> exposure;
+  if (a.exposure == "auto") exposure = sl::control_exposure(*devices.camera, *devices.projector, a.exposure_control, acq);
+  sl::ScanFrames frames =
+      with_phase_flags([&] { return sl::acquire_scan(*devices.camera, *devices.projector, a.profile, acq); });
+  frames.exposure = exposure;
+  return frames;
 }
 
 void report_scan(const Context& ctx, const ScanArgs& a, const std::string& source, const sl::ScanFrames& frames,
                  const sl::ProcessedScan& processed, long points) {
   const auto& ds = processed.decode;
   const auto& ts = processed.range.summary;
-  ctx.report({{"rangefinder", source},
+  nlohmann::json report = {{"rangefinder", source},
               {"sync", a.sync},
               {"out", a.out},
               {"frames", frames.sequence.size()},
@@ -157,8 +189,18 @@ void report_scan(const Context& ctx, const ScanArgs& a, const std::string& sourc
               {"rejected_fringe_span", ts.rejected_fringe_span},
               {"rejected_unsupported", ts.rejected_unsupported},
               {"rms_row_disagreement_px", ts.rms_row_disagreement_px},
-              {"method", ts.method == sl::TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane"}},
+              {"method", ts.method == sl::TriangulationMethod::ray_ray ? "ray-ray" : "ray-plane"}};
+  if (frames.exposure)
+    report["exposure"] = {{"exposure_us", frames.exposure->exposure_us},
+                          {"bright_level", frames.exposure->bright_level},
+                          {"white_frames", frames.exposure->white_frames},
+                          {"at_limit", frames.exposure->at_limit}};
+  ctx.report(report,
              [&](std::ostream& o) {
+               if (frames.exposure)
+                 o << "exposure " << frames.exposure->exposure_us << " us (bright end at "
+                   << 100 * frames.exposure->bright_level << " % of full scale after " << frames.exposure->white_frames
+                   << " white frames" << (frames.exposure->at_limit ? ", at its limit" : "") << ")\n";
                o << source << ": " << ds.FullReport() << ts.FullReport() << "wrote " << a.out
                  << " (depth.tiff, points.ply with " << points << " points, raw frames)\n";
              });
@@ -175,7 +217,7 @@ int run_scan(const Context& ctx, ScanArgs& a) {
   const std::filesystem::path out(a.out);
   ensure_directory(out);
   if (!rescanning_in_place)
-    sl::write_scan_frames(out, frames.sequence, frames.images);  // first: kept even if decoding fails
+    sl::write_scan_frames(out, frames.sequence, frames.images, frames.exposure);  // first: kept even if decoding fails
   const sl::ProcessedScan processed = sl::process_scan(frames, geometry, a.profile, source);
   sl::write_depth(processed.range, out / "depth.tiff");
   const long points = sl::write_ply(processed.range, out / "points.ply");
@@ -197,6 +239,7 @@ void add_scan_command(CLI::App& root, Context& ctx) {
   add_device_options(cmd, *a);
   add_sequence_options(cmd, *a);
   add_tuning_options(cmd, *a);
+  add_exposure_options(cmd, *a);
   cmd->callback([&ctx, a] { ctx.action = [&ctx, a] { return run_scan(ctx, *a); }; });
 }
 

@@ -5,6 +5,7 @@ add_library(facecap_structured_light STATIC
   src/consistency.cpp
   src/decode.cpp
   src/dlpc350.cpp
+  src/exposure_control.cpp
   src/projector_backends.cpp
   src/replay.cpp
   src/scan_frames.cpp

@@ -55,3 +55,15 @@ facecap_test(structured_light_sim_accuracy_test
   LABELS slow
   TIMEOUT 600)
 add_dependencies(structured_light_sim_accuracy_test facecap)
+# The scanner's exposure control on the virtual rig's darkest skin, live through sim://rig's devices.
+facecap_test(structured_light_exposure_test
+  SOURCES exposure_control_test.cpp
+  DEPENDS facecap::structured_light facecap::sim
+  LABELS slow)
+# The same at the range camera's full 1280x1024, where the goals hold as stated (minutes).
+facecap_test(structured_light_exposure_full_test
+  SOURCES exposure_control_test.cpp
+  DEPENDS facecap::structured_light facecap::sim
+  LABELS heavy
+  TIMEOUT 900)
+target_compile_definitions(structured_light_exposure_full_test PRIVATE FACECAP_EXPOSURE_FULL_SIZE)

@@ -140,6 +140,20 @@ TEST(Sequence, JsonRoundTripAndRefusals) {
   const sl::PatternSequence back = sl::parse_sequence(sl::format_sequence(seq), "mem");
   EXPECT_EQ(back, seq);
   EXPECT_EQ(back.phase_row_period(), 32);
+  EXPECT_FALSE(sl::parse_sequence_exposure(sl::format_sequence(seq), "mem").has_value());
+  EXPECT_NE(sl::format_sequence(seq).find("\"version\": 1"), std::string::npos);
+
+  // With the exposure the scanner set: version 2, the same frames, the exposure read back.
+  sl::SequenceExposure exposure{41000, 0.846, 0.85, 0.99, 23017, 2, false};
+  const std::string with_exposure = sl::format_sequence(seq, exposure);
+  EXPECT_NE(with_exposure.find("\"version\": 2"), std::string::npos);
+  EXPECT_EQ(sl::parse_sequence(with_exposure, "mem"), seq);
+  const auto exposure_back = sl::parse_sequence_exposure(with_exposure, "mem");
+  ASSERT_TRUE(exposure_back.has_value());
+  EXPECT_EQ(*exposure_back, exposure);
+  std::string no_exposure_time = with_exposure;
+  no_exposure_time.replace(no_exposure_time.find("\"exposure_us\""), 13, "\"exposure_ms\"");
+  EXPECT_EQ(error_kind_of([&] { sl::parse_sequence_exposure(no_exposure_time, "x"); }), ErrorKind::malformed);
 
   const std::string good = sl::format_sequence(sl::opencv_graycode_layout(64, 32));
   auto replaced = [&](const std::string& from, const std::string& to) {
@@ -148,8 +162,11 @@ TEST(Sequence, JsonRoundTripAndRefusals) {
     EXPECT_NE(at, std::string::npos) << from;
     return s.replace(at, from.size(), to);
   };
-  EXPECT_EQ(error_kind_of([&] { sl::parse_sequence(replaced("\"version\": 1", "\"version\": 2"), "x"); }),
+  EXPECT_EQ(error_kind_of([&] { sl::parse_sequence(replaced("\"version\": 1", "\"version\": 3"), "x"); }),
             ErrorKind::unsupported_version);
+  // Version 2 is version 1 with the exposure the scanner set; it cannot come without one.
+  EXPECT_EQ(error_kind_of([&] { sl::parse_sequence(replaced("\"version\": 1", "\"version\": 2"), "x"); }),
+            ErrorKind::malformed);
   EXPECT_EQ(error_kind_of([&] { sl::parse_sequence(replaced("facecap-sl-sequence", "other"), "x"); }),
             ErrorKind::unsupported_version);
   EXPECT_EQ(error_kind_of([&] { sl::parse_sequence(good.substr(0, good.size() / 2), "x"); }), ErrorKind::malformed);

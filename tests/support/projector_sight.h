@@ -4,6 +4,7 @@
 // count only the pixels the projector lights, since no decoder can decode the others.
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <optional>
 
 #include "facecap/core/rig.h"
@@ -31,5 +32,20 @@ class RangeProjectorSight {
   CameraModel camera_, projector_;
   Rigid3d projector_from_camera_;
 };
+
+// Which camera pixels of the true depth map `truth` (CV_32F, range camera) the projector lights:
+// projected into the projector, inside its image, and not behind a nearer point of the surface
+// there (a z-buffer at projector resolution, 3x3 splats, 3 mm tolerance). CV_8U, 255 where lit.
+// The ground truth covers every surface pixel the camera sees; only these can be decoded.
+cv::Mat projector_lit(const cv::Mat& truth, const Rig& rig);
+
+// A scan's depth against the truth over the lit pixels.
+struct DepthAccuracy {
+  double rms_m = 0;  // over the pixels both have
+  long lit = 0;      // lit pixels with a true depth
+  long both = 0;     // of those, the ones the scan has a depth for
+  double coverage() const { return lit > 0 ? double(both) / double(lit) : 0.0; }
+};
+DepthAccuracy compare_depth(const cv::Mat& truth, const cv::Mat& depth, const cv::Mat& lit);
 
 }  // namespace facecap::test

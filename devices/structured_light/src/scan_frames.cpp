@@ -73,6 +73,7 @@ ScanFrames read_scan_frames(const fs::path& dir, std::optional<cv::Size> project
   const fs::path seq_file = dir / "sequence.json";
   if (fs::exists(seq_file, ec)) {
     scan.sequence = read_sequence(seq_file);
+    scan.exposure = read_sequence_exposure(seq_file);
     if (projector && (projector->width != scan.sequence.width() || projector->height != scan.sequence.height()))
       throw Error(ErrorKind::inconsistent, seq_file.string(),
                   "says the projector is " + std::to_string(scan.sequence.width()) + "x" +
@@ -107,7 +108,8 @@ ScanFrames read_scan_frames(const fs::path& dir, std::optional<cv::Size> project
   return scan;
 }
 
-void write_scan_frames(const fs::path& dir, const PatternSequence& sequence, const std::vector<cv::Mat>& images) {
+void write_scan_frames(const fs::path& dir, const PatternSequence& sequence, const std::vector<cv::Mat>& images,
+                       const std::optional<SequenceExposure>& exposure) {
   if (static_cast<int>(images.size()) != sequence.size())
     throw Error(ErrorKind::inconsistent, dir.string(),
                 std::to_string(images.size()) + " frames for a sequence of " + std::to_string(sequence.size()));
@@ -117,7 +119,7 @@ void write_scan_frames(const fs::path& dir, const PatternSequence& sequence, con
   ensure_directory(dir / "frames");
   for (std::size_t i = 0; i < images.size(); ++i) write_image(dir / "frames" / scan_frame_name(static_cast<int>(i)), images[i]);
   // sequence.json last: a folder with it is complete.
-  write_sequence(sequence, dir / "sequence.json");
+  write_sequence(sequence, dir / "sequence.json", exposure);
 }
 
 }  // namespace facecap::structured_light

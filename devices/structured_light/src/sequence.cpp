@@ -13,6 +13,7 @@ namespace {
 
 constexpr const char* kFormat = "facecap-sl-sequence";
 constexpr int kVersion = 1;
+constexpr int kVersionWithExposure = 2;  // version 1 plus the "exposure" object
 
 const std::map<std::string, PatternKind>& kinds_by_name() {
   static const std::map<std::string, PatternKind> m = {
@@ -226,7 +227,7 @@ cv::Mat PatternSequence::render(int i) const {
   return image;
 }
 
-std::string format_sequence(const PatternSequence& s) {
+std::string format_sequence(const PatternSequence& s, const std::optional<SequenceExposure>& exposure) {
   nlohmann::json frames = nlohmann::json::array();
   for (const PatternFrame& f : s.frames()) {
     nlohmann::json j = {{"kind", std::string(to_string(f.kind))}};
@@ -241,13 +242,21 @@ std::string format_sequence(const PatternSequence& s) {
     frames.push_back(std::move(j));
   }
   nlohmann::json doc = {{"format", kFormat},
-                        {"version", kVersion},
+                        {"version", exposure ? kVersionWithExposure : kVersion},
                         {"projector", {{"width", s.width()}, {"height", s.height()}}},
                         {"frames", std::move(frames)}};
+  if (exposure)
+    doc["exposure"] = {{"exposure_us", exposure->exposure_us}, {"bright_level", exposure->bright_level},
+                       {"target_level", exposure->target_level}, {"percentile", exposure->percentile},
+                       {"lit_pixels", exposure->lit_pixels},     {"white_frames", exposure->white_frames},
+                       {"at_limit", exposure->at_limit}};
   return doc.dump(1) + "\n";
 }
 
-PatternSequence parse_sequence(const std::string& json_text, const std::string& source) {
+namespace {
+
+// The document with its format and version checked.
+nlohmann::json parse_sequence_document(const std::string& json_text, const std::string& source) {
   auto bad = [&](const std::string& why) -> void { throw Error(ErrorKind::malformed, source, why); };
   nlohmann::json doc;
   try {
@@ -261,9 +270,42 @@ PatternSequence parse_sequence(const std::string& json_text, const std::string& 
     throw Error(ErrorKind::unsupported_version, source,
                 "format is \"" + doc["format"].get<std::string>() + "\", expected \"" + kFormat + "\"");
   if (!doc.contains("version") || !doc["version"].is_number_integer()) bad("no integer \"version\"");
-  if (doc["version"].get<long long>() != kVersion)
+  const long long version = doc["version"].get<long long>();
+  if (version != kVersion && version != kVersionWithExposure)
     throw Error(ErrorKind::unsupported_version, source,
-                "version " + doc["version"].dump() + " is not one this build reads (1)");
+                "version " + doc["version"].dump() + " is not one this build reads (1, 2)");
+  if (version == kVersionWithExposure && !(doc.contains("exposure") && doc["exposure"].is_object()))
+    bad("version 2 needs an \"exposure\" object");
+  return doc;
+}
+
+}  // namespace
+
+std::optional<SequenceExposure> parse_sequence_exposure(const std::string& json_text, const std::string& source) {
+  const nlohmann::json doc = parse_sequence_document(json_text, source);
+  if (!doc.contains("exposure")) return std::nullopt;
+  const nlohmann::json& e = doc["exposure"];
+  auto number = [&](const char* key) {
+    if (!e.contains(key) || !e[key].is_number()) throw Error(ErrorKind::malformed, source, std::string("exposure: no number \"") + key + "\"");
+    return e[key].get<double>();
+  };
+  if (!e.contains("at_limit") || !e["at_limit"].is_boolean())
+    throw Error(ErrorKind::malformed, source, "exposure: no boolean \"at_limit\"");
+  SequenceExposure out;
+  out.exposure_us = number("exposure_us");
+  out.bright_level = number("bright_level");
+  out.target_level = number("target_level");
+  out.percentile = number("percentile");
+  out.lit_pixels = static_cast<long>(number("lit_pixels"));
+  out.white_frames = static_cast<int>(number("white_frames"));
+  out.at_limit = e["at_limit"].get<bool>();
+  if (!(out.exposure_us > 0)) throw Error(ErrorKind::malformed, source, "exposure: \"exposure_us\" must be positive");
+  return out;
+}
+
+PatternSequence parse_sequence(const std::string& json_text, const std::string& source) {
+  auto bad = [&](const std::string& why) -> void { throw Error(ErrorKind::malformed, source, why); };
+  nlohmann::json doc = parse_sequence_document(json_text, source);
   auto get_int = [&](const nlohmann::json& obj, const char* key, const std::string& where) -> int {
     if (!obj.is_object() || !obj.contains(key) || !obj[key].is_number_integer()) bad(where + "no integer \"" + key + "\"");
     const long long v = obj[key].get<long long>();
@@ -301,8 +343,13 @@ PatternSequence read_sequence(const std::filesystem::path& path) {
   return parse_sequence(read_file(path, std::uintmax_t{16} << 20), path.string());
 }
 
-void write_sequence(const PatternSequence& sequence, const std::filesystem::path& path) {
-  write_file_atomic(path, format_sequence(sequence));
+std::optional<SequenceExposure> read_sequence_exposure(const std::filesystem::path& path) {
+  return parse_sequence_exposure(read_file(path, std::uintmax_t{16} << 20), path.string());
+}
+
+void write_sequence(const PatternSequence& sequence, const std::filesystem::path& path,
+                    const std::optional<SequenceExposure>& exposure) {
+  write_file_atomic(path, format_sequence(sequence, exposure));
 }
 
 }  // namespace facecap::structured_light

@@ -19,6 +19,7 @@ struct ScanFrames {
   PatternSequence sequence;
   std::vector<cv::Mat> images;  // CV_8UC1 or CV_16UC1, one per sequence frame, all of one size
   std::vector<std::filesystem::path> files;
+  std::optional<SequenceExposure> exposure;  // when the scanner controlled the camera's exposure
 };
 
 // Reads a raw scan folder. `projector` (width, height) is required for a folder without
@@ -33,7 +34,8 @@ ScanFrames read_scan_frames(const std::filesystem::path& dir, std::optional<cv::
 // Writes sequence.json and frames/NNN.png (each atomically). Throws facecap::Error: inconsistent
 // (frame count or sizes), io.
 void write_scan_frames(const std::filesystem::path& dir, const PatternSequence& sequence,
-                       const std::vector<cv::Mat>& images);
+                       const std::vector<cv::Mat>& images,
+                       const std::optional<SequenceExposure>& exposure = std::nullopt);
 
 // The file name of frame i inside SCAN/frames/: "000.png" ...
 std::string scan_frame_name(int i);

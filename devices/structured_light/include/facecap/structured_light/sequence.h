@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,11 +103,30 @@ PatternSequence make_sequence(const SequenceOptions& options);
 // frames (42 for 1024x768).
 PatternSequence opencv_graycode_layout(int width, int height);
 
-// sequence.json (format facecap-sl-sequence, version 1; docs/formats.md). Reading throws
-// facecap::Error: file_not_found, malformed (naming the file and key), unsupported_version.
+// The range camera's exposure for a sequence, when the scanner controlled it (exposure_control.h):
+// sequence.json's "exposure" object (version 2).
+struct SequenceExposure {
+  double exposure_us = 0;   // what the camera was set to for the sequence
+  double bright_level = 0;  // the lit pixels' percentile in the last white frame measured, share of full scale
+  double target_level = 0;  // what the control aimed that percentile at
+  double percentile = 0;    // which percentile (0..1)
+  long lit_pixels = 0;      // pixels the projector's white lit in that frame
+  int white_frames = 0;     // white frames it took (each with a black one)
+  bool at_limit = false;    // the exposure limits stopped it short of the target
+  bool operator==(const SequenceExposure&) const = default;
+};
+
+// sequence.json (format facecap-sl-sequence, version 1, or 2 with "exposure"; docs/formats.md).
+// Reading throws facecap::Error: file_not_found, malformed (naming the file and key),
+// unsupported_version.
 PatternSequence parse_sequence(const std::string& json_text, const std::string& source);
-std::string format_sequence(const PatternSequence& sequence);
+// The "exposure" object of a version 2 file; nullopt for version 1.
+std::optional<SequenceExposure> parse_sequence_exposure(const std::string& json_text, const std::string& source);
+// Version 1 without an exposure, 2 with it.
+std::string format_sequence(const PatternSequence& sequence, const std::optional<SequenceExposure>& exposure = std::nullopt);
 PatternSequence read_sequence(const std::filesystem::path& path);
-void write_sequence(const PatternSequence& sequence, const std::filesystem::path& path);  // atomic
+std::optional<SequenceExposure> read_sequence_exposure(const std::filesystem::path& path);
+void write_sequence(const PatternSequence& sequence, const std::filesystem::path& path,
+                    const std::optional<SequenceExposure>& exposure = std::nullopt);  // atomic
 
 }  // namespace facecap::structured_light
