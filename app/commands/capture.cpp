@@ -32,6 +32,7 @@ struct CaptureArgs {
   std::string plan = "default", rig, camera, rangefinder, session, subject, operator_name, consent, board, lang = "en";
   bool yes = false;
   int countdown = 3;
+  std::string exposure = "fixed";  // the range camera's, per take: fixed or auto
 };
 
 // One key from the terminal without waiting for Enter (the line's first character when stdin is
@@ -201,7 +202,10 @@ CommandResult run_capture(const CaptureArgs& a) {
   check_flags(a);
   session::SessionStore store(a.session, session_start(a));
   OpenedRig rig = open_rig(a);
-  capture::TakeRecorder recorder(store, rig.devices(), take_sequence(rig), {}, rig.sim ? &rig.sim->take_hooks() : nullptr);
+  capture::PhotoAndScanOptions take_options;
+  if (a.exposure == "auto") take_options.exposure_control.emplace();
+  capture::TakeRecorder recorder(store, rig.devices(), take_sequence(rig), take_options,
+                                 rig.sim ? &rig.sim->take_hooks() : nullptr);
   recorder.set_qa_measure(capture::take_qa_measure(read_rig_file(a.rig), store.session().plan));
   capture::CaptureRecorders recorders{&recorder, std::nullopt};
   const session::Plan& plan = store.session().plan;
@@ -245,6 +249,11 @@ void add_capture_command(CLI::App& root, Context& ctx) {
   cmd->add_option("--board", a->board, "the board file held up for the plan's board captures (hardware)");
   cmd->add_option("--lang", a->lang, "the prompts' language: en or ja")->capture_default_str();
   cmd->add_option("--countdown", a->countdown, "seconds counted down before each photo")->capture_default_str();
+  cmd->add_option("--exposure", a->exposure,
+                  "the range camera's exposure for each take: fixed (as the camera is set) or auto (set from white "
+                  "frames before every scan, for the face in front of it; recorded in the scan's sequence.json)")
+      ->check(CLI::IsMember({"fixed", "auto"}))
+      ->capture_default_str();
   cmd->add_flag("--yes", a->yes, "run unattended: accept what passes QA, retake what fails up to the plan's limit");
   cmd->callback([&ctx, a] { ctx.action = [&ctx, a] { return ctx.finish(run_capture(*a)); }; });
 }

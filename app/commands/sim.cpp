@@ -11,6 +11,7 @@
 #include "facecap/core/image_io.h"
 #include "facecap/sim/contact_sheet.h"
 #include "facecap/sim/recordings.h"
+#include "facecap/sim/skin_tone.h"
 #include "facecap/sim/truth_model.h"
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/blend/model.h"
@@ -38,7 +39,13 @@ struct SimFlags {
   int phase_steps = 0;
   int phase_period = 16;
   std::vector<std::string> takes;  // session: empty for the default take list
+  std::string skin;  // scan, sheet, session: the subject's skin tone (empty: the scan's own)
+  std::string exposure = "fixed";  // session: the range camera's exposure per take
 };
+
+constexpr const char* kSkinHelp =
+    "the subject's skin tone, a Fitzpatrick type I..VI (or 1..6), from a melanin and haemoglobin model of skin "
+    "(docs/formats.md); default: the head scan's own complexion";
 
 constexpr const char* kDataHelp =
     "a folder laid out like the shipped assets (face/leeperrysmith-head/: the head scan, its albedo and reference_landmarks.pts), "
@@ -82,6 +89,7 @@ sim::SimOptions options_from(const SimFlags& f) {
   o.phase_steps = f.phase_steps;
   o.phase_period = f.phase_period;
   o.asset_dir = f.data;
+  if (!f.skin.empty()) o.skin = sim::parse_skin_type(f.skin, "--skin");
   if (!f.board.empty()) o.board = calib::read_board_file(f.board);
   std::string why;
   if (!o.IsValid(&why)) throw Error(ErrorKind::usage, "facecap sim", why);
@@ -103,12 +111,14 @@ CommandResult session_step(const SimFlags& flags) {
   if (const std::string why = sim::take_subset_problem(flags.takes); !why.empty())
     throw Error(ErrorKind::usage, "--takes", why);
   sim::VirtualRig rig(options_from(flags));
-  return recording_result(flags.out, sim::record_session(rig, flags.out, flags.subject, flags.takes));
+  capture::PhotoAndScanOptions take_options;
+  if (flags.exposure == "auto") take_options.exposure_control.emplace();
+  return recording_result(flags.out, sim::record_session(rig, flags.out, flags.subject, flags.takes, take_options));
 }
 
 struct ModelFlags {
   sim::TruthModelOptions options;
-  std::string out, data;
+  std::string out, data, skin;
   bool no_visemes = false;
 };
 
@@ -117,6 +127,7 @@ CommandResult model_step(const ModelFlags& flags) {
   sim::TruthModelOptions o = flags.options;
   o.asset_dir = flags.data;
   o.with_visemes = !flags.no_visemes;
+  if (!flags.skin.empty()) o.skin = sim::parse_skin_type(flags.skin, "--skin");
   const sim::SimOptions defaults;
   o.subject_distance_m = defaults.rig.subject_distance_m;
   std::string why;
@@ -159,6 +170,7 @@ void add_scan_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<Si
   CLI::App* scan = group->add_subcommand("scan", "one raw structured-light scan of a plane or the face");
   add_common(scan, *flags);
   scan->add_option("--target", flags->target, "plane or face (default face)")->check(CLI::IsMember({"plane", "face"}));
+  scan->add_option("--skin", flags->skin, kSkinHelp);
   scan->callback([&ctx, flags] {
     ctx.action = [&ctx, flags] {
       sim::VirtualRig rig(options_from(*flags));
@@ -174,6 +186,7 @@ void add_sheet_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr<S
   add_common(sheet, *flags);
   auto tile = std::make_shared<int>(180);
   sheet->add_option("--tile", *tile, "width of one face in the sheet, pixels (default 180)");
+  sheet->add_option("--skin", flags->skin, kSkinHelp);
   sheet->callback([&ctx, flags, tile] {
     ctx.action = [&ctx, flags, tile] {
       if (*tile < 32 || *tile > 1024) throw Error(ErrorKind::usage, "--tile", "must be 32..1024");
@@ -193,6 +206,12 @@ void add_session_subcommand(CLI::App* group, Context& ctx, const std::shared_ptr
   session->add_option("--board", flags->board, "board file for the session's calibration captures (default as calib)");
   session->add_option("--head-motion", flags->head_motion, "scale of the subject's sway, 0 for a statue (default 1)");
   session->add_option("--subject", flags->subject, "the session's subject id (default sim-subject-seed-SEED)");
+  session->add_option("--skin", flags->skin, kSkinHelp);
+  session->add_option("--exposure", flags->exposure,
+                      "the range camera's exposure for each take: fixed (the rig's) or auto (the scanner's exposure "
+                      "control, as facecap capture --exposure auto)")
+      ->check(CLI::IsMember({"fixed", "auto"}))
+      ->capture_default_str();
   session->add_option("--takes", flags->takes,
                       "takes to record, NAME,NAME,...: a subset of the default plan's takes in its order, the "
                       "neutral included; the others are left to do, as in an interrupted session (default: all)")
@@ -210,6 +229,7 @@ void add_model_subcommand(CLI::App* group, Context& ctx) {
   model->add_option("--seed", flags->options.seed,
                     "recorded in model.json's subject like the other sim commands' seeds (the ground truth has no random part)");
   model->add_flag("--no-visemes", flags->no_visemes, "the eleven base faces only (faster)");
+  model->add_option("--skin", flags->skin, kSkinHelp);
   model->add_option("--data", flags->data, kDataHelp);
   model->callback([&ctx, flags] { ctx.action = [&ctx, flags] { return ctx.finish(model_step(*flags)); }; });
 }

@@ -17,6 +17,7 @@ bool PhotoAndScanOptions::IsValid(std::string* error) const {
   if (photo_timeout.count() <= 0) why = "photo_timeout must be positive";
   else if (!scan.IsValid(&why)) why = "scan: " + why;
   else if (range_exposure_us && !(*range_exposure_us > 0)) why = "range_exposure_us must be positive";
+  else if (exposure_control && !exposure_control->IsValid(&why)) why = "exposure control: " + why;
   if (error) *error = why;
   return why.empty();
 }
@@ -51,9 +52,13 @@ CaptureSummary PhotoAndScan::record(const fs::path& dir, const std::string& scan
 
   hooks.before_scan(name, index);
   if (options_.range_exposure_us) devices_.range_camera->set_exposure_us(*options_.range_exposure_us);
+  std::optional<structured_light::SequenceExposure> exposure;
+  if (options_.exposure_control)
+    exposure = structured_light::control_exposure(*devices_.range_camera, *devices_.projector, *options_.exposure_control,
+                                                  options_.scan);
   const structured_light::ScanFrames scan =
       structured_light::acquire_sequence(*devices_.range_camera, *devices_.projector, sequence_, options_.scan);
-  structured_light::write_scan_frames(dir / scan_folder, scan.sequence, scan.images);
+  structured_light::write_scan_frames(dir / scan_folder, scan.sequence, scan.images, exposure);
 
   const fs::path committed = commit();
   hooks.after_commit(name, index, committed);

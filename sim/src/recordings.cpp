@@ -147,7 +147,7 @@ std::string take_subset_problem(const std::vector<std::string>& takes) {
 std::string default_sim_subject(const VirtualRig& rig) { return "sim-subject-seed-" + std::to_string(rig.options().seed); }
 
 RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std::string& subject,
-                                const std::vector<std::string>& takes) {
+                                const std::vector<std::string>& takes, const capture::PhotoAndScanOptions& takes_options) {
   const auto t0 = std::chrono::steady_clock::now();
   RecordingSummary sum{"session", 0, 0, 0, 0};
   if (const std::string why = take_subset_problem(takes); !why.empty()) throw Error(ErrorKind::usage, "takes", why);
@@ -167,7 +167,7 @@ RecordingSummary record_session(VirtualRig& rig, const fs::path& dir, const std:
   const auto range = open_sim_range_finder(world);
   SessionStaging staging(rig, *world, truth);
   capture::TakeRecorder recorder(store, {photo.get(), range.camera.get(), range.projector.get()},
-                                 session_scan_sequence(rig), {}, &staging);
+                                 session_scan_sequence(rig), takes_options, &staging);
   std::vector<std::string> remaining = recorder.remaining();
   if (!takes.empty())
     std::erase_if(remaining, [&](const std::string& name) { return std::find(takes.begin(), takes.end(), name) == takes.end(); });

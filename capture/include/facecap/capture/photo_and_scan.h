@@ -18,6 +18,7 @@
 #include "facecap/devices/camera.h"
 #include "facecap/devices/projector.h"
 #include "facecap/structured_light/acquire.h"
+#include "facecap/structured_light/exposure_control.h"
 #include "facecap/structured_light/sequence.h"
 
 namespace facecap::capture {
@@ -35,6 +36,10 @@ struct PhotoAndScanOptions {
   // Set on the range camera before every scan when given: a calibration board's white paper
   // clips at an exposure that suits skin. The camera keeps it afterwards.
   std::optional<double> range_exposure_us;
+  // When given, the range camera's exposure is set from white frames before every scan, for the
+  // face in front of it (structured_light/exposure_control.h), after range_exposure_us, which is
+  // then where the control starts from; the scan's sequence.json records it.
+  std::optional<structured_light::ExposureControlOptions> exposure_control;
 
   bool IsValid(std::string* error) const;
 };

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "facecap/capture/photo_and_scan.h"
 #include "facecap/sim/virtual_rig.h"
 #include "facecap/structured_light/sequence.h"
 
@@ -38,9 +39,11 @@ RecordingSummary record_calibration(VirtualRig& rig, const std::filesystem::path
 // otherwise only those, a subset of the plan's takes in its order with the neutral, and the rest
 // are left to do as in an interrupted session. Each take's head pose is the one it has in the
 // whole plan, so a subset's takes match a whole session's. Throws facecap::Error (usage) naming
-// the first take that breaks that rule.
+// the first take that breaks that rule. `takes_options` are the take recorder's (the range
+// camera's exposure control, say).
 RecordingSummary record_session(VirtualRig& rig, const std::filesystem::path& dir, const std::string& subject = "",
-                                const std::vector<std::string>& takes = {});
+                                const std::vector<std::string>& takes = {},
+                                const capture::PhotoAndScanOptions& takes_options = {});
 // "sim-subject-seed-N".
 std::string default_sim_subject(const VirtualRig& rig);
 // Why `takes` is not a take list record_session accepts (empty when it is one).
