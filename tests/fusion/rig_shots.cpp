@@ -4,9 +4,10 @@
 
 namespace facecap::test {
 
-std::vector<RigShot> render_rig_shots(int width, int height, const std::vector<std::string>& expressions) {
+std::vector<RigShot> render_rig_shots(int width, int height, const std::vector<std::string>& expressions, int skin) {
   sim::SimOptions o;
   o.rig.set_camera_size(width, height);
+  o.skin = skin;
   sim::VirtualRig vr(o);
   const sim::Subject& subject = vr.subject();
   const RigDevice& cam = vr.rig().require("photo");

@@ -17,7 +17,8 @@ struct RigShot {
   double mm_per_px = 0;  // at the landmarks' mean depth
 };
 
-// One photo per expression (take k with the head pose of take k), at width x height.
-std::vector<RigShot> render_rig_shots(int width, int height, const std::vector<std::string>& expressions);
+// One photo per expression (take k with the head pose of take k), at width x height, of the subject
+// in skin type `skin` (sim/skin_tone.h; 0: the head scan's own).
+std::vector<RigShot> render_rig_shots(int width, int height, const std::vector<std::string>& expressions, int skin = 0);
 
 }  // namespace facecap::test

@@ -35,3 +35,9 @@ facecap_test(sim_skin_tone_test
   SOURCES skin_tone_test.cpp
   DEPENDS facecap::sim
   LABELS quick)
+# The sweep over the skin tones: range finder with exposure control, landmark detector.
+facecap_test(sim_skin_sweep_test
+  SOURCES skin_sweep_test.cpp
+  DEPENDS facecap::sim facecap::structured_light facecap::fusion facecap_test_support_landmarks
+  LABELS sweep
+  TIMEOUT 1800)
