@@ -70,63 +70,43 @@ DarkScan scan_face(sim::SkinType skin, bool control) {
   return out;
 }
 
-class DarkSkinScan : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    controlled_ = new DarkScan(scan_face(6, true));
-    fixed_ = new DarkScan(scan_face(6, false));
-#ifndef FACECAP_EXPOSURE_FULL_SIZE
-    light_ = new DarkScan(scan_face(sim::kScanSkin, false));
-#endif
-  }
-  static void TearDownTestSuite() {
-    delete controlled_;
-    delete fixed_;
-    delete light_;
-  }
-  static DarkScan* controlled_;
-  static DarkScan* fixed_;
-  static DarkScan* light_;  // the head scan's own light skin at the rig's exposure (320x256 only)
-};
-DarkScan* DarkSkinScan::controlled_ = nullptr;
-DarkScan* DarkSkinScan::fixed_ = nullptr;
-DarkScan* DarkSkinScan::light_ = nullptr;
+// One test, so that CTest's one process per test case renders the scene once: the checks below
+// each say which claim they hold.
+TEST(DarkSkinScan, ExposureControlMeetsTheGoalsWhereFixedExposureFails) {
+  const DarkScan controlled = scan_face(6, true);
+  const DarkScan fixed = scan_face(6, false);
+  ASSERT_TRUE(controlled.exposure.has_value());
 
-// With its own exposure control the scanner meets the range finder's goals on the darkest skin:
-// the exposure lands within the control's tolerance of its target, and the depth within 0.3 mm
-// RMS; coverage at least 95 % at full size, and at 320x256 within a point of the light face's.
-TEST_F(DarkSkinScan, ExposureControlMeetsTheGoals) {
-  ASSERT_TRUE(controlled_->exposure.has_value());
+  // With its own exposure control the scanner meets the range finder's goals on the darkest skin:
+  // the exposure lands within the control's tolerance of its target, the depth within 0.3 mm RMS,
+  // coverage at least 95 % at full size, and at 320x256 within a point of the light face's there.
   const structured_light::ExposureControlOptions defaults;
-  EXPECT_FALSE(controlled_->exposure->at_limit);
-  EXPECT_NEAR(controlled_->exposure->bright_level, defaults.target_level, defaults.target_level * defaults.tolerance);
-  EXPECT_GT(controlled_->accuracy.lit, kWidth * kHeight / 6);
-  EXPECT_LT(controlled_->accuracy.rms_m, 0.3e-3);
+  EXPECT_FALSE(controlled.exposure->at_limit);
+  EXPECT_NEAR(controlled.exposure->bright_level, defaults.target_level, defaults.target_level * defaults.tolerance);
+  EXPECT_GT(controlled.accuracy.lit, kWidth * kHeight / 6);
+  EXPECT_LT(controlled.accuracy.rms_m, 0.3e-3);
 #ifdef FACECAP_EXPOSURE_FULL_SIZE
-  EXPECT_GE(controlled_->accuracy.coverage(), 0.95);
+  EXPECT_GE(controlled.accuracy.coverage(), 0.95);
 #else
-  EXPECT_GE(controlled_->accuracy.coverage(), light_->accuracy.coverage() - 0.01);
+  const DarkScan light = scan_face(sim::kScanSkin, false);
+  EXPECT_GE(controlled.accuracy.coverage(), light.accuracy.coverage() - 0.01);
 #endif
-}
 
-// At the rig's fixed exposure the same face loses a third of its coverage (measured: 63 % at
-// 1280x1024, 35 % at 320x256): the control is what makes the goals.
-TEST_F(DarkSkinScan, FixedExposureDoesWorse) {
-  EXPECT_GT(controlled_->exposure->exposure_us, 3 * sim::kSimCameraExposureUs);
-  EXPECT_LT(fixed_->accuracy.coverage(), controlled_->accuracy.coverage() - 0.15);
-}
+  // At the rig's fixed exposure the same face loses a third of its coverage or more (measured:
+  // 63 % at 1280x1024, 35 % at 320x256): the control is what makes the goals.
+  EXPECT_GT(controlled.exposure->exposure_us, 3 * sim::kSimCameraExposureUs);
+  EXPECT_LT(fixed.accuracy.coverage(), controlled.accuracy.coverage() - 0.15);
 
 #ifndef FACECAP_EXPOSURE_FULL_SIZE
-// Same seed, same bytes: the control and the scan again on a fresh world.
-TEST_F(DarkSkinScan, SameSeedSameBytes) {
+  // Same seed, same bytes: the control and the scan again on a fresh world.
   const DarkScan again = scan_face(6, true);
   ASSERT_TRUE(again.exposure.has_value());
-  EXPECT_EQ(*again.exposure, *controlled_->exposure);
-  ASSERT_EQ(again.frames.images.size(), controlled_->frames.images.size());
+  EXPECT_EQ(*again.exposure, *controlled.exposure);
+  ASSERT_EQ(again.frames.images.size(), controlled.frames.images.size());
   for (std::size_t i = 0; i < again.frames.images.size(); ++i)
-    EXPECT_EQ(cv::norm(again.frames.images[i], controlled_->frames.images[i], cv::NORM_INF), 0) << "frame " << i;
-}
+    EXPECT_EQ(cv::norm(again.frames.images[i], controlled.frames.images[i], cv::NORM_INF), 0) << "frame " << i;
 #endif
+}
 
 }  // namespace
 }  // namespace facecap
