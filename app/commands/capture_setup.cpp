@@ -117,6 +117,11 @@ void add_capture_options(CLI::App* cmd, CaptureArgs& a) {
   cmd->add_option("--board", a.board, "the board file held up for the plan's board captures (hardware)");
   cmd->add_option("--lang", a.lang, "the prompts' language: en or ja")->capture_default_str();
   cmd->add_option("--countdown", a.countdown, "seconds counted down before each photo")->capture_default_str();
+  cmd->add_option("--exposure", a.exposure,
+                  "the range camera's exposure for each take: fixed (as the camera is set) or auto (set from white "
+                  "frames before every scan, for the face in front of it; recorded in the scan's sequence.json)")
+      ->check(CLI::IsMember({"fixed", "auto"}))
+      ->capture_default_str();
 }
 
 CaptureSetup set_up_capture(const CaptureArgs& a) {
@@ -124,8 +129,9 @@ CaptureSetup set_up_capture(const CaptureArgs& a) {
   CaptureSetup s;
   s.store = std::make_unique<session::SessionStore>(a.session, session_start(a));
   s.rig = open_rig(a);
-  s.recorder = std::make_unique<capture::TakeRecorder>(*s.store, s.rig.devices(), take_sequence(s.rig),
-                                                       capture::PhotoAndScanOptions{},
+  capture::PhotoAndScanOptions take_options;
+  if (a.exposure == "auto") take_options.exposure_control.emplace();
+  s.recorder = std::make_unique<capture::TakeRecorder>(*s.store, s.rig.devices(), take_sequence(s.rig), take_options,
                                                        s.rig.take_hooks());
   s.recorder->set_qa_measure(capture::take_qa_measure(read_rig_file(a.rig), s.store->session().plan));
   s.recorders.takes = s.recorder.get();

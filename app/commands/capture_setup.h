@@ -20,6 +20,7 @@ namespace facecap::app {
 struct CaptureArgs {
   std::string plan = "default", rig, camera, rangefinder, session, subject, operator_name, consent, board, lang = "en";
   int countdown = 3;
+  std::string exposure = "fixed";  // the range camera's, per take: fixed or auto
 };
 
 // Adds the flags above to `cmd`.

@@ -64,6 +64,8 @@ bool SimOptions::IsValid(std::string* error) const {
   } else if (!photo.sensor.IsValid(&why) || !scan.sensor.IsValid(&why)) {
   } else if (identity < 0) {
     why = "identity must be 0 or more";
+  } else if (skin < 0 || skin > 6) {
+    why = "skin type must be 0 (the scan's) or 1..6 (Fitzpatrick I..VI)";
   } else if (!(head_motion >= 0 && head_motion <= 10)) {
     why = "head motion must be 0..10";
   } else if (calibration_poses < 1 || calibration_poses > 200) {
@@ -121,6 +123,7 @@ const Subject& VirtualRig::subject() {
   if (!subject_) {
     SubjectOptions so = subject_files(options_.asset_dir);
     so.identity = options_.identity;
+    so.skin = options_.skin;
     subject_ = std::make_unique<Subject>(so);
   }
   return *subject_;
