@@ -49,6 +49,7 @@ add_subdirectory(calib)
 add_subdirectory(blend)
 add_subdirectory(lipsync)
 add_subdirectory(session)
+add_subdirectory(batch)         # drives the stages of facecap build as processes
 add_subdirectory(fusion)
 add_subdirectory(capture)
 add_subdirectory(sim)
@@ -66,7 +67,7 @@ endif()
 
 # The dependency direction, checked at configure time over every project target, tests and
 # benchmarks included (cmake/FacecapLayerCheck.cmake): a target may link only layers before its own.
-set(FACECAP_LAYER_ORDER core devices structured_light calib blend lipsync session fusion capture sim)
+set(FACECAP_LAYER_ORDER core devices structured_light calib blend lipsync session batch fusion capture sim)
 # For the check's own test (tests/cmake/): "FROM:TO" adds the link FROM -> TO before the check.
 set(FACECAP_LAYER_CHECK_EXTRA_LINK "" CACHE STRING "Test of the layer check: FROM:TO adds a link before it")
 if(FACECAP_LAYER_CHECK_EXTRA_LINK)

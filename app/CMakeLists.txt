@@ -1,6 +1,7 @@
 # The facecap executable: argument parsing and wiring only.
 add_library(facecap_cli STATIC
   cli.cpp
+  commands/batch.cpp
   commands/blend.cpp
   commands/board.cpp
   commands/build.cpp
@@ -26,6 +27,7 @@ target_link_libraries(facecap_cli PUBLIC
   facecap::fusion
   facecap::capture
   facecap::sim
+  facecap::batch
   CLI11::CLI11
   nlohmann_json::nlohmann_json
   opencv_core

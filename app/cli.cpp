@@ -115,6 +115,7 @@ int run(int argc, char** argv) {
   add_calib_commands(root, ctx);
   add_landmarks_command(root, ctx);
   add_build_command(root, ctx);
+  add_batch_commands(root, ctx);
   add_capture_command(root, ctx);
   add_speak_command(root, ctx);
   add_sim_commands(root, ctx);

@@ -58,6 +58,7 @@ void add_landmarks_command(CLI::App& root, Context& ctx);
 void add_build_command(CLI::App& root, Context& ctx);
 void add_capture_command(CLI::App& root, Context& ctx);
 void add_speak_command(CLI::App& root, Context& ctx);
+void add_batch_commands(CLI::App& root, Context& ctx);
 
 // Runs facecap with the given arguments; returns the process exit code. Never throws.
 int run(int argc, char** argv);
