@@ -75,25 +75,26 @@ StageStatus stage_status(const BatchRecord& record, const SessionRecord& s, cons
   return st;
 }
 
+// A session is done with its assembly, failed once nothing of it moves any more and a stage failed
+// or was cancelled (the first such names the take), and otherwise running or waiting.
 void summarise(SessionStatus& s) {
-  const StageStatus& assemble = s.stages.back();
-  if (assemble.state == StageState::done) {
+  if (s.stages.back().state == StageState::done) {
     s.state = StageState::done;
     return;
   }
-  for (const auto& st : s.stages) {
-    if (st.state != StageState::failed && st.state != StageState::cancelled) continue;
-    s.state = StageState::failed;
-    s.message = s.name + ": " + st.stage.label() + " " + to_string(st.state) + (st.detail.empty() ? "" : ": " + st.detail);
-    return;
-  }
-  bool running = false, blocked_only = true;
+  bool running = false, moving = false;
   for (const auto& st : s.stages) {
     running |= st.state == StageState::running;
-    blocked_only &= st.state == StageState::done || st.state == StageState::blocked;
+    moving |= active(st.state);
+    if (s.message.empty() && (st.state == StageState::failed || st.state == StageState::cancelled))
+      s.message = s.name + ": " + st.stage.label() + " " + to_string(st.state) + (st.detail.empty() ? "" : ": " + st.detail);
   }
-  s.state = running ? StageState::running : blocked_only ? StageState::failed : StageState::waiting;
-  if (s.state == StageState::failed) s.message = s.name + ": the assembly is blocked behind stages that did not finish";
+  if (moving) {
+    s.state = running ? StageState::running : StageState::waiting;
+    return;
+  }
+  s.state = StageState::failed;
+  if (s.message.empty()) s.message = s.name + ": the assembly is blocked behind stages that did not finish";
 }
 
 }  // namespace

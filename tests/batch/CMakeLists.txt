@@ -1,22 +1,22 @@
 # The batch layer's tests: the job graph and the local pool on a stand-in of facecap's stages
 # (quick), and a real single-node Slurm cluster started from Debian's packages (slow).
-add_library(facecap_batch_test_support STATIC batch_test_support.cpp)
-target_link_libraries(facecap_batch_test_support PUBLIC facecap_test_support)
-target_compile_definitions(facecap_batch_test_support PRIVATE FACECAP_BATCH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_compile_options(facecap_batch_test_support PRIVATE ${FACECAP_WARNINGS})
+add_library(batch_stand_in_support STATIC batch_test_support.cpp)
+target_link_libraries(batch_stand_in_support PUBLIC facecap_test_support)
+target_compile_definitions(batch_stand_in_support PRIVATE FACECAP_BATCH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_options(batch_stand_in_support PRIVATE ${FACECAP_WARNINGS})
 
 facecap_test(batch_graph_test
   SOURCES batch_graph_test.cpp
-  DEPENDS facecap::batch facecap_batch_test_support
+  DEPENDS facecap::batch batch_stand_in_support
   LABELS quick)
 facecap_test(batch_cli_test
   SOURCES batch_cli_test.cpp
-  DEPENDS facecap::batch facecap_batch_test_support
+  DEPENDS facecap::batch batch_stand_in_support
   LABELS quick)
 # One cluster per executable, shared by its tests, which submit one after the other.
 facecap_test(batch_slurm_test
   SOURCES batch_slurm_test.cpp
-  DEPENDS facecap::batch facecap_batch_test_support
+  DEPENDS facecap::batch batch_stand_in_support
   LABELS slow
   TIMEOUT 900
   RESOURCE_LOCK slurm_cluster)

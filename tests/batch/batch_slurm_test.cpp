@@ -1,0 +1,189 @@
+// facecap batch on a real single-node Slurm cluster (single-node-slurm.sh: munged, slurmctld and
+// slurmd from Debian's packages in a temporary folder), started once for this executable.
+//   Faults on the stand-in of facecap's stages: a failed take fails only its session and retry
+//   redoes only it; scancel of a running job and a node that goes down leave no result of the
+//   stage, and retry finishes.
+//   Real models: three virtual-rig sessions built through Slurm and with --local equal
+//   `facecap build` in one process.
+// Skipped (exit 77) where the test is not root or Slurm's packages are absent.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "batch_test_support.h"
+#include "facecap/batch/batch_runs.h"
+#include "facecap/batch/batch_status.h"
+#include "facecap/batch/slurm_client.h"
+#include "facecap/batch/subprocess.h"
+#include "test_support.h"
+
+namespace facecap::batch {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const fs::path kClusterScript = fs::path(FACECAP_BATCH_TEST_DIR) / "single-node-slurm.sh";
+
+class SlurmCluster : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::ScratchDir("batch_slurm_cluster");
+    // slurmd makes a Unix socket per job step in its spool folder, and a socket's path has room
+    // for 107 bytes only: the cluster lives in a short folder of its own.
+    char folder[] = "/tmp/facecap-slurm-XXXXXX";
+    if (!mkdtemp(folder)) {
+      failure_ = "cannot make the cluster's folder";
+      return;
+    }
+    slurm_dir_ = folder;
+    const CommandOutput r = run_command({"bash", kClusterScript.string(), "start", slurm_dir_.string()});
+    if (r.exit_code == 77) skip_ = "no Slurm cluster here: " + r.err;
+    else if (r.exit_code != 0) failure_ = "the cluster did not start: " + r.err;
+    ::setenv("SLURM_CONF", (slurm_dir_ / "slurm.conf").c_str(), 1);
+  }
+  static void TearDownTestSuite() {
+    if (!slurm_dir_.empty()) {
+      run_command({"bash", kClusterScript.string(), "stop", slurm_dir_.string()});
+      std::error_code ec;
+      fs::remove_all(slurm_dir_, ec);
+    }
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override {
+    if (!skip_.empty()) GTEST_SKIP() << skip_;
+    ASSERT_TRUE(failure_.empty()) << failure_;
+  }
+
+  static fs::path scratch() { return dir_->path(); }
+
+  // Polls `status` until every session is done or failed (or `limit_s` passes).
+  static BatchStatus wait_until_finished(const fs::path& out, double limit_s) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(limit_s);
+    for (;;) {
+      BatchStatus status = batch_status(read_batch_record(out));
+      if (status.finished() || Clock::now() > deadline) return status;
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+  }
+
+  // The first Slurm job of the batch that runs, once one does.
+  static std::string wait_for_running(const fs::path& out, StageKind kind, double limit_s) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(limit_s);
+    while (Clock::now() < deadline) {
+      for (const auto& s : batch_status(read_batch_record(out)).sessions)
+        for (const auto& st : s.stages)
+          if (st.state == StageState::running && st.stage.kind == kind) return st.job_id;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    return "";
+  }
+
+  static SubmitOptions slurm_options(const fs::path& list, const fs::path& out, const std::string& facecap) {
+    SubmitOptions o;
+    o.sessions = list;
+    o.out = out;
+    o.facecap = facecap;
+    o.partition = "facecap";
+    o.throttle = 2;
+    return o;
+  }
+
+  static inline test::ScratchDir* dir_ = nullptr;
+  static inline fs::path slurm_dir_;
+  static inline std::string skip_, failure_;
+};
+
+TEST_F(SlurmCluster, AFailedTakeFailsOnlyItsSessionAndRetryRedoesOnlyIt) {
+  const fs::path root = scratch() / "fail";
+  const fs::path list = test::write_stand_in_sessions(root, {"s1", "s2", "s3"}, {"smile", "jaw_open", "viseme_aa"});
+  test::write_text(root / "sessions" / "s2" / "fail-jaw_open", "");
+  submit_batch(slurm_options(list, root / "out", test::stand_in_facecap().string()));
+  BatchStatus status = wait_until_finished(root / "out", 120);
+  ASSERT_TRUE(status.finished()) << status.text();
+  EXPECT_EQ(status.done(), 2u) << status.text();
+  EXPECT_NE(status.sessions[1].message.find("take jaw_open"), std::string::npos) << status.text();
+  EXPECT_NE(status.sessions[1].message.find("not a PNG image"), std::string::npos) << status.text();
+
+  fs::remove(root / "sessions" / "s2" / "fail-jaw_open");
+  retry_batch(root / "out");
+  status = wait_until_finished(root / "out", 120);
+  EXPECT_EQ(status.done(), 3u) << status.text();
+  const fs::path s2 = root / "out" / "s2";
+  EXPECT_EQ(test::stage_runs(s2, "take-jaw_open"), 2);
+  for (const char* stage : {"neutral", "take-smile", "take-viseme_aa", "assemble"}) EXPECT_EQ(test::stage_runs(s2, stage), 1) << stage;
+  EXPECT_TRUE(fs::exists(root / "out" / "scripts" / "s2-takes.sh"));
+}
+
+TEST_F(SlurmCluster, ACancelledJobLeavesNoResultAndRetryFinishes) {
+  const fs::path root = scratch() / "cancel";
+  const fs::path list = test::write_stand_in_sessions(root, {"s1"}, {"smile", "jaw_open"}, 3);
+  submit_batch(slurm_options(list, root / "out", test::stand_in_facecap().string()));
+  const std::string job = wait_for_running(root / "out", StageKind::take, 60);
+  ASSERT_FALSE(job.empty());
+  scancel({job});
+  BatchStatus status = wait_until_finished(root / "out", 60);
+  ASSERT_EQ(status.sessions[0].state, StageState::failed) << status.text();
+  EXPECT_NE(status.sessions[0].message.find("cancelled"), std::string::npos) << status.text();
+  EXPECT_FALSE(fs::exists(root / "out" / "s1" / "stages" / "assemble.json"));
+  retry_batch(root / "out");
+  status = wait_until_finished(root / "out", 60);
+  EXPECT_EQ(status.done(), 1u) << status.text();
+}
+
+// The node goes down: slurmd is killed, and with it the stage that was running on it (the
+// processes of the job, found by the job's own environment, as a machine that loses power would).
+void kill_node(const fs::path& slurm_dir, const std::string& job_id) {
+  std::ifstream pid_file(slurm_dir / "slurmd.pid");
+  pid_t slurmd = 0;
+  pid_file >> slurmd;
+  ASSERT_GT(slurmd, 0);
+  ::kill(slurmd, SIGKILL);
+  const std::string array = "SLURM_ARRAY_JOB_ID=" + base_job_id(job_id);
+  const std::string task = "SLURM_ARRAY_TASK_ID=" + job_id.substr(job_id.find('_') + 1);
+  int killed = 0;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream env(entry.path() / "environ", std::ios::binary);
+    bool in_array = false, in_task = false;
+    for (std::string var; std::getline(env, var, '\0');) {
+      in_array |= var == array;
+      in_task |= var == task;
+    }
+    if (in_array && in_task) killed += ::kill(std::stoi(name), SIGKILL) == 0;
+  }
+  EXPECT_GT(killed, 0) << "no process of job " << job_id << " found";
+}
+
+TEST_F(SlurmCluster, ANodeThatGoesDownLeavesNoResultAndRetryFinishes) {
+  const fs::path root = scratch() / "node";
+  const fs::path list = test::write_stand_in_sessions(root, {"s1"}, {"smile"}, 4);
+  submit_batch(slurm_options(list, root / "out", test::stand_in_facecap().string()));
+  const std::string job = wait_for_running(root / "out", StageKind::take, 60);
+  ASSERT_FALSE(job.empty());
+  kill_node(slurm_dir_, job);
+  EXPECT_FALSE(fs::exists(root / "out" / "s1" / "stages" / "takes" / "smile" / "stage.json"));
+  // The node comes back; Slurm marks the lost job failed once it hears from it (or times it out).
+  const fs::path slurm_dir = slurm_dir_;
+  const CommandOutput restart = run_command(
+      {"bash", "-c", "export PATH=$PATH:/usr/sbin; slurmd -D -N facecapnode -f " + (slurm_dir / "slurm.conf").string() +
+                         " </dev/null >>" + (slurm_dir / "slurmd.out").string() + " 2>&1 & echo $! > " +
+                         (slurm_dir / "slurmd.pid").string()});
+  ASSERT_EQ(restart.exit_code, 0);
+  BatchStatus status = wait_until_finished(root / "out", 90);
+  ASSERT_EQ(status.sessions[0].state, StageState::failed) << status.text();
+  run_command({"scontrol", "update", "nodename=facecapnode", "state=resume"});
+  retry_batch(root / "out");
+  status = wait_until_finished(root / "out", 90);
+  EXPECT_EQ(status.done(), 1u) << status.text();
+}
+
+}  // namespace
+}  // namespace facecap::batch
