@@ -21,3 +21,13 @@ facecap_test(batch_slurm_test
   TIMEOUT 900
   RESOURCE_LOCK slurm_cluster)
 target_compile_definitions(batch_slurm_test PRIVATE FACECAP_BATCH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The real stages on the same kind of cluster: minutes (three sessions rendered, each built three
+# times), so heavy; batch_slurm_test runs the same batch code under the sanitizers.
+facecap_test(batch_slurm_models_test
+  SOURCES batch_slurm_models_test.cpp
+  DEPENDS facecap::batch facecap::core batch_stand_in_support opencv_imgcodecs
+  LABELS heavy
+  TIMEOUT 1800
+  RESOURCE_LOCK slurm_cluster)
+target_compile_definitions(batch_slurm_models_test PRIVATE FACECAP_BATCH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(batch_slurm_models_test facecap)
