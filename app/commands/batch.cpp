@@ -67,12 +67,8 @@ CommandResult after_launch(const batch::BatchRecord& record) {
   return r;
 }
 
-struct SubmitArgs {
-  batch::SubmitOptions options;
-};
-
 void add_submit(CLI::App& group, Context& ctx) {
-  auto a = std::make_shared<SubmitArgs>();
+  auto a = std::make_shared<batch::SubmitOptions>();
   CLI::App* cmd = group.add_subcommand("submit", "build many sessions: the stage graph on Slurm, or here with --local");
   cmd->footer(
       "Per session: the neutral stage, then its takes (a Slurm job array, --dependency=afterok on the neutral),\n"
@@ -80,19 +76,20 @@ void add_submit(CLI::App& group, Context& ctx) {
       "OUT/scripts/ the batch scripts, OUT/logs/ each stage's output. With --local the same graph runs on\n"
       "this machine, at most --jobs processes at once, and the command returns when it is done.\n"
       "What a cluster needs: docs/cluster.md. Formats: docs/formats.md, \"Batch record\".");
-  cmd->add_option("--sessions", a->options.sessions, "a text file naming one session folder a line")->required();
-  cmd->add_option("--out", a->options.out, "the batch folder: OUT/SESSION per model, batch.json, scripts, logs")->required();
-  cmd->add_option("--partition", a->options.partition, "Slurm's partition for every job (default: the cluster's)");
-  cmd->add_flag("--local", a->options.local, "run the graph on this machine instead of submitting it to Slurm");
-  cmd->add_option("--jobs", a->options.jobs, "with --local: at most this many stage processes at once (default 2)");
-  cmd->add_option("--throttle", a->options.throttle,
-                  "Slurm: at most this many takes of one session run at once (the array's %N, default 4)");
-  cmd->add_option("--facecap", a->options.facecap,
+  cmd->add_option("--sessions", a->sessions, "a text file naming one session folder a line")->required();
+  cmd->add_option("--out", a->out, "the batch folder: OUT/SESSION per model, batch.json, scripts, logs")->required();
+  cmd->add_option("--partition", a->partition, "Slurm's partition for every job (default: the cluster's)");
+  CLI::Option* local = cmd->add_flag("--local", a->local, "run the graph on this machine instead of submitting it to Slurm");
+  cmd->add_option("--jobs", a->jobs, "with --local: at most this many stage processes at once (default 2)")->needs(local);
+  cmd->add_option("--throttle", a->throttle,
+                  "Slurm: at most this many takes of one session run at once (the array's %N, default 4)")
+      ->excludes(local);
+  cmd->add_option("--facecap", a->facecap,
                   "the facecap executable the stages run, as every node finds it (default: this one)");
   cmd->callback([&ctx, a] {
     ctx.action = [&ctx, a] {
-      if (a->options.facecap.empty()) a->options.facecap = this_executable();
-      return ctx.finish(after_launch(batch::submit_batch(a->options, progress_line(ctx))));
+      if (a->facecap.empty()) a->facecap = this_executable();
+      return ctx.finish(after_launch(batch::submit_batch(*a, progress_line(ctx))));
     };
   });
 }
