@@ -1,13 +1,15 @@
 // Three virtual-rig sessions (the quick plan's takes at 320x256) built by `facecap batch` on a
 // real single-node Slurm cluster and by `--local --jobs 2` equal what `facecap build` writes for
 // each in one process: the same files; vertices within 1 µm and texture levels within 1 where a
-// file is not byte-equal (the stages run the same code on the same inputs, so byte-equal is what
-// is expected; the test prints which files, if any, are not). Heavy: it renders three sessions
+// file is not byte-equal. Measured: every file byte-equal but rig.yaml (the rig solved from the
+// calibration captures differs in its last digits between processes) and model.json (which holds
+// the rig file's checksum); the test prints the count per model. Heavy: it renders three sessions
 // and builds each three times (minutes); batch_slurm_test covers the same batch code on a
 // stand-in of the stages under the sanitizers.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -47,12 +49,49 @@ std::vector<double> obj_vertices(const fs::path& file) {
   return v;
 }
 
+// The rig solved from a session's calibration captures differs between two processes in its last
+// digits (Ceres's sums in another order): rig.yaml's numbers are compared to 1e-9 relative, and
+// model.json without the rig file's checksum that follows from them.
+bool same_numbers(const std::string& a, const std::string& b) {
+  const auto tokens = [](std::string text) {
+    for (char& c : text)
+      if (c == ',' || c == '[' || c == ']') c = ' ';
+    std::istringstream in(text);
+    std::vector<std::string> out;
+    for (std::string t; in >> t;) out.push_back(t);
+    return out;
+  };
+  const auto ta = tokens(a), tb = tokens(b);
+  if (ta.size() != tb.size()) return false;
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    if (ta[i] == tb[i]) continue;
+    char* end_a = nullptr;
+    char* end_b = nullptr;
+    const double x = std::strtod(ta[i].c_str(), &end_a), y = std::strtod(tb[i].c_str(), &end_b);
+    if (*end_a != '\0' || *end_b != '\0' || std::abs(x - y) > 1e-9 * std::max(std::abs(x), std::abs(y)) + 1e-15) return false;
+  }
+  return true;
+}
+
+void drop_rig_checksums(nlohmann::json& doc) {
+  if (!doc.is_object() && !doc.is_array()) return;
+  if (doc.is_object() && doc.contains("rig") && doc["rig"].is_object()) doc["rig"].erase("sha256");
+  for (auto& child : doc) drop_rig_checksums(child);
+}
+
 // Why two versions of a model file are not the same, or empty when they are (byte-equal, or within
 // the tolerances above).
 std::string difference(const fs::path& a, const fs::path& b, bool& byte_equal) {
   const std::string x = read_file(a), y = read_file(b);
   byte_equal = x == y;
   if (byte_equal) return "";
+  if (a.filename() == "rig.yaml") return same_numbers(x, y) ? "" : "the rig differs by more than 1e-9";
+  if (a.filename() == "model.json") {
+    auto ja = nlohmann::json::parse(x), jb = nlohmann::json::parse(y);
+    drop_rig_checksums(ja);
+    drop_rig_checksums(jb);
+    return ja == jb ? "" : "the manifests differ beyond the rig's checksum";
+  }
   if (a.extension() == ".obj") {
     const auto va = obj_vertices(a), vb = obj_vertices(b);
     if (va.size() != vb.size()) return "vertex counts differ";
