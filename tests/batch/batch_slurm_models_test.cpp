@@ -3,8 +3,8 @@
 // each in one process: the same files; vertices within 1 µm and texture levels within 1 where a
 // file is not byte-equal. Measured: 25 of 27 files byte-equal, all but rig.yaml (the rig solved
 // from the calibration captures differs in its last digits between processes) and model.json
-// (which holds the rig file's checksum); in two of six batch builds of seed 2 the take
-// mouth_open_wide moved by more than 1 µm (docs/accuracy.md, "Batch builds"). Heavy: it renders three sessions
+// (which holds the rig file's checksum); for seed 2 the take mouth_open_wide moved by more than
+// 1 µm in 1 of 3 runs through Slurm and 3 of 3 with --local (docs/accuracy.md, "Batch builds"). Heavy: it renders three sessions
 // and builds each three times (minutes); batch_slurm_test covers the same batch code on a
 // stand-in of the stages under the sanitizers.
 #include <gtest/gtest.h>
@@ -52,7 +52,8 @@ std::vector<double> obj_vertices(const fs::path& file) {
 
 // The rig solved from a session's calibration captures differs between two processes beyond its
 // last digits (measured: more than 1e-9 relative in some parameters; Ceres's sums in another
-// order): rig.yaml's numbers are compared to 1e-6 relative, far finer than a calibration means,
+// order): rig.yaml's numbers are compared to 1e-6 relative plus 1e-9 (SI units: a nanometre, a
+// nanoradian; parameters near zero), far finer than a calibration means,
 // and model.json without the rig file's checksum that follows from them.
 bool same_numbers(const std::string& a, const std::string& b) {
   const auto tokens = [](std::string text) {
@@ -70,7 +71,7 @@ bool same_numbers(const std::string& a, const std::string& b) {
     char* end_a = nullptr;
     char* end_b = nullptr;
     const double x = std::strtod(ta[i].c_str(), &end_a), y = std::strtod(tb[i].c_str(), &end_b);
-    if (*end_a != '\0' || *end_b != '\0' || std::abs(x - y) > 1e-6 * std::max(std::abs(x), std::abs(y)) + 1e-15) return false;
+    if (*end_a != '\0' || *end_b != '\0' || std::abs(x - y) > 1e-6 * std::max(std::abs(x), std::abs(y)) + 1e-9) return false;
   }
   return true;
 }
@@ -87,7 +88,7 @@ std::string difference(const fs::path& a, const fs::path& b, bool& byte_equal) {
   const std::string x = read_file(a), y = read_file(b);
   byte_equal = x == y;
   if (byte_equal) return "";
-  if (a.filename() == "rig.yaml") return same_numbers(x, y) ? "" : "the rig differs by more than 1e-6 relative";
+  if (a.filename() == "rig.yaml") return same_numbers(x, y) ? "" : "the rig differs by more than 1e-6 relative + 1e-9";
   if (a.filename() == "model.json") {
     auto ja = nlohmann::json::parse(x), jb = nlohmann::json::parse(y);
     drop_rig_checksums(ja);
