@@ -4,7 +4,7 @@
 // file is not byte-equal. Measured: 25 of 27 files byte-equal, all but rig.yaml (the rig solved
 // from the calibration captures differs in its last digits between processes) and model.json
 // (which holds the rig file's checksum); for seed 2 the take mouth_open_wide moved by more than
-// 1 µm in 1 of 3 runs through Slurm and 3 of 3 with --local (docs/accuracy.md, "Batch builds"). Heavy: it renders three sessions
+// 1 µm in 2 of 4 runs through Slurm and 3 of 4 with --local: this test fails today (docs/accuracy.md, "Batch builds"). Heavy: it renders three sessions
 // and builds each three times (minutes); batch_slurm_test covers the same batch code on a
 // stand-in of the stages under the sanitizers.
 #include <gtest/gtest.h>
@@ -51,8 +51,8 @@ std::vector<double> obj_vertices(const fs::path& file) {
 }
 
 // The rig solved from a session's calibration captures differs between two processes beyond its
-// last digits (measured: more than 1e-9 relative in some parameters; Ceres's sums in another
-// order): rig.yaml's numbers are compared to 1e-6 relative plus 1e-9 (SI units: a nanometre, a
+// last digits (measured: more than 1e-6 relative + 1e-9 in some parameter, which is still to be
+// pinned down): rig.yaml's numbers are compared to 1e-6 relative plus 1e-9 (SI units: a nanometre, a
 // nanoradian; parameters near zero), far finer than a calibration means,
 // and model.json without the rig file's checksum that follows from them.
 bool same_numbers(const std::string& a, const std::string& b) {
