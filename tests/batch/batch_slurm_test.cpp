@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "batch_test_support.h"
 #include "facecap/batch/batch_runs.h"
@@ -66,17 +67,11 @@ TEST_F(SlurmCluster, ACancelledJobLeavesNoResultAndRetryFinishes) {
   EXPECT_EQ(status.done(), 1u) << status.text();
 }
 
-// The node goes down: slurmd is killed, and with it the stage that was running on it (the
-// processes of the job, found by the job's own environment, as a machine that loses power would).
-void kill_node(const fs::path& slurm_dir, const std::string& job_id) {
-  std::ifstream pid_file(slurm_dir / "slurmd.pid");
-  pid_t slurmd = 0;
-  pid_file >> slurmd;
-  ASSERT_GT(slurmd, 0);
-  ::kill(slurmd, SIGKILL);
+// The processes of one task of a job array, found by the job's own environment.
+std::vector<pid_t> job_processes(const std::string& job_id) {
   const std::string array = "SLURM_ARRAY_JOB_ID=" + base_job_id(job_id);
   const std::string task = "SLURM_ARRAY_TASK_ID=" + job_id.substr(job_id.find('_') + 1);
-  int killed = 0;
+  std::vector<pid_t> found;
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
@@ -86,9 +81,27 @@ void kill_node(const fs::path& slurm_dir, const std::string& job_id) {
       in_array |= var == array;
       in_task |= var == task;
     }
-    if (in_array && in_task) killed += ::kill(std::stoi(name), SIGKILL) == 0;
+    if (in_array && in_task) found.push_back(static_cast<pid_t>(std::stoi(name)));
   }
-  EXPECT_GT(killed, 0) << "no process of job " << job_id << " found";
+  return found;
+}
+
+// The node goes down: slurmd is killed, and with it the stage that was running on it, as a
+// machine that loses power would. squeue says RUNNING a moment before the job's script has
+// started, so the test waits (up to 10 s) for the script's processes before it pulls the plug.
+void kill_node(const fs::path& slurm_dir, const std::string& job_id) {
+  std::ifstream pid_file(slurm_dir / "slurmd.pid");
+  pid_t slurmd = 0;
+  pid_file >> slurmd;
+  ASSERT_GT(slurmd, 0);
+  std::vector<pid_t> job = job_processes(job_id);
+  for (int tries = 0; job.empty() && tries < 100; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    job = job_processes(job_id);
+  }
+  ASSERT_FALSE(job.empty()) << "no process of job " << job_id << " found";
+  ::kill(slurmd, SIGKILL);
+  for (const pid_t pid : job_processes(job_id)) ::kill(pid, SIGKILL);
 }
 
 TEST_F(SlurmCluster, ANodeThatGoesDownLeavesNoResultAndRetryFinishes) {
