@@ -98,7 +98,8 @@ TEST(SessionReplay, ACameraThatDisconnectsMidTakeFailsTheAttemptAndTheSessionRes
   EXPECT_NE(test::error_lines(r)[0].find("went away"), std::string::npos) << r.err;
   EXPECT_EQ(run_facecap({"session", "check", session.string()}).exit_code, 0);
   {
-    const session::TakeState& neutral = *session::read_session(session).take("neutral");
+    const session::Session recorded = session::read_session(session);
+    const session::TakeState& neutral = *recorded.take("neutral");
     ASSERT_EQ(neutral.attempts.size(), 1u);
     EXPECT_EQ(neutral.attempts[0].status, session::AttemptStatus::failed);
     EXPECT_NE(neutral.attempts[0].failure.find("went away"), std::string::npos) << neutral.attempts[0].failure;

@@ -21,17 +21,15 @@ namespace {
 // per-pixel loop does not chase the scene's meshes to find them.
 struct TextureView {
   const uchar* data;
-  const uchar* end;  // one past its last byte
   std::size_t step;
   int cols, rows;
 };
 
-// A texel's three bytes as the first three of four float lanes. Four bytes are read, the fourth
-// being the next texel's, except at the texture's very last texel, where no byte follows.
-cv::v_float32x4 texel(const TextureView& texture, const uchar* p) {
-  if (p + 3 < texture.end) return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(p)));
-  const uchar last[4] = {p[0], p[1], p[2], 0};
-  return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(last)));
+// A texel's three bytes as the first three of four float lanes, copied to an aligned word first:
+// a texel starts at any byte, and v_load_expand_q reads a whole aligned int.
+cv::v_float32x4 texel(const uchar* p) {
+  alignas(4) uchar bytes[4] = {p[0], p[1], p[2], 0};
+  return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(bytes)));
 }
 
 // The texture's colour at (u, v) (0..1 over the texture, texel centres at (i + 0.5) / size), mixed
@@ -46,8 +44,8 @@ cv::v_float32x4 sample_bilinear(const TextureView& texture, float u, float v) {
   const uchar* row0 = texture.data + static_cast<std::size_t>(y0) * texture.step;
   const uchar* row1 = texture.data + static_cast<std::size_t>(y1) * texture.step;
   const cv::v_float32x4 kx0 = cv::v_setall_f32(1 - wx), kx1 = cv::v_setall_f32(wx);
-  const cv::v_float32x4 top = texel(texture, row0 + 3 * x0) * kx0 + texel(texture, row0 + 3 * x1) * kx1;
-  const cv::v_float32x4 bottom = texel(texture, row1 + 3 * x0) * kx0 + texel(texture, row1 + 3 * x1) * kx1;
+  const cv::v_float32x4 top = texel(row0 + 3 * x0) * kx0 + texel(row0 + 3 * x1) * kx1;
+  const cv::v_float32x4 bottom = texel(row1 + 3 * x0) * kx0 + texel(row1 + 3 * x1) * kx1;
   return top * cv::v_setall_f32(1 - wy) + bottom * cv::v_setall_f32(wy);
 }
 
@@ -187,7 +185,7 @@ void shade_preview(const GBuffer& g, const Combined& scene, const CameraView& vi
   color.setTo(options.background);
   std::vector<TextureView> textures;
   for (const TexturedMesh& m : meshes)
-    textures.push_back({m.texture->data, m.texture->dataend, m.texture->step, m.texture->cols, m.texture->rows});
+    textures.push_back({m.texture->data, m.texture->step, m.texture->cols, m.texture->rows});
   cv::parallel_for_(cv::Range(0, g.triangle.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const int* tri = g.triangle.ptr<int>(y);
