@@ -1,26 +1,9 @@
 // The G-buffer span kernel (gbuffer_kernel.h), written once with OpenCV's universal intrinsics and
 // compiled once per instruction-set level by facecap_simd_kernel() (blend/CMakeLists.txt), never on
-// its own. The AVX2 set-up below is the texture kernel's (texture_kernel.simd.cpp says why).
-#if defined(__AVX2__) && defined(__FMA__)
-#define CV_CPU_DISPATCH_MODE AVX2
-#include <immintrin.h>
-#define CV_AVX 1
-#define CV_AVX2 1
-#define CV_FMA3 1
-#define CV_POPCNT 1
-#define CV_SSE4_1 1
-#define CV_SSE4_2 1
-#define CV_SSSE3 1
-#define CV_SSE3 1
-#endif
-
-#include <opencv2/core/hal/intrin.hpp>
+// its own.
+#include "../simd_intrinsics.h"
 
 #include "gbuffer_kernel.h"
-
-#if defined(__AVX2__) && !CV_SIMD256
-#error "OpenCV's 256-bit intrinsics are off in gbuffer_kernel.simd.cpp's avx2 build"
-#endif
 
 namespace facecap::blend::render::detail::FACECAP_SIMD_NAMESPACE {
 namespace {
